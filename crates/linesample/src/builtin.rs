@@ -1,0 +1,290 @@
+//! Built-in scenes: the paper's test scenes and our invariant checks, as generators of
+//! [`SceneDesc`] (so they can be printed as JSON and edited).
+//!
+//! All are pixel-space scenes (no camera), white (or one colour) on black, depth 0.
+//! Angles are in degrees, measured from +x towards +y (clockwise on screen, y down).
+
+use crate::scene::{SceneDesc, TriangleDesc};
+use std::f64::consts::PI;
+
+/// Parameters shared by the generators; each uses those that make sense for it.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct BuiltinOptions {
+    /// Image width (default per scene).
+    pub width: Option<u32>,
+    /// Image height (default per scene).
+    pub height: Option<u32>,
+    /// Rotation in degrees (edge direction for `edge`; rotation for the others).
+    pub angle: f64,
+    /// Sub-pixel shift in pixels (along the edge normal for `edge`, along x for `comb`,
+    /// along (1, 1) for `checker` and `tiles`, of the centre for `starburst`).
+    pub offset: f64,
+    /// Count: spikes (`starburst`), teeth (`comb`), square size in px (`checker`), cell
+    /// size in px (`tiles`).
+    pub count: Option<u32>,
+}
+
+/// A built-in scene's name and one-line description.
+pub const BUILTINS: [(&str, &str); 5] = [
+    (
+        "edge",
+        "one straight edge through the image centre (--angle, --offset)",
+    ),
+    (
+        "starburst",
+        "thin triangles scaled and rotated about one point (paper Fig. 5)",
+    ),
+    (
+        "comb",
+        "teeth 1.01 px wide at the base and 100 px high (paper Fig. 6)",
+    ),
+    (
+        "checker",
+        "a geometric checkerboard (--angle, --offset, --count = square size)",
+    ),
+    (
+        "tiles",
+        "a watertight one-colour mesh, some edges on pixel centres (--angle, --offset)",
+    ),
+];
+
+/// Generates the named scene.
+pub fn generate(name: &str, o: &BuiltinOptions) -> Result<SceneDesc, String> {
+    if !o.angle.is_finite() || !o.offset.is_finite() {
+        return Err("--angle and --offset must be finite".into());
+    }
+    let scene = match name {
+        "edge" => edge(o),
+        "starburst" => starburst(o),
+        "comb" => comb(o),
+        "checker" => checker(o),
+        "tiles" => tiles(o),
+        _ => {
+            let names: Vec<&str> = BUILTINS.iter().map(|b| b.0).collect();
+            return Err(format!(
+                "unknown built-in scene '{name}' (expected one of: {})",
+                names.join(", ")
+            ));
+        }
+    };
+    Ok(scene)
+}
+
+fn scene(width: u32, height: u32, triangles: Vec<TriangleDesc>) -> SceneDesc {
+    SceneDesc {
+        width,
+        height,
+        background: [0.0; 3],
+        camera: None,
+        cull_backfaces: false,
+        triangles,
+    }
+}
+
+fn tri(a: [f64; 2], b: [f64; 2], c: [f64; 2], color: [f64; 3]) -> TriangleDesc {
+    TriangleDesc::flat(
+        [[a[0], a[1], 0.0], [b[0], b[1], 0.0], [c[0], c[1], 0.0]],
+        color,
+    )
+}
+
+/// One edge: a huge triangle whose one edge passes through the image centre shifted by
+/// `offset` along the normal `n = (−sin θ, cos θ)`; the lit side is the `+n` side. Its other
+/// edges lie 10 image sizes away.
+fn edge(o: &BuiltinOptions) -> SceneDesc {
+    let (w, h) = (o.width.unwrap_or(64), o.height.unwrap_or(64));
+    let th = o.angle.to_radians();
+    let (d, n) = ([th.cos(), th.sin()], [-th.sin(), th.cos()]);
+    let big = 10.0 * w.max(h) as f64;
+    let p = [
+        w as f64 / 2.0 + o.offset * n[0],
+        h as f64 / 2.0 + o.offset * n[1],
+    ];
+    let at = |s: f64, u: f64| [p[0] + s * d[0] + u * n[0], p[1] + s * d[1] + u * n[1]];
+    scene(
+        w,
+        h,
+        vec![tri(at(-big, 0.0), at(big, 0.0), at(0.0, big), [1.0; 3])],
+    )
+}
+
+/// Spikes from a common apex: spike `k` points at angle `angle + 360°·k/N`, has half-angle
+/// 1.2° and length `L·(0.35 + 0.65·frac(0.618034·k))`, so lengths (the "scale") vary.
+fn starburst(o: &BuiltinOptions) -> SceneDesc {
+    let (w, h) = (o.width.unwrap_or(256), o.height.unwrap_or(256));
+    let n = o.count.unwrap_or(72).max(1);
+    let c = [w as f64 / 2.0 + o.offset, h as f64 / 2.0 + o.offset];
+    let reach = 0.48 * w.min(h) as f64;
+    let half = 1.2f64.to_radians();
+    let tris = (0..n)
+        .map(|k| {
+            let a = o.angle.to_radians() + 2.0 * PI * k as f64 / n as f64;
+            let len = reach * (0.35 + 0.65 * (0.618_034 * k as f64).fract());
+            let ray = |phi: f64| [c[0] + len * phi.cos(), c[1] + len * phi.sin()];
+            tri(c, ray(a - half), ray(a + half), [1.0; 3])
+        })
+        .collect();
+    scene(w, h, tris)
+}
+
+/// Teeth side by side: tooth `k` has its base `[x₀ + 1.01k, x₀ + 1.01(k+1)]` on the line
+/// `y = H − 6` and its apex 100 px above the base's midpoint.
+fn comb(o: &BuiltinOptions) -> SceneDesc {
+    let (w, h) = (o.width.unwrap_or(128), o.height.unwrap_or(112));
+    let pitch = 1.01;
+    let n = o
+        .count
+        .unwrap_or(((w as f64 - 4.0) / pitch).floor().max(1.0) as u32);
+    let x0 = (w as f64 - n as f64 * pitch) / 2.0 + o.offset;
+    let base = h as f64 - 6.0;
+    let tris = (0..n)
+        .map(|k| {
+            let a = x0 + pitch * k as f64;
+            tri(
+                [a, base],
+                [a + pitch, base],
+                [a + pitch / 2.0, base - 100.0],
+                [1.0; 3],
+            )
+        })
+        .collect();
+    scene(w, h, tris)
+}
+
+/// Rotates `p` by `angle` degrees about `c`, then shifts it by `(offset, offset)`.
+fn place(p: [f64; 2], c: [f64; 2], o: &BuiltinOptions) -> [f64; 2] {
+    let (s, co) = o.angle.to_radians().sin_cos();
+    let (x, y) = (p[0] - c[0], p[1] - c[1]);
+    [
+        c[0] + co * x - s * y + o.offset,
+        c[1] + s * x + co * y + o.offset,
+    ]
+}
+
+/// White squares of a checkerboard of `count`-pixel squares (default 8), covering the image
+/// at any rotation about its centre.
+fn checker(o: &BuiltinOptions) -> SceneDesc {
+    let (w, h) = (o.width.unwrap_or(128), o.height.unwrap_or(128));
+    let size = o.count.unwrap_or(8).max(1) as f64;
+    let c = [w as f64 / 2.0, h as f64 / 2.0];
+    let reach = ((w * w + h * h) as f64).sqrt() / 2.0 + 2.0 * size;
+    let k = (reach / size).ceil() as i64;
+    let mut tris = vec![];
+    for iy in -k..k {
+        for ix in -k..k {
+            if (ix + iy).rem_euclid(2) != 0 {
+                continue;
+            }
+            let corner = |dx: i64, dy: i64| {
+                place(
+                    [
+                        c[0] + (ix + dx) as f64 * size,
+                        c[1] + (iy + dy) as f64 * size,
+                    ],
+                    c,
+                    o,
+                )
+            };
+            let (a, b, cc, d) = (corner(0, 0), corner(1, 0), corner(1, 1), corner(0, 1));
+            tris.push(tri(a, b, cc, [1.0; 3]));
+            tris.push(tri(a, cc, d, [1.0; 3]));
+        }
+    }
+    scene(w, h, tris)
+}
+
+/// SplitMix64, for deterministic jitter.
+fn hash(mut x: u64) -> f64 {
+    x = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    x = (x ^ (x >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    x = (x ^ (x >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    ((x ^ (x >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+}
+
+/// The colour of the `tiles` scene.
+pub const TILES_COLOR: [f64; 3] = [0.8, 0.45, 0.2];
+
+/// A watertight mesh over a grid of `count`-pixel cells (default 4), vertices at pixel
+/// centres `(i + 0.5, j + 0.5)` before rotation; vertices with odd `i + j` are jittered by up
+/// to a fifth of a cell, the others stay on pixel centres, so many edges lie exactly on pixel
+/// centres. Cells split along alternating diagonals; every interior edge is shared by exactly
+/// two triangles, which reference the identical vertex coordinates.
+fn tiles(o: &BuiltinOptions) -> SceneDesc {
+    let (w, h) = (o.width.unwrap_or(64), o.height.unwrap_or(64));
+    let cell = o.count.unwrap_or(4).max(2) as f64;
+    let c = [w as f64 / 2.0, h as f64 / 2.0];
+    let reach = ((w * w + h * h) as f64).sqrt() / 2.0 + 4.0 + 2.0 * cell;
+    let k = (reach / cell).ceil() as i64;
+    let n = (2 * k + 1) as usize;
+    let mut verts = Vec::with_capacity(n * n);
+    for iy in -k..=k {
+        for ix in -k..=k {
+            let mut p = [
+                c[0].floor() + 0.5 + ix as f64 * cell,
+                c[1].floor() + 0.5 + iy as f64 * cell,
+            ];
+            if (ix + iy).rem_euclid(2) == 1 {
+                let seed = ((ix + 1000) as u64) << 32 | (iy + 1000) as u64;
+                p[0] += (hash(seed) - 0.5) * 0.4 * cell;
+                p[1] += (hash(seed ^ 0xABCD) - 0.5) * 0.4 * cell;
+            }
+            verts.push(place(p, c, o));
+        }
+    }
+    let at = |x: usize, y: usize| verts[y * n + x];
+    let mut tris = vec![];
+    for y in 0..n - 1 {
+        for x in 0..n - 1 {
+            let (a, b, cc, d) = (at(x, y), at(x + 1, y), at(x + 1, y + 1), at(x, y + 1));
+            if (x + y) % 2 == 0 {
+                tris.push(tri(a, b, cc, TILES_COLOR));
+                tris.push(tri(a, cc, d, TILES_COLOR));
+            } else {
+                tris.push(tri(a, b, d, TILES_COLOR));
+                tris.push(tri(b, cc, d, TILES_COLOR));
+            }
+        }
+    }
+    scene(w, h, tris)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_builtin_validates() {
+        for (name, _) in BUILTINS {
+            for angle in [0.0, 17.0, 45.0] {
+                let o = BuiltinOptions {
+                    angle,
+                    offset: 0.25,
+                    ..Default::default()
+                };
+                let desc = generate(name, &o).unwrap();
+                desc.validate().unwrap_or_else(|e| panic!("{name}: {e}"));
+            }
+        }
+        assert!(generate("nope", &BuiltinOptions::default()).is_err());
+    }
+
+    #[test]
+    fn comb_teeth_have_the_papers_size() {
+        let d = generate("comb", &BuiltinOptions::default()).unwrap();
+        let t = &d.triangles[3];
+        assert!((t.v[1][0] - t.v[0][0] - 1.01).abs() < 1e-12);
+        assert!((t.v[0][1] - t.v[2][1] - 100.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn tiles_keep_some_vertices_on_pixel_centres() {
+        let d = generate("tiles", &BuiltinOptions::default()).unwrap();
+        let on_centre = d
+            .triangles
+            .iter()
+            .flat_map(|t| t.v)
+            .filter(|v| (v[0] - 0.5).fract() == 0.0 && (v[1] - 0.5).fract() == 0.0)
+            .count();
+        assert!(on_centre > 100);
+    }
+}

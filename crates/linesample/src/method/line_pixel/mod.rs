@@ -1,0 +1,221 @@
+//! Line sampling, per pixel: the reference engine (Jones & Perry §2–3.1).
+//!
+//! For each pixel, two line samples through its centre (horizontal and vertical) spanning
+//! the filter footprint are intersected with the nearby triangles ([`crate::sample::line`]),
+//! visibility is resolved along each ([`crate::visibility`]), each visible piece is filtered
+//! exactly in 1D with the marginal's summed-area table and first moment
+//! ([`crate::filter`]), and the two values are blended by edge weights ([`crate::blend`]).
+//!
+//! **Edge weights.** A sample's weight is the sum, over the visible boundaries inside it,
+//! of `sin²θ` between the sample and the boundary's direction: a triangle edge's own
+//! direction, or for a created (interpenetration) edge the image of the cross product of
+//! the two screen-space plane normals. A boundary across which the colour does not change
+//! (a shared edge inside one surface of one colour, or a silhouette against an identical
+//! colour) carries weight 0: it is not an edge of the image. This is our reading of the
+//! paper's "shared edges … should contribute according to the change in color" applied
+//! uniformly; it is what makes a watertight one-colour mesh render as a constant image.
+//!
+//! **Exactness.** Adjacent visible pieces of the same constant colour are merged before
+//! filtering, so a fully covered footprint evaluates `c·(T(R) − T(−R)) = c·1` exactly.
+
+use crate::accel::TriangleGrid;
+use crate::blend::cubic_blend;
+use crate::filter::Filter;
+use crate::sample::line::{intersect, Axis, LineSample, Segment};
+use crate::setup::ScreenTriangle;
+use crate::visibility::{self, BoundaryKind, Visible};
+use glam::{DVec2, DVec3};
+
+/// Colour change below which a boundary is not an image edge (see the module docs).
+pub const COLOR_JUMP_EPS: f64 = 1e-9;
+
+/// The filtered value of one line sample and its edge weight.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SampleResult {
+    /// Filtered colour.
+    pub value: DVec3,
+    /// Sum of `sin²θ` over visible edges crossed.
+    pub weight: f64,
+}
+
+/// Both samples of a pixel and their blend.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PixelResult {
+    /// The horizontal sample.
+    pub horizontal: SampleResult,
+    /// The vertical sample.
+    pub vertical: SampleResult,
+    /// The cubic blend of the two.
+    pub value: DVec3,
+}
+
+/// Per-thread buffers.
+#[derive(Debug, Default)]
+pub struct Scratch {
+    segments: Vec<Segment>,
+    visible: Visible,
+    vis: visibility::Scratch,
+}
+
+/// The per-pixel line-sampling engine over a set of screen triangles.
+pub struct LineEngine<'a> {
+    tris: &'a [ScreenTriangle],
+    grid: &'a TriangleGrid,
+    filter: &'a dyn Filter,
+    background: DVec3,
+}
+
+impl<'a> LineEngine<'a> {
+    /// An engine over `tris`, binned in `grid` with margin at least the filter radius.
+    pub fn new(
+        tris: &'a [ScreenTriangle],
+        grid: &'a TriangleGrid,
+        filter: &'a dyn Filter,
+        background: DVec3,
+    ) -> Self {
+        LineEngine {
+            tris,
+            grid,
+            filter,
+            background,
+        }
+    }
+
+    /// The line sample of pixel `(i, j)` along `axis`.
+    pub fn sample_of(&self, i: u32, j: u32, axis: Axis) -> LineSample {
+        LineSample {
+            center: DVec2::new(i as f64 + 0.5, j as f64 + 0.5),
+            axis,
+            radius: self.filter.radius(),
+        }
+    }
+
+    /// Intersects a sample with the candidate triangles, in candidate order.
+    pub fn segments(&self, s: &LineSample, candidates: &[u32], out: &mut Vec<Segment>) {
+        out.clear();
+        for &idx in candidates {
+            let t = &self.tris[idx as usize];
+            if s.may_hit(&t.bounds) {
+                if let Some(seg) = intersect(t, idx, s) {
+                    out.push(seg);
+                }
+            }
+        }
+    }
+
+    /// Evaluates one line sample.
+    pub fn sample(
+        &self,
+        s: &LineSample,
+        candidates: &[u32],
+        scratch: &mut Scratch,
+    ) -> SampleResult {
+        let mut segs = std::mem::take(&mut scratch.segments);
+        self.segments(s, candidates, &mut segs);
+        visibility::resolve(&segs, s.radius, &mut scratch.vis, &mut scratch.visible);
+        let result = self.filter_visible(s, &segs, &scratch.visible);
+        scratch.segments = segs;
+        result
+    }
+
+    /// Colour (constant part at the sample centre, slope along the sample) of a piece.
+    fn piece_color(&self, s: &LineSample, seg: Option<&Segment>) -> (DVec3, DVec3) {
+        match seg {
+            None => (self.background, DVec3::ZERO),
+            Some(seg) => {
+                let plane = &self.tris[seg.tri as usize].color;
+                let slope = match s.axis {
+                    Axis::Horizontal => plane.dx,
+                    Axis::Vertical => plane.dy,
+                };
+                (plane.at(s.center.x, s.center.y), slope)
+            }
+        }
+    }
+
+    /// Filters the visible pieces and sums the edge weights.
+    pub fn filter_visible(&self, s: &LineSample, segs: &[Segment], vis: &Visible) -> SampleResult {
+        let f = self.filter;
+        let mut value = DVec3::ZERO;
+        // A run of merged pieces of one constant colour: (start, colour).
+        let mut run: Option<(f64, DVec3)> = None;
+        for p in &vis.pieces {
+            let (c0, c1) = self.piece_color(s, p.seg.map(|k| &segs[k]));
+            if c1 == DVec3::ZERO {
+                match run {
+                    Some((_, c)) if c == c0 => continue,
+                    Some((start, c)) => value += c * (f.cdf(p.t0) - f.cdf(start)),
+                    None => {}
+                }
+                run = Some((p.t0, c0));
+            } else {
+                if let Some((start, c)) = run.take() {
+                    value += c * (f.cdf(p.t0) - f.cdf(start));
+                }
+                value += c0 * (f.cdf(p.t1) - f.cdf(p.t0)) + c1 * (f.moment(p.t1) - f.moment(p.t0));
+            }
+        }
+        if let Some((start, c)) = run {
+            value += c * (f.cdf(s.radius) - f.cdf(start));
+        }
+        let mut weight = 0.0;
+        for (k, b) in vis.boundaries.iter().enumerate() {
+            let Some(b) = b else { continue };
+            let (l, r) = (&vis.pieces[k], &vis.pieces[k + 1]);
+            let colour_at = |seg: Option<usize>| {
+                let (c0, c1) = self.piece_color(s, seg.map(|q| &segs[q]));
+                c0 + c1 * b.t
+            };
+            let jump = (colour_at(l.seg) - colour_at(r.seg)).abs().max_element();
+            if jump <= COLOR_JUMP_EPS {
+                continue;
+            }
+            weight += self.boundary_sin2(s.axis, segs, b.kind);
+        }
+        SampleResult { value, weight }
+    }
+
+    /// `sin²θ` between the sample axis and the boundary's direction in the image.
+    fn boundary_sin2(&self, axis: Axis, segs: &[Segment], kind: BoundaryKind) -> f64 {
+        let to_x = match kind {
+            BoundaryKind::Edge { seg, edge } => {
+                self.tris[segs[seg].tri as usize].edges[edge as usize].sin2_to_x_axis()
+            }
+            BoundaryKind::Created { a, b } => {
+                let na = self.tris[segs[a].tri as usize].normal();
+                let nb = self.tris[segs[b].tri as usize].normal();
+                let d = na.cross(nb);
+                let len2 = d.x * d.x + d.y * d.y;
+                if len2 == 0.0 {
+                    return 0.0;
+                }
+                d.y * d.y / len2
+            }
+        };
+        match axis {
+            Axis::Horizontal => to_x,
+            Axis::Vertical => 1.0 - to_x,
+        }
+    }
+
+    /// Both samples of pixel `(i, j)` and their blend.
+    pub fn pixel(&self, i: u32, j: u32, scratch: &mut Scratch) -> PixelResult {
+        let candidates = self.grid.candidates(i, j);
+        let horizontal = self.sample(&self.sample_of(i, j, Axis::Horizontal), candidates, scratch);
+        let vertical = self.sample(&self.sample_of(i, j, Axis::Vertical), candidates, scratch);
+        let value = cubic_blend(
+            horizontal.value,
+            vertical.value,
+            horizontal.weight,
+            vertical.weight,
+        );
+        PixelResult {
+            horizontal,
+            vertical,
+            value,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests;

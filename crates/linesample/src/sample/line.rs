@@ -1,0 +1,140 @@
+//! One line sample and its intersection with a triangle (Jones & Perry §2, Fig. 1).
+//!
+//! A line sample is the segment `c + t·u`, `t ∈ [−R, R]`, centred on the pixel centre `c`
+//! with `u` the unit x or y axis and `R` the filter radius. Each edge equation is linear
+//! along it, `E_k(t) = E_k(c) + t·s_k` with `s_k = a_k` (horizontal) or `b_k` (vertical), so
+//! the part inside the triangle is the interval where all three are non-negative, found from
+//! the values at the centre and the slopes alone. When the sample is collinear with an edge
+//! (`s_k = 0` and `E_k(c) = 0`) the top-left rule of [`crate::edge`] decides (footnote 3).
+
+use crate::setup::ScreenTriangle;
+use glam::DVec2;
+
+/// The orientation of a line sample.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Axis {
+    /// Along +x.
+    Horizontal,
+    /// Along +y (downwards in the image).
+    Vertical,
+}
+
+impl Axis {
+    /// The other axis.
+    pub fn other(self) -> Axis {
+        match self {
+            Axis::Horizontal => Axis::Vertical,
+            Axis::Vertical => Axis::Horizontal,
+        }
+    }
+}
+
+/// A line sample centred at `center`, spanning `[−radius, radius]` along `axis`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LineSample {
+    /// Centre (a pixel centre).
+    pub center: DVec2,
+    /// Direction.
+    pub axis: Axis,
+    /// Half-length, the filter radius.
+    pub radius: f64,
+}
+
+impl LineSample {
+    /// The point at parameter `t`.
+    #[inline]
+    pub fn point(&self, t: f64) -> DVec2 {
+        match self.axis {
+            Axis::Horizontal => DVec2::new(self.center.x + t, self.center.y),
+            Axis::Vertical => DVec2::new(self.center.x, self.center.y + t),
+        }
+    }
+
+    /// Whether the sample can touch the bounds `[x0, y0, x1, y1]`.
+    #[inline]
+    pub fn may_hit(&self, b: &[f64; 4]) -> bool {
+        let (c, r) = (self.center, self.radius);
+        match self.axis {
+            Axis::Horizontal => c.y >= b[1] && c.y <= b[3] && c.x + r >= b[0] && c.x - r <= b[2],
+            Axis::Vertical => c.x >= b[0] && c.x <= b[2] && c.y + r >= b[1] && c.y - r <= b[3],
+        }
+    }
+}
+
+/// The part of a line sample inside one triangle.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Segment {
+    /// Start parameter, `≥ −R`.
+    pub t0: f64,
+    /// End parameter, `≤ R`, `> t0`.
+    pub t1: f64,
+    /// Depth at `t = 0` (the pixel centre), extrapolated along the sample.
+    pub depth_c: f64,
+    /// Depth slope `d depth / dt` along the sample.
+    pub depth_slope: f64,
+    /// Index of the triangle in the screen-triangle list.
+    pub tri: u32,
+    /// Source triangle index (for tie-breaking).
+    pub source: u32,
+    /// The edge (0..3) crossed at `t0`, or `None` where the sample's own end cut it.
+    pub edge0: Option<u8>,
+    /// The edge crossed at `t1`, or `None` where the sample's own end cut it.
+    pub edge1: Option<u8>,
+}
+
+impl Segment {
+    /// Depth at parameter `t`.
+    #[inline]
+    pub fn depth(&self, t: f64) -> f64 {
+        self.depth_c + self.depth_slope * t
+    }
+}
+
+/// Intersects a line sample with a triangle; `None` when the intersection is empty or a
+/// single point.
+#[inline]
+pub fn intersect(tri: &ScreenTriangle, index: u32, s: &LineSample) -> Option<Segment> {
+    let (cx, cy) = (s.center.x, s.center.y);
+    let (mut lo, mut hi) = (-s.radius, s.radius);
+    let (mut e_lo, mut e_hi) = (None, None);
+    for (k, e) in tri.edges.iter().enumerate() {
+        let value = e.eval(cx, cy);
+        let slope = match s.axis {
+            Axis::Horizontal => e.a,
+            Axis::Vertical => e.b,
+        };
+        if slope > 0.0 {
+            let t = -value / slope;
+            if t > lo {
+                lo = t;
+                e_lo = Some(k as u8);
+            }
+        } else if slope < 0.0 {
+            let t = -value / slope;
+            if t < hi {
+                hi = t;
+                e_hi = Some(k as u8);
+            }
+        } else if value < 0.0 || (value == 0.0 && !e.owns_boundary) {
+            // Parallel to the sample: all outside, or on a boundary this triangle does not own.
+            return None;
+        }
+    }
+    if lo >= hi {
+        return None;
+    }
+    let (dt_x, dt_y) = match s.axis {
+        Axis::Horizontal => (1.0, 0.0),
+        Axis::Vertical => (0.0, 1.0),
+    };
+    Some(Segment {
+        t0: lo,
+        t1: hi,
+        depth_c: tri.depth_at(cx, cy),
+        depth_slope: tri.depth_dx * dt_x + tri.depth_dy * dt_y,
+        tri: index,
+        source: tri.source,
+        edge0: e_lo,
+        edge1: e_hi,
+    })
+}

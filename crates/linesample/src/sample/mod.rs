@@ -1,0 +1,4 @@
+//! Samples: line samples ([`line`]) and point samples ([`point`]).
+
+pub mod line;
+pub mod point;

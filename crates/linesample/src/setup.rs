@@ -1,0 +1,344 @@
+//! Screen-space setup: near-plane clipping, projection, edge equations, depth and colour
+//! planes, and screen-space normals.
+//!
+//! Every renderer consumes [`ScreenTriangle`]s. A triangle's depth and colour are affine
+//! functions of the pixel position (`depth(x, y) = d₀ + d_x·(x − x₀) + d_y·(y − y₀)`, the
+//! same form for each colour channel), fitted through the three projected vertices. For
+//! pixel-space scenes this is exact. Under a perspective camera depth is exact (it is affine
+//! in `1/z`, see [`crate::camera`]); vertex colours are interpolated affinely in screen space,
+//! not perspective-correctly.
+
+use crate::edge::EdgeEquation;
+use crate::scene::Scene;
+use glam::{DVec2, DVec3};
+
+/// An affine function of pixel position for three channels.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ColorPlane {
+    /// Value at the origin (the triangle's first vertex).
+    pub base: DVec3,
+    /// Derivative in x.
+    pub dx: DVec3,
+    /// Derivative in y.
+    pub dy: DVec3,
+    /// Origin.
+    pub origin: DVec2,
+}
+
+impl ColorPlane {
+    /// Value at `(x, y)`.
+    #[inline]
+    pub fn at(&self, x: f64, y: f64) -> DVec3 {
+        self.base + self.dx * (x - self.origin.x) + self.dy * (y - self.origin.y)
+    }
+    /// True when the colour is constant.
+    pub fn is_flat(&self) -> bool {
+        self.dx == DVec3::ZERO && self.dy == DVec3::ZERO
+    }
+}
+
+/// A triangle ready for sampling.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ScreenTriangle {
+    /// Index of the source triangle in the scene (after clipping several screen triangles
+    /// may share one). Exact depth ties are broken towards the lower index.
+    pub source: u32,
+    /// Projected vertices in pixel space.
+    pub p: [DVec2; 3],
+    /// Edge `k` joins `p[k]` and `p[(k + 1) % 3]`; each is positive inside.
+    pub edges: [EdgeEquation; 3],
+    /// Depth plane: `depth = depth0 + depth_dx·(x − p₀ₓ) + depth_dy·(y − p₀ᵧ)`.
+    pub depth0: f64,
+    /// ∂depth/∂x.
+    pub depth_dx: f64,
+    /// ∂depth/∂y.
+    pub depth_dy: f64,
+    /// Colour plane.
+    pub color: ColorPlane,
+    /// Axis-aligned bounds `[x_min, y_min, x_max, y_max]`.
+    pub bounds: [f64; 4],
+}
+
+impl ScreenTriangle {
+    /// Depth at `(x, y)`.
+    #[inline]
+    pub fn depth_at(&self, x: f64, y: f64) -> f64 {
+        self.depth0 + self.depth_dx * (x - self.p[0].x) + self.depth_dy * (y - self.p[0].y)
+    }
+
+    /// Whether `(x, y)` is inside, with the top-left rule on edges.
+    #[inline]
+    pub fn contains(&self, x: f64, y: f64) -> bool {
+        self.edges.iter().all(|e| e.contains(x, y))
+    }
+
+    /// The normal of the screen-space plane `(x, y, depth)`, `(−d_x, −d_y, 1)`. The image of
+    /// the line where two such planes meet runs along the xy part of the cross product of
+    /// their normals (Jones & Perry §3.1, "created edges").
+    pub fn normal(&self) -> DVec3 {
+        DVec3::new(-self.depth_dx, -self.depth_dy, 1.0)
+    }
+
+    /// Builds a screen triangle from projected vertices `(x, y, depth)` and colours.
+    /// Returns `None` for a triangle of zero screen area (seen edge-on) or a non-finite one.
+    pub fn new(source: u32, v: [DVec3; 3], colors: [DVec3; 3]) -> Option<Self> {
+        let p = v.map(|q| DVec2::new(q.x, q.y));
+        let (e1, e2) = (p[1] - p[0], p[2] - p[0]);
+        let area2 = e1.perp_dot(e2);
+        if !area2.is_finite() || area2 == 0.0 || v.iter().any(|q| !q.is_finite()) {
+            return None;
+        }
+        let inside = area2.signum();
+        let edges = [0, 1, 2].map(|k| EdgeEquation::new(p[k], p[(k + 1) % 3], inside));
+        // Plane through three points: solve [e1; e2]·(dx, dy) = (f1 − f0, f2 − f0).
+        let plane = |f0: f64, f1: f64, f2: f64| -> (f64, f64) {
+            let (d1, d2) = (f1 - f0, f2 - f0);
+            (
+                (d1 * e2.y - d2 * e1.y) / area2,
+                (d2 * e1.x - d1 * e2.x) / area2,
+            )
+        };
+        let (depth_dx, depth_dy) = plane(v[0].z, v[1].z, v[2].z);
+        let mut dx = DVec3::ZERO;
+        let mut dy = DVec3::ZERO;
+        for c in 0..3 {
+            let (gx, gy) = plane(colors[0][c], colors[1][c], colors[2][c]);
+            dx[c] = gx;
+            dy[c] = gy;
+        }
+        if colors[0] == colors[1] && colors[1] == colors[2] {
+            // Exactly flat, whatever rounding the plane fit would leave.
+            dx = DVec3::ZERO;
+            dy = DVec3::ZERO;
+        }
+        let bounds = [
+            p[0].x.min(p[1].x).min(p[2].x),
+            p[0].y.min(p[1].y).min(p[2].y),
+            p[0].x.max(p[1].x).max(p[2].x),
+            p[0].y.max(p[1].y).max(p[2].y),
+        ];
+        Some(ScreenTriangle {
+            source,
+            p,
+            edges,
+            depth0: v[0].z,
+            depth_dx,
+            depth_dy,
+            color: ColorPlane {
+                base: colors[0],
+                dx,
+                dy,
+                origin: p[0],
+            },
+            bounds,
+        })
+    }
+}
+
+/// A vertex during clipping: view-space position and colour.
+#[derive(Clone, Copy, Debug)]
+struct ClipVertex {
+    pos: DVec3,
+    color: DVec3,
+}
+
+/// Clips a view-space triangle to `z ≥ near` (Sutherland–Hodgman against one plane).
+/// Returns the 0, 3 or 4 vertices of the kept polygon, in order. Colours are interpolated
+/// linearly in view space, which is where they are linear.
+fn clip_near(tri: [ClipVertex; 3], near: f64) -> Vec<ClipVertex> {
+    let mut out = Vec::with_capacity(4);
+    for i in 0..3 {
+        let (a, b) = (tri[i], tri[(i + 1) % 3]);
+        let (a_in, b_in) = (a.pos.z >= near, b.pos.z >= near);
+        if a_in {
+            out.push(a);
+        }
+        if a_in != b_in {
+            let s = (near - a.pos.z) / (b.pos.z - a.pos.z);
+            let mut pos = a.pos.lerp(b.pos, s);
+            pos.z = near; // exactly on the plane, whatever the rounding of the lerp
+            out.push(ClipVertex {
+                pos,
+                color: a.color.lerp(b.color, s),
+            });
+        }
+    }
+    out
+}
+
+/// Transforms, clips and sets up every triangle of the scene, dropping those entirely
+/// outside the image expanded by `margin` (the filter radius), those behind the camera,
+/// back faces when culling, and those of zero screen area.
+pub fn prepare(scene: &Scene, margin: f64) -> Vec<ScreenTriangle> {
+    let (w, h) = (scene.width as f64, scene.height as f64);
+    let visible = |t: &ScreenTriangle| {
+        t.bounds[2] >= -margin
+            && t.bounds[0] <= w + margin
+            && t.bounds[3] >= -margin
+            && t.bounds[1] <= h + margin
+    };
+    let mut out = Vec::with_capacity(scene.triangles.len());
+    for (i, tri) in scene.triangles.iter().enumerate() {
+        let source = i as u32;
+        match &scene.camera {
+            None => {
+                if let Some(t) = ScreenTriangle::new(source, tri.v, tri.colors) {
+                    if visible(&t) {
+                        out.push(t);
+                    }
+                }
+            }
+            Some(cam) => {
+                let cam = cam.resized(scene.width, scene.height);
+                let verts = [0, 1, 2].map(|k| ClipVertex {
+                    pos: cam.to_view(tri.v[k]),
+                    color: tri.colors[k],
+                });
+                let poly = clip_near(verts, cam.near());
+                if poly.len() < 3 {
+                    continue;
+                }
+                let proj: Vec<DVec3> = poly.iter().map(|v| cam.project(v.pos)).collect();
+                if scene.cull_backfaces && is_back_face(&proj) {
+                    continue;
+                }
+                for k in 1..poly.len() - 1 {
+                    let idx = [0, k, k + 1];
+                    let v = idx.map(|j| proj[j]);
+                    let c = idx.map(|j| poly[j].color);
+                    if let Some(t) = ScreenTriangle::new(source, v, c) {
+                        if visible(&t) {
+                            out.push(t);
+                        }
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Counter-clockwise as seen by the camera (y up) is clockwise in y-down pixel space, i.e.
+/// a negative signed area there; a positive one faces away.
+fn is_back_face(proj: &[DVec3]) -> bool {
+    let a = DVec2::new(proj[1].x - proj[0].x, proj[1].y - proj[0].y);
+    let b = DVec2::new(proj[2].x - proj[0].x, proj[2].y - proj[0].y);
+    a.perp_dot(b) > 0.0
+}
+
+/// Convenience for tests and generators: a pixel-space triangle with a flat colour.
+pub fn flat_triangle(source: u32, v: [[f64; 3]; 3], color: [f64; 3]) -> Option<ScreenTriangle> {
+    let c = DVec3::from_array(color);
+    ScreenTriangle::new(source, v.map(DVec3::from_array), [c; 3])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::camera::CameraDesc;
+
+    #[test]
+    fn depth_and_colour_planes_reproduce_vertices() {
+        let v = [
+            DVec3::new(1.0, 2.0, 0.5),
+            DVec3::new(9.0, 3.0, 1.5),
+            DVec3::new(4.0, 8.0, -1.0),
+        ];
+        let c = [DVec3::X, DVec3::Y, DVec3::Z];
+        let t = ScreenTriangle::new(0, v, c).unwrap();
+        for k in 0..3 {
+            assert!((t.depth_at(v[k].x, v[k].y) - v[k].z).abs() < 1e-14);
+            assert!((t.color.at(v[k].x, v[k].y) - c[k]).length() < 1e-14);
+        }
+    }
+
+    #[test]
+    fn both_windings_have_the_same_interior() {
+        let a = flat_triangle(
+            0,
+            [[0.0, 0.0, 0.0], [4.0, 0.0, 0.0], [0.0, 4.0, 0.0]],
+            [1.0; 3],
+        )
+        .unwrap();
+        let b = flat_triangle(
+            0,
+            [[0.0, 0.0, 0.0], [0.0, 4.0, 0.0], [4.0, 0.0, 0.0]],
+            [1.0; 3],
+        )
+        .unwrap();
+        for (x, y) in [(1.0, 1.0), (3.0, 3.0), (0.5, 2.0)] {
+            assert_eq!(a.contains(x, y), b.contains(x, y));
+        }
+        assert!(a.contains(1.0, 1.0) && !a.contains(3.0, 3.0));
+    }
+
+    #[test]
+    fn zero_area_triangle_is_dropped() {
+        assert!(flat_triangle(
+            0,
+            [[0.0, 0.0, 0.0], [1.0, 1.0, 0.0], [2.0, 2.0, 0.0]],
+            [1.0; 3]
+        )
+        .is_none());
+    }
+
+    #[test]
+    fn near_plane_clips_instead_of_dropping() {
+        // One vertex behind the eye, two in front: clipping keeps a quad.
+        let verts = [
+            ClipVertex {
+                pos: DVec3::new(-1.0, 0.0, -1.0),
+                color: DVec3::ZERO,
+            },
+            ClipVertex {
+                pos: DVec3::new(1.0, 0.0, 5.0),
+                color: DVec3::ONE,
+            },
+            ClipVertex {
+                pos: DVec3::new(0.0, 1.0, 5.0),
+                color: DVec3::ONE,
+            },
+        ];
+        let poly = clip_near(verts, 0.1);
+        assert_eq!(poly.len(), 4);
+        assert!(poly.iter().all(|v| v.pos.z >= 0.1));
+        // The clip point on edge 0 → 1 comes first, at at z = near with the colour interpolated there.
+        let s = (0.1 - -1.0) / 6.0;
+        assert_eq!(poly[0].pos.z, 0.1);
+        assert!((poly[0].color.x - s).abs() < 1e-15);
+        // Two vertices behind: a smaller triangle.
+        let mut two = verts;
+        two[1].pos.z = -3.0;
+        assert_eq!(clip_near(two, 0.1).len(), 3);
+        // Entirely behind: nothing.
+        let behind = verts.map(|mut v| {
+            v.pos.z = -2.0;
+            v
+        });
+        assert!(clip_near(behind, 0.1).is_empty());
+    }
+
+    #[test]
+    fn perspective_projects_the_target_to_the_image_centre() {
+        let cam = CameraDesc::Perspective {
+            eye: [0.0, 0.0, 5.0],
+            target: [0.0, 0.0, 0.0],
+            up: [0.0, 1.0, 0.0],
+            fov_y_deg: 90.0,
+            near: None,
+        }
+        .validate(200, 100)
+        .unwrap();
+        let c = cam.project(cam.to_view(DVec3::ZERO));
+        assert!((c.x - 100.0).abs() < 1e-12 && (c.y - 50.0).abs() < 1e-12);
+        // y up in the world is up (smaller y) in the image.
+        let top = cam.project(cam.to_view(DVec3::new(0.0, 1.0, 0.0)));
+        assert!(top.y < 50.0);
+        // At distance 5 with fov 90°, y = 5 reaches the top edge.
+        let edge = cam.project(cam.to_view(DVec3::new(0.0, 5.0, 0.0)));
+        assert!(edge.y.abs() < 1e-9);
+        // Depth grows with distance.
+        let near = cam.project(cam.to_view(DVec3::new(0.0, 0.0, 4.0)));
+        assert!(near.z < c.z);
+    }
+}
