@@ -1,6 +1,8 @@
 //! `linesample`: render triangle scenes with line sampling and the reference methods.
 
+mod edge_study;
 mod output;
+mod report;
 
 use clap::{Args, Parser, Subcommand};
 use linesample::builtin::{self, BuiltinOptions};
@@ -33,6 +35,8 @@ enum Command {
     Render(RenderArgs),
     /// Print a built-in scene as JSON (edit it, then render the file).
     Scene(SceneArgs),
+    /// The paper's Fig. 4: one pixel's value against its distance from a straight edge.
+    EdgeStudy(edge_study::EdgeStudyArgs),
 }
 
 /// Options that shape a built-in scene.
@@ -49,6 +53,32 @@ struct BuiltinArgs {
     count: Option<u32>,
 }
 
+/// Filter selection, shared by every command that filters.
+#[derive(Args, Clone)]
+pub struct FilterArgs {
+    /// Filter: gaussian (the paper's: sigma 0.5, radius 1), box, tent, mitchell.
+    #[arg(long, default_value = "gaussian", value_parser = ["gaussian", "box", "tent", "mitchell"])]
+    filter: String,
+    /// Gaussian standard deviation in pixels (gaussian only).
+    #[arg(long, allow_negative_numbers = true)]
+    sigma: Option<f64>,
+    /// Filter radius in pixels (default: gaussian 1, box 0.5, tent 1, mitchell 2).
+    #[arg(long, allow_negative_numbers = true)]
+    radius: Option<f64>,
+}
+
+impl FilterArgs {
+    /// The filter these arguments select (parameters validated when built).
+    pub fn spec(&self) -> Result<FilterSpec, String> {
+        let kind: FilterKind = self.filter.parse().map_err(|e| format!("--filter: {e}"))?;
+        Ok(FilterSpec {
+            kind,
+            sigma: self.sigma,
+            radius: self.radius,
+        })
+    }
+}
+
 #[derive(Args)]
 struct RenderArgs {
     /// A scene JSON file, or `builtin:NAME` (edge, starburst, comb, checker, tiles).
@@ -59,15 +89,8 @@ struct RenderArgs {
     /// Antialiasing method.
     #[arg(long, default_value = "line", value_parser = ["line", "regular"])]
     method: String,
-    /// Filter: gaussian (the paper's: sigma 0.5, radius 1), box, tent, mitchell.
-    #[arg(long, default_value = "gaussian", value_parser = ["gaussian", "box", "tent", "mitchell"])]
-    filter: String,
-    /// Gaussian standard deviation in pixels (gaussian only).
-    #[arg(long, allow_negative_numbers = true)]
-    sigma: Option<f64>,
-    /// Filter radius in pixels (default: gaussian 1, box 0.5, tent 1, mitchell 2).
-    #[arg(long, allow_negative_numbers = true)]
-    radius: Option<f64>,
+    #[command(flatten)]
+    filter: FilterArgs,
     /// Override the image width.
     #[arg(long)]
     width: Option<u32>,
@@ -112,6 +135,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Render(a) => render(a),
         Command::Scene(a) => print_scene(a),
+        Command::EdgeStudy(a) => edge_study::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -172,14 +196,9 @@ fn render(a: RenderArgs) -> Result<(), String> {
             .map_err(|e| format!("cannot start {n} threads: {e}"))?;
     }
     let scene = load_scene(&a.scene, &a)?;
-    let kind: FilterKind = a.filter.parse().map_err(|e| format!("--filter: {e}"))?;
     let options = RenderOptions {
         method: a.method.parse::<Method>()?,
-        filter: FilterSpec {
-            kind,
-            sigma: a.sigma,
-            radius: a.radius,
-        },
+        filter: a.filter.spec()?,
     };
     let bar = Progress::new(scene.height as u64, a.quiet);
     let image = linesample::render(&scene, &options, Some(&|n| bar.advance(n)))

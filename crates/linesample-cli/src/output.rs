@@ -72,6 +72,23 @@ pub fn write_image(image: &Image, path: &Path, format: Format) -> Result<(), Str
         Format::Png => write_png(image, tmp.as_file()).map_err(|e| err(&e))?,
         Format::Exr => write_exr(image, tmp.path()).map_err(|e| err(&e))?,
     }
+    finish(tmp, path)
+}
+
+/// Writes `bytes` to `path` atomically.
+pub fn write_bytes(path: &Path, bytes: &[u8]) -> Result<(), String> {
+    let err = |e: &dyn std::fmt::Display| format!("cannot write {}: {e}", path.display());
+    let mut tmp = tempfile::Builder::new()
+        .prefix(".linesample-")
+        .tempfile_in(parent_dir(path))
+        .map_err(|e| err(&e))?;
+    std::io::Write::write_all(&mut tmp, bytes).map_err(|e| err(&e))?;
+    finish(tmp, path)
+}
+
+/// Gives the temporary file ordinary permissions and renames it over `path`.
+fn finish(tmp: tempfile::NamedTempFile, path: &Path) -> Result<(), String> {
+    let err = |e: &dyn std::fmt::Display| format!("cannot write {}: {e}", path.display());
     // tempfile creates 0600 files; an image is an ordinary document.
     #[cfg(unix)]
     {

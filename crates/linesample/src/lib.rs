@@ -27,6 +27,7 @@ pub mod render;
 pub mod sample;
 pub mod scene;
 pub mod setup;
+pub mod study;
 pub mod visibility;
 
 #[cfg(test)]

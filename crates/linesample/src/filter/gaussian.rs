@@ -27,8 +27,10 @@ impl Gaussian {
         let z = 2.0 * PI * sigma * sigma * (1.0 - (-radius * radius / (2.0 * sigma * sigma)).exp());
         let inv_z = 1.0 / z;
         let m = move |t: f64| marginal(sigma, radius, inv_z, t);
-        let total = AngleTable::total(radius, m);
-        let cdf = AngleTable::new(radius, m, Some(total));
+        let raw = AngleTable::new(radius, m, None);
+        // Normalize by the tabulated total (≈ 1 already) so that T(R) is exactly 1.
+        let total = raw.last();
+        let cdf = raw.divided_by(total);
         let moment = AngleTable::new(radius, move |t| t * m(t), Some(total));
         Gaussian {
             sigma,

@@ -179,7 +179,7 @@ impl FilterSpec {
                         "gaussian sigma must be between 0.01·radius and 100·radius, got {sigma}"
                     )));
                 }
-                Ok(Arc::new(Gaussian::new(sigma, radius)))
+                Ok(cached_gaussian(sigma, radius))
             }
             other => {
                 if self.sigma.is_some() {
@@ -198,6 +198,31 @@ impl FilterSpec {
             }
         }
     }
+}
+
+/// Gaussian tables cost about a millisecond to build; animations and studies render many
+/// small images with the same filter, so built filters are kept (a handful of distinct
+/// parameter pairs at most in practice; the cache holds the last 8).
+fn cached_gaussian(sigma: f64, radius: f64) -> Arc<dyn Filter> {
+    use std::sync::Mutex;
+    type Entry = ((u64, u64), Arc<Gaussian>);
+    static CACHE: Mutex<Vec<Entry>> = Mutex::new(Vec::new());
+    let key = (sigma.to_bits(), radius.to_bits());
+    let found = CACHE
+        .lock()
+        .ok()
+        .and_then(|c| c.iter().find(|e| e.0 == key).map(|e| e.1.clone()));
+    if let Some(g) = found {
+        return g;
+    }
+    let g = Arc::new(Gaussian::new(sigma, radius));
+    if let Ok(mut c) = CACHE.lock() {
+        if c.len() >= 8 {
+            c.remove(0);
+        }
+        c.push((key, g.clone()));
+    }
+    g
 }
 
 #[cfg(test)]

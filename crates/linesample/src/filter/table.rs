@@ -47,9 +47,11 @@ impl AngleTable {
         }
     }
 
-    /// The raw (unnormalized) total of a function over `[-R, R]`, for use as `norm`.
-    pub fn total(radius: f64, g: impl Fn(f64) -> f64) -> f64 {
-        Self::new(radius, g, None).last()
+    /// The same table divided by `d`.
+    pub fn divided_by(mut self, d: f64) -> Self {
+        self.values.iter_mut().for_each(|v| *v /= d);
+        self.slopes.iter_mut().for_each(|v| *v /= d);
+        self
     }
 
     /// The tabulated value at `t = R`.

@@ -1,0 +1,126 @@
+//! Studies that reproduce the paper's measurements.
+//!
+//! [`edge_study`] is Jones & Perry's Fig. 4: the value of one pixel against the signed
+//! distance from a straight edge to its centre, for several edge angles, by line sampling and
+//! by a reference method. The scene is a 3×3 image with the edge built by
+//! [`crate::builtin`]'s `edge` generator, moved so that the centre of pixel (1, 1),
+//! `(1.5, 1.5)`, lies at distance `d` on the lit side (`d < 0`: in the dark).
+
+use crate::builtin::{generate, BuiltinOptions};
+use crate::render::{render, RenderError, RenderOptions};
+use crate::scene::Scene;
+
+/// One measured point of the edge study.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EdgePoint {
+    /// Edge direction in degrees from +x towards +y.
+    pub angle_deg: f64,
+    /// Signed distance from the edge to the pixel centre, positive on the lit side.
+    pub distance: f64,
+    /// The value by line sampling.
+    pub line: f64,
+    /// The value by the reference method.
+    pub reference: f64,
+}
+
+impl EdgePoint {
+    /// `line − reference`.
+    pub fn error(&self) -> f64 {
+        self.line - self.reference
+    }
+}
+
+/// The 3×3 single-edge scene with pixel (1, 1)'s centre at signed distance `distance`.
+pub fn edge_scene(angle_deg: f64, distance: f64) -> Scene {
+    let o = BuiltinOptions {
+        width: Some(3),
+        height: Some(3),
+        angle: angle_deg,
+        // The generator puts the edge through the centre shifted by `offset` along the lit
+        // normal, which puts the pixel centre at signed distance −offset.
+        offset: -distance,
+        count: None,
+    };
+    generate("edge", &o)
+        .and_then(|d| d.validate().map_err(|e| e.to_string()))
+        .expect("the edge scene is valid for finite parameters")
+}
+
+/// The value of pixel (1, 1) of the edge scene under `options` (red channel; the scene is
+/// white on black).
+pub fn edge_value(
+    angle_deg: f64,
+    distance: f64,
+    options: &RenderOptions,
+) -> Result<f64, RenderError> {
+    let img = render(&edge_scene(angle_deg, distance), options, None)?;
+    Ok(img.get(1, 1)[0] as f64)
+}
+
+/// Evaluates line sampling (`line`) and the reference at every angle and distance.
+pub fn edge_study(
+    angles: &[f64],
+    distances: &[f64],
+    line: &RenderOptions,
+    reference: &RenderOptions,
+) -> Result<Vec<EdgePoint>, RenderError> {
+    let mut out = Vec::with_capacity(angles.len() * distances.len());
+    for &angle_deg in angles {
+        for &distance in distances {
+            out.push(EdgePoint {
+                angle_deg,
+                distance,
+                line: edge_value(angle_deg, distance, line)?,
+                reference: edge_value(angle_deg, distance, reference)?,
+            });
+        }
+    }
+    Ok(out)
+}
+
+/// Distances from `-(r + 0.25)` to `r + 0.25` in steps of `step`: through the footprint of a
+/// filter of radius `r` and past it on both sides.
+pub fn distances_through(r: f64, step: f64) -> Vec<f64> {
+    let n = ((2.0 * (r + 0.25)) / step).round() as usize;
+    (0..=n).map(|k| -(r + 0.25) + k as f64 * step).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::filter::FilterSpec;
+
+    #[test]
+    fn edge_scene_puts_the_centre_at_the_requested_distance() {
+        // With the box filter (radius 1/2) and an axis-aligned edge, the pixel value is
+        // exactly the covered fraction 1/2 + d for |d| ≤ 1/2.
+        let opts = RenderOptions {
+            filter: FilterSpec::of(crate::FilterKind::Box),
+            ..Default::default()
+        };
+        for d in [-0.4, -0.1, 0.0, 0.2, 0.45] {
+            let v = edge_value(0.0, d, &opts).unwrap();
+            assert!((v - (0.5 + d)).abs() < 1e-6, "d={d}: {v}");
+        }
+    }
+
+    #[test]
+    fn paper_errors_against_the_exact_gaussian_marginal() {
+        // For the radial Gaussian the exact value of any straight edge is T(d), the marginal's
+        // summed-area table, whatever the angle. The paper reports max errors 0 at 0°, 0.03 at
+        // 22.5° and 0.09 at 45° (READING.md computes 0.030 and 0.088 for R = 1).
+        let filter = FilterSpec::default().build().unwrap();
+        let opts = RenderOptions::default();
+        for (angle, expected, tol) in [
+            (0.0, 0.0, 1e-6),
+            (22.5, 0.0303, 0.002),
+            (45.0, 0.0882, 0.002),
+        ] {
+            let max = distances_through(1.0, 0.02)
+                .into_iter()
+                .map(|d| (edge_value(angle, d, &opts).unwrap() - filter.cdf(d)).abs())
+                .fold(0.0, f64::max);
+            assert!((max - expected).abs() <= tol, "{angle}°: {max}");
+        }
+    }
+}
