@@ -57,8 +57,17 @@ struct RenderArgs {
     #[arg(short, long)]
     output: PathBuf,
     /// Antialiasing method.
-    #[arg(long, default_value = "line", value_parser = ["line", "regular"])]
+    #[arg(long, default_value = "line", value_parser = ["line", "regular", "point"])]
     method: String,
+    /// Samples per pixel area of `point`.
+    #[arg(long, default_value_t = linesample::render::DEFAULT_SPP)]
+    spp: u32,
+    /// Sample pattern of `point`: stratified (jittered grid) or random.
+    #[arg(long, default_value = "stratified", value_parser = ["stratified", "random"])]
+    sampler: String,
+    /// Seed of `point`'s samples; the image is identical for a given seed.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
     /// Filter: gaussian (the paper's: sigma 0.5, radius 1), box, tent, mitchell.
     #[arg(long, default_value = "gaussian", value_parser = ["gaussian", "box", "tent", "mitchell"])]
     filter: String,
@@ -173,8 +182,16 @@ fn render(a: RenderArgs) -> Result<(), String> {
     }
     let scene = load_scene(&a.scene, &a)?;
     let kind: FilterKind = a.filter.parse().map_err(|e| format!("--filter: {e}"))?;
+    let method = match a.method.as_str() {
+        "point" => Method::Point {
+            spp: a.spp,
+            sampler: a.sampler.parse()?,
+        },
+        m => m.parse::<Method>()?,
+    };
     let options = RenderOptions {
-        method: a.method.parse::<Method>()?,
+        method,
+        seed: a.seed,
         filter: FilterSpec {
             kind,
             sigma: a.sigma,

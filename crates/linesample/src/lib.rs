@@ -9,6 +9,7 @@
 //! clipping, edge equations, depth planes) → samples ([`sample`]: line samples, point
 //! samples) → visibility ([`visibility`]) → filter tables ([`filter`]) → blend ([`blend`]) →
 //! film ([`film`]). [`render`] ties them together; [`builtin`] generates the paper's scenes.
+//! [`metrics`] measures renderings against references (RMSE, PSNR, SSIM, FLIP, heat maps).
 //!
 //! Conventions everywhere: image space has x to the right and y **down**, the origin at the
 //! top-left corner of the image, pixel `(i, j)` centred at `(i + 0.5, j + 0.5)`; depth is
@@ -22,6 +23,7 @@ pub mod edge;
 pub mod film;
 pub mod filter;
 pub mod method;
+pub mod metrics;
 pub mod quadrature;
 pub mod render;
 pub mod sample;

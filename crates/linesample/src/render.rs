@@ -3,7 +3,8 @@
 use crate::accel::TriangleGrid;
 use crate::film::{to_pixel, Image};
 use crate::filter::{Filter, FilterError, FilterSpec};
-use crate::method::{line_pixel, regular};
+use crate::method::{line_pixel, point, regular};
+use crate::sample::stratified::Sampler;
 use crate::scene::Scene;
 use crate::setup::{prepare, ScreenTriangle};
 use std::sync::Arc;
@@ -15,7 +16,18 @@ pub enum Method {
     Line,
     /// One point sample at each pixel centre (no antialiasing).
     Regular,
+    /// Supersampling: `spp` point samples per pixel area, splatted through the filter
+    /// ([`point`]). Seeded by [`RenderOptions::seed`].
+    Point {
+        /// Samples per pixel area, `1..=`[`point::MAX_SPP`].
+        spp: u32,
+        /// Their pattern.
+        sampler: Sampler,
+    },
 }
+
+/// Samples per pixel of `point` when not given (`"point"`, or the CLI's `--spp` default).
+pub const DEFAULT_SPP: u32 = 16;
 
 impl Method {
     /// The CLI name.
@@ -23,6 +35,24 @@ impl Method {
         match self {
             Method::Line => "line",
             Method::Regular => "regular",
+            Method::Point { .. } => "point",
+        }
+    }
+}
+
+/// The name with parameters, as [`Method::from_str`](std::str::FromStr) reads it back:
+/// `line`, `regular`, `point:16`, `point:16:random`.
+impl std::fmt::Display for Method {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Method::Point { spp, sampler } => {
+                write!(f, "point:{spp}")?;
+                if *sampler != Sampler::Stratified {
+                    write!(f, ":{}", sampler.name())?;
+                }
+                Ok(())
+            }
+            m => f.write_str(m.name()),
         }
     }
 }
@@ -33,9 +63,40 @@ impl std::str::FromStr for Method {
         match s {
             "line" => Ok(Method::Line),
             "regular" => Ok(Method::Regular),
-            _ => Err(format!("unknown method '{s}' (expected line or regular)")),
+            _ if s == "point" || s.starts_with("point:") => parse_point(s),
+            _ => Err(format!(
+                "unknown method '{s}' (expected line, regular, point or point:SPP[:SAMPLER])"
+            )),
         }
     }
+}
+
+/// Parses `point`, `point:SPP` or `point:SPP:SAMPLER` (stratified by default).
+fn parse_point(s: &str) -> Result<Method, String> {
+    let mut parts = s.split(':').skip(1);
+    let spp = match parts.next() {
+        None => DEFAULT_SPP,
+        Some(n) => n
+            .parse::<u32>()
+            .ok()
+            .filter(|n| (1..=point::MAX_SPP).contains(n))
+            .ok_or_else(|| {
+                format!(
+                    "method '{s}': samples per pixel must be an integer in 1..={}",
+                    point::MAX_SPP
+                )
+            })?,
+    };
+    let sampler = match parts.next() {
+        None => Sampler::Stratified,
+        Some(name) => name.parse().map_err(|e| format!("method '{s}': {e}"))?,
+    };
+    if parts.next().is_some() {
+        return Err(format!(
+            "method '{s}': expected point, point:SPP or point:SPP:SAMPLER"
+        ));
+    }
+    Ok(Method::Point { spp, sampler })
 }
 
 /// Everything that selects how a scene is rendered.
@@ -45,6 +106,8 @@ pub struct RenderOptions {
     pub method: Method,
     /// Filter (ignored by `regular`).
     pub filter: FilterSpec,
+    /// Seed of the stochastic methods (`point`); the image is a function of it.
+    pub seed: u64,
 }
 
 impl Default for RenderOptions {
@@ -53,6 +116,7 @@ impl Default for RenderOptions {
         RenderOptions {
             method: Method::Line,
             filter: FilterSpec::default(),
+            seed: 0,
         }
     }
 }
@@ -63,6 +127,9 @@ pub enum RenderError {
     /// The filter parameters are invalid.
     #[error("filter: {0}")]
     Filter(#[from] FilterError),
+    /// The method's parameters are invalid.
+    #[error("method: {0}")]
+    Method(String),
 }
 
 /// A scene set up for sampling: screen triangles, their grid, and the filter.
@@ -104,17 +171,35 @@ pub fn render(
     progress: Option<&(dyn Fn(u64) + Sync)>,
 ) -> Result<Image, RenderError> {
     let prepared = Prepared::new(scene, &options.filter)?;
+    if let Method::Point { spp, sampler } = options.method {
+        if !(1..=point::MAX_SPP).contains(&spp) {
+            return Err(RenderError::Method(format!(
+                "point: samples per pixel must be in 1..={}, got {spp}",
+                point::MAX_SPP
+            )));
+        }
+        let engine = point::PointEngine::new(
+            &prepared.tris,
+            prepared.filter.as_ref(),
+            scene.background,
+            scene.width,
+            scene.height,
+            spp,
+            sampler,
+            options.seed,
+        );
+        return Ok(engine.render(progress));
+    }
     let mut image = Image::new(scene.width, scene.height);
     let engine = prepared.line_engine(scene);
     let width = scene.width;
     let row = |j: u32, out: &mut [[f32; 3]], scratch: &mut line_pixel::Scratch| {
         for (i, px) in out.iter_mut().enumerate() {
             let i = i as u32;
-            let c = match options.method {
-                Method::Line => engine.pixel(i, j, scratch).value,
-                Method::Regular => {
-                    regular::pixel(&prepared.tris, &prepared.grid, i, j, scene.background)
-                }
+            let c = if options.method == Method::Regular {
+                regular::pixel(&prepared.tris, &prepared.grid, i, j, scene.background)
+            } else {
+                engine.pixel(i, j, scratch).value
             };
             *px = to_pixel(c);
         }

@@ -1,4 +1,7 @@
-//! Samples: line samples ([`line`]) and point samples ([`point`]).
+//! Samples: line samples ([`line`]), point samples ([`point`]), and the sample patterns of
+//! supersampling ([`stratified`], drawn from [`rng`]).
 
 pub mod line;
 pub mod point;
+pub mod rng;
+pub mod stratified;
