@@ -45,6 +45,7 @@ pub fn run(a: EdgeStudyArgs) -> Result<(), String> {
     let line = RenderOptions {
         method: Method::Line,
         filter,
+        ..Default::default()
     };
     let reference = RenderOptions {
         method: a
@@ -52,6 +53,7 @@ pub fn run(a: EdgeStudyArgs) -> Result<(), String> {
             .parse::<Method>()
             .map_err(|e| format!("--reference: {e}"))?,
         filter,
+        ..Default::default()
     };
     std::fs::create_dir_all(&a.output)
         .map_err(|e| format!("cannot create {}: {e}", a.output.display()))?;

@@ -87,8 +87,17 @@ struct RenderArgs {
     #[arg(short, long)]
     output: PathBuf,
     /// Antialiasing method.
-    #[arg(long, default_value = "line", value_parser = ["line", "regular"])]
+    #[arg(long, default_value = "line", value_parser = ["line", "regular", "point"])]
     method: String,
+    /// Samples per pixel area of `point`.
+    #[arg(long, default_value_t = linesample::render::DEFAULT_SPP)]
+    spp: u32,
+    /// Sample pattern of `point`: stratified (jittered grid) or random.
+    #[arg(long, default_value = "stratified", value_parser = ["stratified", "random"])]
+    sampler: String,
+    /// Seed of `point`'s samples; the image is identical for a given seed.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
     #[command(flatten)]
     filter: FilterArgs,
     /// Override the image width.
@@ -196,8 +205,16 @@ fn render(a: RenderArgs) -> Result<(), String> {
             .map_err(|e| format!("cannot start {n} threads: {e}"))?;
     }
     let scene = load_scene(&a.scene, &a)?;
+    let method = match a.method.as_str() {
+        "point" => Method::Point {
+            spp: a.spp,
+            sampler: a.sampler.parse()?,
+        },
+        m => m.parse::<Method>()?,
+    };
     let options = RenderOptions {
-        method: a.method.parse::<Method>()?,
+        method,
+        seed: a.seed,
         filter: a.filter.spec()?,
     };
     let bar = Progress::new(scene.height as u64, a.quiet);
