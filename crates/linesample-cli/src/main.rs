@@ -57,7 +57,7 @@ struct RenderArgs {
     #[arg(short, long)]
     output: PathBuf,
     /// Antialiasing method.
-    #[arg(long, default_value = "line", value_parser = ["line", "regular"])]
+    #[arg(long, default_value = "line", value_parser = ["line", "regular", "analytic"])]
     method: String,
     /// Filter: gaussian (the paper's: sigma 0.5, radius 1), box, tent, mitchell.
     #[arg(long, default_value = "gaussian", value_parser = ["gaussian", "box", "tent", "mitchell"])]

@@ -3,7 +3,7 @@
 use crate::accel::TriangleGrid;
 use crate::film::{to_pixel, Image};
 use crate::filter::{Filter, FilterError, FilterSpec};
-use crate::method::{line_pixel, regular};
+use crate::method::{analytic, line_pixel, regular};
 use crate::scene::Scene;
 use crate::setup::{prepare, ScreenTriangle};
 use std::sync::Arc;
@@ -15,6 +15,8 @@ pub enum Method {
     Line,
     /// One point sample at each pixel centre (no antialiasing).
     Regular,
+    /// The exact filter integral over the visible parts of the triangles (the reference).
+    Analytic,
 }
 
 impl Method {
@@ -23,6 +25,7 @@ impl Method {
         match self {
             Method::Line => "line",
             Method::Regular => "regular",
+            Method::Analytic => "analytic",
         }
     }
 }
@@ -33,7 +36,10 @@ impl std::str::FromStr for Method {
         match s {
             "line" => Ok(Method::Line),
             "regular" => Ok(Method::Regular),
-            _ => Err(format!("unknown method '{s}' (expected line or regular)")),
+            "analytic" => Ok(Method::Analytic),
+            _ => Err(format!(
+                "unknown method '{s}' (expected line, regular or analytic)"
+            )),
         }
     }
 }
@@ -106,12 +112,19 @@ pub fn render(
     let prepared = Prepared::new(scene, &options.filter)?;
     let mut image = Image::new(scene.width, scene.height);
     let engine = prepared.line_engine(scene);
+    let exact = match options.method {
+        Method::Analytic => Some(analytic::Analytic::new(&prepared, scene)?),
+        _ => None,
+    };
     let width = scene.width;
-    let row = |j: u32, out: &mut [[f32; 3]], scratch: &mut line_pixel::Scratch| {
+    let row = |j: u32, out: &mut [[f32; 3]], scratch: &mut RowScratch| {
         for (i, px) in out.iter_mut().enumerate() {
             let i = i as u32;
             let c = match options.method {
-                Method::Line => engine.pixel(i, j, scratch).value,
+                Method::Line => engine.pixel(i, j, &mut scratch.line).value,
+                Method::Analytic => exact
+                    .as_ref()
+                    .map_or(scene.background, |a| a.pixel(i, j, &mut scratch.analytic)),
                 Method::Regular => {
                     regular::pixel(&prepared.tris, &prepared.grid, i, j, scene.background)
                 }
@@ -124,6 +137,13 @@ pub fn render(
     };
     for_each_row(&mut image.pixels, width as usize, row);
     Ok(image)
+}
+
+/// Per-thread buffers of every method.
+#[derive(Default)]
+struct RowScratch {
+    line: line_pixel::Scratch,
+    analytic: analytic::Scratch,
 }
 
 /// Runs `f(row index, row pixels, scratch)` over every row, in parallel when the `parallel`

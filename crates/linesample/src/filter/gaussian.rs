@@ -87,6 +87,9 @@ impl Filter for Gaussian {
     fn moment(&self, t: f64) -> f64 {
         self.moment.eval(t)
     }
+    fn as_gaussian(&self) -> Option<&Gaussian> {
+        Some(self)
+    }
     fn describe(&self) -> String {
         format!("gaussian (sigma {}, radius {})", self.sigma, self.radius)
     }

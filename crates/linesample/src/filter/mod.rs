@@ -61,6 +61,11 @@ pub trait Filter: Send + Sync + fmt::Debug {
     fn profile(&self) -> Option<&PiecewisePolynomial> {
         None
     }
+    /// For the radially truncated Gaussian, the filter itself, so that exact methods can
+    /// read its σ and R (the analytic method integrates its radial profile in closed form).
+    fn as_gaussian(&self) -> Option<&Gaussian> {
+        None
+    }
     /// A short name with parameters, for reports.
     fn describe(&self) -> String;
 }

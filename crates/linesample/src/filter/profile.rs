@@ -133,6 +133,21 @@ impl PiecewisePolynomial {
         self.knots[self.knots.len() - 1]
     }
 
+    /// The knots `x_0 < x_1 < … < x_n`: the profile is one polynomial on each
+    /// `[x_i, x_{i+1}]` (exact integrators split their domains there).
+    pub fn knots(&self) -> &[f64] {
+        &self.knots
+    }
+
+    /// The highest polynomial degree over the pieces (trailing zero coefficients count).
+    pub fn degree(&self) -> usize {
+        self.pieces
+            .iter()
+            .map(|c| c.len().saturating_sub(1))
+            .max()
+            .unwrap_or(0)
+    }
+
     fn piece_index(&self, x: f64) -> usize {
         let n = self.pieces.len();
         self.knots[1..n].partition_point(|&k| k <= x)

@@ -1,4 +1,5 @@
 //! Rendering methods: line sampling (the paper's) and the references.
 
+pub mod analytic;
 pub mod line_pixel;
 pub mod regular;

@@ -1,0 +1,186 @@
+//! Exact analytic antialiasing: the filter integrated over the visible parts of the
+//! triangles (the ground truth that line sampling and point sampling are measured against;
+//! Jones & Perry §1, `I_f(p) = ∫∫ I(x) f(p − x) dx`).
+//!
+//! For pixel `(i, j)` with centre `c`:
+//! 1. **Visibility by clipping** ([`visible`]): the candidate triangles of the pixel's grid
+//!    cell are clipped to the footprint square `c + [−R, R]²`, and each triangle's visible
+//!    part is found by subtracting, for every other triangle, the convex region where that
+//!    one is in front (Catmull-style front-to-back polygon subtraction that needs no depth
+//!    order). Interpenetrating triangles are **split along their intersection**, never
+//!    refused. The result is a set of disjoint convex polygons per visible triangle.
+//! 2. **The filter integral per polygon** ([`FilterIntegrator`]): `∫∫ f`, `∫∫ x f`,
+//!    `∫∫ y f` (pixel-local coordinates). For the radially truncated Gaussian
+//!    ([`radial`]): wedges about the pixel centre, each a 1D integral split where its edge
+//!    meets the support circle, the smooth remainder by adaptive Gauss–Kronrod to 1e-13,
+//!    the first moments in closed form (erf) by Green's theorem. For separable
+//!    piecewise-polynomial filters ([`separable`]): Green's theorem along the edges cut at
+//!    the profile's knots, Gauss–Legendre exact for the polynomial integrand.
+//! 3. **Colour.** A triangle's colour is affine, `c(x) = c₀ + c_x·x + c_y·y` about the pixel
+//!    centre, so `∫∫ c f = c₀∫∫f + c_x∫∫x f + c_y∫∫y f` is exact too (first moments are only
+//!    computed for triangles whose colour is not flat). The background fills the rest:
+//!    `background·(1 − Σ ∫∫f)`, the filter integrating to exactly 1 over its footprint.
+//!
+//! **Error.** Separable filters: exact up to rounding (~1e-15). Gaussian: at most
+//! [`radial::WEDGE_TOL`] (1e-13) per visible polygon edge plus rounding. The clipping
+//! tolerance ([`polygon`]) adds at most ~1e-11. Measured against independent numerical 2D
+//! integration in `tests.rs` (see `docs/analytic.md` for the numbers): max abs error below
+//! 1e-9 for every filter.
+//!
+//! **Cost.** Per pixel `O(n²)` convex subtractions for the `n` triangles touching the
+//! footprint, plus per visible polygon edge one quadrature (Gaussian, typically 15–60
+//! evaluations of `exp`) or a few Gauss–Legendre points per knot cell (separable).
+
+pub mod polygon;
+pub mod radial;
+pub mod separable;
+pub mod visible;
+
+#[cfg(test)]
+mod tests;
+
+use crate::accel::TriangleGrid;
+use crate::filter::{Filter, FilterError, Support};
+use crate::render::Prepared;
+use crate::scene::Scene;
+use crate::setup::ScreenTriangle;
+use glam::{DVec2, DVec3};
+use radial::RadialGaussian;
+use separable::SeparableIntegral;
+
+/// Exact integrals of one filter over convex polygons.
+#[derive(Clone, Debug)]
+pub enum FilterIntegrator {
+    /// The radially truncated Gaussian.
+    Radial(RadialGaussian),
+    /// A separable piecewise-polynomial filter.
+    Separable(SeparableIntegral),
+}
+
+impl FilterIntegrator {
+    /// The integrator for `filter`; an error for a filter with neither a radial Gaussian
+    /// nor a separable piecewise-polynomial form (none in this crate).
+    pub fn new(filter: &dyn Filter) -> Result<Self, FilterError> {
+        match (filter.support(), filter.as_gaussian(), filter.profile()) {
+            (Support::Disk, Some(g), _) => Ok(FilterIntegrator::Radial(RadialGaussian::new(g))),
+            (Support::Square, _, Some(p)) => {
+                Ok(FilterIntegrator::Separable(SeparableIntegral::new(p)))
+            }
+            _ => Err(FilterError(format!(
+                "the analytic method has no exact integral for filter {}",
+                filter.describe()
+            ))),
+        }
+    }
+
+    /// Support half-width R.
+    pub fn radius(&self) -> f64 {
+        match self {
+            FilterIntegrator::Radial(g) => g.radius(),
+            FilterIntegrator::Separable(s) => s.radius(),
+        }
+    }
+
+    /// `[∫∫f, ∫∫x f, ∫∫y f]` over the positively oriented convex polygon `p` in
+    /// pixel-local coordinates, inside the footprint square; the first moments only when
+    /// `first` (else 0).
+    pub fn moments(&self, p: &[DVec2], first: bool) -> [f64; 3] {
+        match self {
+            FilterIntegrator::Radial(g) => g.moments(p, first),
+            FilterIntegrator::Separable(s) => s.moments(p, first),
+        }
+    }
+}
+
+/// Per-thread buffers.
+#[derive(Debug, Default)]
+pub struct Scratch {
+    visible: visible::Scratch,
+}
+
+/// The filtered value at `centre` of the scene made of `tris[k]` for `k` in `candidates`
+/// over `background`: the exact filter integral over the visible parts. `candidates` must
+/// include every triangle that touches the footprint (others are skipped cheaply).
+pub fn filter_triangles(
+    tris: &[ScreenTriangle],
+    candidates: impl IntoIterator<Item = u32>,
+    centre: DVec2,
+    integrator: &FilterIntegrator,
+    background: DVec3,
+    scratch: &mut Scratch,
+) -> DVec3 {
+    let mut value = DVec3::ZERO;
+    let mut covered = 0.0;
+    let radius = integrator.radius();
+    visible::visible_regions(
+        tris,
+        candidates,
+        centre,
+        radius,
+        &mut scratch.visible,
+        |idx, pieces| {
+            let t = &tris[idx as usize];
+            let first = !t.color.is_flat();
+            let mut m = [0.0; 3];
+            for p in pieces.iter() {
+                let q = integrator.moments(p, first);
+                m[0] += q[0];
+                m[1] += q[1];
+                m[2] += q[2];
+            }
+            let c0 = t.color.at(centre.x, centre.y);
+            value += c0 * m[0];
+            if first {
+                value += t.color.dx * m[1] + t.color.dy * m[2];
+            }
+            covered += m[0];
+        },
+    );
+    value + background * (1.0 - covered)
+}
+
+/// The analytic method over a prepared scene.
+pub struct Analytic<'a> {
+    tris: &'a [ScreenTriangle],
+    grid: &'a TriangleGrid,
+    integrator: FilterIntegrator,
+    background: DVec3,
+}
+
+impl<'a> Analytic<'a> {
+    /// The engine for `prepared` (its filter must have an exact integral, see
+    /// [`FilterIntegrator::new`]).
+    pub fn new(prepared: &'a Prepared, scene: &Scene) -> Result<Self, FilterError> {
+        Ok(Analytic {
+            tris: &prepared.tris,
+            grid: &prepared.grid,
+            integrator: FilterIntegrator::new(prepared.filter.as_ref())?,
+            background: scene.background,
+        })
+    }
+
+    /// The exact value of pixel `(i, j)`.
+    pub fn pixel(&self, i: u32, j: u32, scratch: &mut Scratch) -> DVec3 {
+        let centre = DVec2::new(i as f64 + 0.5, j as f64 + 0.5);
+        filter_triangles(
+            self.tris,
+            self.grid.candidates(i, j).iter().copied(),
+            centre,
+            &self.integrator,
+            self.background,
+            scratch,
+        )
+    }
+}
+
+/// The exact value of pixel `(i, j)`. Builds the integrator on each call; to evaluate many
+/// pixels use [`Analytic`].
+pub fn pixel(
+    prepared: &Prepared,
+    scene: &Scene,
+    i: u32,
+    j: u32,
+    scratch: &mut Scratch,
+) -> Result<DVec3, FilterError> {
+    Ok(Analytic::new(prepared, scene)?.pixel(i, j, scratch))
+}
