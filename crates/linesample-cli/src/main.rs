@@ -87,7 +87,7 @@ struct RenderArgs {
     #[arg(short, long)]
     output: PathBuf,
     /// Antialiasing method.
-    #[arg(long, default_value = "line", value_parser = ["line", "regular", "point"])]
+    #[arg(long, default_value = "line", value_parser = ["line", "regular", "point", "analytic"])]
     method: String,
     /// Samples per pixel area of `point`.
     #[arg(long, default_value_t = linesample::render::DEFAULT_SPP)]

@@ -3,7 +3,7 @@
 use crate::accel::TriangleGrid;
 use crate::film::{to_pixel, Image};
 use crate::filter::{Filter, FilterError, FilterSpec};
-use crate::method::{line_pixel, point, regular};
+use crate::method::{analytic, line_pixel, point, regular};
 use crate::sample::stratified::Sampler;
 use crate::scene::Scene;
 use crate::setup::{prepare, ScreenTriangle};
@@ -24,6 +24,8 @@ pub enum Method {
         /// Their pattern.
         sampler: Sampler,
     },
+    /// The exact filter integral over the visible parts of the triangles (the reference).
+    Analytic,
 }
 
 /// Samples per pixel of `point` when not given (`"point"`, or the CLI's `--spp` default).
@@ -35,6 +37,7 @@ impl Method {
         match self {
             Method::Line => "line",
             Method::Regular => "regular",
+            Method::Analytic => "analytic",
             Method::Point { .. } => "point",
         }
     }
@@ -63,9 +66,10 @@ impl std::str::FromStr for Method {
         match s {
             "line" => Ok(Method::Line),
             "regular" => Ok(Method::Regular),
+            "analytic" => Ok(Method::Analytic),
             _ if s == "point" || s.starts_with("point:") => parse_point(s),
             _ => Err(format!(
-                "unknown method '{s}' (expected line, regular, point or point:SPP[:SAMPLER])"
+                "unknown method '{s}' (expected line, regular, analytic, point or point:SPP[:SAMPLER])"
             )),
         }
     }
@@ -192,14 +196,22 @@ pub fn render(
     }
     let mut image = Image::new(scene.width, scene.height);
     let engine = prepared.line_engine(scene);
+    let exact = match options.method {
+        Method::Analytic => Some(analytic::Analytic::new(&prepared, scene)?),
+        _ => None,
+    };
     let width = scene.width;
-    let row = |j: u32, out: &mut [[f32; 3]], scratch: &mut line_pixel::Scratch| {
+    let row = |j: u32, out: &mut [[f32; 3]], scratch: &mut RowScratch| {
         for (i, px) in out.iter_mut().enumerate() {
             let i = i as u32;
-            let c = if options.method == Method::Regular {
-                regular::pixel(&prepared.tris, &prepared.grid, i, j, scene.background)
-            } else {
-                engine.pixel(i, j, scratch).value
+            let c = match options.method {
+                Method::Line => engine.pixel(i, j, &mut scratch.line).value,
+                Method::Analytic => exact
+                    .as_ref()
+                    .map_or(scene.background, |a| a.pixel(i, j, &mut scratch.analytic)),
+                Method::Regular | Method::Point { .. } => {
+                    regular::pixel(&prepared.tris, &prepared.grid, i, j, scene.background)
+                }
             };
             *px = to_pixel(c);
         }
@@ -209,6 +221,13 @@ pub fn render(
     };
     for_each_row(&mut image.pixels, width as usize, row);
     Ok(image)
+}
+
+/// Per-thread buffers of every method.
+#[derive(Default)]
+struct RowScratch {
+    line: line_pixel::Scratch,
+    analytic: analytic::Scratch,
 }
 
 /// Runs `f(row index, row pixels, scratch)` over every row, in parallel when the `parallel`

@@ -1,5 +1,6 @@
 //! Rendering methods: line sampling (the paper's) and the references.
 
+pub mod analytic;
 pub mod line_pixel;
 pub mod point;
 pub mod regular;
