@@ -196,3 +196,28 @@ fn bad_output_paths_are_reported_before_rendering() {
     assert!(s.contains("unsupported output format"), "{s}");
     assert!(!tif.exists());
 }
+
+#[test]
+fn point_sampling_is_seeded_and_thread_count_independent() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |name: &str, extra: &[&str]| {
+        let out = dir.path().join(name);
+        linesample()
+            .args("render builtin:starburst --width 48 --height 40 -q".split(' '))
+            .args("--method point --spp 9 --sampler random".split(' '))
+            .args(extra)
+            .arg("-o")
+            .arg(&out)
+            .assert()
+            .success();
+        std::fs::read(&out).unwrap()
+    };
+    let one = run("a.exr", &["--seed", "5", "--threads", "1"]);
+    assert_eq!(one, run("b.exr", &["--seed", "5", "--threads", "3"]));
+    assert_ne!(one, run("c.exr", &["--seed", "6", "--threads", "3"]));
+    let err = render_fails(
+        dir.path(),
+        &["builtin:edge", "--method", "point", "--spp", "0"],
+    );
+    assert!(err.contains("samples per pixel"), "{err}");
+}
