@@ -6,12 +6,12 @@
 //! - The per-value metrics ([`rmse`], [`psnr`], [`mean_abs_error`], [`max_abs_error`])
 //!   average over every channel of every pixel (3·W·H values), in linear light.
 //! - [`psnr`] takes the peak as 1.0 (linear white).
-//! - [`ssim`] is computed on Rec. 709 luminance in linear light with the parameters of Wang et
+//! - [`ssim()`] is computed on Rec. 709 luminance in linear light with the parameters of Wang et
 //!   al. 2004 (11×11 Gaussian window, σ = 1.5, K₁ = 0.01, K₂ = 0.03, dynamic range 1).
-//! - [`flip`] is LDR-FLIP (Andersson et al. 2020), implemented here from the paper and the
+//! - [`flip()`] is LDR-FLIP (Andersson et al. 2020), implemented here from the paper and the
 //!   reference code's published description; it sees the images as an 8-bit display would
 //!   after sRGB encoding, i.e. clamped to [0, 1].
-//! - [`heatmap`] turns per-pixel errors into a viridis-coloured image with an explicit scale.
+//! - [`heatmap()`] turns per-pixel errors into a viridis-coloured image with an explicit scale.
 //!
 //! Each metric lives in its own file; [`Summary`] gathers them all for reports.
 

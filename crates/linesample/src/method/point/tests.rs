@@ -299,3 +299,43 @@ fn method_names_round_trip() {
     let scene = edge_scene(0.0, 0.0);
     assert!(render(&scene, &point(0, Sampler::Random, 0), None).is_err());
 }
+
+#[test]
+fn every_filter_converges_on_an_axis_aligned_edge() {
+    // For an edge along x, the exact value of any filter is its marginal's cdf of the
+    // signed distance, border columns included (their footprints reach into the halo). Per
+    // pixel, the cut-strata term dominates the noise: σ ≤ f_max·√(√2·2R/4)·N^(−3/4) (the
+    // derivation of `stratified_4096_is_within_its_noise_of_exact` with a chord ≤ 2R, for
+    // the square supports as well since an axis-aligned chord is at most 2R long), plus
+    // 0.5/N for the smooth variation of f. Allow 5σ on every pixel. A missing halo or a
+    // wrong normalization would be off by ≥ 0.05 at the borders.
+    let n = 1024u32;
+    let (angle, offset) = (0.0, 0.1);
+    let scene = edge_scene(angle, offset);
+    for kind in FilterKind::ALL {
+        let spec = FilterSpec::of(kind);
+        let f = spec.build().unwrap();
+        let r = f.radius();
+        let f_max = f.evaluate(0.0, 0.0);
+        let sigma =
+            f_max * (std::f64::consts::SQRT_2 * 2.0 * r / 4.0).sqrt() * (n as f64).powf(-0.75)
+                + 0.5 / n as f64;
+        let opts = RenderOptions {
+            filter: spec,
+            ..point(n, Sampler::Stratified, 4)
+        };
+        let img = render(&scene, &opts, None).unwrap();
+        let mut worst: f64 = 0.0;
+        for j in 0..SIZE {
+            for i in 0..SIZE {
+                let exact = f.cdf(distance(angle, offset, i, j));
+                worst = worst.max((img.get(i, j)[0] as f64 - exact).abs());
+            }
+        }
+        eprintln!(
+            "{kind:?}: worst |err| {worst:.2e}, 5σ = {:.2e}",
+            5.0 * sigma
+        );
+        assert!(worst < 5.0 * sigma, "{kind:?}: {worst}");
+    }
+}
