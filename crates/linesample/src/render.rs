@@ -171,24 +171,12 @@ pub fn render(
     progress: Option<&(dyn Fn(u64) + Sync)>,
 ) -> Result<Image, RenderError> {
     let prepared = Prepared::new(scene, &options.filter)?;
-    if let Method::Point { spp, sampler } = options.method {
-        if !(1..=point::MAX_SPP).contains(&spp) {
-            return Err(RenderError::Method(format!(
-                "point: samples per pixel must be in 1..={}, got {spp}",
-                point::MAX_SPP
-            )));
+    // Methods that are not computed pixel by pixel return here.
+    match options.method {
+        Method::Point { spp, sampler } => {
+            return render_point(&prepared, scene, spp, sampler, options.seed, progress)
         }
-        let engine = point::PointEngine::new(
-            &prepared.tris,
-            prepared.filter.as_ref(),
-            scene.background,
-            scene.width,
-            scene.height,
-            spp,
-            sampler,
-            options.seed,
-        );
-        return Ok(engine.render(progress));
+        Method::Line | Method::Regular => {}
     }
     let mut image = Image::new(scene.width, scene.height);
     let engine = prepared.line_engine(scene);
@@ -209,6 +197,34 @@ pub fn render(
     };
     for_each_row(&mut image.pixels, width as usize, row);
     Ok(image)
+}
+
+/// Supersampling ([`point`]): validates the sample count and runs the engine.
+fn render_point(
+    prepared: &Prepared,
+    scene: &Scene,
+    spp: u32,
+    sampler: Sampler,
+    seed: u64,
+    progress: Option<&(dyn Fn(u64) + Sync)>,
+) -> Result<Image, RenderError> {
+    if !(1..=point::MAX_SPP).contains(&spp) {
+        return Err(RenderError::Method(format!(
+            "point: samples per pixel must be in 1..={}, got {spp}",
+            point::MAX_SPP
+        )));
+    }
+    let engine = point::PointEngine::new(
+        &prepared.tris,
+        prepared.filter.as_ref(),
+        scene.background,
+        scene.width,
+        scene.height,
+        spp,
+        sampler,
+        seed,
+    );
+    Ok(engine.render(progress))
 }
 
 /// Runs `f(row index, row pixels, scratch)` over every row, in parallel when the `parallel`
