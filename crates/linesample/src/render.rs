@@ -175,24 +175,12 @@ pub fn render(
     progress: Option<&(dyn Fn(u64) + Sync)>,
 ) -> Result<Image, RenderError> {
     let prepared = Prepared::new(scene, &options.filter)?;
-    if let Method::Point { spp, sampler } = options.method {
-        if !(1..=point::MAX_SPP).contains(&spp) {
-            return Err(RenderError::Method(format!(
-                "point: samples per pixel must be in 1..={}, got {spp}",
-                point::MAX_SPP
-            )));
+    // Methods that are not computed pixel by pixel return here.
+    match options.method {
+        Method::Point { spp, sampler } => {
+            return render_point(&prepared, scene, spp, sampler, options.seed, progress)
         }
-        let engine = point::PointEngine::new(
-            &prepared.tris,
-            prepared.filter.as_ref(),
-            scene.background,
-            scene.width,
-            scene.height,
-            spp,
-            sampler,
-            options.seed,
-        );
-        return Ok(engine.render(progress));
+        Method::Line | Method::Regular | Method::Analytic => {}
     }
     let mut image = Image::new(scene.width, scene.height);
     let engine = prepared.line_engine(scene);
@@ -209,9 +197,10 @@ pub fn render(
                 Method::Analytic => exact
                     .as_ref()
                     .map_or(scene.background, |a| a.pixel(i, j, &mut scratch.analytic)),
-                Method::Regular | Method::Point { .. } => {
+                Method::Regular => {
                     regular::pixel(&prepared.tris, &prepared.grid, i, j, scene.background)
                 }
+                Method::Point { .. } => unreachable!("point sampling returned above"),
             };
             *px = to_pixel(c);
         }
@@ -228,6 +217,34 @@ pub fn render(
 struct RowScratch {
     line: line_pixel::Scratch,
     analytic: analytic::Scratch,
+}
+
+/// Supersampling ([`point`]): validates the sample count and runs the engine.
+fn render_point(
+    prepared: &Prepared,
+    scene: &Scene,
+    spp: u32,
+    sampler: Sampler,
+    seed: u64,
+    progress: Option<&(dyn Fn(u64) + Sync)>,
+) -> Result<Image, RenderError> {
+    if !(1..=point::MAX_SPP).contains(&spp) {
+        return Err(RenderError::Method(format!(
+            "point: samples per pixel must be in 1..={}, got {spp}",
+            point::MAX_SPP
+        )));
+    }
+    let engine = point::PointEngine::new(
+        &prepared.tris,
+        prepared.filter.as_ref(),
+        scene.background,
+        scene.width,
+        scene.height,
+        spp,
+        sampler,
+        seed,
+    );
+    Ok(engine.render(progress))
 }
 
 /// Runs `f(row index, row pixels, scratch)` over every row, in parallel when the `parallel`
