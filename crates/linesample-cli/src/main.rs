@@ -1,5 +1,6 @@
 //! `linesample`: render triangle scenes with line sampling and the reference methods.
 
+mod compare;
 mod edge_study;
 mod output;
 mod report;
@@ -35,13 +36,18 @@ enum Command {
     Render(RenderArgs),
     /// Print a built-in scene as JSON (edit it, then render the file).
     Scene(SceneArgs),
+    /// Render a scene with several methods; write images, error maps, a contact sheet and
+    /// metrics against a reference.
+    Compare(compare::CompareArgs),
     /// The paper's Fig. 4: one pixel's value against its distance from a straight edge.
     EdgeStudy(edge_study::EdgeStudyArgs),
+    /// The paper's Figures 5 (starburst) and 6 (comb), with metrics against analytic.
+    Figure(compare::FigureArgs),
 }
 
 /// Options that shape a built-in scene.
-#[derive(Args, Clone)]
-struct BuiltinArgs {
+#[derive(Args, Clone, Default)]
+pub struct BuiltinArgs {
     /// Rotation or edge direction in degrees, from +x towards +y (clockwise on screen).
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     angle: f64,
@@ -144,7 +150,9 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Render(a) => render(a),
         Command::Scene(a) => print_scene(a),
+        Command::Compare(a) => compare::run(a),
         Command::EdgeStudy(a) => edge_study::run(a),
+        Command::Figure(a) => compare::figure(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -174,19 +182,21 @@ fn print_scene(a: SceneArgs) -> Result<(), String> {
 }
 
 /// Loads `builtin:NAME` or a JSON file, applying size overrides.
-fn load_scene(spec: &str, a: &RenderArgs) -> Result<Scene, String> {
+pub fn load_scene(
+    spec: &str,
+    width: Option<u32>,
+    height: Option<u32>,
+    shape: &BuiltinArgs,
+) -> Result<Scene, String> {
     if let Some(name) = spec.strip_prefix("builtin:") {
-        let desc = builtin::generate(name, &builtin_options(&a.builtin, a.width, a.height))?;
+        let desc = builtin::generate(name, &builtin_options(shape, width, height))?;
         return desc
             .validate()
             .map_err(|e| format!("built-in scene '{name}': {e}"));
     }
     let text = std::fs::read_to_string(spec).map_err(|e| format!("cannot read {spec}: {e}"))?;
     let scene = Scene::from_json(&text).map_err(|e| format!("{spec}: {e}"))?;
-    let (w, h) = (
-        a.width.unwrap_or(scene.width),
-        a.height.unwrap_or(scene.height),
-    );
+    let (w, h) = (width.unwrap_or(scene.width), height.unwrap_or(scene.height));
     scene
         .with_size(w, h)
         .map_err(|e| format!("--width/--height: {e}"))
@@ -204,7 +214,7 @@ fn render(a: RenderArgs) -> Result<(), String> {
             .build_global()
             .map_err(|e| format!("cannot start {n} threads: {e}"))?;
     }
-    let scene = load_scene(&a.scene, &a)?;
+    let scene = load_scene(&a.scene, a.width, a.height, &a.builtin)?;
     let method = match a.method.as_str() {
         "point" => Method::Point {
             spp: a.spp,

@@ -221,3 +221,85 @@ fn point_sampling_is_seeded_and_thread_count_independent() {
     );
     assert!(err.contains("samples per pixel"), "{err}");
 }
+
+#[test]
+fn edge_study_reproduces_the_papers_errors() {
+    // Issue bar: max error below 1e-6 at 0° and 90°, 0.09 ± 0.005 at 45°, 0.03 ± 0.005 at
+    // 22.5° and 67.5°, with the paper's filter and the analytic method as reference.
+    let dir = tempfile::tempdir().unwrap();
+    linesample()
+        .args([
+            "edge-study",
+            "--angles",
+            "0,22.5,45,67.5,90",
+            "--step",
+            "0.02",
+            "-o",
+        ])
+        .arg(dir.path())
+        .assert()
+        .success();
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("summary.json")).unwrap()).unwrap();
+    let expect = [
+        (0.0, 0.0, 1e-6),
+        (22.5, 0.03, 0.005),
+        (45.0, 0.09, 0.005),
+        (67.5, 0.03, 0.005),
+        (90.0, 0.0, 1e-6),
+    ];
+    for (k, (angle, value, tol)) in expect.iter().enumerate() {
+        let a = &summary["angles"][k];
+        assert_eq!(a["angle_deg"].as_f64().unwrap(), *angle);
+        let e = a["max_error"].as_f64().unwrap();
+        assert!((e - value).abs() <= *tol, "{angle}°: {e}");
+    }
+    let csv = std::fs::read_to_string(dir.path().join("edge-study.csv")).unwrap();
+    assert!(csv.starts_with("angle_deg,distance,line,analytic,error\n"));
+    for f in [
+        "edge-study.png",
+        "edge-study.svg",
+        "edge-study-error.png",
+        "edge-study-error.svg",
+    ] {
+        assert!(dir.path().join(f).exists(), "{f}");
+    }
+}
+
+#[test]
+fn compare_writes_images_error_maps_sheet_and_metrics() {
+    let dir = tempfile::tempdir().unwrap();
+    linesample()
+        .args([
+            "compare",
+            "builtin:starburst",
+            "--width",
+            "24",
+            "--height",
+            "24",
+            "--methods",
+            "line,regular,point:4",
+            "-o",
+        ])
+        .arg(dir.path())
+        .assert()
+        .success();
+    for f in [
+        "line.png",
+        "regular.png",
+        "point-4.png",
+        "line-error.png",
+        "sheet.png",
+        "errors.png",
+        "metrics.md",
+        "reference.exr",
+    ] {
+        assert!(dir.path().join(f).exists(), "{f}");
+    }
+    let m: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("metrics.json")).unwrap()).unwrap();
+    assert_eq!(m["reference"], "analytic");
+    let rmse = |k: usize| m["methods"][k]["rmse"].as_f64().unwrap();
+    // On thin spikes, regular sampling is far worse than line sampling.
+    assert!(rmse(0) < rmse(1), "line {} vs regular {}", rmse(0), rmse(1));
+}

@@ -3,6 +3,9 @@
 use font8x8::UnicodeFonts;
 use linesample::Image;
 
+/// Height of one line of text at scale 1, in pixels.
+pub const LINE: u32 = 10;
+
 /// Width of `s` in pixels at `scale`.
 pub fn width(s: &str, scale: u32) -> u32 {
     s.chars().count() as u32 * 8 * scale
