@@ -1,6 +1,8 @@
 //! `linesample`: render triangle scenes with line sampling and the reference methods.
 
+mod animate;
 mod output;
+mod temporal_study;
 
 use clap::{Args, Parser, Subcommand};
 use linesample::builtin::{self, BuiltinOptions};
@@ -33,6 +35,10 @@ enum Command {
     Render(RenderArgs),
     /// Print a built-in scene as JSON (edit it, then render the file).
     Scene(SceneArgs),
+    /// Render an animation's frames (PNG/EXR), an animated PNG, and an MP4 with ffmpeg.
+    Animate(animate::AnimateArgs),
+    /// Measure each method's flicker on an animation against a reference sequence.
+    TemporalStudy(temporal_study::StudyArgs),
 }
 
 /// Options that shape a built-in scene.
@@ -112,6 +118,8 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Render(a) => render(a),
         Command::Scene(a) => print_scene(a),
+        Command::Animate(a) => animate::run(a),
+        Command::TemporalStudy(a) => temporal_study::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -15,6 +15,7 @@
 //! smaller for nearer surfaces; colours are linear RGB.
 
 pub mod accel;
+pub mod animation;
 pub mod blend;
 pub mod builtin;
 pub mod camera;
@@ -27,6 +28,7 @@ pub mod render;
 pub mod sample;
 pub mod scene;
 pub mod setup;
+pub mod temporal;
 pub mod visibility;
 
 #[cfg(test)]

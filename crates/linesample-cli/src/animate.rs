@@ -1,0 +1,425 @@
+//! `linesample animate`: render every frame of an animation (`docs/animation-format.md`).
+//!
+//! Output layout in the directory `OUT` (decided here, documented in the format doc):
+//! - `frame-NNNN.png` (8-bit sRGB) or `frame-NNNN.exr` (linear f32): frame `N` of the
+//!   animation, **0-based** like the frame numbers of the keys, zero-padded to 4 digits (more
+//!   for 10 000 frames or more);
+//! - `animation.png`: an animated PNG (APNG) of all frames at `--fps`, for quick viewing;
+//! - `animation.mp4` with `--mp4`, encoded by `ffmpeg` from the APNG when `ffmpeg` is on the
+//!   `PATH` (a note says so and nothing else fails when it is not);
+//! - `run.json`: what was rendered (animation, method, filter, format), so a rerun knows
+//!   whether the frames already there belong to it.
+//!
+//! **Resuming.** Every frame is written atomically (a temporary file in `OUT`, renamed into
+//! place when complete), so a frame file that exists is complete. A rerun with the same
+//! `run.json` content renders only missing frames; one with different settings refuses,
+//! unless `--force` re-renders everything.
+//!
+//! **Parallelism.** Frames are rendered in parallel (rayon), each frame's rows in parallel
+//! too (nested in the same pool); every frame is a pure function of its scene and options,
+//! so the output does not depend on the thread count.
+
+use crate::output;
+use clap::Args;
+use linesample::animation::{builtin_animation, Animation, AnimationDesc, AnimationOptions};
+use linesample::filter::{FilterKind, FilterSpec};
+use linesample::{Method, RenderOptions};
+use rayon::prelude::*;
+use std::io::{BufWriter, IsTerminal};
+use std::path::{Path, PathBuf};
+
+/// Which animation, and the options of the built-in ones.
+#[derive(Args, Clone, Debug)]
+pub struct AnimationSource {
+    /// An animation JSON file, or `builtin:NAME` (starburst-rotate, comb-slide, corner-enter,
+    /// checker-45, edge-creep).
+    pub scene: String,
+    /// Number of frames (default: the file's, or the built-in animation's).
+    #[arg(long)]
+    pub frames: Option<u32>,
+    /// Image width (built-in animations only).
+    #[arg(long)]
+    pub width: Option<u32>,
+    /// Image height (built-in animations only).
+    #[arg(long)]
+    pub height: Option<u32>,
+    /// Angle in degrees (built-in animations: the edge direction of edge-creep, the starting
+    /// rotation of the others).
+    #[arg(long, allow_negative_numbers = true)]
+    pub angle: Option<f64>,
+    /// Motion per frame (built-in animations: degrees for starburst-rotate, pixels otherwise).
+    #[arg(long, allow_negative_numbers = true)]
+    pub step: Option<f64>,
+    /// Spikes, teeth or square size of the built-in animation's scene.
+    #[arg(long)]
+    pub count: Option<u32>,
+}
+
+impl AnimationSource {
+    /// The animation description, with `--frames` applied.
+    pub fn desc(&self) -> Result<AnimationDesc, String> {
+        let mut desc = if let Some(name) = self.scene.strip_prefix("builtin:") {
+            let o = AnimationOptions {
+                frames: self.frames,
+                width: self.width,
+                height: self.height,
+                angle: self.angle,
+                step: self.step,
+                count: self.count,
+            };
+            builtin_animation(name, &o)?
+        } else {
+            let given = [
+                ("--width", self.width.is_some()),
+                ("--height", self.height.is_some()),
+                ("--angle", self.angle.is_some()),
+                ("--step", self.step.is_some()),
+                ("--count", self.count.is_some()),
+            ];
+            if let Some((flag, _)) = given.iter().find(|g| g.1) {
+                return Err(format!(
+                    "{flag} applies to built-in animations only (edit the file's keys instead)"
+                ));
+            }
+            let text = std::fs::read_to_string(&self.scene)
+                .map_err(|e| format!("cannot read {}: {e}", self.scene))?;
+            AnimationDesc::from_json(&text).map_err(|e| format!("{}: {e}", self.scene))?
+        };
+        if let Some(n) = self.frames {
+            desc.frames = n;
+        }
+        Ok(desc)
+    }
+
+    /// The validated animation and its description.
+    pub fn load(&self) -> Result<(Animation, AnimationDesc), String> {
+        let desc = self.desc()?;
+        let anim = desc
+            .validate()
+            .map_err(|e| format!("{}: {e}", self.scene))?;
+        Ok((anim, desc))
+    }
+}
+
+/// The filter options of `render`.
+#[derive(Args, Clone, Debug)]
+pub struct FilterArgs {
+    /// Filter: gaussian (the paper's: sigma 0.5, radius 1), box, tent, mitchell.
+    #[arg(long, default_value = "gaussian")]
+    pub filter: String,
+    /// Gaussian standard deviation in pixels (gaussian only).
+    #[arg(long, allow_negative_numbers = true)]
+    pub sigma: Option<f64>,
+    /// Filter radius in pixels (default: gaussian 1, box 0.5, tent 1, mitchell 2).
+    #[arg(long, allow_negative_numbers = true)]
+    pub radius: Option<f64>,
+}
+
+impl FilterArgs {
+    /// The validated filter spec.
+    pub fn spec(&self) -> Result<FilterSpec, String> {
+        let kind: FilterKind = self.filter.parse().map_err(|e| format!("--filter: {e}"))?;
+        let spec = FilterSpec {
+            kind,
+            sigma: self.sigma,
+            radius: self.radius,
+        };
+        spec.build().map_err(|e| format!("filter: {e}"))?;
+        Ok(spec)
+    }
+}
+
+/// Render options for `method` and `filter`, every other option at its default.
+pub fn render_options(method: Method, filter: FilterSpec) -> RenderOptions {
+    // `..Default::default()` is redundant on this branch but keeps options that other
+    // branches add to `RenderOptions` (the point sampler's seed) at their defaults.
+    #[allow(clippy::needless_update)]
+    RenderOptions {
+        method,
+        filter,
+        ..Default::default()
+    }
+}
+
+/// Sets the global thread count (before any parallel work).
+pub fn set_threads(threads: Option<usize>) -> Result<(), String> {
+    if let Some(n) = threads {
+        if n == 0 {
+            return Err("--threads must be at least 1".into());
+        }
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build_global()
+            .map_err(|e| format!("cannot start {n} threads: {e}"))?;
+    }
+    Ok(())
+}
+
+/// A progress bar over frames on stderr, never drawn when stderr is not a terminal or with
+/// `--quiet`.
+pub fn frame_bar(len: u64, quiet: bool, what: &str) -> indicatif::ProgressBar {
+    if quiet || !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(len);
+    if let Ok(style) = indicatif::ProgressStyle::with_template(&format!(
+        "{{bar:40}} {{pos}}/{{len}} {what}  {{elapsed}} (eta {{eta}})"
+    )) {
+        bar.set_style(style);
+    }
+    bar
+}
+
+#[derive(Args)]
+pub struct AnimateArgs {
+    #[command(flatten)]
+    source: AnimationSource,
+    /// Output directory (created if missing): frame-NNNN.png or .exr, animation.png (APNG).
+    #[arg(short, long)]
+    output: PathBuf,
+    /// Antialiasing method, as for `render` (line, regular, and the methods of this build).
+    #[arg(long, default_value = "line")]
+    method: String,
+    #[command(flatten)]
+    filter: FilterArgs,
+    /// Frames per second of animation.png and animation.mp4.
+    #[arg(long, default_value_t = 24)]
+    fps: u16,
+    /// Frame file format: png (8-bit sRGB) or exr (linear f32).
+    #[arg(long, default_value = "png", value_parser = ["png", "exr"])]
+    format: String,
+    /// Also encode animation.mp4 with ffmpeg (a note, not an error, when it is missing).
+    #[arg(long)]
+    mp4: bool,
+    /// Re-render every frame, even those already written by an earlier run.
+    #[arg(long)]
+    force: bool,
+    /// Worker threads (default: all cores). The frames are identical for every count.
+    #[arg(long)]
+    threads: Option<usize>,
+    /// No progress bar.
+    #[arg(short, long)]
+    quiet: bool,
+}
+
+/// The file name of frame `f` of `n`.
+pub fn frame_name(f: u32, n: u32, ext: &str) -> String {
+    let digits = (n.saturating_sub(1).max(1).ilog10() as usize + 1).max(4);
+    format!("frame-{f:0digits$}.{ext}")
+}
+
+/// Writes `bytes` to `path` atomically (temporary file in the same directory, then rename).
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), String> {
+    write_atomic_with(path, |f| {
+        use std::io::Write;
+        f.write_all(bytes)
+    })
+}
+
+/// Writes `path` atomically through `write`.
+pub fn write_atomic_with(
+    path: &Path,
+    write: impl FnOnce(&mut std::fs::File) -> std::io::Result<()>,
+) -> Result<(), String> {
+    let err = |e: &dyn std::fmt::Display| format!("cannot write {}: {e}", path.display());
+    let dir = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    let mut tmp = tempfile::Builder::new()
+        .prefix(".linesample-")
+        .tempfile_in(dir)
+        .map_err(|e| err(&e))?;
+    write(tmp.as_file_mut()).map_err(|e| err(&e))?;
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(tmp.path(), std::fs::Permissions::from_mode(0o644))
+            .map_err(|e| err(&e))?;
+    }
+    tmp.persist(path).map_err(|e| err(&e.error))?;
+    Ok(())
+}
+
+/// An animated PNG of 8-bit sRGB RGB frames, all `width × height`, at `fps`, looping.
+pub fn write_apng(
+    path: &Path,
+    width: u32,
+    height: u32,
+    fps: u16,
+    frames: impl ExactSizeIterator<Item = Result<Vec<u8>, String>>,
+) -> Result<(), String> {
+    let n = frames.len() as u32;
+    let mut result = Ok(());
+    write_atomic_with(path, |file| {
+        let io = |e: png::EncodingError| std::io::Error::other(e.to_string());
+        let mut enc = png::Encoder::new(BufWriter::new(file), width, height);
+        enc.set_color(png::ColorType::Rgb);
+        enc.set_depth(png::BitDepth::Eight);
+        enc.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
+        enc.set_animated(n, 0).map_err(io)?;
+        enc.set_frame_delay(1, fps.max(1)).map_err(io)?;
+        let mut w = enc.write_header().map_err(io)?;
+        for frame in frames {
+            match frame {
+                Ok(data) => w.write_image_data(&data).map_err(io)?,
+                Err(e) => {
+                    result = Err(e);
+                    return Err(std::io::Error::other("a frame could not be read"));
+                }
+            }
+        }
+        w.finish().map_err(io)
+    })
+    .map_err(|e| result.clone().err().unwrap_or(e))
+}
+
+/// Reads a PNG written by [`output::write_image`] back as 8-bit RGB.
+fn read_png(path: &Path) -> Result<Vec<u8>, String> {
+    let err = |e: &dyn std::fmt::Display| format!("cannot read {}: {e}", path.display());
+    let file = std::fs::File::open(path).map_err(|e| err(&e))?;
+    let mut reader = png::Decoder::new(std::io::BufReader::new(file))
+        .read_info()
+        .map_err(|e| err(&e))?;
+    let mut buf = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buf).map_err(|e| err(&e))?;
+    if info.color_type != png::ColorType::Rgb || info.bit_depth != png::BitDepth::Eight {
+        return Err(err(&"not an 8-bit RGB PNG written by linesample"));
+    }
+    buf.truncate(info.buffer_size());
+    Ok(buf)
+}
+
+/// Reads an EXR frame back as linear RGB.
+fn read_exr(path: &Path) -> Result<linesample::Image, String> {
+    use exr::prelude::*;
+    let img = read_first_rgba_layer_from_file(
+        path,
+        |size, _| (size.width(), size.height(), vec![[0f32; 3]; size.area()]),
+        |px: &mut (usize, usize, Vec<[f32; 3]>), pos, (r, g, b, _a): (f32, f32, f32, f32)| {
+            let w = px.0;
+            px.2[pos.y() * w + pos.x()] = [r, g, b];
+        },
+    )
+    .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let (w, h, pixels) = img.layer_data.channel_data.pixels;
+    Ok(linesample::Image {
+        width: w as u32,
+        height: h as u32,
+        pixels,
+    })
+}
+
+/// Finds `name` on the `PATH`.
+pub fn find_on_path(name: &str) -> Option<PathBuf> {
+    std::env::split_paths(&std::env::var_os("PATH")?)
+        .map(|d| d.join(name))
+        .find(|p| p.is_file())
+}
+
+/// Runs the `animate` subcommand.
+pub fn run(a: AnimateArgs) -> Result<(), String> {
+    let (anim, desc) = a.source.load()?;
+    let method: Method = a.method.parse().map_err(|e| format!("--method: {e}"))?;
+    let options = render_options(method, a.filter.spec()?);
+    set_threads(a.threads)?;
+    std::fs::create_dir_all(&a.output)
+        .map_err(|e| format!("cannot create {}: {e}", a.output.display()))?;
+    let manifest = serde_json::json!({
+        "animation": serde_json::from_str::<serde_json::Value>(&desc.to_json())
+            .map_err(|e| e.to_string())?,
+        "method": a.method,
+        "filter": {"kind": a.filter.filter, "sigma": a.filter.sigma, "radius": a.filter.radius},
+        "format": a.format,
+    });
+    let manifest = serde_json::to_string_pretty(&manifest).map_err(|e| e.to_string())? + "\n";
+    let run_json = a.output.join("run.json");
+    if !a.force {
+        if let Ok(old) = std::fs::read_to_string(&run_json) {
+            if old != manifest {
+                return Err(format!(
+                    "{} holds frames of a different run (see its run.json); use another \
+                     directory, or --force to re-render every frame",
+                    a.output.display()
+                ));
+            }
+        }
+    }
+    write_atomic(&run_json, manifest.as_bytes())?;
+
+    let n = anim.frames();
+    let format = if a.format == "exr" {
+        output::Format::Exr
+    } else {
+        output::Format::Png
+    };
+    let path = |f: u32| a.output.join(frame_name(f, n, &a.format));
+    let bar = frame_bar(n as u64, a.quiet, "frames");
+    let skipped = std::sync::atomic::AtomicU32::new(0);
+    (0..n).into_par_iter().try_for_each(|f| {
+        let p = path(f);
+        if p.is_file() && !a.force {
+            skipped.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        } else {
+            let image =
+                linesample::render(&anim.frame(f), &options, None).map_err(|e| e.to_string())?;
+            output::write_image(&image, &p, format)?;
+        }
+        bar.inc(1);
+        Ok::<(), String>(())
+    })?;
+    bar.finish_and_clear();
+
+    let base = anim.base();
+    let preview = a.output.join("animation.png");
+    let frames = (0..n).map(|f| match format {
+        output::Format::Png => read_png(&path(f)),
+        output::Format::Exr => read_exr(&path(f)).map(|img| img.to_srgb8()),
+    });
+    write_apng(&preview, base.width, base.height, a.fps, frames)?;
+    let skipped = skipped.into_inner();
+    println!(
+        "{} frames in {} ({} rendered, {skipped} already there); preview {}",
+        n,
+        a.output.display(),
+        n - skipped,
+        preview.display()
+    );
+    if a.mp4 {
+        encode_mp4(&preview, &a.output.join("animation.mp4"), a.fps)?;
+    }
+    Ok(())
+}
+
+/// Encodes `apng` to `mp4` with ffmpeg (H.264, yuv420p, sizes padded to even), or prints a
+/// note when ffmpeg is not installed.
+pub fn encode_mp4(apng: &Path, mp4: &Path, fps: u16) -> Result<(), String> {
+    let Some(ffmpeg) = find_on_path("ffmpeg") else {
+        eprintln!(
+            "note: ffmpeg is not on the PATH, so no {} was written (install ffmpeg, or view {})",
+            mp4.display(),
+            apng.display()
+        );
+        return Ok(());
+    };
+    let tmp = mp4.with_file_name(".linesample-animation.mp4");
+    let status = std::process::Command::new(ffmpeg)
+        .args(["-y", "-loglevel", "error", "-f", "apng", "-i"])
+        .arg(apng)
+        .args(["-r", &fps.to_string()])
+        .args(["-c:v", "libx264", "-pix_fmt", "yuv420p"])
+        .args(["-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2"])
+        .arg(&tmp)
+        .status()
+        .map_err(|e| format!("cannot run ffmpeg: {e}"))?;
+    if !status.success() {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(format!(
+            "ffmpeg failed ({status}) encoding {}",
+            mp4.display()
+        ));
+    }
+    std::fs::rename(&tmp, mp4).map_err(|e| format!("cannot write {}: {e}", mp4.display()))?;
+    println!("wrote {}", mp4.display());
+    Ok(())
+}

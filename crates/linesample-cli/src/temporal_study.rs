@@ -1,0 +1,625 @@
+//! `linesample temporal-study`: how much each method flickers on an animation, against a
+//! reference sequence (metrics: [`linesample::temporal`]).
+//!
+//! Writes into `DIR`:
+//! - `flicker.md`, `flicker.json`: per method the flicker error `F`, the mean and largest
+//!   per-pixel temporal standard deviation of the error `σ_p`, the RMSE, the largest
+//!   frame-to-frame change of one pixel, and the render time;
+//! - `tstd-METHOD.png`: the `σ_p` heat maps, all on one scale (stated in `flicker.md`; ramp
+//!   black → red → yellow → white, [`linesample::temporal::heat_rgb8`]);
+//! - `pixel-trace.svg`, `pixel-trace.csv`: one pixel's value over time per method and for the
+//!   reference (`--pixel I,J`, default the pixel whose reference value varies most);
+//! - `side-by-side.png`: an animated PNG, the reference then each method left to right.
+//!
+//! **Methods by name.** `--methods` is a comma-separated list of method specs, each parsed
+//! by `Method::from_str` (so every method `render` knows plugs in: `point:16`, `analytic`
+//! once they exist). The default list names `point:16` and `point:256` too; a default entry
+//! this build does not know is skipped with a note, an entry given explicitly is an error.
+//!
+//! **Reference.** `--reference` is a method spec (default `analytic`), or one of the stand-ins
+//! of [`linesample::temporal::reference`]: `edge-exact` (exact for one straight edge under the
+//! Gaussian) or `grid:K` (K×K filter-weighted regular supersampling). When the default
+//! `analytic` is not available in this build, the study falls back to `edge-exact` where it
+//! applies and to `grid:32` otherwise, and says so in its output.
+
+use crate::animate::{
+    frame_bar, render_options, set_threads, write_apng, write_atomic, AnimationSource, FilterArgs,
+};
+use clap::Args;
+use linesample::animation::Animation;
+use linesample::filter::FilterSpec;
+use linesample::temporal::{self, reference, TemporalStats};
+use linesample::{Image, Method};
+use rayon::prelude::*;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+const DEFAULT_METHODS: &str = "line,regular,point:16,point:256";
+
+#[derive(Args)]
+pub struct StudyArgs {
+    #[command(flatten)]
+    source: AnimationSource,
+    /// Output directory (created if missing).
+    #[arg(short, long)]
+    output: PathBuf,
+    /// Methods to compare, comma-separated method specs [default: line,regular,point:16,point:256]
+    #[arg(long)]
+    methods: Option<String>,
+    /// Reference: a method spec (default analytic), edge-exact, or grid:K.
+    #[arg(long)]
+    reference: Option<String>,
+    #[command(flatten)]
+    filter: FilterArgs,
+    /// The pixel to trace over time, `I,J` (column, row).
+    #[arg(long)]
+    pixel: Option<String>,
+    /// Frames per second of side-by-side.png.
+    #[arg(long, default_value_t = 12)]
+    fps: u16,
+    /// Worker threads (default: all cores). Results are identical for every count.
+    #[arg(long)]
+    threads: Option<usize>,
+    /// No progress bar.
+    #[arg(short, long)]
+    quiet: bool,
+}
+
+/// How a reference sequence is made.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Reference {
+    /// A method of `render`.
+    Method(String, Method),
+    /// [`reference::edge_exact`].
+    EdgeExact,
+    /// [`reference::grid_reference`] with K×K samples.
+    Grid(u32),
+}
+
+impl Reference {
+    fn label(&self) -> String {
+        match self {
+            Reference::Method(s, _) => s.clone(),
+            Reference::EdgeExact => "edge-exact".into(),
+            Reference::Grid(k) => format!("grid:{k}"),
+        }
+    }
+
+    fn render(&self, scene: &linesample::Scene, filter: &FilterSpec) -> Result<Image, String> {
+        match self {
+            Reference::Method(_, m) => {
+                linesample::render(scene, &render_options(*m, *filter), None)
+                    .map_err(|e| e.to_string())
+            }
+            Reference::EdgeExact => reference::edge_exact(scene, filter),
+            Reference::Grid(k) => reference::grid_reference(scene, filter, *k),
+        }
+    }
+}
+
+/// Parses a reference spec (see the module docs).
+pub fn parse_reference(s: &str) -> Result<Reference, String> {
+    let s = s.trim();
+    if s == "edge-exact" {
+        return Ok(Reference::EdgeExact);
+    }
+    if let Some(k) = s.strip_prefix("grid:") {
+        let k: u32 = k
+            .parse()
+            .map_err(|_| format!("--reference {s}: grid:K needs a whole number K"))?;
+        if k == 0 || k > reference::MAX_GRID {
+            return Err(format!(
+                "--reference {s}: K must be between 1 and {}",
+                reference::MAX_GRID
+            ));
+        }
+        return Ok(Reference::Grid(k));
+    }
+    s.parse::<Method>()
+        .map(|m| Reference::Method(s.to_string(), m))
+        .map_err(|e| format!("--reference: {e} (or edge-exact, grid:K)"))
+}
+
+/// Parses a comma-separated list of method specs. With `skip_unknown`, entries this build
+/// does not know are returned in the second list instead of failing.
+pub fn parse_methods(
+    list: &str,
+    skip_unknown: bool,
+) -> Result<(Vec<(String, Method)>, Vec<String>), String> {
+    let (mut known, mut skipped) = (vec![], vec![]);
+    for (i, item) in list.split(',').enumerate() {
+        let item = item.trim();
+        if item.is_empty() {
+            return Err(format!("--methods: entry {} is empty", i + 1));
+        }
+        match item.parse::<Method>() {
+            Ok(m) => known.push((item.to_string(), m)),
+            Err(_) if skip_unknown => skipped.push(item.to_string()),
+            Err(e) => return Err(format!("--methods: entry {} '{item}': {e}", i + 1)),
+        }
+    }
+    if known.is_empty() {
+        return Err("--methods: no method to run".into());
+    }
+    Ok((known, skipped))
+}
+
+/// Parses `I,J` and checks it lies in the image.
+fn parse_pixel(s: &str, w: u32, h: u32) -> Result<(u32, u32), String> {
+    let bad = || format!("--pixel {s}: expected I,J (column, row) inside the {w}×{h} image");
+    let (i, j) = s.split_once(',').ok_or_else(bad)?;
+    let (i, j): (u32, u32) = (
+        i.trim().parse().map_err(|_| bad())?,
+        j.trim().parse().map_err(|_| bad())?,
+    );
+    if i >= w || j >= h {
+        return Err(bad());
+    }
+    Ok((i, j))
+}
+
+/// One rendered sequence.
+struct Run {
+    label: String,
+    images: Vec<Image>,
+    lum: Vec<Vec<f64>>,
+    seconds: f64,
+}
+
+fn render_all(
+    anim: &Animation,
+    label: String,
+    f: impl Fn(&linesample::Scene) -> Result<Image, String> + Sync,
+    bar: &indicatif::ProgressBar,
+) -> Result<Run, String> {
+    let start = Instant::now();
+    let images = (0..anim.frames())
+        .into_par_iter()
+        .map(|t| {
+            let img = f(&anim.frame(t)).map_err(|e| format!("{label}, frame {t}: {e}"));
+            bar.inc(1);
+            img
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let seconds = start.elapsed().as_secs_f64();
+    let lum = images.iter().map(temporal::luminance).collect();
+    Ok(Run {
+        label,
+        images,
+        lum,
+        seconds,
+    })
+}
+
+/// Picks the reference, applying the documented fallback for the default.
+fn choose_reference(
+    given: Option<&str>,
+    anim: &Animation,
+    filter: &FilterSpec,
+) -> Result<(Reference, Option<String>), String> {
+    if let Some(s) = given {
+        return Ok((parse_reference(s)?, None));
+    }
+    if let Ok(r) = parse_reference("analytic") {
+        return Ok((r, None));
+    }
+    let (r, why) = if reference::edge_exact(anim.base(), filter).is_ok() {
+        (Reference::EdgeExact, "the scene is one straight edge")
+    } else {
+        (Reference::Grid(32), "edge-exact does not apply")
+    };
+    let note = format!(
+        "the analytic method is not available in this build; reference {} ({why})",
+        r.label()
+    );
+    Ok((r, Some(note)))
+}
+
+/// Runs the `temporal-study` subcommand.
+pub fn run(a: StudyArgs) -> Result<(), String> {
+    let (anim, _) = a.source.load()?;
+    let filter = a.filter.spec()?;
+    let (methods, skipped) = match &a.methods {
+        Some(list) => parse_methods(list, false)?,
+        None => parse_methods(DEFAULT_METHODS, true)?,
+    };
+    let mut notes: Vec<String> = skipped
+        .iter()
+        .map(|s| format!("method {s} is not available in this build; skipped"))
+        .collect();
+    let (reference, note) = choose_reference(a.reference.as_deref(), &anim, &filter)?;
+    notes.extend(note);
+    if anim.frames() < 2 {
+        return Err("a temporal study needs at least 2 frames (--frames)".into());
+    }
+    let (w, h) = (anim.base().width, anim.base().height);
+    let pixel = a
+        .pixel
+        .as_deref()
+        .map(|s| parse_pixel(s, w, h))
+        .transpose()?;
+    set_threads(a.threads)?;
+    std::fs::create_dir_all(&a.output)
+        .map_err(|e| format!("cannot create {}: {e}", a.output.display()))?;
+    for n in &notes {
+        eprintln!("note: {n}");
+    }
+
+    let total = anim.frames() as u64 * (methods.len() as u64 + 1);
+    let bar = frame_bar(total, a.quiet, "frames (all methods)");
+    let refrun = render_all(
+        &anim,
+        reference.label(),
+        |s| reference.render(s, &filter),
+        &bar,
+    )?;
+    let mut runs = vec![];
+    for (label, m) in &methods {
+        let opts = render_options(*m, filter);
+        let run = render_all(
+            &anim,
+            label.clone(),
+            |s| linesample::render(s, &opts, None).map_err(|e| e.to_string()),
+            &bar,
+        )?;
+        runs.push(run);
+    }
+    bar.finish_and_clear();
+
+    let mut stats = vec![];
+    for run in &runs {
+        let (s, sd) = temporal::stats(&run.lum, &refrun.lum).map_err(|e| e.to_string())?;
+        stats.push((s, sd));
+    }
+    let pixel = pixel.unwrap_or_else(|| busiest_pixel(&refrun.lum, w));
+    let scale = stats.iter().map(|(s, _)| s.tstd_max).fold(0.0, f64::max);
+    let ctx = Report {
+        scene: &a.source.scene,
+        anim: &anim,
+        filter: &filter,
+        reference: &refrun,
+        runs: &runs,
+        stats: &stats,
+        pixel,
+        scale,
+        notes: &notes,
+    };
+    let dir = &a.output;
+    write_atomic(&dir.join("flicker.md"), ctx.markdown().as_bytes())?;
+    write_atomic(&dir.join("flicker.json"), ctx.json()?.as_bytes())?;
+    for (run, (_, sd)) in runs.iter().zip(&stats) {
+        let rgb: Vec<u8> = sd
+            .iter()
+            .flat_map(|&v| temporal::heat_rgb8(v, scale))
+            .collect();
+        let name = format!("tstd-{}.png", file_label(&run.label));
+        write_rgb_png(&dir.join(name), w, h, &rgb)?;
+    }
+    let traces = ctx.traces();
+    write_atomic(&dir.join("pixel-trace.csv"), traces_csv(&traces).as_bytes())?;
+    let title = format!(
+        "{} — pixel ({}, {}) over time",
+        a.source.scene, pixel.0, pixel.1
+    );
+    write_atomic(
+        &dir.join("pixel-trace.svg"),
+        trace_svg(&traces, &title).as_bytes(),
+    )?;
+    write_side_by_side(&dir.join("side-by-side.png"), &refrun, &runs, a.fps)?;
+    print!("{}", ctx.table());
+    println!("wrote {}", dir.display());
+    Ok(())
+}
+
+/// The pixel whose reference value varies most over time (the first such in row order).
+fn busiest_pixel(lum: &[Vec<f64>], w: u32) -> (u32, u32) {
+    let p = lum[0].len();
+    let n = lum.len() as f64;
+    let mut best = (0usize, -1.0f64);
+    for k in 0..p {
+        let mean = lum.iter().map(|f| f[k]).sum::<f64>() / n;
+        let var = lum.iter().map(|f| (f[k] - mean).powi(2)).sum::<f64>();
+        if var > best.1 {
+            best = (k, var);
+        }
+    }
+    ((best.0 as u32) % w, (best.0 as u32) / w)
+}
+
+/// A label usable in a file name (`point:16` → `point-16`).
+fn file_label(s: &str) -> String {
+    s.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '.' {
+                c
+            } else {
+                '-'
+            }
+        })
+        .collect()
+}
+
+fn write_rgb_png(path: &Path, w: u32, h: u32, rgb: &[u8]) -> Result<(), String> {
+    let mut bytes = vec![];
+    {
+        let mut enc = png::Encoder::new(&mut bytes, w, h);
+        enc.set_color(png::ColorType::Rgb);
+        enc.set_depth(png::BitDepth::Eight);
+        let mut wr = enc.write_header().map_err(|e| e.to_string())?;
+        wr.write_image_data(rgb).map_err(|e| e.to_string())?;
+        wr.finish().map_err(|e| e.to_string())?;
+    }
+    write_atomic(path, &bytes)
+}
+
+/// The reference and the methods side by side, 2-pixel grey gaps, as an APNG.
+fn write_side_by_side(path: &Path, r: &Run, runs: &[Run], fps: u16) -> Result<(), String> {
+    let (w, h) = (r.images[0].width as usize, r.images[0].height as usize);
+    let panels = 1 + runs.len();
+    let gap = 2;
+    let total_w = panels * w + (panels - 1) * gap;
+    let frames = (0..r.images.len()).map(|t| {
+        let mut out = vec![128u8; total_w * h * 3];
+        let all = std::iter::once(r).chain(runs);
+        for (k, run) in all.enumerate() {
+            let src = run.images[t].to_srgb8();
+            for y in 0..h {
+                let dst = (y * total_w + k * (w + gap)) * 3;
+                out[dst..dst + w * 3].copy_from_slice(&src[y * w * 3..(y + 1) * w * 3]);
+            }
+        }
+        Ok(out)
+    });
+    write_apng(
+        path,
+        total_w as u32,
+        h as u32,
+        fps,
+        frames.collect::<Vec<_>>().into_iter(),
+    )
+}
+
+struct Report<'a> {
+    scene: &'a str,
+    anim: &'a Animation,
+    filter: &'a FilterSpec,
+    reference: &'a Run,
+    runs: &'a [Run],
+    stats: &'a [(TemporalStats, Vec<f64>)],
+    pixel: (u32, u32),
+    scale: f64,
+    notes: &'a [String],
+}
+
+impl Report<'_> {
+    fn filter_name(&self) -> String {
+        self.filter
+            .build()
+            .map(|f| f.describe())
+            .unwrap_or_else(|e| e.to_string())
+    }
+
+    fn table(&self) -> String {
+        let mut s = String::from(
+            "| method | flicker F | mean σ_p | max σ_p | RMSE | max step | time (s) |\n\
+             |---|---|---|---|---|---|---|\n",
+        );
+        for (run, (st, _)) in self.runs.iter().zip(self.stats) {
+            let _ = writeln!(
+                s,
+                "| {} | {:.5} | {:.5} | {:.5} | {:.5} | {:.5} | {:.2} |",
+                run.label, st.flicker, st.tstd_mean, st.tstd_max, st.rmse, st.max_step, run.seconds
+            );
+        }
+        let _ = writeln!(
+            s,
+            "| {} (reference) | — | — | — | — | {:.5} | {:.2} |",
+            self.reference.label,
+            temporal::max_step(&self.reference.lum),
+            self.reference.seconds
+        );
+        s
+    }
+
+    fn markdown(&self) -> String {
+        let base = self.anim.base();
+        let mut s = format!(
+            "# Temporal study: {}\n\n{} frames of {}×{}, filter {}, reference {}.\n\n",
+            self.scene,
+            self.anim.frames(),
+            base.width,
+            base.height,
+            self.filter_name(),
+            self.reference.label
+        );
+        for n in self.notes {
+            let _ = writeln!(s, "Note: {n}.\n");
+        }
+        s.push_str(&self.table());
+        let _ = write!(
+            s,
+            "\nF: RMS over pixels and frame pairs of (m[t+1] − m[t]) − (r[t+1] − r[t]); σ_p: \
+             per-pixel temporal standard deviation of m − r; max step: largest |m[t+1] − m[t]| \
+             of one pixel (luminance, linear).\n\n\
+             Heat maps `tstd-*.png`: σ_p on the ramp black (0) → red → yellow → white \
+             ({:.5} and above), one scale for all methods.\n\n\
+             Pixel trace: pixel ({}, {}), `pixel-trace.svg` / `.csv`. \
+             `side-by-side.png`: {} then {}, left to right.\n",
+            self.scale,
+            self.pixel.0,
+            self.pixel.1,
+            self.reference.label,
+            self.runs
+                .iter()
+                .map(|r| r.label.as_str())
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+        s
+    }
+
+    fn json(&self) -> Result<String, String> {
+        let base = self.anim.base();
+        let methods: Vec<serde_json::Value> = self
+            .runs
+            .iter()
+            .zip(self.stats)
+            .map(|(run, (st, _))| {
+                serde_json::json!({
+                    "method": run.label,
+                    "flicker": st.flicker,
+                    "tstd_mean": st.tstd_mean,
+                    "tstd_max": st.tstd_max,
+                    "rmse": st.rmse,
+                    "max_step": st.max_step,
+                    "render_seconds": run.seconds,
+                })
+            })
+            .collect();
+        let v = serde_json::json!({
+            "scene": self.scene,
+            "frames": self.anim.frames(),
+            "width": base.width,
+            "height": base.height,
+            "filter": self.filter_name(),
+            "reference": self.reference.label,
+            "reference_max_step": temporal::max_step(&self.reference.lum),
+            "reference_render_seconds": self.reference.seconds,
+            "heat_map_scale": self.scale,
+            "pixel": [self.pixel.0, self.pixel.1],
+            "notes": self.notes,
+            "methods": methods,
+        });
+        serde_json::to_string_pretty(&v)
+            .map(|s| s + "\n")
+            .map_err(|e| e.to_string())
+    }
+
+    /// `(label, values over time)` of the traced pixel: the reference first.
+    fn traces(&self) -> Vec<(String, Vec<f64>)> {
+        let w = self.anim.base().width as usize;
+        let k = self.pixel.1 as usize * w + self.pixel.0 as usize;
+        std::iter::once(self.reference)
+            .chain(self.runs)
+            .map(|r| (r.label.clone(), r.lum.iter().map(|f| f[k]).collect()))
+            .collect()
+    }
+}
+
+fn traces_csv(traces: &[(String, Vec<f64>)]) -> String {
+    let mut s = String::from("frame");
+    for (l, _) in traces {
+        let _ = write!(s, ",{l}");
+    }
+    s.push('\n');
+    for t in 0..traces[0].1.len() {
+        let _ = write!(s, "{t}");
+        for (_, v) in traces {
+            let _ = write!(s, ",{:.9}", v[t]);
+        }
+        s.push('\n');
+    }
+    s
+}
+
+/// Line colours of the plot, in order (reference first).
+const COLOURS: [&str; 6] = [
+    "#000000", "#d62728", "#1f77b4", "#2ca02c", "#ff7f0e", "#9467bd",
+];
+
+/// A hand-written SVG line plot: frames on x, value on y (range of the data, padded), one
+/// polyline per trace with a marker per frame, a legend.
+pub fn trace_svg(traces: &[(String, Vec<f64>)], title: &str) -> String {
+    let (w, h, l, r, t, b) = (720.0, 400.0, 70.0, 150.0, 40.0, 50.0);
+    let n = traces[0].1.len().max(2);
+    let (mut lo, mut hi) = traces
+        .iter()
+        .flat_map(|(_, v)| v.iter().copied())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(v), b.max(v))
+        });
+    if !(hi - lo > 1e-12) {
+        lo -= 0.5;
+        hi += 0.5;
+    }
+    let pad = 0.05 * (hi - lo);
+    let (lo, hi) = (lo - pad, hi + pad);
+    let x = |i: usize| l + (w - l - r) * i as f64 / (n - 1) as f64;
+    let y = |v: f64| t + (h - t - b) * (hi - v) / (hi - lo);
+    let mut s = format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" \
+         font-family=\"sans-serif\" font-size=\"12\">\n\
+         <rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n\
+         <text x=\"{l}\" y=\"20\" font-size=\"14\">{}</text>\n\
+         <rect x=\"{l}\" y=\"{t}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"#888\"/>\n",
+        xml_escape(title),
+        w - l - r,
+        h - t - b
+    );
+    for k in 0..=4 {
+        let v = lo + (hi - lo) * k as f64 / 4.0;
+        let _ = writeln!(
+            s,
+            "<text x=\"{}\" y=\"{:.1}\" text-anchor=\"end\">{v:.4}</text>",
+            l - 6.0,
+            y(v) + 4.0
+        );
+        let i = (n - 1) * k / 4;
+        let _ = writeln!(
+            s,
+            "<text x=\"{:.1}\" y=\"{}\" text-anchor=\"middle\">{i}</text>",
+            x(i),
+            h - b + 18.0
+        );
+    }
+    let _ = writeln!(
+        s,
+        "<text x=\"{:.1}\" y=\"{}\" text-anchor=\"middle\">frame</text>\n\
+         <text x=\"16\" y=\"{:.1}\" transform=\"rotate(-90 16 {:.1})\" text-anchor=\"middle\">\
+         pixel value (linear)</text>",
+        l + (w - l - r) / 2.0,
+        h - 10.0,
+        t + (h - t - b) / 2.0,
+        t + (h - t - b) / 2.0
+    );
+    for (k, (label, v)) in traces.iter().enumerate() {
+        let c = COLOURS[k % COLOURS.len()];
+        let pts: Vec<String> = v
+            .iter()
+            .enumerate()
+            .map(|(i, &v)| format!("{:.2},{:.2}", x(i), y(v)))
+            .collect();
+        let _ = writeln!(
+            s,
+            "<polyline fill=\"none\" stroke=\"{c}\" stroke-width=\"1.5\" points=\"{}\"/>",
+            pts.join(" ")
+        );
+        for p in &pts {
+            let (px, py) = p.split_once(',').unwrap_or(("0", "0"));
+            let _ = writeln!(
+                s,
+                "<circle cx=\"{px}\" cy=\"{py}\" r=\"1.8\" fill=\"{c}\"/>"
+            );
+        }
+        let ly = t + 16.0 * k as f64 + 8.0;
+        let _ = writeln!(
+            s,
+            "<line x1=\"{}\" y1=\"{ly}\" x2=\"{}\" y2=\"{ly}\" stroke=\"{c}\" stroke-width=\"2\"/>\
+             <text x=\"{}\" y=\"{}\">{}</text>",
+            w - r + 10.0,
+            w - r + 30.0,
+            w - r + 36.0,
+            ly + 4.0,
+            xml_escape(label)
+        );
+    }
+    s.push_str("</svg>\n");
+    s
+}
+
+fn xml_escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+}

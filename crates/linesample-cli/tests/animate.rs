@@ -1,0 +1,243 @@
+//! `linesample animate` and `linesample temporal-study` as a user meets them.
+
+use assert_cmd::Command;
+use std::path::Path;
+
+fn linesample() -> Command {
+    Command::cargo_bin("linesample").unwrap()
+}
+
+fn stdout_of(a: &assert_cmd::assert::Assert) -> String {
+    String::from_utf8(a.get_output().stdout.clone()).unwrap()
+}
+
+fn stderr_of(a: &assert_cmd::assert::Assert) -> String {
+    String::from_utf8(a.get_output().stderr.clone()).unwrap()
+}
+
+fn animate(out: &Path, extra: &[&str]) -> assert_cmd::assert::Assert {
+    linesample()
+        .args([
+            "animate",
+            "builtin:edge-creep",
+            "--frames",
+            "3",
+            "--width",
+            "8",
+        ])
+        .args(["--height", "8", "--fps", "10", "-o"])
+        .arg(out)
+        .args(extra)
+        .assert()
+}
+
+/// The number of frames in an APNG, and its size.
+fn apng_frames(path: &Path) -> (u32, u32, u32) {
+    let dec = png::Decoder::new(std::fs::File::open(path).unwrap());
+    let reader = dec.read_info().unwrap();
+    let info = reader.info();
+    let actl = info.animation_control.expect("an animated PNG");
+    (actl.num_frames, info.width, info.height)
+}
+
+#[test]
+fn animate_writes_numbered_frames_and_an_apng_and_resumes() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("anim");
+    let a = animate(&out, &["--quiet"]).success();
+    assert!(
+        stdout_of(&a).contains("3 rendered, 0 already there"),
+        "{}",
+        stdout_of(&a)
+    );
+    for f in [
+        "frame-0000.png",
+        "frame-0001.png",
+        "frame-0002.png",
+        "run.json",
+    ] {
+        assert!(out.join(f).is_file(), "{f} missing");
+    }
+    assert_eq!(apng_frames(&out.join("animation.png")), (3, 8, 8));
+    // The edge moves, so frames differ.
+    assert_ne!(
+        std::fs::read(out.join("frame-0000.png")).unwrap(),
+        std::fs::read(out.join("frame-0002.png")).unwrap()
+    );
+    // Resume: only the missing frame is rendered, and it comes back identical.
+    let before = std::fs::read(out.join("frame-0001.png")).unwrap();
+    std::fs::remove_file(out.join("frame-0001.png")).unwrap();
+    let a = animate(&out, &[]).success();
+    assert!(
+        stdout_of(&a).contains("1 rendered, 2 already there"),
+        "{}",
+        stdout_of(&a)
+    );
+    assert_eq!(std::fs::read(out.join("frame-0001.png")).unwrap(), before);
+    // No temporary files are left behind.
+    let stray: Vec<_> = std::fs::read_dir(&out)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().starts_with('.'))
+        .collect();
+    assert!(stray.is_empty(), "{stray:?}");
+    // Another method into the same directory is refused; --force re-renders all.
+    let a = animate(&out, &["--method", "regular"]).failure();
+    assert!(stderr_of(&a).contains("different run"), "{}", stderr_of(&a));
+    let a = animate(&out, &["--method", "regular", "--force"]).success();
+    assert!(stdout_of(&a).contains("3 rendered"), "{}", stdout_of(&a));
+}
+
+#[test]
+fn animate_exr_frames_and_mp4_note() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("exr");
+    let a = animate(&out, &["--format", "exr", "--mp4"]).success();
+    assert!(out.join("frame-0002.exr").is_file());
+    assert_eq!(apng_frames(&out.join("animation.png")).0, 3);
+    let has_ffmpeg = std::env::split_paths(&std::env::var_os("PATH").unwrap_or_default())
+        .any(|d| d.join("ffmpeg").is_file());
+    if has_ffmpeg {
+        assert!(out.join("animation.mp4").is_file());
+    } else {
+        assert!(
+            stderr_of(&a).contains("ffmpeg is not on the PATH"),
+            "{}",
+            stderr_of(&a)
+        );
+        assert!(!out.join("animation.mp4").exists());
+    }
+}
+
+#[test]
+fn animate_errors_are_one_clear_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("bad.json");
+    std::fs::write(
+        &bad,
+        r#"{"scene_builtin": {"name": "edge"}, "frames": 4,
+            "tracks": [{"keys": [{"frame": 2, "scale": -1}]}]}"#,
+    )
+    .unwrap();
+    let a = linesample()
+        .args(["animate"])
+        .arg(&bad)
+        .arg("-o")
+        .arg(dir.path().join("o"))
+        .assert()
+        .failure();
+    let e = stderr_of(&a);
+    assert!(
+        e.contains("tracks[0].keys[0].scale: must be positive"),
+        "{e}"
+    );
+    assert!(
+        !dir.path().join("o").exists(),
+        "output made before validation"
+    );
+    let a = animate(&dir.path().join("o"), &["--method", "bogus"]).failure();
+    assert!(
+        stderr_of(&a).contains("--method: unknown method 'bogus'"),
+        "{}",
+        stderr_of(&a)
+    );
+    let a = linesample()
+        .args(["animate", "builtin:nope", "-o"])
+        .arg(dir.path().join("o"))
+        .assert()
+        .failure();
+    assert!(stderr_of(&a).contains("unknown built-in animation 'nope'"));
+}
+
+#[test]
+fn temporal_study_writes_the_table_plots_and_side_by_side() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("study");
+    let a = linesample()
+        .args([
+            "temporal-study",
+            "builtin:edge-creep",
+            "--frames",
+            "6",
+            "--width",
+            "8",
+        ])
+        .args(["--height", "8", "--methods", "line,regular", "-o"])
+        .arg(&out)
+        .assert()
+        .success();
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("flicker.json")).unwrap()).unwrap();
+    let reference = json["reference"].as_str().unwrap();
+    assert!(
+        ["analytic", "edge-exact"].contains(&reference),
+        "{reference}"
+    );
+    if reference == "edge-exact" {
+        assert!(stderr_of(&a).contains("analytic method is not available"));
+    }
+    let methods = json["methods"].as_array().unwrap();
+    assert_eq!(methods.len(), 2);
+    let f = |k: usize| methods[k]["flicker"].as_f64().unwrap();
+    assert_eq!(methods[0]["method"], "line");
+    assert!(f(0) < f(1), "line {} regular {}", f(0), f(1));
+    for name in [
+        "flicker.md",
+        "tstd-line.png",
+        "tstd-regular.png",
+        "pixel-trace.svg",
+        "pixel-trace.csv",
+    ] {
+        assert!(out.join(name).is_file(), "{name} missing");
+    }
+    let csv = std::fs::read_to_string(out.join("pixel-trace.csv")).unwrap();
+    assert!(
+        csv.starts_with(&format!("frame,{reference},line,regular\n")),
+        "{csv}"
+    );
+    assert_eq!(csv.lines().count(), 7);
+    // Reference + two methods, 8 px each, two 2-px gaps.
+    assert_eq!(apng_frames(&out.join("side-by-side.png")), (6, 28, 8));
+    let md = std::fs::read_to_string(out.join("flicker.md")).unwrap();
+    assert!(
+        md.contains("| line |") && md.contains("| regular |"),
+        "{md}"
+    );
+}
+
+#[test]
+fn temporal_study_refuses_unknown_methods_given_explicitly() {
+    let dir = tempfile::tempdir().unwrap();
+    let a = linesample()
+        .args([
+            "temporal-study",
+            "builtin:edge-creep",
+            "--methods",
+            "line,bogus",
+            "-o",
+        ])
+        .arg(dir.path().join("s"))
+        .assert()
+        .failure();
+    let e = stderr_of(&a);
+    assert!(
+        e.contains("--methods: entry 2 'bogus': unknown method"),
+        "{e}"
+    );
+    let a = linesample()
+        .args([
+            "temporal-study",
+            "builtin:edge-creep",
+            "--reference",
+            "grid:0",
+            "-o",
+        ])
+        .arg(dir.path().join("s"))
+        .assert()
+        .failure();
+    assert!(
+        stderr_of(&a).contains("K must be between"),
+        "{}",
+        stderr_of(&a)
+    );
+}

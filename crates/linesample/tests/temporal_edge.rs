@@ -1,0 +1,108 @@
+//! The moving-edge claim of issue 6: an edge moving 1/100 pixel a frame changes line
+//! sampling's pixels every frame by a small amount, never by more than a derived bound.
+//!
+//! **The bound.** For one straight edge at 45° to both line samples, each sample meets the
+//! edge at `d/sin 45° = √2·d` from the pixel centre (`d` the signed distance from the centre
+//! to the edge; Jones & Perry footnote 5), so both samples see `T(√2 d)`, `T` the marginal's
+//! summed-area table. Their weights are equal (`sin² 45°` each), and they enter and leave the
+//! footprint together, so the cubic blend's factor is constant (1/2) and the pixel is
+//! `v(d) = T(√2 d)`. Then `|dv/dd| = √2·m(√2 d) ≤ √2·max m`, and a step of `δ = 0.01` px
+//! changes a pixel by at most `√2·max m·δ` (mean value theorem). For the paper's filter
+//! (Gaussian σ = 0.5 truncated at R = 1), `max m = m(0) ≈ 0.881`, so the bound is ≈ 0.01246.
+//! Pixel values are stored as f32 (relative rounding 6e-8), hence the 1e-6 slack.
+
+use linesample::animation::{builtin_animation, Animation, AnimationOptions};
+use linesample::temporal::{self, reference};
+use linesample::{render, FilterSpec, Method, RenderOptions};
+
+fn creep(angle: f64, frames: u32, size: u32) -> Animation {
+    let o = AnimationOptions {
+        frames: Some(frames),
+        width: Some(size),
+        height: Some(size),
+        angle: Some(angle),
+        ..Default::default()
+    };
+    builtin_animation("edge-creep", &o)
+        .unwrap()
+        .validate()
+        .unwrap()
+}
+
+fn sequence(anim: &Animation, method: Method) -> Vec<Vec<f64>> {
+    let opts = RenderOptions {
+        method,
+        filter: FilterSpec::default(),
+    };
+    (0..anim.frames())
+        .map(|f| temporal::luminance(&render(&anim.frame(f), &opts, None).unwrap()))
+        .collect()
+}
+
+/// `max_t m(t)` of the paper filter, on a fine grid (the marginal is smooth).
+fn max_marginal() -> f64 {
+    let f = FilterSpec::default().build().unwrap();
+    (0..=4000)
+        .map(|k| f.marginal(-1.0 + k as f64 / 2000.0))
+        .fold(0.0, f64::max)
+}
+
+/// Signed distance of pixel `k`'s centre from frame `f`'s edge (vertices 0 → 1).
+fn distance(anim: &Animation, f: u32, k: usize) -> f64 {
+    let w = anim.base().width as usize;
+    let (x, y) = ((k % w) as f64 + 0.5, (k / w) as f64 + 0.5);
+    let v = anim.frame(f).triangles[0].v;
+    let d = (v[1] - v[0]).normalize();
+    d.x * (y - v[0].y) - d.y * (x - v[0].x)
+}
+
+#[test]
+fn line_sampling_steps_are_small_bounded_and_never_zero_near_the_edge() {
+    let anim = creep(45.0, 101, 8);
+    let m = sequence(&anim, Method::Line);
+    let max_m = max_marginal();
+    assert!((max_m - 0.881).abs() < 0.001, "max m = {max_m}");
+    let bound = 2f64.sqrt() * max_m * 0.01;
+    let step = temporal::max_step(&m);
+    assert!(step <= bound + 1e-6, "max step {step} > bound {bound}");
+    // The bound is tight: some pixel centre passes close to the edge, where v' ≈ √2·m(0).
+    assert!(
+        step > 0.97 * bound,
+        "max step {step} far below bound {bound}"
+    );
+    // Every frame, every pixel whose centre is within 0.6 px of the edge (both samples
+    // cross it: √2·0.6 < R = 1) changes, by at least a quarter of the bound's size there.
+    for t in 0..100 {
+        for k in 0..m[0].len() {
+            let d = distance(&anim, t, k)
+                .abs()
+                .min(distance(&anim, t + 1, k).abs());
+            if d < 0.6 {
+                let dv = (m[t as usize + 1][k] - m[t as usize][k]).abs();
+                assert!(
+                    dv > 1e-4,
+                    "frame {t}, pixel {k} (d = {d:.3}) changed by {dv}"
+                );
+            }
+        }
+    }
+}
+
+/// Against the exact sequence (edge-exact), line sampling's flicker is far below regular
+/// sampling's, whose pixels jump by the full contrast when the edge crosses their centre.
+#[test]
+fn line_flickers_far_less_than_regular_on_the_creeping_edge() {
+    let anim = creep(45.0, 101, 8);
+    let r: Vec<Vec<f64>> = (0..anim.frames())
+        .map(|f| {
+            let img = reference::edge_exact(&anim.frame(f), &FilterSpec::default()).unwrap();
+            temporal::luminance(&img)
+        })
+        .collect();
+    let line = temporal::flicker(&sequence(&anim, Method::Line), &r).unwrap();
+    let regular_seq = sequence(&anim, Method::Regular);
+    let regular = temporal::flicker(&regular_seq, &r).unwrap();
+    // Over 1 px of travel the edge crosses pixel centres (they lie 1/√2 px apart across it).
+    assert_eq!(temporal::max_step(&regular_seq), 1.0);
+    assert!(line < regular / 10.0, "line {line}, regular {regular}");
+}
