@@ -121,12 +121,12 @@ pub fn parse_reference(s: &str) -> Result<Reference, String> {
         .map_err(|e| format!("--reference: {e} (or edge-exact, grid:K)"))
 }
 
+/// Method specs as written, with the methods they name.
+pub type MethodList = Vec<(String, Method)>;
+
 /// Parses a comma-separated list of method specs. With `skip_unknown`, entries this build
 /// does not know are returned in the second list instead of failing.
-pub fn parse_methods(
-    list: &str,
-    skip_unknown: bool,
-) -> Result<(Vec<(String, Method)>, Vec<String>), String> {
+pub fn parse_methods(list: &str, skip_unknown: bool) -> Result<(MethodList, Vec<String>), String> {
     let (mut known, mut skipped) = (vec![], vec![]);
     for (i, item) in list.split(',').enumerate() {
         let item = item.trim();
@@ -539,7 +539,10 @@ pub fn trace_svg(traces: &[(String, Vec<f64>)], title: &str) -> String {
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
             (a.min(v), b.max(v))
         });
-    if !(hi - lo > 1e-12) {
+    if !(hi - lo).is_finite() {
+        (lo, hi) = (0.0, 1.0);
+    } else if hi - lo <= 1e-12 {
+        // A constant trace: centre it in a unit range.
         lo -= 0.5;
         hi += 0.5;
     }

@@ -71,19 +71,19 @@ fn line_sampling_steps_are_small_bounded_and_never_zero_near_the_edge() {
         "max step {step} far below bound {bound}"
     );
     // Every frame, every pixel whose centre is within 0.6 px of the edge (both samples
-    // cross it: √2·0.6 < R = 1) changes, by at least a quarter of the bound's size there.
-    for t in 0..100 {
-        for k in 0..m[0].len() {
+    // cross it: √2·0.6 < R = 1) changes. There the slope is at least √2·m(0.85) ≈ 0.22, so
+    // a step changes it by ≳ 0.002; the threshold 1e-4 is far above f32 rounding (6e-8).
+    for (t, pair) in m.windows(2).enumerate() {
+        let t = t as u32;
+        for (k, (a, b)) in pair[0].iter().zip(&pair[1]).enumerate() {
             let d = distance(&anim, t, k)
                 .abs()
                 .min(distance(&anim, t + 1, k).abs());
-            if d < 0.6 {
-                let dv = (m[t as usize + 1][k] - m[t as usize][k]).abs();
-                assert!(
-                    dv > 1e-4,
-                    "frame {t}, pixel {k} (d = {d:.3}) changed by {dv}"
-                );
-            }
+            let dv = (b - a).abs();
+            assert!(
+                d >= 0.6 || dv > 1e-4,
+                "frame {t}, pixel {k} (d = {d:.3}) changed by {dv}"
+            );
         }
     }
 }
