@@ -187,6 +187,7 @@ fn temporal_study_writes_the_table_plots_and_side_by_side() {
         "tstd-regular.png",
         "pixel-trace.svg",
         "pixel-trace.csv",
+        "pixel-trace.png",
     ] {
         assert!(out.join(name).is_file(), "{name} missing");
     }
