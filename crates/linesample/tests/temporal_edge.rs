@@ -10,6 +10,12 @@
 //! changes a pixel by at most `√2·max m·δ` (mean value theorem). For the paper's filter
 //! (Gaussian σ = 0.5 truncated at R = 1), `max m = m(0) ≈ 0.881`, so the bound is ≈ 0.01246.
 //! Pixel values are stored as f32 (relative rounding 6e-8), hence the 1e-6 slack.
+//!
+//! At another angle θ between the edge and the horizontal sample, the weights are
+//! `w_h = sin²θ`, `w_v = cos²θ`, the blend factor `b = 3x² − 2x³` with `x = cos²θ`, and
+//! `v = (1 − b)·T(d/sin θ) + b·T(d/cos θ)`, so `|dv/dd| ≤ max m·((1 − b)/sin θ + b/cos θ)`
+//! (the first term is absent at θ = 0, where b = 1). At 30° this is `1.2868·max m`, a step
+//! of at most 0.01133 for the paper's filter.
 
 use linesample::animation::{builtin_animation, Animation, AnimationOptions};
 use linesample::temporal::{self, reference};
@@ -56,12 +62,42 @@ fn distance(anim: &Animation, f: u32, k: usize) -> f64 {
     d.x * (y - v[0].y) - d.y * (x - v[0].x)
 }
 
+/// The bound of the module docs for an edge at `angle` degrees, per unit of `max m · δ`.
+fn slope_factor(angle: f64) -> f64 {
+    let (s, c) = angle.to_radians().sin_cos();
+    let x = c * c;
+    let b = x * x * (3.0 - 2.0 * x);
+    let h = if s.abs() < 1e-12 { 0.0 } else { (1.0 - b) / s };
+    h + b / c
+}
+
+#[test]
+fn the_step_bound_holds_and_is_reached_at_other_angles() {
+    let max_m = max_marginal();
+    for angle in [30.0] {
+        let m = sequence(&creep(angle, 101, 6), Method::Line);
+        let bound = slope_factor(angle) * max_m * 0.01;
+        let step = temporal::max_step(&m);
+        assert!(
+            step <= bound + 1e-6,
+            "{angle}°: max step {step} > bound {bound}"
+        );
+        assert!(
+            step > 0.97 * bound,
+            "{angle}°: max step {step} far below bound {bound}"
+        );
+    }
+    assert!((slope_factor(45.0) - 2f64.sqrt()).abs() < 1e-12);
+    assert!((slope_factor(30.0) - 1.286_78).abs() < 1e-5);
+    assert_eq!(slope_factor(0.0), 1.0);
+}
+
 #[test]
 fn line_sampling_steps_are_small_bounded_and_never_zero_near_the_edge() {
     let anim = creep(45.0, 101, 8);
     let m = sequence(&anim, Method::Line);
     let max_m = max_marginal();
-    assert!((max_m - 0.881).abs() < 0.001, "max m = {max_m}");
+    assert!((max_m - 0.8808).abs() < 0.0001, "max m = {max_m}");
     let bound = 2f64.sqrt() * max_m * 0.01;
     let step = temporal::max_step(&m);
     assert!(step <= bound + 1e-6, "max step {step} > bound {bound}");
