@@ -2,8 +2,8 @@
 //!
 //! Output layout in the directory `OUT` (decided here, documented in the format doc):
 //! - `frame-NNNN.png` (8-bit sRGB) or `frame-NNNN.exr` (linear f32): frame `N` of the
-//!   animation, **0-based** like the frame numbers of the keys, zero-padded to 4 digits (more
-//!   for 10 000 frames or more);
+//!   animation, **0-based** like the frame numbers of the keys, zero-padded to 4 digits (more when
+//!   the last frame number needs them, from 10 001 frames);
 //! - `animation.png`: an animated PNG (APNG) of all frames at `--fps`, for quick viewing;
 //! - `animation.mp4` with `--mp4`, encoded by `ffmpeg` from the APNG when `ffmpeg` is on the
 //!   `PATH` (a note says so and nothing else fails when it is not);
@@ -422,4 +422,17 @@ pub fn encode_mp4(apng: &Path, mp4: &Path, fps: u16) -> Result<(), String> {
     std::fs::rename(&tmp, mp4).map_err(|e| format!("cannot write {}: {e}", mp4.display()))?;
     println!("wrote {}", mp4.display());
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn frame_names_are_zero_based_and_wide_enough() {
+        assert_eq!(frame_name(0, 1, "png"), "frame-0000.png");
+        assert_eq!(frame_name(9999, 10_000, "exr"), "frame-9999.exr");
+        assert_eq!(frame_name(5, 10_001, "png"), "frame-00005.png");
+        assert_eq!(frame_name(10_000, 10_001, "png"), "frame-10000.png");
+    }
 }
