@@ -74,19 +74,19 @@ fn slope_factor(angle: f64) -> f64 {
 #[test]
 fn the_step_bound_holds_and_is_reached_at_other_angles() {
     let max_m = max_marginal();
-    for angle in [30.0] {
-        let m = sequence(&creep(angle, 101, 6), Method::Line);
-        let bound = slope_factor(angle) * max_m * 0.01;
-        let step = temporal::max_step(&m);
-        assert!(
-            step <= bound + 1e-6,
-            "{angle}°: max step {step} > bound {bound}"
-        );
-        assert!(
-            step > 0.97 * bound,
-            "{angle}°: max step {step} far below bound {bound}"
-        );
-    }
+    // 45° is the next test; 0° is exact (edge-exact equals line sampling there).
+    let angle = 30.0;
+    let m = sequence(&creep(angle, 101, 6), Method::Line);
+    let bound = slope_factor(angle) * max_m * 0.01;
+    let step = temporal::max_step(&m);
+    assert!(
+        step <= bound + 1e-6,
+        "{angle}°: max step {step} > bound {bound}"
+    );
+    assert!(
+        step > 0.97 * bound,
+        "{angle}°: max step {step} far below bound {bound}"
+    );
     assert!((slope_factor(45.0) - 2f64.sqrt()).abs() < 1e-12);
     assert!((slope_factor(30.0) - 1.286_78).abs() < 1e-5);
     assert_eq!(slope_factor(0.0), 1.0);
