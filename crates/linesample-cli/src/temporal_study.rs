@@ -408,23 +408,38 @@ impl Report<'_> {
             .unwrap_or_else(|e| e.to_string())
     }
 
+    /// `t→t+1: (i, j)` for a frame pair and a pixel index.
+    fn at(&self, (t, k): (usize, usize)) -> String {
+        let w = self.anim.base().width as usize;
+        format!("{t}→{}: ({}, {})", t + 1, k % w, k / w)
+    }
+
     fn table(&self) -> String {
         let mut s = String::from(
-            "| method | flicker F | mean σ_p | max σ_p | RMSE | max step | time (s) |\n\
-             |---|---|---|---|---|---|---|\n",
+            "| method | flicker F | mean σ_p | max σ_p | RMSE | max step | at frame: pixel | time (s) |\n\
+             |---|---|---|---|---|---|---|---|\n",
         );
         for (run, (st, _)) in self.runs.iter().zip(self.stats) {
             let _ = writeln!(
                 s,
-                "| {} | {:.5} | {:.5} | {:.5} | {:.5} | {:.5} | {:.2} |",
-                run.label, st.flicker, st.tstd_mean, st.tstd_max, st.rmse, st.max_step, run.seconds
+                "| {} | {:.5} | {:.5} | {:.5} | {:.5} | {:.5} | {} | {:.2} |",
+                run.label,
+                st.flicker,
+                st.tstd_mean,
+                st.tstd_max,
+                st.rmse,
+                st.max_step,
+                self.at(st.max_step_at),
+                run.seconds
             );
         }
         let _ = writeln!(
             s,
-            "| {} (reference) | — | — | — | — | {:.5} | {:.2} |",
+            "| {} (reference) | — | — | — | — | {:.5} | {} | {:.2} |",
             self.reference.label,
             temporal::max_step(&self.reference.lum),
+            temporal::max_step_location(&self.reference.lum)
+                .map_or("—".into(), |(_, t, k)| self.at((t, k))),
             self.reference.seconds
         );
         s
@@ -449,7 +464,7 @@ impl Report<'_> {
             s,
             "\nF: RMS over pixels and frame pairs of (m[t+1] − m[t]) − (r[t+1] − r[t]); σ_p: \
              per-pixel temporal standard deviation of m − r; max step: largest |m[t+1] − m[t]| \
-             of one pixel (luminance, linear).\n\n\
+             of one pixel (luminance, linear), and where (frames t→t+1: pixel (i, j)).\n\n\
              Heat maps `tstd-*.png`: σ_p on the ramp black (0) → red → yellow → white \
              ({:.5} and above), one scale for all methods.\n\n\
              Pixel trace: pixel ({}, {}), `pixel-trace.svg` / `.csv`. \
@@ -481,6 +496,11 @@ impl Report<'_> {
                     "tstd_max": st.tstd_max,
                     "rmse": st.rmse,
                     "max_step": st.max_step,
+                    "max_step_at": {
+                        "from_frame": st.max_step_at.0,
+                        "pixel": [st.max_step_at.1 % base.width as usize,
+                                  st.max_step_at.1 / base.width as usize],
+                    },
                     "render_seconds": run.seconds,
                 })
             })

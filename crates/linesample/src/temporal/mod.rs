@@ -120,6 +120,22 @@ pub fn max_step(m: &[Vec<f64>]) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// Where the largest frame-to-frame change happens: `(change, t, pixel)` for the change from
+/// frame `t` to `t + 1` of the pixel at index `pixel` (row-major); the first such in frame
+/// then pixel order. `None` for fewer than two frames.
+pub fn max_step_location(m: &[Vec<f64>]) -> Option<(f64, usize, usize)> {
+    let mut best: Option<(f64, usize, usize)> = None;
+    for (t, w) in m.windows(2).enumerate() {
+        for (k, (a, b)) in w[0].iter().zip(&w[1]).enumerate() {
+            let d = (b - a).abs();
+            if best.is_none_or(|(bd, _, _)| d > bd) {
+                best = Some((d, t, k));
+            }
+        }
+    }
+    best
+}
+
 /// The summary of one method against the reference.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TemporalStats {
@@ -133,6 +149,8 @@ pub struct TemporalStats {
     pub rmse: f64,
     /// Largest frame-to-frame change of one pixel ([`max_step`]).
     pub max_step: f64,
+    /// Where it happens: `(t, pixel)` as in [`max_step_location`].
+    pub max_step_at: (usize, usize),
 }
 
 /// All of [`TemporalStats`] at once, and the `σ_p` map.
@@ -144,6 +162,7 @@ pub fn stats(m: &[Vec<f64>], r: &[Vec<f64>]) -> Result<(TemporalStats, Vec<f64>)
         tstd_max: sd.iter().copied().fold(0.0, f64::max),
         rmse: rmse(m, r)?,
         max_step: max_step(m),
+        max_step_at: max_step_location(m).map_or((0, 0), |(_, t, k)| (t, k)),
     };
     Ok((s, sd))
 }

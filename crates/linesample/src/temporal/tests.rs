@@ -29,6 +29,11 @@ fn temporal_std_by_hand() {
     assert_eq!(sd, vec![1.0, 0.0]);
     let (s, _) = stats(&m, &r).unwrap();
     assert_eq!((s.tstd_mean, s.tstd_max, s.max_step), (0.5, 1.0, 2.0));
+    // Pixel 0 jumps by 2 first between frames 0 and 1.
+    assert_eq!(s.max_step_at, (0, 0));
+    let later = seq(&[&[0.0, 0.0], &[0.0, 0.5], &[0.0, -1.0]]);
+    assert_eq!(max_step_location(&later), Some((1.5, 1, 1)));
+    assert_eq!(max_step_location(&later[..1]), None);
     // RMSE: errors² sum to 0+9+4+9+0+9+4+9 = 44 over 8 → √5.5.
     assert!((s.rmse - 5.5f64.sqrt()).abs() < 1e-15);
     // Frame changes: pixel 0 flips by ±2 three times, pixel 1 never: F = √(12/6).
