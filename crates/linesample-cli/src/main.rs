@@ -1,9 +1,11 @@
 //! `linesample`: render triangle scenes with line sampling and the reference methods.
 
+mod animate;
 mod compare;
 mod edge_study;
 mod output;
 mod report;
+mod temporal_study;
 
 use clap::{Args, Parser, Subcommand};
 use linesample::builtin::{self, BuiltinOptions};
@@ -43,6 +45,10 @@ enum Command {
     EdgeStudy(edge_study::EdgeStudyArgs),
     /// The paper's Figures 5 (starburst) and 6 (comb), with metrics against analytic.
     Figure(compare::FigureArgs),
+    /// Render an animation's frames (PNG/EXR), an animated PNG, and an MP4 with ffmpeg.
+    Animate(animate::AnimateArgs),
+    /// Measure each method's flicker on an animation against a reference sequence.
+    TemporalStudy(temporal_study::StudyArgs),
 }
 
 /// Options that shape a built-in scene.
@@ -153,6 +159,8 @@ fn main() -> ExitCode {
         Command::Compare(a) => compare::run(a),
         Command::EdgeStudy(a) => edge_study::run(a),
         Command::Figure(a) => compare::figure(a),
+        Command::Animate(a) => animate::run(a),
+        Command::TemporalStudy(a) => temporal_study::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -16,6 +16,7 @@
 //! smaller for nearer surfaces; colours are linear RGB.
 
 pub mod accel;
+pub mod animation;
 pub mod blend;
 pub mod builtin;
 pub mod camera;
@@ -30,6 +31,7 @@ pub mod sample;
 pub mod scene;
 pub mod setup;
 pub mod study;
+pub mod temporal;
 pub mod visibility;
 
 #[cfg(test)]
