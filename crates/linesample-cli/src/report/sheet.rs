@@ -35,7 +35,11 @@ pub fn contact_sheet(panels: &[Panel], columns: u32, zoom: u32) -> Image {
         let (c, r) = (k as u32 % columns, k as u32 / columns);
         let x0 = pad + c * (cell_w + pad);
         let y0 = pad + r * (cell_h + caption + pad);
-        text::draw(&mut sheet, x0 as i64, y0 as i64 + 2, &p.label, 2, [0.0; 3]);
+        // Large captions where they fit the cell, small ones otherwise, cut to the cell.
+        let scale = if text::width(&p.label, 2) <= cell_w { 2 } else { 1 };
+        let fits = (cell_w / (8 * scale)) as usize;
+        let label: String = p.label.chars().take(fits.max(1)).collect();
+        text::draw(&mut sheet, x0 as i64, y0 as i64 + 2, &label, scale, [0.0; 3]);
         for y in 0..p.image.height * zoom {
             for x in 0..p.image.width * zoom {
                 sheet.set(x0 + x, y0 + caption + y, p.image.get(x / zoom, y / zoom));
