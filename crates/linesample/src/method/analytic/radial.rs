@@ -11,9 +11,13 @@
 //! `G(ρ) = ∫_0^ρ g(r) r dr = (σ²/Z)(1 − e^{−ρ²/2σ²})` and `ψ = φ − φₙ`, the wedge is
 //! `∫ G(min(h sec ψ, R)) dψ` over its angle range. The range is split where `ℓ` meets the
 //! circle, `|ψ| = ψ_c = arccos(h/R)`: beyond, the integrand is the constant `G(R) = 1/2π`
-//! (exact); inside, it is `(σ²/Z)·(−expm1(−h² sec²ψ / 2σ²))`, smooth (analytic) on
-//! `|ψ| < π/2`, integrated by adaptive Gauss–Kronrod ([`crate::quadrature::integrate`]).
-//! (That integral is Owen's T function, which has no elementary closed form.)
+//! (exact); inside, it is `(σ²/Z)·(−expm1(−h² sec²ψ / 2σ²))` (its integral is Owen's T
+//! function, which has no elementary closed form). That is integrated by adaptive
+//! Gauss–Kronrod ([`crate::quadrature::integrate`]) in the edge coordinate `t = h tan ψ`
+//! instead, where it reads `(σ²/Z)·h·φ(h² + t²)` with `φ(q) = −expm1(−q/2σ²)/q`: smooth on
+//! the scale σ for every `h`. (In ψ, an edge passing at `h ≪ σ` from the centre puts a
+//! step of width ~h at the range's ends, which the first Kronrod panel cannot see: the
+//! wedge test below caught exactly that, an error of 1e-9 at h = 1e-9.)
 //!
 //! **Error bound.** Each inside range is integrated to the absolute tolerance
 //! [`WEDGE_TOL`] on the pixel value (the G7/K15 difference bounds the local error, and is
@@ -113,19 +117,27 @@ impl RadialGaussian {
         if h >= self.radius {
             total = (psi_b - psi_a) / (2.0 * PI);
         } else {
-            let psi_c = (h / self.radius).acos();
+            // The chord half-width, and its angle ψ_c from the same w, so that the inside
+            // range in t and the outside ranges in ψ meet exactly (acos(h/R) would lose
+            // half the digits for h ≈ R, e.g. edges of the footprint square).
+            let w = ((self.radius - h) * (self.radius + h)).sqrt();
+            let psi_c = w.atan2(h);
             // Three ranges: (−π/2, −ψ_c) outside, [−ψ_c, ψ_c] inside, (ψ_c, π/2) outside.
             let lo_out = (psi_a.min(-psi_c), psi_b.min(-psi_c));
             let hi_out = (psi_a.max(psi_c), psi_b.max(psi_c));
             total += ((lo_out.1 - lo_out.0) + (hi_out.1 - hi_out.0)) / (2.0 * PI);
-            let (i0, i1) = (psi_a.clamp(-psi_c, psi_c), psi_b.clamp(-psi_c, psi_c));
-            if i1 > i0 {
-                let k = h * h / (2.0 * self.sigma * self.sigma);
-                let inner = |psi: f64| {
-                    let c = psi.cos();
-                    -(-k / (c * c)).exp_m1()
+            // Inside the disk, back in the edge coordinate t (ψ = atan(t/h), dψ = h dt/q):
+            // G(h sec ψ) dψ = (σ²/Z) · h · φ(q) dt with q = h² + t² and
+            // φ(q) = −expm1(−q/2σ²)/q, an entire function of q: the integrand is smooth
+            // on the scale σ whatever h, where in ψ it would have a step of width ~h.
+            let (t0, t1) = (ta.clamp(-w, w), tb.clamp(-w, w));
+            if t1 > t0 {
+                let k = 1.0 / (2.0 * self.sigma * self.sigma);
+                let inner = |t: f64| {
+                    let q = h * h + t * t;
+                    -(-k * q).exp_m1() / q * h
                 };
-                total += self.g_scale * integrate(&inner, i0, i1, WEDGE_TOL / self.g_scale);
+                total += self.g_scale * integrate(&inner, t0, t1, WEDGE_TOL / self.g_scale);
             }
         }
         total * hs.signum()
@@ -140,7 +152,7 @@ impl RadialGaussian {
         }
         let u = d / len;
         let h = a.perp_dot(u);
-        let w2 = self.radius * self.radius - h * h;
+        let w2 = (self.radius - h.abs()) * (self.radius + h.abs());
         if w2 <= 0.0 {
             return (0.0, 0.0);
         }
@@ -171,5 +183,118 @@ fn erf_diff(a: f64, b: f64) -> f64 {
         libm::erfc(-b) - libm::erfc(-a)
     } else {
         libm::erf(b) - libm::erf(a)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// One test wedge: the triangle `(0, a, b)` with `a = h·n + ta·e`, `b = h·n + tb·e`,
+    /// `e = n⊥`, `ta < tb` (positively oriented).
+    #[derive(Clone, Copy, Debug)]
+    struct Case {
+        sigma: f64,
+        radius: f64,
+        h: f64,
+        n: DVec2,
+        ta: f64,
+        tb: f64,
+    }
+
+    impl Case {
+        fn ends(&self) -> (DVec2, DVec2) {
+            let e = self.n.perp();
+            (self.n * self.h + e * self.ta, self.n * self.h + e * self.tb)
+        }
+    }
+
+    /// `∫∫ w(x) f` over the wedge, independent of the wedge formula: in the frame
+    /// `x = s·n + t·e` the triangle is `0 ≤ s ≤ h`, `s·ta/h ≤ t ≤ s·tb/h`, cut by the disk
+    /// `t² ≤ R² − s²`; nested adaptive quadrature, the outer one split where the triangle's
+    /// sides meet the circle (the only kinks).
+    fn sliver(c: &Case, w: &dyn Fn(DVec2) -> f64) -> f64 {
+        let g = RadialGaussian::from_params(c.sigma, c.radius);
+        let (r, h) = (c.radius, c.h);
+        let e = c.n.perp();
+        let inner = |s: f64| {
+            let chord = (r * r - s * s).max(0.0).sqrt();
+            let (t0, t1) = ((s * c.ta / h).max(-chord), (s * c.tb / h).min(chord));
+            if t1 <= t0 {
+                return 0.0;
+            }
+            let f = |t: f64| {
+                let q = c.n * s + e * t;
+                (-q.length_squared() / (2.0 * c.sigma * c.sigma)).exp() * g.inv_z * w(q)
+            };
+            integrate(&f, t0, t1, 1e-14)
+        };
+        let top = h.min(r);
+        let mut cuts = vec![0.0, top];
+        for t in [c.ta, c.tb] {
+            let s = r * h / (h * h + t * t).sqrt();
+            if s > 0.0 && s < top {
+                cuts.push(s);
+            }
+        }
+        cuts.sort_by(f64::total_cmp);
+        cuts.windows(2)
+            .map(|p| integrate(&inner, p[0], p[1], 1e-14))
+            .sum()
+    }
+
+    fn cases() -> Vec<Case> {
+        let mut v = vec![];
+        for (sigma, radius) in [(0.5, 1.0), (0.8, 1.7)] {
+            for h in [1e-9, 1e-3, 0.5, 0.99, 1.3] {
+                for (ta, tb) in [(-2.0, 2.0), (-0.3, 0.8), (-3.0, -0.01)] {
+                    v.push(Case {
+                        sigma,
+                        radius,
+                        h: h * radius,
+                        n: DVec2::from_angle(0.4),
+                        ta: ta * radius,
+                        tb: tb * radius,
+                    });
+                }
+            }
+        }
+        v
+    }
+
+    #[test]
+    fn wedge_meets_its_error_bound_against_independent_quadrature() {
+        // The stated bound: each wedge within WEDGE_TOL (1e-13) of the true integral, here
+        // measured against independent nested quadrature (tolerance 1e-14), including edges
+        // that pass within 1e-9·R of the centre and edges outside the disk.
+        let mut worst = 0.0f64;
+        for c in cases() {
+            let g = RadialGaussian::from_params(c.sigma, c.radius);
+            let (a, b) = c.ends();
+            let want = sliver(&c, &|_| 1.0);
+            let got = g.wedge(a, b);
+            worst = worst.max((got - want).abs());
+            assert!((got - want).abs() < WEDGE_TOL, "{c:?}: {got} vs {want}");
+            // Reversed orientation flips the sign (up to rounding).
+            assert!((g.wedge(b, a) + got).abs() < 1e-15, "{c:?}");
+        }
+        eprintln!("wedge: max abs error {worst:e}");
+    }
+
+    #[test]
+    fn closed_form_first_moments_match_independent_quadrature() {
+        // Over a triangle (0, a, b) the Green's-theorem moments sum over its three edges
+        // (the two through the centre included). Tolerance 3e-14 (reference: 1e-14).
+        let mut worst = 0.0f64;
+        for c in cases() {
+            let g = RadialGaussian::from_params(c.sigma, c.radius);
+            let (a, b) = c.ends();
+            let m = g.moments(&[DVec2::ZERO, a, b], true);
+            let (wx, wy) = (sliver(&c, &|q| q.x), sliver(&c, &|q| q.y));
+            worst = worst.max((m[1] - wx).abs()).max((m[2] - wy).abs());
+            assert!((m[1] - wx).abs() < 3e-14, "{c:?}: {} vs {wx}", m[1]);
+            assert!((m[2] - wy).abs() < 3e-14, "{c:?}: {} vs {wy}", m[2]);
+        }
+        eprintln!("first moments: max abs error {worst:e}");
     }
 }

@@ -6,8 +6,9 @@
 //! and pairwise depth crossings, nearest surface at each sub-interval's midpoint, ties to
 //! the lower source then index), and `∫ f·c dx` over each is taken by adaptive
 //! Gauss–Kronrod split at the profile's knots; the outer integral in `y` is adaptive
-//! Gauss–Kronrod split at the vertices' `y` and the knots. Its own error is below ~1e-11
-//! (inner tolerance 1e-13, outer 1e-12, kinks resolved by bisection).
+//! Gauss–Kronrod split at every height where the inner integral can have a kink
+//! ([`kink_heights`]), inner tolerance 1e-13, outer 1e-12. Transposing a scene (which
+//! changes the reference's path but not the value) moves it by below 1e-15.
 
 use super::*;
 use crate::builtin::{generate, BuiltinOptions, TILES_COLOR};
@@ -60,14 +61,39 @@ impl Rng {
 // ---------- independent reference: iterated adaptive Gauss–Kronrod ----------
 
 /// Adaptive G7–K15 for three components at once: [`gk15`] on each component, the error
-/// the largest of the three.
+/// the largest of the three. The integrand is evaluated once per node: the first pass
+/// records the vectors, the next two replay them (`gk15` visits its nodes in a fixed
+/// order).
 fn integrate3(f: &dyn Fn(f64) -> DVec3, a: f64, b: f64, tol: f64, depth: u32) -> DVec3 {
+    use std::cell::RefCell;
     if b <= a {
         return DVec3::ZERO;
     }
-    let (kx, ex) = gk15(&|t| f(t).x, a, b);
-    let (ky, ey) = gk15(&|t| f(t).y, a, b);
-    let (kz, ez) = gk15(&|t| f(t).z, a, b);
+    let memo = RefCell::new((Vec::with_capacity(15), 0usize));
+    let (kx, ex) = gk15(
+        &|t| {
+            let v = f(t);
+            memo.borrow_mut().0.push(v);
+            v.x
+        },
+        a,
+        b,
+    );
+    let replay = |c: usize| {
+        memo.borrow_mut().1 = 0;
+        gk15(
+            &|_| {
+                let mut m = memo.borrow_mut();
+                let v = m.0[m.1];
+                m.1 += 1;
+                v[c]
+            },
+            a,
+            b,
+        )
+    };
+    let (ky, ey) = replay(1);
+    let (kz, ez) = replay(2);
     if ex.max(ey).max(ez) <= tol || depth >= 40 {
         return DVec3::new(kx, ky, kz);
     }
@@ -198,8 +224,9 @@ fn reference_tol(
 }
 
 /// Heights where the inner integral of [`reference`] may have a kink: vertices, knots,
-/// crossings of edges with each other, with the support's boundary (circle or the square's
-/// sides) and with the lines where two depth planes cross. Splitting the outer integral
+/// crossings of edges with each other, with the support's boundary (circle) or the
+/// vertical knot lines, and with the lines where two depth planes cross. (Without these
+/// cuts, an unresolved kink fooled the G7/K15 error estimate by up to 5e-9.) Splitting the outer integral
 /// there leaves adaptive quadrature smooth pieces only.
 fn kink_heights(tris: &[ScreenTriangle], centre: DVec2, filter: &dyn Filter) -> Vec<f64> {
     let r = filter.radius();
@@ -224,8 +251,12 @@ fn kink_heights(tris: &[ScreenTriangle], centre: DVec2, filter: &dyn Filter) -> 
             }
         }
     }
-    for sx in [-r, r] {
-        lines.push((centre + DVec2::new(sx, 0.0), DVec2::Y, false));
+    if let Some(p) = filter.profile() {
+        // The vertical knot lines (the square's sides among them): the inner integrand
+        // changes polynomial piece there.
+        for &k in p.knots() {
+            lines.push((centre + DVec2::new(k, 0.0), DVec2::Y, false));
+        }
     }
     let ok = |s: f64, finite: bool| !finite || (0.0..=1.0).contains(&s);
     for (n, &(a, d, fa)) in lines.iter().enumerate() {
@@ -326,8 +357,8 @@ const CASE_NAMES: [&str; 5] = [
 
 #[test]
 fn analytic_matches_numerical_2d_integration_for_every_filter() {
-    // Tolerance 1e-9: the method's claim (the bar is 1e-6); the reference itself is
-    // good to ~1e-11.
+    // Tolerance 1e-10, tighter than the method's 1e-9 claim and the 1e-6 bar.
+    // Measured: at most 2.1e-14 over every filter and case (printed with --nocapture).
     let background = DVec3::new(0.1, 0.2, 0.3);
     let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
     let mut scratch = Scratch::default();
@@ -351,7 +382,7 @@ fn analytic_matches_numerical_2d_integration_for_every_filter() {
                 let err = (got - want).abs().max_element();
                 worst[kind] = worst[kind].max(err);
                 assert!(
-                    err < 1e-9,
+                    err < 1e-10,
                     "{} {}: centre {c:?}: analytic {got} vs reference {want} (err {err:e})\n{tris:?}",
                     f.describe(),
                     CASE_NAMES[kind]
