@@ -24,8 +24,8 @@
 //! **Error.** Separable filters: exact up to rounding (~1e-15). Gaussian: at most
 //! [`radial::WEDGE_TOL`] (1e-13) per visible polygon edge plus rounding. The clipping
 //! tolerance ([`polygon`]) adds at most ~1e-11. Measured against independent numerical 2D
-//! integration in `tests.rs` (see `docs/analytic.md` for the numbers): max abs error below
-//! 1e-9 for every filter.
+//! integration in `tests.rs` (numbers in `docs/analytic.md`): max abs error 2.4e-15 over
+//! every filter and case (asserted below 1e-10; the bar is 1e-6).
 //!
 //! **Cost.** Per pixel `O(n²)` convex subtractions for the `n` triangles touching the
 //! footprint, plus per visible polygon edge one quadrature (Gaussian, typically 15–60

@@ -358,7 +358,7 @@ const CASE_NAMES: [&str; 5] = [
 #[test]
 fn analytic_matches_numerical_2d_integration_for_every_filter() {
     // Tolerance 1e-10, tighter than the method's 1e-9 claim and the 1e-6 bar.
-    // Measured: at most 2.1e-14 over every filter and case (printed with --nocapture).
+    // Measured: at most 2.4e-15 over every filter and case (printed with --nocapture).
     let background = DVec3::new(0.1, 0.2, 0.3);
     let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
     let mut scratch = Scratch::default();
