@@ -588,3 +588,49 @@ fn occluded_triangle_contributes_nothing() {
         }
     }
 }
+
+/// The largest `|line − analytic|` over the pixels of the `edge` built-in at `angle`, over
+/// sub-pixel offsets `0, 1/20, …, 19/20`, for the paper's filter.
+fn edge_line_vs_analytic(angle: f64) -> f64 {
+    let mut worst = 0.0f64;
+    let mut ls = crate::method::line_pixel::Scratch::default();
+    let mut s = Scratch::default();
+    for k in 0..20 {
+        let o = BuiltinOptions {
+            angle,
+            offset: k as f64 / 20.0,
+            width: Some(12),
+            height: Some(12),
+            ..Default::default()
+        };
+        let scene = generate("edge", &o).unwrap().validate().unwrap();
+        let prepared = Prepared::new(&scene, &FilterSpec::default()).unwrap();
+        let line = prepared.line_engine(&scene);
+        let exact = Analytic::new(&prepared, &scene).unwrap();
+        for j in 0..scene.height {
+            for i in 0..scene.width {
+                let d = line.pixel(i, j, &mut ls).value - exact.pixel(i, j, &mut s);
+                worst = worst.max(d.abs().max_element());
+            }
+        }
+    }
+    worst
+}
+
+#[test]
+fn line_sampling_against_analytic_on_one_edge() {
+    // Cross-checks the two methods' conventions end to end (Jones & Perry §4, Fig. 4):
+    // an edge parallel to a line sample is filtered exactly by line sampling (to 1e-6, the
+    // tabulated T's accuracy is 1e-9); at 45° the paper's worst case is 0.09 (the issue:
+    // 0.09 ± 0.005), at 22.5° 0.03 ± 0.005. Offsets in steps of 1/20 px sample the
+    // distance finely enough for the maximum (the curve is smooth).
+    for angle in [0.0, 90.0] {
+        let e = edge_line_vs_analytic(angle);
+        assert!(e < 1e-6, "angle {angle}: {e}");
+    }
+    let e45 = edge_line_vs_analytic(45.0);
+    let e22 = edge_line_vs_analytic(22.5);
+    eprintln!("line vs analytic, one edge: 45° {e45:.4}, 22.5° {e22:.4}");
+    assert!((e45 - 0.09).abs() < 0.005, "45°: {e45}");
+    assert!((e22 - 0.03).abs() < 0.005, "22.5°: {e22}");
+}
