@@ -78,6 +78,7 @@ fn scene(width: u32, height: u32, triangles: Vec<TriangleDesc>) -> SceneDesc {
         camera: None,
         cull_backfaces: false,
         triangles,
+        meshes: Vec::new(),
     }
 }
 

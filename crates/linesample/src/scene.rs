@@ -4,9 +4,15 @@
 //! that cannot hold bad values (finite coordinates, non-degenerate triangles, a sane image
 //! size). Parsing and validation errors name the place: a JSON line and column, or a field
 //! path such as `triangles[3].v[1]`.
+//!
+//! Mesh files (`meshes`) are described here but read elsewhere: the core reads no files (it
+//! must build for wasm32 with lean dependencies), so [`SceneDesc::validate`] refuses a scene
+//! with meshes and a loader (the `linesample-mesh` crate) reads them, turns them into
+//! [`Triangle`]s with [`MeshDesc::matrix`] and [`MeshDesc::color_override`], and hands them
+//! to [`SceneDesc::validate_with`].
 
 use crate::camera::{Camera, CameraDesc};
-use glam::DVec3;
+use glam::{DMat3, DMat4, DVec3, DVec4};
 use serde::{Deserialize, Serialize};
 
 /// Largest accepted image side, in pixels.
@@ -34,8 +40,116 @@ pub struct SceneDesc {
     /// seen by the camera, the OpenGL/glTF convention). Default false: both windings render.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub cull_backfaces: bool,
-    /// The triangles.
+    /// The triangles (may be empty when there are meshes).
+    #[serde(default)]
     pub triangles: Vec<TriangleDesc>,
+    /// Mesh files (OBJ, glTF, GLB) placed in the world; they need a camera.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub meshes: Vec<MeshDesc>,
+}
+
+/// A mesh file placed in a scene.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MeshDesc {
+    /// Path of an `.obj`, `.gltf` or `.glb` file, relative to the scene file.
+    pub path: String,
+    /// Model → world transform (default identity).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub transform: Option<TransformDesc>,
+    /// One linear RGB colour for the whole mesh, replacing the file's colours.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub color: Option<[f64; 3]>,
+}
+
+/// A model → world transform: a 4×4 matrix or translate / rotate / scale.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum TransformDesc {
+    /// Row-major 4×4 matrix acting on column vectors `(x, y, z, 1)`: the translation is the
+    /// last column, `m[0][3], m[1][3], m[2][3]`; the last row must be `[0, 0, 0, 1]`.
+    Matrix([[f64; 4]; 4]),
+    /// Scale, then rotate, then translate.
+    Trs(TrsDesc),
+}
+
+/// Translate / rotate / scale, applied to a point as `T · Rz · Ry · Rx · S`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrsDesc {
+    /// Translation (default zero).
+    #[serde(default)]
+    pub translate: [f64; 3],
+    /// Rotations about the world x, y and z axes in degrees, applied in that order
+    /// (counter-clockwise looking down each axis towards the origin; default zero).
+    #[serde(default)]
+    pub rotate_deg: [f64; 3],
+    /// Scale factors along x, y, z (default one).
+    #[serde(default = "ones")]
+    pub scale: [f64; 3],
+}
+
+fn ones() -> [f64; 3] {
+    [1.0; 3]
+}
+
+impl TransformDesc {
+    /// The matrix, for a transform that is finite and invertible; `field` names it in errors.
+    pub fn matrix(&self, field: &str) -> Result<DMat4, SceneError> {
+        let m = match self {
+            TransformDesc::Matrix(rows) => {
+                if rows[3] != [0.0, 0.0, 0.0, 1.0] {
+                    return Err(invalid(
+                        field,
+                        format!(
+                            "the last row must be [0, 0, 0, 1] (no projection), got {:?}",
+                            rows[3]
+                        ),
+                    ));
+                }
+                // glam is column-major: the columns are the rows of the transpose.
+                DMat4::from_cols_array_2d(rows).transpose()
+            }
+            TransformDesc::Trs(t) => {
+                let r = t.rotate_deg.map(f64::to_radians);
+                let rot = DMat3::from_rotation_z(r[2])
+                    * DMat3::from_rotation_y(r[1])
+                    * DMat3::from_rotation_x(r[0]);
+                let lin = rot * DMat3::from_diagonal(DVec3::from_array(t.scale));
+                let mut m = DMat4::from_mat3(lin);
+                m.w_axis = DVec4::new(t.translate[0], t.translate[1], t.translate[2], 1.0);
+                m
+            }
+        };
+        if !m.is_finite() {
+            return Err(invalid(field, "the transform is not finite"));
+        }
+        let det = m.determinant();
+        if !(det.is_finite() && det != 0.0) {
+            return Err(invalid(
+                field,
+                "the transform is singular (it flattens the mesh)",
+            ));
+        }
+        Ok(m)
+    }
+}
+
+impl MeshDesc {
+    /// The model → world matrix of mesh `index` (identity when absent).
+    pub fn matrix(&self, index: usize) -> Result<DMat4, SceneError> {
+        match &self.transform {
+            None => Ok(DMat4::IDENTITY),
+            Some(t) => t.matrix(&format!("meshes[{index}].transform")),
+        }
+    }
+
+    /// The validated colour override of mesh `index`, if any.
+    pub fn color_override(&self, index: usize) -> Result<Option<DVec3>, SceneError> {
+        self.color
+            .map(|c| check_color(&format!("meshes[{index}].color"), c))
+            .transpose()
+    }
 }
 
 /// One triangle as written.
@@ -77,6 +191,17 @@ pub struct Triangle {
 }
 
 impl Triangle {
+    /// True when the vertices are collinear or coincide to within a relative `1e-12` of the
+    /// longest edge squared (zero area: nothing to render), or are not finite.
+    pub fn is_degenerate(v: &[DVec3; 3]) -> bool {
+        let area2 = (v[1] - v[0]).cross(v[2] - v[0]).length();
+        let longest = [(v[1] - v[0]), (v[2] - v[1]), (v[0] - v[2])]
+            .iter()
+            .map(|e| e.length_squared())
+            .fold(0.0, f64::max);
+        !(area2.is_finite() && longest.is_finite()) || area2 <= 1e-12 * longest || longest == 0.0
+    }
+
     /// True when the three vertex colours are equal.
     pub fn is_flat(&self) -> bool {
         self.colors[0] == self.colors[1] && self.colors[1] == self.colors[2]
@@ -150,7 +275,8 @@ pub fn check_image_size(width: u32, height: u32) -> Result<(), SceneError> {
     Ok(())
 }
 
-fn check_color(field: &str, c: [f64; 3]) -> Result<DVec3, SceneError> {
+/// Checks a colour: finite, no negative component.
+pub fn check_color(field: &str, c: [f64; 3]) -> Result<DVec3, SceneError> {
     if c.iter().any(|x| !x.is_finite()) {
         return Err(invalid(field, format!("colour {c:?} is not finite")));
     }
@@ -163,8 +289,8 @@ fn check_color(field: &str, c: [f64; 3]) -> Result<DVec3, SceneError> {
     Ok(DVec3::from_array(c))
 }
 
-/// Rejects triangles whose vertices are collinear (zero area, nothing to render) to within
-/// a relative `1e-12` of the longest edge squared: those are mistakes in a hand-written scene.
+/// Rejects triangles whose vertices are collinear (zero area, nothing to render, see
+/// [`Triangle::is_degenerate`]): those are mistakes in a hand-written scene.
 fn check_triangle(i: usize, t: &TriangleDesc) -> Result<Triangle, SceneError> {
     let mut v = [DVec3::ZERO; 3];
     for (k, p) in t.v.iter().enumerate() {
@@ -176,12 +302,7 @@ fn check_triangle(i: usize, t: &TriangleDesc) -> Result<Triangle, SceneError> {
         }
         v[k] = DVec3::from_array(*p);
     }
-    let area2 = (v[1] - v[0]).cross(v[2] - v[0]).length();
-    let longest = [(v[1] - v[0]), (v[2] - v[1]), (v[0] - v[2])]
-        .iter()
-        .map(|e| e.length_squared())
-        .fold(0.0, f64::max);
-    if area2 <= 1e-12 * longest || longest == 0.0 {
+    if Triangle::is_degenerate(&v) {
         return Err(invalid(
             format!("triangles[{i}]"),
             "degenerate triangle: its vertices are collinear or coincide",
@@ -201,38 +322,76 @@ fn check_triangle(i: usize, t: &TriangleDesc) -> Result<Triangle, SceneError> {
 }
 
 impl SceneDesc {
-    /// Validates the description into a [`Scene`].
+    /// Parses scene JSON text into a description (not yet validated).
+    pub fn from_json(text: &str) -> Result<SceneDesc, SceneError> {
+        serde_json::from_str(text).map_err(|e| SceneError::Json {
+            line: e.line(),
+            column: e.column(),
+            message: e
+                .to_string()
+                .split(" at line ")
+                .next()
+                .unwrap_or("")
+                .to_string(),
+        })
+    }
+
+    /// Validates the description into a [`Scene`]. A scene with `meshes` is refused: the
+    /// core reads no files, a loader resolves them and calls [`SceneDesc::validate_with`].
     pub fn validate(&self) -> Result<Scene, SceneError> {
+        if !self.meshes.is_empty() {
+            return Err(invalid(
+                "meshes",
+                "mesh files must be read by a loader (linesample-mesh); the core library reads no files",
+            ));
+        }
+        self.validate_with(Vec::new())
+    }
+
+    /// Validates the description with `mesh_triangles` (world space, already validated, read
+    /// from `self.meshes` by a loader) appended after the file's own triangles.
+    pub fn validate_with(&self, mesh_triangles: Vec<Triangle>) -> Result<Scene, SceneError> {
         check_image_size(self.width, self.height)?;
         let background = check_color("background", self.background)?;
-        if self.triangles.is_empty() {
-            return Err(invalid("triangles", "the scene has no triangles"));
-        }
-        if self.triangles.len() > MAX_TRIANGLES {
+        if self.triangles.is_empty() && self.meshes.is_empty() && mesh_triangles.is_empty() {
             return Err(invalid(
                 "triangles",
-                format!(
-                    "{} triangles exceeds the limit of {MAX_TRIANGLES}",
-                    self.triangles.len()
-                ),
+                "the scene has no triangles and no meshes",
+            ));
+        }
+        if self.triangles.is_empty() && mesh_triangles.is_empty() {
+            return Err(invalid("meshes", "the meshes hold no triangles"));
+        }
+        let total = self.triangles.len().saturating_add(mesh_triangles.len());
+        if total > MAX_TRIANGLES {
+            return Err(invalid(
+                "triangles",
+                format!("{total} triangles exceeds the limit of {MAX_TRIANGLES}"),
             ));
         }
         let camera = match &self.camera {
             Some(c) => Some(c.validate(self.width, self.height)?),
             None => None,
         };
+        if camera.is_none() && !(self.meshes.is_empty() && mesh_triangles.is_empty()) {
+            return Err(invalid(
+                "camera",
+                "meshes are in world space and need a camera",
+            ));
+        }
         if self.cull_backfaces && camera.is_none() {
             return Err(invalid(
                 "cull_backfaces",
                 "back-face culling needs a camera (pixel-space scenes render both windings)",
             ));
         }
-        let triangles = self
+        let mut triangles = self
             .triangles
             .iter()
             .enumerate()
             .map(|(i, t)| check_triangle(i, t))
             .collect::<Result<Vec<_>, _>>()?;
+        triangles.extend(mesh_triangles);
         Ok(Scene {
             width: self.width,
             height: self.height,
@@ -252,17 +411,7 @@ impl SceneDesc {
 impl Scene {
     /// Parses and validates scene JSON text.
     pub fn from_json(text: &str) -> Result<Scene, SceneError> {
-        let desc: SceneDesc = serde_json::from_str(text).map_err(|e| SceneError::Json {
-            line: e.line(),
-            column: e.column(),
-            message: e
-                .to_string()
-                .split(" at line ")
-                .next()
-                .unwrap_or("")
-                .to_string(),
-        })?;
-        desc.validate()
+        SceneDesc::from_json(text)?.validate()
     }
 
     /// The same scene at another image size. A camera keeps its view (its aspect follows the
@@ -340,7 +489,9 @@ mod tests {
     #[test]
     fn empty_scene_is_rejected() {
         let e = err(r#"{"width": 8, "height": 4, "triangles": []}"#);
-        assert_eq!(e, "triangles: the scene has no triangles");
+        assert_eq!(e, "triangles: the scene has no triangles and no meshes");
+        let e = err(r#"{"width": 8, "height": 4}"#);
+        assert_eq!(e, "triangles: the scene has no triangles and no meshes");
     }
 
     #[test]
@@ -353,6 +504,72 @@ mod tests {
     fn bad_colours_are_rejected() {
         assert!(err(&GOOD.replace("[1, 0.5, 0]", "[1, -0.5, 0]")).contains("negative"));
         assert!(err(&GOOD.replace("\"colors\": null", "\"colors\": [[1,1,1]]")).contains("line"));
+    }
+
+    const MESHES: &str = r#"{"width": 8, "height": 4,
+        "camera": {"type": "perspective", "eye": [0,0,5], "target": [0,0,0], "up": [0,1,0], "fov_y_deg": 40},
+        "meshes": [{"path": "a.obj"},
+                   {"path": "b.glb", "color": [1, 0, 0],
+                    "transform": {"translate": [1, 2, 3], "rotate_deg": [0, 0, 90], "scale": [2, 2, 2]}},
+                   {"path": "c.gltf", "transform": [[1,0,0,5],[0,1,0,6],[0,0,1,7],[0,0,0,1]]}]}"#;
+
+    #[test]
+    fn meshes_parse_but_the_core_does_not_read_them() {
+        let desc = SceneDesc::from_json(MESHES).unwrap();
+        assert_eq!(desc.meshes.len(), 3);
+        assert!(desc.triangles.is_empty());
+        let e = desc.validate().unwrap_err().to_string();
+        assert!(e.starts_with("meshes: mesh files must be read by a loader"), "{e}");
+        // The loader found no triangles in them.
+        let e = desc.validate_with(Vec::new()).unwrap_err().to_string();
+        assert_eq!(e, "meshes: the meshes hold no triangles");
+        let again = SceneDesc::from_json(&desc.to_json()).unwrap();
+        assert_eq!(desc, again);
+    }
+
+    #[test]
+    fn mesh_transforms_map_points_as_documented() {
+        let desc = SceneDesc::from_json(MESHES).unwrap();
+        assert_eq!(desc.meshes[0].matrix(0).unwrap(), DMat4::IDENTITY);
+        // Scale 2, then 90° about z (x → y), then translate (1, 2, 3): (1, 0, 0) → (1, 4, 3).
+        let p = desc.meshes[1].matrix(1).unwrap().transform_point3(DVec3::X);
+        assert!((p - DVec3::new(1.0, 4.0, 3.0)).length() < 1e-12, "{p}");
+        assert_eq!(
+            desc.meshes[1].color_override(1).unwrap(),
+            Some(DVec3::new(1.0, 0.0, 0.0))
+        );
+        // Row-major: the translation is the last column.
+        let q = desc.meshes[2].matrix(2).unwrap().transform_point3(DVec3::ONE);
+        assert_eq!(q, DVec3::new(6.0, 7.0, 8.0));
+    }
+
+    #[test]
+    fn bad_mesh_descriptions_are_named() {
+        let mut desc = SceneDesc::from_json(MESHES).unwrap();
+        desc.meshes[2].transform = Some(TransformDesc::Matrix([[0.0; 4]; 4]));
+        let e = desc.meshes[2].matrix(2).unwrap_err().to_string();
+        assert!(e.starts_with("meshes[2].transform: the last row"), "{e}");
+        let mut singular = [[0.0; 4]; 4];
+        singular[3][3] = 1.0;
+        desc.meshes[2].transform = Some(TransformDesc::Matrix(singular));
+        let e = desc.meshes[2].matrix(2).unwrap_err().to_string();
+        assert!(e.contains("singular"), "{e}");
+        desc.meshes[1].color = Some([f64::NAN, 0.0, 0.0]);
+        assert!(desc.meshes[1].color_override(1).is_err());
+        let e = SceneDesc::from_json(&MESHES.replace("\"path\": \"a.obj\"", "\"paht\": 1"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("unknown field `paht`"), "{e}");
+        // A mesh triangle in a pixel-space scene is refused.
+        let mut px = desc.clone();
+        px.camera = None;
+        px.meshes[1].color = None;
+        let t = Triangle {
+            v: [DVec3::ZERO, DVec3::X, DVec3::Y],
+            colors: [DVec3::ONE; 3],
+        };
+        let e = px.validate_with(vec![t]).unwrap_err().to_string();
+        assert_eq!(e, "camera: meshes are in world space and need a camera");
     }
 
     #[test]

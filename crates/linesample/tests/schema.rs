@@ -25,7 +25,10 @@ fn schema_lists_exactly_the_fields_a_full_scene_serializes() {
     let mut desc: SceneDesc = serde_json::from_str(
         r#"{"width": 2, "height": 2, "cull_backfaces": true,
             "camera": {"type": "perspective", "eye": [0,0,1], "target": [0,0,0], "up": [0,1,0], "fov_y_deg": 40, "near": 0.1},
-            "triangles": [{"v": [[0,0,0],[1,0,0],[0,1,0]], "colors": [[1,1,1],[1,1,1],[1,1,1]]}]}"#,
+            "triangles": [{"v": [[0,0,0],[1,0,0],[0,1,0]], "colors": [[1,1,1],[1,1,1],[1,1,1]]}],
+            "meshes": [{"path": "a.obj", "color": [1, 0, 0],
+                        "transform": {"translate": [1,2,3], "rotate_deg": [0,90,0], "scale": [1,1,1]}},
+                       {"path": "b.glb", "transform": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}]}"#,
     )
     .unwrap();
     let full: Value = serde_json::to_value(&desc).unwrap();
@@ -33,6 +36,21 @@ fn schema_lists_exactly_the_fields_a_full_scene_serializes() {
     assert_eq!(
         keys(&s["$defs"]["triangle"]["properties"]),
         keys(&full["triangles"][0])
+    );
+    assert_eq!(
+        keys(&s["$defs"]["mesh"]["properties"]),
+        keys(&full["meshes"][0])
+    );
+    assert_eq!(
+        keys(&s["$defs"]["trs"]["properties"]),
+        keys(&full["meshes"][0]["transform"])
+    );
+    // The matrix form serializes as four rows of four.
+    assert_eq!(full["meshes"][1]["transform"][3].as_array().unwrap().len(), 4);
+    assert_eq!(
+        s["$defs"]["matrix"]["minItems"].as_u64(),
+        Some(4),
+        "the schema describes the matrix form"
     );
     assert_eq!(
         keys(&s["$defs"]["perspective"]["properties"]),
