@@ -1,1 +1,348 @@
-//! tmp
+//! # linesample-mesh
+//!
+//! Mesh files in, [`linesample::Scene`]s out: Wavefront OBJ with MTL materials ([`obj`]),
+//! glTF 2.0 as `.gltf` (external or embedded buffers) and `.glb` ([`gltf_file`]), JSON
+//! scenes whose `meshes` name such files ([`load`]), and the camera helpers a front end needs
+//! for them ([`view`]: framing, headlight shading).
+//!
+//! The core crate reads no files (it must build for wasm32 with lean dependencies), so
+//! everything that touches the file system or a file format lives here.
+//!
+//! ## Hostile input
+//!
+//! Every input is untrusted. Design decisions, each tested in `tests/robust.rs`:
+//! - Files are read with a size limit ([`MAX_FILE_BYTES`]) checked against the file's
+//!   metadata before reading; a glTF buffer's claimed `byteLength` is checked against the
+//!   bytes that really exist (file size, data-URI length, GLB chunk) *before* anything is
+//!   allocated, so a 10 GB claim in a 1 kB file is an error, not an allocation.
+//! - Accessors are read with explicit bounds checks (never the `gltf` crate's reader), so a
+//!   bad offset, stride or count is an error naming the accessor.
+//! - The glTF node graph is walked with an explicit stack and a visited set: a cycle or a
+//!   node with two parents is an error, and depth is bounded by the node count.
+//! - OBJ text is checked line by line before `tobj` sees it (UTF-8, finite numbers, face
+//!   indices in range), which gives errors with line numbers and keeps inputs away from
+//!   `tobj` code paths that overflow on some indices.
+//! - Non-finite coordinates are errors; degenerate (zero-area) triangles, common in real
+//!   meshes, are skipped and counted in a warning.
+//! - The triangle total is capped at [`linesample::scene::MAX_TRIANGLES`].
+//!
+//! Errors are [`LoadError`]s: the file and what is wrong with it, one line.
+
+pub mod gltf_file;
+pub mod obj;
+pub mod triangulate;
+pub mod view;
+
+use glam::{DMat4, DVec3};
+use linesample::camera::CameraDesc;
+use linesample::scene::{Triangle, MAX_TRIANGLES};
+use linesample::{Scene, SceneDesc};
+use std::path::{Path, PathBuf};
+
+/// Largest file (scene, mesh, MTL, glTF buffer) read, in bytes: 2 GiB.
+pub const MAX_FILE_BYTES: u64 = 2 << 30;
+
+/// Default image size for a mesh file rendered directly (no JSON scene around it).
+pub const DEFAULT_SIZE: u32 = 512;
+
+/// A file that could not be loaded: which file, and what is wrong.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{path}: {message}")]
+pub struct LoadError {
+    /// The file, as given (or as resolved against the scene file).
+    pub path: String,
+    /// What is wrong, with a line, field or glTF object where one applies.
+    pub message: String,
+}
+
+impl LoadError {
+    /// An error about `path`.
+    pub fn new(path: &Path, message: impl Into<String>) -> Self {
+        LoadError {
+            path: path.display().to_string(),
+            message: message.into(),
+        }
+    }
+}
+
+/// Triangles read from one mesh file, in world space of that file (before any transform from
+/// a JSON scene).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Mesh {
+    /// The triangles, in file order, validated (finite, non-degenerate, colours ≥ 0).
+    pub triangles: Vec<Triangle>,
+    /// The file's camera, if it has one (glTF only).
+    pub camera: Option<CameraDesc>,
+    /// The file's camera aspect ratio (width / height), if it states one.
+    pub aspect: Option<f64>,
+    /// Things the loader skipped or assumed (a missing MTL file, degenerate triangles, …).
+    pub warnings: Vec<String>,
+}
+
+/// Collects triangles with the shared checks: finite, non-degenerate (skipped and counted),
+/// colours finite and non-negative, total within [`MAX_TRIANGLES`].
+#[derive(Debug, Default)]
+pub(crate) struct TriangleSink {
+    pub(crate) triangles: Vec<Triangle>,
+    pub(crate) degenerate: usize,
+}
+
+impl TriangleSink {
+    /// Adds a triangle; `what` names it for errors (e.g. `face at line 12`).
+    pub(crate) fn push(
+        &mut self,
+        v: [DVec3; 3],
+        colors: [DVec3; 3],
+        what: &dyn Fn() -> String,
+    ) -> Result<(), String> {
+        if v.iter().any(|p| !p.is_finite()) {
+            return Err(format!("{}: a vertex is not finite: {v:?}", what()));
+        }
+        if colors
+            .iter()
+            .any(|c| !c.is_finite() || c.min_element() < 0.0)
+        {
+            return Err(format!(
+                "{}: a colour is not finite or is negative: {colors:?}",
+                what()
+            ));
+        }
+        if Triangle::is_degenerate(&v) {
+            self.degenerate += 1;
+            return Ok(());
+        }
+        if self.triangles.len() >= MAX_TRIANGLES {
+            return Err(format!(
+                "more than {MAX_TRIANGLES} triangles (the renderer's limit)"
+            ));
+        }
+        self.triangles.push(Triangle { v, colors });
+        Ok(())
+    }
+
+    pub(crate) fn warnings(&self, out: &mut Vec<String>) {
+        if self.degenerate > 0 {
+            out.push(format!(
+                "skipped {} degenerate (zero-area) triangle{}",
+                self.degenerate,
+                if self.degenerate == 1 { "" } else { "s" }
+            ));
+        }
+    }
+}
+
+/// Reads a whole file, refusing one larger than [`MAX_FILE_BYTES`] before reading it.
+pub(crate) fn read_limited(path: &Path) -> Result<Vec<u8>, LoadError> {
+    let meta = std::fs::metadata(path).map_err(|e| LoadError::new(path, format!("cannot read: {e}")))?;
+    if meta.is_dir() {
+        return Err(LoadError::new(path, "is a directory, not a file"));
+    }
+    if meta.len() > MAX_FILE_BYTES {
+        return Err(LoadError::new(
+            path,
+            format!(
+                "{} bytes exceeds the limit of {MAX_FILE_BYTES} bytes",
+                meta.len()
+            ),
+        ));
+    }
+    std::fs::read(path).map_err(|e| LoadError::new(path, format!("cannot read: {e}")))
+}
+
+/// The kinds of file [`load`] accepts, by extension.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FileKind {
+    /// A JSON scene (`.json`, or any extension not listed below).
+    Scene,
+    /// Wavefront OBJ (`.obj`).
+    Obj,
+    /// glTF 2.0 JSON (`.gltf`).
+    Gltf,
+    /// Binary glTF 2.0 (`.glb`).
+    Glb,
+}
+
+impl FileKind {
+    /// The kind of `path`, from its extension (case-insensitive).
+    pub fn of(path: &Path) -> FileKind {
+        let ext = path
+            .extension()
+            .map(|e| e.to_string_lossy().to_ascii_lowercase());
+        match ext.as_deref() {
+            Some("obj") => FileKind::Obj,
+            Some("gltf") => FileKind::Gltf,
+            Some("glb") => FileKind::Glb,
+            _ => FileKind::Scene,
+        }
+    }
+}
+
+/// Loads one mesh file (`.obj`, `.gltf` or `.glb`).
+pub fn load_mesh(path: &Path) -> Result<Mesh, LoadError> {
+    match FileKind::of(path) {
+        FileKind::Obj => obj::load(path),
+        FileKind::Gltf | FileKind::Glb => gltf_file::load(path),
+        FileKind::Scene => Err(LoadError::new(
+            path,
+            "not a mesh file (expected .obj, .gltf or .glb)",
+        )),
+    }
+}
+
+/// A scene read from a file, before validation: the description (camera, size, the file's
+/// own triangles) and the triangles of its meshes, so a front end can still change the
+/// camera or the image size (and frame the bounds) before [`Loaded::into_scene`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct Loaded {
+    /// The file that was loaded.
+    pub path: PathBuf,
+    /// What kind of file it was.
+    pub kind: FileKind,
+    /// The scene description. For a mesh file: [`DEFAULT_SIZE`] square (or the glTF
+    /// camera's aspect ratio), black background, the file's camera or none, no triangles.
+    pub desc: SceneDesc,
+    /// World-space triangles of the meshes (transforms and colour overrides applied).
+    pub mesh_triangles: Vec<Triangle>,
+    /// Warnings from the loaders, each naming its file.
+    pub warnings: Vec<String>,
+}
+
+impl Loaded {
+    /// All world-space vertices (file triangles and mesh triangles), for framing. File
+    /// triangles are included only when the scene has a camera (otherwise they are pixels).
+    pub fn world_points(&self) -> Vec<DVec3> {
+        let mut pts: Vec<DVec3> = self
+            .mesh_triangles
+            .iter()
+            .flat_map(|t| t.v)
+            .collect();
+        if self.desc.camera.is_some() || !self.desc.meshes.is_empty() || self.kind != FileKind::Scene {
+            pts.extend(
+                self.desc
+                    .triangles
+                    .iter()
+                    .flat_map(|t| t.v.map(DVec3::from_array)),
+            );
+        }
+        pts
+    }
+
+    /// Validates into a scene.
+    pub fn into_scene(self) -> Result<Scene, LoadError> {
+        let path = self.path;
+        self.desc
+            .validate_with(self.mesh_triangles)
+            .map_err(|e| LoadError::new(&path, e.to_string()))
+    }
+}
+
+/// Loads a JSON scene (resolving its `meshes` against the scene file's folder) or a mesh
+/// file, without validating it yet.
+pub fn load(path: &Path) -> Result<Loaded, LoadError> {
+    let kind = FileKind::of(path);
+    if kind != FileKind::Scene {
+        let mesh = load_mesh(path)?;
+        let (width, height) = match mesh.aspect {
+            Some(a) if a.is_finite() && a > 0.0 => {
+                let h = (DEFAULT_SIZE as f64 / a).round().clamp(1.0, 8.0 * DEFAULT_SIZE as f64);
+                (DEFAULT_SIZE, h as u32)
+            }
+            _ => (DEFAULT_SIZE, DEFAULT_SIZE),
+        };
+        let desc = SceneDesc {
+            width,
+            height,
+            background: [0.0; 3],
+            camera: mesh.camera.clone(),
+            cull_backfaces: false,
+            triangles: Vec::new(),
+            meshes: Vec::new(),
+        };
+        let warnings = mesh
+            .warnings
+            .iter()
+            .map(|w| format!("{}: {w}", path.display()))
+            .collect();
+        return Ok(Loaded {
+            path: path.to_path_buf(),
+            kind,
+            desc,
+            mesh_triangles: mesh.triangles,
+            warnings,
+        });
+    }
+    let bytes = read_limited(path)?;
+    let text = std::str::from_utf8(&bytes).map_err(|e| {
+        LoadError::new(path, format!("not UTF-8 text (invalid byte at offset {})", e.valid_up_to()))
+    })?;
+    let desc = SceneDesc::from_json(text).map_err(|e| LoadError::new(path, e.to_string()))?;
+    let base = path.parent().unwrap_or(Path::new(""));
+    let mut mesh_triangles = Vec::new();
+    let mut warnings = Vec::new();
+    for (i, m) in desc.meshes.iter().enumerate() {
+        let matrix = m.matrix(i).map_err(|e| LoadError::new(path, e.to_string()))?;
+        let color = m
+            .color_override(i)
+            .map_err(|e| LoadError::new(path, e.to_string()))?;
+        let mesh_path = base.join(&m.path);
+        if FileKind::of(&mesh_path) == FileKind::Scene {
+            return Err(LoadError::new(
+                path,
+                format!(
+                    "meshes[{i}].path: '{}' is not a mesh file (expected .obj, .gltf or .glb)",
+                    m.path
+                ),
+            ));
+        }
+        let mesh = load_mesh(&mesh_path)?;
+        warnings.extend(
+            mesh.warnings
+                .iter()
+                .map(|w| format!("{}: {w}", mesh_path.display())),
+        );
+        if mesh.triangles.len() > MAX_TRIANGLES - mesh_triangles.len().min(MAX_TRIANGLES) {
+            return Err(LoadError::new(
+                path,
+                format!("the meshes hold more than {MAX_TRIANGLES} triangles"),
+            ));
+        }
+        place(&mut mesh_triangles, mesh.triangles, matrix, color);
+    }
+    Ok(Loaded {
+        path: path.to_path_buf(),
+        kind,
+        desc,
+        mesh_triangles,
+        warnings,
+    })
+}
+
+/// Appends `tris` transformed by `m` (a mirroring transform reverses the winding back, so
+/// front faces stay front faces) with an optional colour override.
+fn place(out: &mut Vec<Triangle>, tris: Vec<Triangle>, m: DMat4, color: Option<DVec3>) {
+    let mirror = m.determinant() < 0.0;
+    for t in tris {
+        let mut v = t.v.map(|p| m.transform_point3(p));
+        let mut colors = color.map_or(t.colors, |c| [c; 3]);
+        if mirror {
+            v.swap(1, 2);
+            colors.swap(1, 2);
+        }
+        // A valid transform keeps a valid triangle valid unless it is extreme; re-check.
+        if v.iter().all(|p| p.is_finite()) && !Triangle::is_degenerate(&v) {
+            out.push(Triangle { v, colors });
+        }
+    }
+}
+
+/// Loads and validates a scene or mesh file. A mesh file without a camera gets the default
+/// view ([`view::default_camera`], framed to its bounds).
+pub fn load_scene(path: &Path) -> Result<Scene, LoadError> {
+    let mut loaded = load(path)?;
+    if loaded.kind != FileKind::Scene && loaded.desc.camera.is_none() {
+        let aspect = loaded.desc.width as f64 / loaded.desc.height as f64;
+        let sphere = view::Sphere::around(&loaded.world_points());
+        loaded.desc.camera = sphere.map(|s| view::default_camera(&s, aspect));
+    }
+    loaded.into_scene()
+}

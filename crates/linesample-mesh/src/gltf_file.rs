@@ -1,0 +1,544 @@
+//! glTF 2.0 (`.gltf` with external or embedded `data:` buffers, and `.glb`), through the
+//! `gltf` crate with its default features off.
+//!
+//! The `gltf` crate parses and validates the JSON (indices in range, required fields); it is
+//! built without `import` (which decodes images through the `image` crate) and without its
+//! accessor reader: buffers and accessors are read here with explicit bounds checks, so that
+//! what a file *claims* (a buffer's `byteLength`, an accessor's `count`) is checked against
+//! the bytes that exist before anything is allocated.
+//!
+//! What is read:
+//! - the default scene (or the first scene; with no scene, every node without a parent),
+//!   walked from its root nodes with each node's transform (matrix or TRS) applied;
+//! - primitives of mode TRIANGLES, TRIANGLE_STRIP and TRIANGLE_FAN (strips and fans are
+//!   unrolled with the glTF specification's vertex order, §3.7.2.1), indexed (u8, u16, u32)
+//!   or not; POINTS and LINES* primitives are skipped with a warning;
+//! - `POSITION` (f32 VEC3), `COLOR_0` (VEC3 or VEC4; f32, or normalized u8/u16; alpha
+//!   ignored), and the material's `baseColorFactor` (alpha ignored), multiplied as the
+//!   specification says; base colour textures are ignored with a warning. glTF colours are
+//!   linear, as ours are;
+//! - the first camera met in the scene (depth-first, children in order) converted to a
+//!   [`CameraDesc`]: the camera looks down its node's −z with +y up; perspective `yfov`
+//!   (radians) → `fov_y_deg`, `znear` → `near`, `aspectRatio` → the default image shape;
+//!   orthographic `ymag` (half the view height) → `height = 2·ymag` (`xmag` is implied by the
+//!   image aspect).
+//!
+//! A node transform with a negative determinant mirrors the mesh; the glTF specification
+//! says the winding then reverses, so such triangles are re-wound to keep front faces front.
+//! Sparse accessors, accessors without a buffer view, and quantized positions
+//! (KHR_mesh_quantization) are errors (unsupported).
+
+use crate::{read_limited, LoadError, Mesh, TriangleSink, MAX_FILE_BYTES};
+use base64::Engine;
+use glam::{DMat4, DVec3};
+use gltf::accessor::{DataType, Dimensions};
+use gltf::mesh::Mode;
+use linesample::camera::CameraDesc;
+use std::io::Read;
+use std::path::Path;
+
+/// Reads the external buffer `uri` (already percent-decoded) of which the file claims
+/// `claimed` bytes; returns at least that many bytes or an error.
+pub type BufferReader<'a> = dyn Fn(&str, u64) -> Result<Vec<u8>, String> + 'a;
+
+/// Loads a `.gltf` or `.glb` file; external buffers are read relative to its folder.
+pub fn load(path: &Path) -> Result<Mesh, LoadError> {
+    let bytes = read_limited(path)?;
+    let base = path.parent().unwrap_or(Path::new("")).to_path_buf();
+    let read = move |uri: &str, claimed: u64| -> Result<Vec<u8>, String> {
+        let p = base.join(uri);
+        let meta = std::fs::metadata(&p).map_err(|e| format!("cannot read '{uri}': {e}"))?;
+        if meta.len() < claimed {
+            return Err(format!(
+                "'{uri}' has {} bytes but the file claims {claimed}",
+                meta.len()
+            ));
+        }
+        let f = std::fs::File::open(&p).map_err(|e| format!("cannot read '{uri}': {e}"))?;
+        let mut data = Vec::with_capacity(claimed as usize);
+        f.take(claimed)
+            .read_to_end(&mut data)
+            .map_err(|e| format!("cannot read '{uri}': {e}"))?;
+        Ok(data)
+    };
+    parse(&bytes, path, &read)
+}
+
+/// Parses glTF JSON or GLB bytes; `path` names the file in errors.
+pub fn parse(bytes: &[u8], path: &Path, read_buffer: &BufferReader) -> Result<Mesh, LoadError> {
+    let err = |m: String| LoadError::new(path, m);
+    check_container(bytes).map_err(err)?;
+    let doc = gltf::Gltf::from_slice(bytes).map_err(|e| err(format!("invalid glTF: {e}")))?;
+    let buffers = resolve_buffers(&doc, read_buffer).map_err(err)?;
+    let mut walker = Walker {
+        buffers: &buffers,
+        sink: TriangleSink::default(),
+        camera: None,
+        aspect: None,
+        warnings: Vec::new(),
+    };
+    walker.walk(&doc).map_err(err)?;
+    let mut warnings = walker.warnings;
+    walker.sink.warnings(&mut warnings);
+    Ok(Mesh {
+        triangles: walker.sink.triangles,
+        camera: walker.camera,
+        aspect: walker.aspect,
+        warnings,
+    })
+}
+
+/// Checks what the `gltf` crate trusts: a GLB header's length (it subtracts 12 from it
+/// unchecked) and, for JSON, that the text is UTF-8 (for a clearer message).
+fn check_container(bytes: &[u8]) -> Result<(), String> {
+    if bytes.starts_with(b"glTF") {
+        if bytes.len() < 20 {
+            return Err(format!(
+                "truncated GLB: {} bytes, less than a header and a chunk header",
+                bytes.len()
+            ));
+        }
+        let word = |k: usize| u32::from_le_bytes([bytes[k], bytes[k + 1], bytes[k + 2], bytes[k + 3]]);
+        let (version, length) = (word(4), word(8) as usize);
+        if version != 2 {
+            return Err(format!("GLB version {version} (only 2 is supported)"));
+        }
+        if length < 20 || length > bytes.len() {
+            return Err(format!(
+                "GLB header claims {length} bytes but the file has {}",
+                bytes.len()
+            ));
+        }
+        return Ok(());
+    }
+    std::str::from_utf8(bytes).map(|_| ()).map_err(|e| {
+        let at = e.valid_up_to();
+        let line = bytes[..at].iter().filter(|&&b| b == b'\n').count() + 1;
+        format!("line {line}: not UTF-8 text (invalid byte at offset {at})")
+    })
+}
+
+/// The bytes of every buffer, each exactly its claimed `byteLength`.
+fn resolve_buffers(doc: &gltf::Gltf, read: &BufferReader) -> Result<Vec<Vec<u8>>, String> {
+    let mut out = Vec::new();
+    for b in doc.buffers() {
+        let claimed = b.length() as u64;
+        let name = format!("buffer {}", b.index());
+        if claimed > MAX_FILE_BYTES {
+            return Err(format!(
+                "{name}: byteLength {claimed} exceeds the limit of {MAX_FILE_BYTES} bytes"
+            ));
+        }
+        let mut data = match b.source() {
+            gltf::buffer::Source::Bin => {
+                let blob = doc
+                    .blob
+                    .as_deref()
+                    .ok_or_else(|| format!("{name}: refers to the GLB binary chunk, which is missing"))?;
+                if (blob.len() as u64) < claimed {
+                    return Err(format!(
+                        "{name}: byteLength {claimed} but the GLB binary chunk has {} bytes",
+                        blob.len()
+                    ));
+                }
+                blob[..claimed as usize].to_vec()
+            }
+            gltf::buffer::Source::Uri(uri) if uri.starts_with("data:") => {
+                decode_data_uri(uri, claimed).map_err(|e| format!("{name}: {e}"))?
+            }
+            gltf::buffer::Source::Uri(uri) => {
+                let file = percent_decode(uri).map_err(|e| format!("{name}: {e}"))?;
+                if file.contains("://") || file.starts_with('/') || file.contains(':') {
+                    return Err(format!(
+                        "{name}: uri '{uri}' is not a relative file path or a data: URI"
+                    ));
+                }
+                read(&file, claimed).map_err(|e| format!("{name}: {e}"))?
+            }
+        };
+        if (data.len() as u64) < claimed {
+            return Err(format!(
+                "{name}: byteLength {claimed} but only {} bytes were read",
+                data.len()
+            ));
+        }
+        data.truncate(claimed as usize);
+        out.push(data);
+    }
+    Ok(out)
+}
+
+/// Decodes a base64 `data:` URI, refusing one too short for `claimed` before decoding.
+fn decode_data_uri(uri: &str, claimed: u64) -> Result<Vec<u8>, String> {
+    let (header, payload) = uri
+        .split_once(',')
+        .ok_or("data: URI without a comma")?;
+    if !header.ends_with(";base64") {
+        return Err("data: URI is not base64".into());
+    }
+    // Base64 holds 3 bytes per 4 characters: the payload bounds the decoded size.
+    let most = payload.len() as u64 / 4 * 3 + 2;
+    if most < claimed {
+        return Err(format!(
+            "byteLength {claimed} but the data: URI holds at most {most} bytes"
+        ));
+    }
+    let engine = base64::engine::GeneralPurpose::new(
+        &base64::alphabet::STANDARD,
+        base64::engine::GeneralPurposeConfig::new()
+            .with_decode_padding_mode(base64::engine::DecodePaddingMode::Indifferent),
+    );
+    engine
+        .decode(payload)
+        .map_err(|e| format!("bad base64 in data: URI: {e}"))
+}
+
+/// `%XX` escapes of a URI path.
+fn percent_decode(s: &str) -> Result<String, String> {
+    let b = s.as_bytes();
+    let mut out = Vec::with_capacity(b.len());
+    let mut i = 0;
+    while i < b.len() {
+        if b[i] == b'%' {
+            let hex = s
+                .get(i + 1..i + 3)
+                .and_then(|h| u8::from_str_radix(h, 16).ok())
+                .ok_or_else(|| format!("bad %-escape in uri '{s}'"))?;
+            out.push(hex);
+            i += 3;
+        } else {
+            out.push(b[i]);
+            i += 1;
+        }
+    }
+    String::from_utf8(out).map_err(|_| format!("uri '{s}' is not UTF-8 once decoded"))
+}
+
+/// An accessor's elements as `f64` components, `comps` per element, bounds-checked.
+fn read_accessor(
+    acc: &gltf::Accessor,
+    buffers: &[Vec<u8>],
+) -> Result<(Vec<f64>, usize), String> {
+    let name = format!("accessor {}", acc.index());
+    if acc.sparse().is_some() {
+        return Err(format!("{name}: sparse accessors are not supported"));
+    }
+    let view = acc
+        .view()
+        .ok_or_else(|| format!("{name}: accessors without a buffer view are not supported"))?;
+    let data = buffers
+        .get(view.buffer().index())
+        .ok_or_else(|| format!("{name}: no such buffer"))?;
+    let view_end = view
+        .offset()
+        .checked_add(view.length())
+        .filter(|&e| e <= data.len())
+        .ok_or_else(|| {
+            format!(
+                "buffer view {}: bytes {}..+{} run past buffer {} ({} bytes)",
+                view.index(),
+                view.offset(),
+                view.length(),
+                view.buffer().index(),
+                data.len()
+            )
+        })?;
+    let bytes = &data[view.offset()..view_end];
+    let comps = acc.dimensions().multiplicity();
+    let size = acc.data_type().size();
+    let elem = comps * size;
+    let stride = view.stride().unwrap_or(elem);
+    if stride < elem {
+        return Err(format!("{name}: byteStride {stride} is less than the element size {elem}"));
+    }
+    let count = acc.count();
+    if count == 0 {
+        return Ok((Vec::new(), comps));
+    }
+    let needed = (count - 1)
+        .checked_mul(stride)
+        .and_then(|n| n.checked_add(elem))
+        .and_then(|n| n.checked_add(acc.offset()));
+    if needed.is_none_or(|n| n > bytes.len()) {
+        return Err(format!(
+            "{name}: {count} elements of {elem} bytes (stride {stride}, offset {}) run past buffer view {} ({} bytes)",
+            acc.offset(),
+            view.index(),
+            bytes.len()
+        ));
+    }
+    // Bounded by the bytes that exist: count · stride ≤ view length.
+    let mut out = Vec::with_capacity(count * comps);
+    let normalized = acc.normalized();
+    for k in 0..count {
+        let at = acc.offset() + k * stride;
+        for c in 0..comps {
+            let p = &bytes[at + c * size..at + (c + 1) * size];
+            out.push(component(acc.data_type(), p, normalized));
+        }
+    }
+    Ok((out, comps))
+}
+
+/// One little-endian component; normalized integers map to [0, 1] (unsigned) or [−1, 1]
+/// (signed, glTF §3.11: `max(c / (2ⁿ⁻¹ − 1), −1)`).
+fn component(t: DataType, p: &[u8], normalized: bool) -> f64 {
+    match t {
+        DataType::F32 => f32::from_le_bytes([p[0], p[1], p[2], p[3]]) as f64,
+        DataType::U32 => u32::from_le_bytes([p[0], p[1], p[2], p[3]]) as f64,
+        DataType::U16 => {
+            let v = u16::from_le_bytes([p[0], p[1]]) as f64;
+            if normalized { v / 65535.0 } else { v }
+        }
+        DataType::U8 => {
+            let v = p[0] as f64;
+            if normalized { v / 255.0 } else { v }
+        }
+        DataType::I16 => {
+            let v = i16::from_le_bytes([p[0], p[1]]) as f64;
+            if normalized { (v / 32767.0).max(-1.0) } else { v }
+        }
+        DataType::I8 => {
+            let v = p[0] as i8 as f64;
+            if normalized { (v / 127.0).max(-1.0) } else { v }
+        }
+    }
+}
+
+/// Walks the scene graph, collecting triangles and the first camera.
+struct Walker<'b> {
+    buffers: &'b [Vec<u8>],
+    sink: TriangleSink,
+    camera: Option<CameraDesc>,
+    aspect: Option<f64>,
+    warnings: Vec<String>,
+}
+
+impl Walker<'_> {
+    fn walk(&mut self, doc: &gltf::Gltf) -> Result<(), String> {
+        let n_nodes = doc.nodes().len();
+        let roots: Vec<gltf::Node> = match doc.default_scene().or_else(|| doc.scenes().next()) {
+            Some(scene) => scene.nodes().collect(),
+            None => {
+                let mut has_parent = vec![false; n_nodes];
+                for n in doc.nodes() {
+                    for c in n.children() {
+                        has_parent[c.index()] = true;
+                    }
+                }
+                doc.nodes().filter(|n| !has_parent[n.index()]).collect()
+            }
+        };
+        // Each node is visited once: a second visit means a cycle or a node with two
+        // parents (both invalid glTF); either way it is refused rather than followed.
+        let mut visited = vec![false; n_nodes];
+        let mut stack: Vec<(gltf::Node, DMat4)> =
+            roots.into_iter().rev().map(|n| (n, DMat4::IDENTITY)).collect();
+        let mut skipped_modes = 0usize;
+        let mut textured = false;
+        while let Some((node, parent)) = stack.pop() {
+            let i = node.index();
+            if std::mem::replace(&mut visited[i], true) {
+                return Err(format!(
+                    "node {i} is reached twice in the scene graph (a cycle, or a node with two parents)"
+                ));
+            }
+            let local = DMat4::from_cols_array_2d(&node.transform().matrix().map(|c| c.map(f64::from)));
+            let world = parent * local;
+            if !world.is_finite() {
+                return Err(format!("node {i}: its transform is not finite"));
+            }
+            if let Some(cam) = node.camera() {
+                if self.camera.is_none() {
+                    self.set_camera(&cam, world);
+                }
+            }
+            if let Some(mesh) = node.mesh() {
+                for prim in mesh.primitives() {
+                    let what = format!("mesh {} primitive {}", mesh.index(), prim.index());
+                    match prim.mode() {
+                        Mode::Triangles | Mode::TriangleStrip | Mode::TriangleFan => {}
+                        _ => {
+                            skipped_modes += 1;
+                            continue;
+                        }
+                    }
+                    textured |= prim
+                        .material()
+                        .pbr_metallic_roughness()
+                        .base_color_texture()
+                        .is_some();
+                    self.primitive(&prim, world, &what)
+                        .map_err(|e| format!("{what} (node {i}): {e}"))?;
+                }
+            }
+            let children: Vec<gltf::Node> = node.children().collect();
+            for c in children.into_iter().rev() {
+                stack.push((c, world));
+            }
+        }
+        if skipped_modes > 0 {
+            self.warnings.push(format!(
+                "skipped {skipped_modes} point/line primitive(s) (only triangles are drawn)"
+            ));
+        }
+        if textured {
+            self.warnings
+                .push("base colour textures are ignored (baseColorFactor and COLOR_0 are used)".into());
+        }
+        Ok(())
+    }
+
+    fn primitive(&mut self, prim: &gltf::Primitive, world: DMat4, what: &str) -> Result<(), String> {
+        let pos_acc = prim
+            .get(&gltf::Semantic::Positions)
+            .ok_or("no POSITION attribute")?;
+        if pos_acc.data_type() != DataType::F32 || pos_acc.dimensions() != Dimensions::Vec3 {
+            return Err("POSITION must be float VEC3 (quantized positions are not supported)".into());
+        }
+        let (pos, _) = read_accessor(&pos_acc, self.buffers)?;
+        let n = pos_acc.count();
+        let positions: Vec<DVec3> = pos
+            .chunks_exact(3)
+            .map(|p| world.transform_point3(DVec3::new(p[0], p[1], p[2])))
+            .collect();
+        let base = prim.material().pbr_metallic_roughness().base_color_factor();
+        let base = DVec3::new(base[0] as f64, base[1] as f64, base[2] as f64);
+        let colors: Vec<DVec3> = match prim.get(&gltf::Semantic::Colors(0)) {
+            None => vec![base; n],
+            Some(acc) => {
+                let ok_type = acc.data_type() == DataType::F32
+                    || (acc.normalized() && matches!(acc.data_type(), DataType::U8 | DataType::U16));
+                if !ok_type || !matches!(acc.dimensions(), Dimensions::Vec3 | Dimensions::Vec4) {
+                    return Err("COLOR_0 must be VEC3 or VEC4 of float or normalized u8/u16".into());
+                }
+                if acc.count() != n {
+                    return Err(format!("COLOR_0 has {} elements, POSITION {n}", acc.count()));
+                }
+                let (c, k) = read_accessor(&acc, self.buffers)?;
+                c.chunks_exact(k)
+                    .map(|c| base * DVec3::new(c[0], c[1], c[2]))
+                    .collect()
+            }
+        };
+        let indices: Vec<usize> = match prim.indices() {
+            None => (0..n).collect(),
+            Some(acc) => {
+                if !matches!(acc.data_type(), DataType::U8 | DataType::U16 | DataType::U32)
+                    || acc.dimensions() != Dimensions::Scalar
+                {
+                    return Err("indices must be unsigned integer scalars".into());
+                }
+                let (ix, _) = read_accessor(&acc, self.buffers)?;
+                let mut out = Vec::with_capacity(ix.len());
+                for (k, &i) in ix.iter().enumerate() {
+                    let i = i as usize;
+                    if i >= n {
+                        return Err(format!("index {k} is {i}, but there are {n} vertices"));
+                    }
+                    out.push(i);
+                }
+                out
+            }
+        };
+        let mirror = world.determinant() < 0.0;
+        for (t, mut tri) in unroll(prim.mode(), &indices).into_iter().enumerate() {
+            if mirror {
+                tri.swap(1, 2);
+            }
+            self.sink.push(
+                tri.map(|i| positions[i]),
+                tri.map(|i| colors[i]),
+                &|| format!("{what}, triangle {t}"),
+            )?;
+        }
+        Ok(())
+    }
+
+    /// The camera of `node` with world matrix `world`; an unusable one is a warning.
+    fn set_camera(&mut self, cam: &gltf::Camera, world: DMat4) {
+        let eye = world.transform_point3(DVec3::ZERO);
+        let forward = world.transform_vector3(DVec3::NEG_Z);
+        let up = world.transform_vector3(DVec3::Y);
+        let (Some(forward), Some(up)) = (forward.try_normalize(), up.try_normalize()) else {
+            self.warnings
+                .push(format!("camera {}: its node transform is degenerate; ignored", cam.index()));
+            return;
+        };
+        let [eye, target, up] = [eye, eye + forward, up].map(|v| v.to_array());
+        let desc = match cam.projection() {
+            gltf::camera::Projection::Perspective(p) => {
+                self.aspect = p.aspect_ratio().map(f64::from);
+                CameraDesc::Perspective {
+                    eye,
+                    target,
+                    up,
+                    fov_y_deg: (p.yfov() as f64).to_degrees(),
+                    near: Some(p.znear() as f64),
+                }
+            }
+            gltf::camera::Projection::Orthographic(o) => CameraDesc::Orthographic {
+                eye,
+                target,
+                up,
+                height: 2.0 * o.ymag() as f64,
+            },
+        };
+        // Validate now so a bad camera is a warning naming it, not a scene error later.
+        match desc.validate(1, 1) {
+            Ok(_) => self.camera = Some(desc),
+            Err(e) => {
+                self.aspect = None;
+                self.warnings
+                    .push(format!("camera {}: {e}; ignored", cam.index()));
+            }
+        }
+    }
+}
+
+/// Triangles of a primitive as vertex index triples (glTF 2.0 §3.7.2.1 vertex orders).
+fn unroll(mode: Mode, ix: &[usize]) -> Vec<[usize; 3]> {
+    match mode {
+        Mode::Triangles => ix.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect(),
+        Mode::TriangleStrip => (0..ix.len().saturating_sub(2))
+            .map(|i| {
+                let odd = i % 2;
+                [ix[i], ix[i + 1 + odd], ix[i + 2 - odd]]
+            })
+            .collect(),
+        Mode::TriangleFan => (0..ix.len().saturating_sub(2))
+            .map(|i| [ix[i + 1], ix[i + 2], ix[0]])
+            .collect(),
+        _ => Vec::new(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn strips_and_fans_unroll_with_consistent_winding() {
+        // A strip over a quad row 0-1-2-3 (zig-zag) gives two counter-clockwise triangles
+        // when the first is; likewise a fan.
+        assert_eq!(unroll(Mode::TriangleStrip, &[0, 1, 2, 3]), vec![[0, 1, 2], [1, 3, 2]]);
+        assert_eq!(unroll(Mode::TriangleFan, &[0, 1, 2, 3]), vec![[1, 2, 0], [2, 3, 0]]);
+        assert!(unroll(Mode::TriangleStrip, &[0, 1]).is_empty());
+        assert_eq!(unroll(Mode::Triangles, &[0, 1, 2, 3]), vec![[0, 1, 2]]);
+    }
+
+    #[test]
+    fn normalized_components_follow_the_specification() {
+        assert_eq!(component(DataType::U8, &[255], true), 1.0);
+        assert_eq!(component(DataType::U16, &[0xff, 0xff], true), 1.0);
+        assert_eq!(component(DataType::I8, &[0x80], true), -1.0);
+        assert_eq!(component(DataType::U8, &[7], false), 7.0);
+    }
+
+    #[test]
+    fn percent_escapes_decode() {
+        assert_eq!(percent_decode("a%20b.bin").unwrap(), "a b.bin");
+        assert!(percent_decode("a%2").is_err());
+        assert!(percent_decode("%ff").is_err());
+    }
+}

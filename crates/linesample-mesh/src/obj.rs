@@ -1,0 +1,441 @@
+//! Wavefront OBJ with MTL materials, through `tobj`.
+//!
+//! What is read: vertex positions (`v x y z`, `v x y z w`), vertex colours (`v x y z r g b`,
+//! used when *every* vertex has one; otherwise ignored with a warning), faces (`f`, any
+//! number of vertices, relative and absolute indices, `v/vt/vn` forms), groups and objects,
+//! `mtllib` / `usemtl` with the diffuse colour `Kd`. Texture coordinates, normals, lines
+//! (`l`) and points (`p`) are skipped: the renderer draws flat or vertex-coloured triangles.
+//!
+//! Colour of a face: its vertex colours if the file has them, else its material's `Kd`, else
+//! white. `Kd` and vertex colours are taken as linear RGB (OBJ does not say; this is what
+//! Blender writes).
+//!
+//! Polygons are triangulated by ear clipping on their best-fit plane ([`crate::triangulate`])
+//! rather than by `tobj`'s fan, which is wrong for concave polygons.
+//!
+//! Material libraries are resolved relative to the OBJ file's folder. A missing or unreadable
+//! MTL file, and a `usemtl` naming no known material, are *warnings*, not errors: the geometry
+//! is still right, and exporters often leave a stale `mtllib` line behind; the faces get the
+//! default white (and `--shade headlight` still shows their shape).
+//!
+//! Robustness: before `tobj` sees the text, one pass checks it line by line (UTF-8, numbers
+//! finite, face indices in range, face sizes bounded) and rewrites faces to plain absolute
+//! position indices. That gives errors with line numbers and keeps inputs away from `tobj`
+//! paths that panic (an overflow on texture index 0, `Kd` with fewer than three numbers).
+//! MTL files get the same treatment: only `newmtl` and a checked `Kd` are passed on.
+
+use crate::triangulate::{triangulate, MAX_FACE_VERTICES};
+use crate::{read_limited, LoadError, Mesh, TriangleSink};
+use glam::DVec3;
+use std::cell::RefCell;
+use std::collections::BTreeSet;
+use std::path::Path;
+
+/// Reads the material library `name` (as written in the OBJ) and returns its bytes.
+pub type MtlReader<'a> = dyn Fn(&str) -> Result<Vec<u8>, String> + 'a;
+
+/// Loads an OBJ file; material libraries are read relative to its folder.
+pub fn load(path: &Path) -> Result<Mesh, LoadError> {
+    let bytes = read_limited(path)?;
+    let base = path.parent().unwrap_or(Path::new("")).to_path_buf();
+    let read_mtl = move |name: &str| -> Result<Vec<u8>, String> {
+        read_limited(&base.join(name)).map_err(|e| e.message)
+    };
+    parse(&bytes, path, &read_mtl)
+}
+
+/// Parses OBJ bytes; `path` names the file in errors; `read_mtl` reads material libraries.
+pub fn parse(bytes: &[u8], path: &Path, read_mtl: &MtlReader) -> Result<Mesh, LoadError> {
+    let err = |m: String| LoadError::new(path, m);
+    let text = utf8(bytes).map_err(err)?;
+    let clean = sanitize(text).map_err(err)?;
+    let warnings = RefCell::new(clean.warnings);
+    let mut material_names: BTreeSet<String> = BTreeSet::new();
+    let names = RefCell::new(&mut material_names);
+    let loader = |p: &Path| -> tobj::MTLLoadResult {
+        let name = p.to_string_lossy().into_owned();
+        let fail = |w: String| {
+            warnings.borrow_mut().push(w);
+            Err(tobj::LoadError::OpenFileFailed)
+        };
+        let bytes = match read_mtl(&name) {
+            Ok(b) => b,
+            Err(e) => return fail(format!("material library '{name}' not loaded ({e}); its faces are white")),
+        };
+        let text = match utf8(&bytes) {
+            Ok(t) => t,
+            Err(e) => return fail(format!("material library '{name}': {e}; its faces are white")),
+        };
+        let mtl = match sanitize_mtl(text) {
+            Ok(m) => m,
+            Err(e) => return fail(format!("material library '{name}': {e}; its faces are white")),
+        };
+        let result = tobj::load_mtl_buf(&mut mtl.as_bytes());
+        if let Ok((mats, _)) = &result {
+            names.borrow_mut().extend(mats.iter().map(|m| m.name.clone()));
+        }
+        result
+    };
+    let options = tobj::LoadOptions {
+        triangulate: false,
+        single_index: false,
+        ignore_points: true,
+        ignore_lines: true,
+    };
+    let (models, materials) = tobj::load_obj_buf(&mut clean.text.as_bytes(), &options, loader)
+        .map_err(|e| err(format!("{e}")))?;
+    let materials = materials.unwrap_or_default();
+    let mut warnings = warnings.into_inner();
+    for used in &clean.used_materials {
+        if !material_names.contains(used) {
+            warnings.push(format!(
+                "material '{used}' is not defined in any material library; its faces are white"
+            ));
+        }
+    }
+    let mut sink = TriangleSink::default();
+    for model in &models {
+        let kd = model
+            .mesh
+            .material_id
+            .and_then(|i| materials.get(i))
+            .and_then(|m| m.diffuse)
+            .map(DVec3::from_array);
+        add_model(&model.mesh, &model.name, kd, &mut sink).map_err(err)?;
+    }
+    if !clean.colors_used && clean.some_colors {
+        warnings.push("only some vertices have colours; vertex colours ignored".into());
+    }
+    sink.warnings(&mut warnings);
+    Ok(Mesh {
+        triangles: sink.triangles,
+        camera: None,
+        aspect: None,
+        warnings,
+    })
+}
+
+/// Turns one `tobj` mesh (untriangulated) into triangles.
+fn add_model(
+    mesh: &tobj::Mesh,
+    name: &str,
+    kd: Option<DVec3>,
+    sink: &mut TriangleSink,
+) -> Result<(), String> {
+    let vertex = |i: u32| -> Result<(DVec3, Option<DVec3>), String> {
+        let i = i as usize;
+        let p = mesh
+            .positions
+            .get(3 * i..3 * i + 3)
+            .ok_or_else(|| format!("object '{name}': vertex index {i} out of range"))?;
+        let c = mesh
+            .vertex_color
+            .get(3 * i..3 * i + 3)
+            .map(|c| DVec3::new(c[0], c[1], c[2]));
+        Ok((DVec3::new(p[0], p[1], p[2]), c))
+    };
+    let default = kd.unwrap_or(DVec3::ONE);
+    let mut start = 0usize;
+    let arities: Vec<usize> = if mesh.face_arities.is_empty() {
+        vec![3; mesh.indices.len() / 3]
+    } else {
+        mesh.face_arities.iter().map(|&a| a as usize).collect()
+    };
+    for (f, &n) in arities.iter().enumerate() {
+        let ids = mesh
+            .indices
+            .get(start..start + n)
+            .ok_or_else(|| format!("object '{name}': face {f} runs past the index list"))?;
+        start += n;
+        let mut pts = Vec::with_capacity(n);
+        let mut cols = Vec::with_capacity(n);
+        for &i in ids {
+            let (p, c) = vertex(i)?;
+            pts.push(p);
+            cols.push(c.unwrap_or(default));
+        }
+        for t in triangulate(&pts) {
+            sink.push(
+                t.map(|k| pts[k]),
+                t.map(|k| cols[k]),
+                &|| format!("object '{name}', face {f}"),
+            )?;
+        }
+    }
+    Ok(())
+}
+
+/// UTF-8 text, or an error naming the line of the first bad byte.
+fn utf8(bytes: &[u8]) -> Result<&str, String> {
+    std::str::from_utf8(bytes).map_err(|e| {
+        let at = e.valid_up_to();
+        let line = bytes[..at].iter().filter(|&&b| b == b'\n').count() + 1;
+        format!("line {line}: not UTF-8 text (invalid byte at offset {at})")
+    })
+}
+
+/// The checked, rewritten OBJ text and what the check learned.
+struct Clean {
+    text: String,
+    warnings: Vec<String>,
+    used_materials: BTreeSet<String>,
+    /// Some vertex had a colour.
+    some_colors: bool,
+    /// Every vertex had one, so colours were passed on.
+    colors_used: bool,
+}
+
+/// Checks OBJ text line by line and rewrites it for `tobj` (see the module doc).
+fn sanitize(text: &str) -> Result<Clean, String> {
+    // First pass: vertices, to know whether all of them have colours.
+    let mut n_vertices = 0usize;
+    let mut n_colored = 0usize;
+    for (lineno, line) in text.lines().enumerate() {
+        let mut words = line.split_whitespace();
+        if words.next() == Some("v") {
+            let nums = numbers(words, lineno + 1)?;
+            match nums.len() {
+                3 => {}
+                4 if nums[3] == 0.0 => {
+                    return Err(format!("line {}: vertex weight w is zero", lineno + 1))
+                }
+                4 => {}
+                6 => n_colored += 1,
+                k => {
+                    return Err(format!(
+                        "line {}: a vertex has {k} numbers (expected x y z, x y z w or x y z r g b)",
+                        lineno + 1
+                    ))
+                }
+            }
+            n_vertices += 1;
+        }
+    }
+    let colors_used = n_colored > 0 && n_colored == n_vertices;
+    let mut out = String::with_capacity(text.len());
+    let mut seen = 0usize;
+    let (mut skipped_faces, mut lines_points) = (0usize, 0usize);
+    let mut used_materials = BTreeSet::new();
+    for (lineno, line) in text.lines().enumerate() {
+        let at = lineno + 1;
+        let mut words = line.split_whitespace();
+        match words.next() {
+            Some("v") => {
+                seen += 1;
+                let w: Vec<&str> = words.collect();
+                let keep = if w.len() == 6 && !colors_used { 3 } else { w.len() };
+                out.push_str("v ");
+                out.push_str(&w[..keep].join(" "));
+            }
+            Some("f") => {
+                let refs: Vec<&str> = words.collect();
+                if refs.len() < 3 {
+                    skipped_faces += 1;
+                } else if refs.len() > MAX_FACE_VERTICES {
+                    return Err(format!(
+                        "line {at}: a face with {} vertices exceeds the limit of {MAX_FACE_VERTICES}",
+                        refs.len()
+                    ));
+                } else {
+                    out.push('f');
+                    for r in refs {
+                        let i = face_index(r, seen).map_err(|e| format!("line {at}: {e}"))?;
+                        out.push_str(&format!(" {i}"));
+                    }
+                }
+            }
+            Some("vt" | "vn" | "vp") => {}
+            Some("l" | "p") => lines_points += 1,
+            Some("usemtl") => {
+                let name = line.trim_start()["usemtl".len()..].trim();
+                if !name.is_empty() {
+                    used_materials.insert(name.to_string());
+                    out.push_str("usemtl ");
+                    out.push_str(name);
+                }
+            }
+            Some("mtllib") => {
+                let name = line.trim_start()["mtllib".len()..].trim();
+                if !name.is_empty() {
+                    out.push_str("mtllib ");
+                    out.push_str(name);
+                }
+            }
+            Some(k @ ("o" | "g")) => {
+                out.push_str(k);
+                out.push(' ');
+                out.push_str(line.trim_start()[1..].trim());
+            }
+            // Comments, smoothing groups and unknown statements carry nothing we draw.
+            _ => {}
+        }
+        out.push('\n');
+    }
+    let mut warnings = Vec::new();
+    if skipped_faces > 0 {
+        warnings.push(format!(
+            "skipped {skipped_faces} face(s) with fewer than three vertices"
+        ));
+    }
+    if lines_points > 0 {
+        warnings.push(format!(
+            "skipped {lines_points} line/point element(s) (only faces are drawn)"
+        ));
+    }
+    Ok(Clean {
+        text: out,
+        warnings,
+        used_materials,
+        some_colors: n_colored > 0,
+        colors_used,
+    })
+}
+
+/// Parses finite numbers.
+fn numbers<'a>(words: impl Iterator<Item = &'a str>, line: usize) -> Result<Vec<f64>, String> {
+    words
+        .map(|w| match w.parse::<f64>() {
+            Ok(x) if x.is_finite() => Ok(x),
+            Ok(_) => Err(format!("line {line}: '{w}' is not a finite number")),
+            Err(_) => Err(format!("line {line}: '{w}' is not a number")),
+        })
+        .collect()
+}
+
+/// A face vertex reference `v`, `v/vt`, `v//vn` or `v/vt/vn` → absolute 1-based position
+/// index, given `seen` vertices so far (OBJ indices refer to vertices defined before).
+fn face_index(r: &str, seen: usize) -> Result<usize, String> {
+    let v = r.split('/').next().unwrap_or("");
+    let i: i64 = v
+        .parse()
+        .map_err(|_| format!("face vertex '{r}' is not an index"))?;
+    let abs = if i > 0 {
+        i as u64
+    } else if i < 0 {
+        (seen as i64 + i + 1).max(0) as u64
+    } else {
+        0
+    };
+    if abs == 0 || abs > seen as u64 {
+        return Err(format!(
+            "face vertex index {i} is out of range ({seen} vertices defined so far)"
+        ));
+    }
+    Ok(abs as usize)
+}
+
+/// Keeps `newmtl NAME` and checked `Kd r g b` lines of an MTL file.
+fn sanitize_mtl(text: &str) -> Result<String, String> {
+    let mut out = String::new();
+    for (lineno, line) in text.lines().enumerate() {
+        let mut words = line.split_whitespace();
+        match words.next() {
+            Some("newmtl") => {
+                let name = line.trim_start()["newmtl".len()..].trim();
+                if name.is_empty() {
+                    return Err(format!("line {}: newmtl without a name", lineno + 1));
+                }
+                out.push_str("newmtl ");
+                out.push_str(name);
+                out.push('\n');
+            }
+            Some("Kd") => {
+                let k = numbers(words, lineno + 1)?;
+                if k.len() != 3 || k.iter().any(|&x| x < 0.0) {
+                    return Err(format!(
+                        "line {}: Kd needs three non-negative numbers, got {k:?}",
+                        lineno + 1
+                    ));
+                }
+                out.push_str(&format!("Kd {} {} {}\n", k[0], k[1], k[2]));
+            }
+            _ => {}
+        }
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn no_mtl(_: &str) -> Result<Vec<u8>, String> {
+        Err("not found".into())
+    }
+
+    fn parse_str(text: &str) -> Result<Mesh, LoadError> {
+        parse(text.as_bytes(), Path::new("t.obj"), &no_mtl)
+    }
+
+    #[test]
+    fn relative_and_slash_indices_resolve() {
+        let m = parse_str("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvn 0 0 1\nf -3/1/1 -2//1 3/1\n")
+            .unwrap();
+        assert_eq!(m.triangles.len(), 1);
+        assert_eq!(m.triangles[0].v[1], DVec3::X);
+        assert!(m.warnings.is_empty(), "{:?}", m.warnings);
+    }
+
+    #[test]
+    fn index_zero_and_forward_references_are_errors_with_lines() {
+        let e = parse_str("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 0\n").unwrap_err();
+        assert_eq!(e.to_string(), "t.obj: line 4: face vertex index 0 is out of range (3 vertices defined so far)");
+        let e = parse_str("v 0 0 0\nf 1 2 3\nv 1 0 0\nv 0 1 0\n").unwrap_err();
+        assert!(e.message.starts_with("line 2: face vertex index 2"), "{e}");
+        let e = parse_str("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 -99999999999999999999\n").unwrap_err();
+        assert!(e.message.contains("not an index"), "{e}");
+        // The tobj overflow path: texture index 0 with texture coordinates present.
+        let e = parse_str("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/0 2/0 3/0\n");
+        assert_eq!(e.unwrap().triangles.len(), 1);
+    }
+
+    #[test]
+    fn non_finite_and_malformed_numbers_are_errors() {
+        for (text, want) in [
+            ("v nan 0 0\n", "line 1: 'nan' is not a finite number"),
+            ("v 0 0 0\nv inf 0 0\n", "line 2: 'inf' is not a finite number"),
+            ("v 1e999 0 0\n", "line 1: '1e999' is not a finite number"),
+            ("v 0 zero 0\n", "line 1: 'zero' is not a number"),
+            ("v 0 0\n", "line 1: a vertex has 2 numbers"),
+            ("v 0 0 0 0\n", "line 1: vertex weight w is zero"),
+        ] {
+            let e = parse_str(text).unwrap_err().to_string();
+            assert!(e.starts_with(&format!("t.obj: {want}")), "{e}");
+        }
+    }
+
+    #[test]
+    fn non_utf8_names_the_line() {
+        let e = parse(b"v 0 0 0\nv 1 0 0\n# caf\xe9\n", Path::new("t.obj"), &no_mtl).unwrap_err();
+        assert_eq!(e.to_string(), "t.obj: line 3: not UTF-8 text (invalid byte at offset 21)");
+    }
+
+    #[test]
+    fn mtl_kd_with_two_numbers_is_an_error_not_a_panic() {
+        // tobj's MTL parser unwraps a three-element conversion; we check first.
+        let mtl = |_: &str| Ok(b"newmtl red\nKd 1 0\n".to_vec());
+        let m = parse(
+            b"mtllib a.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl red\nf 1 2 3\n",
+            Path::new("t.obj"),
+            &mtl,
+        )
+        .unwrap();
+        assert!(m.warnings.iter().any(|w| w.contains("Kd needs three")), "{:?}", m.warnings);
+        assert_eq!(m.triangles[0].colors[0], DVec3::ONE);
+    }
+
+    #[test]
+    fn partial_vertex_colours_are_ignored_with_a_warning() {
+        let m = parse_str("v 0 0 0 1 0 0\nv 1 0 0\nv 0 1 0 0 0 1\nf 1 2 3\n").unwrap();
+        assert_eq!(m.triangles[0].colors, [DVec3::ONE; 3]);
+        assert!(m.warnings[0].contains("only some vertices"), "{:?}", m.warnings);
+    }
+
+    #[test]
+    fn degenerate_faces_are_skipped_and_counted() {
+        let m = parse_str("v 0 0 0\nv 1 0 0\nv 2 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 4\nf 1 2\n").unwrap();
+        assert_eq!(m.triangles.len(), 1);
+        assert!(m.warnings.iter().any(|w| w.contains("1 degenerate")), "{:?}", m.warnings);
+        assert!(m.warnings.iter().any(|w| w.contains("fewer than three")), "{:?}", m.warnings);
+    }
+}

@@ -1,0 +1,322 @@
+//! Cameras for mesh scenes: building one from command-line choices, framing a scene's
+//! bounds (`--fit`), and headlight shading (`--shade headlight`).
+//!
+//! Framing uses a bounding sphere (centre of the axis-aligned box, radius the farthest
+//! vertex from it: not the smallest sphere, but within a factor √3 of it and stable), keeps
+//! the view direction and up vector, and places the eye so the sphere fits the narrower of
+//! the two fields of view: distance `d = r / sin(θ/2)` for the half-angle θ/2 of the narrower
+//! field (a sphere seen from distance `d` subtends the half-angle `asin(r/d)`). The near plane
+//! goes to half the distance to the sphere, so nothing in the scene is clipped.
+
+use glam::DVec3;
+use linesample::camera::{CameraDesc, Projection};
+use linesample::Scene;
+
+/// A bounding sphere.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sphere {
+    /// Centre.
+    pub center: DVec3,
+    /// Radius (positive).
+    pub radius: f64,
+}
+
+impl Sphere {
+    /// The sphere around `points` (see the module doc); `None` for no points or one point.
+    pub fn around(points: &[DVec3]) -> Option<Sphere> {
+        let first = *points.first()?;
+        let (lo, hi) = points
+            .iter()
+            .fold((first, first), |(lo, hi), &p| (lo.min(p), hi.max(p)));
+        let center = (lo + hi) / 2.0;
+        let radius = points
+            .iter()
+            .map(|p| p.distance(center))
+            .fold(0.0, f64::max);
+        (radius > 0.0 && radius.is_finite()).then_some(Sphere { center, radius })
+    }
+}
+
+/// The projection kind asked for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    /// Perspective.
+    Perspective,
+    /// Orthographic.
+    Orthographic,
+}
+
+/// Camera choices from the command line; `None` keeps the scene's value (or the default).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct CameraRequest {
+    /// Projection kind.
+    pub kind: Option<Kind>,
+    /// Eye position.
+    pub eye: Option<DVec3>,
+    /// Point looked at.
+    pub target: Option<DVec3>,
+    /// Up hint.
+    pub up: Option<DVec3>,
+    /// Vertical field of view, degrees (perspective).
+    pub fov_y_deg: Option<f64>,
+    /// Frame the scene's bounds.
+    pub fit: bool,
+}
+
+impl CameraRequest {
+    /// True when nothing was asked.
+    pub fn is_empty(&self) -> bool {
+        *self == CameraRequest::default()
+    }
+}
+
+/// Default vertical field of view, degrees.
+pub const DEFAULT_FOV_Y_DEG: f64 = 45.0;
+
+/// The default view of a mesh without a camera: looking down −z (from +z), +y up, framed.
+pub fn default_camera(sphere: &Sphere, aspect: f64) -> CameraDesc {
+    let base = CameraDesc::Perspective {
+        eye: (sphere.center + DVec3::Z).to_array(),
+        target: sphere.center.to_array(),
+        up: [0.0, 1.0, 0.0],
+        fov_y_deg: DEFAULT_FOV_Y_DEG,
+        near: None,
+    };
+    fit(&base, sphere, aspect)
+}
+
+fn parts(c: &CameraDesc) -> (DVec3, DVec3, DVec3) {
+    match c {
+        CameraDesc::Perspective { eye, target, up, .. }
+        | CameraDesc::Orthographic { eye, target, up, .. } => (
+            DVec3::from_array(*eye),
+            DVec3::from_array(*target),
+            DVec3::from_array(*up),
+        ),
+    }
+}
+
+/// `camera` moved (same direction, up and field of view) to frame `sphere` at `aspect`
+/// (width / height).
+pub fn fit(camera: &CameraDesc, sphere: &Sphere, aspect: f64) -> CameraDesc {
+    let (eye, target, up) = parts(camera);
+    let dir = (target - eye).try_normalize().unwrap_or(DVec3::NEG_Z);
+    let (c, r) = (sphere.center, sphere.radius);
+    match camera {
+        CameraDesc::Perspective { fov_y_deg, .. } => {
+            let half_y = fov_y_deg.to_radians() / 2.0;
+            let half_x = (half_y.tan() * aspect).atan();
+            let d = r / half_y.min(half_x).sin();
+            CameraDesc::Perspective {
+                eye: (c - dir * d).to_array(),
+                target: c.to_array(),
+                up: up.to_array(),
+                fov_y_deg: *fov_y_deg,
+                near: Some(((d - r) / 2.0).max(d * 1e-6)),
+            }
+        }
+        CameraDesc::Orthographic { .. } => CameraDesc::Orthographic {
+            eye: (c - dir * 2.0 * r).to_array(),
+            target: c.to_array(),
+            up: up.to_array(),
+            height: 2.0 * r * (1.0 / aspect).max(1.0),
+        },
+    }
+}
+
+/// The camera from the scene's `base` (if any) and the request. `sphere` bounds the
+/// world-space geometry (needed for `fit` and when there is no camera at all, which implies
+/// framing). Returns `Ok(None)` when there is no camera and none is needed.
+pub fn resolve(
+    base: Option<&CameraDesc>,
+    req: &CameraRequest,
+    sphere: Option<&Sphere>,
+    aspect: f64,
+) -> Result<Option<CameraDesc>, String> {
+    if req.is_empty() {
+        return Ok(base.cloned());
+    }
+    let default_target = sphere.map_or(DVec3::ZERO, |s| s.center);
+    let (b_eye, b_target, b_up) = match base {
+        Some(c) => {
+            let (e, t, u) = parts(c);
+            (Some(e), t, u)
+        }
+        None => (None, default_target, DVec3::Y),
+    };
+    let target = req.target.unwrap_or(b_target);
+    let eye = req.eye.or(b_eye);
+    // Without an eye from anywhere, look down −z and frame the bounds.
+    let must_fit = req.fit || eye.is_none();
+    let eye = eye.unwrap_or(target + DVec3::Z);
+    let up = req.up.unwrap_or(b_up);
+    let base_kind = match base {
+        Some(CameraDesc::Orthographic { .. }) => Kind::Orthographic,
+        _ => Kind::Perspective,
+    };
+    let kind = req.kind.unwrap_or(base_kind);
+    let fov = req.fov_y_deg.or(match base {
+        Some(CameraDesc::Perspective { fov_y_deg, .. }) => Some(*fov_y_deg),
+        _ => None,
+    });
+    let cam = match kind {
+        Kind::Perspective => CameraDesc::Perspective {
+            eye: eye.to_array(),
+            target: target.to_array(),
+            up: up.to_array(),
+            fov_y_deg: fov.unwrap_or(DEFAULT_FOV_Y_DEG),
+            near: match base {
+                Some(CameraDesc::Perspective { near, .. }) => *near,
+                _ => None,
+            },
+        },
+        Kind::Orthographic => {
+            if req.fov_y_deg.is_some() {
+                return Err("--fov applies to a perspective camera".into());
+            }
+            // Keep the framing at the target: the perspective view's height there.
+            let height = match base {
+                Some(CameraDesc::Orthographic { height, .. }) => *height,
+                _ => {
+                    let f = fov.unwrap_or(DEFAULT_FOV_Y_DEG).to_radians() / 2.0;
+                    2.0 * eye.distance(target) * f.tan()
+                }
+            };
+            CameraDesc::Orthographic {
+                eye: eye.to_array(),
+                target: target.to_array(),
+                up: up.to_array(),
+                height,
+            }
+        }
+    };
+    if must_fit {
+        let s = sphere.ok_or("cannot frame the scene: it has no world-space geometry")?;
+        return Ok(Some(fit(&cam, s, aspect)));
+    }
+    Ok(Some(cam))
+}
+
+/// Ambient term of headlight shading, so faces seen edge-on stay visible.
+pub const HEADLIGHT_AMBIENT: f64 = 0.1;
+
+/// Headlight shading: every triangle's colours are multiplied by
+/// `HEADLIGHT_AMBIENT + (1 − HEADLIGHT_AMBIENT)·|n·l|`, with `n` the triangle's unit normal
+/// and `l` the unit direction from its centroid to the eye (perspective) or against the view
+/// direction (orthographic): Lambert's cosine law for a light at the eye, one factor per
+/// triangle (flat, so the facets read), two-sided because both windings render. Does
+/// nothing to a pixel-space scene.
+pub fn shade_headlight(scene: &mut Scene) {
+    let Some(cam) = scene.camera else { return };
+    for t in &mut scene.triangles {
+        let n = (t.v[1] - t.v[0]).cross(t.v[2] - t.v[0]).normalize_or_zero();
+        let l = match cam.projection {
+            Projection::Perspective { .. } => {
+                let centroid = (t.v[0] + t.v[1] + t.v[2]) / 3.0;
+                (cam.eye - centroid).normalize_or_zero()
+            }
+            Projection::Orthographic { .. } => -cam.forward,
+        };
+        let k = HEADLIGHT_AMBIENT + (1.0 - HEADLIGHT_AMBIENT) * n.dot(l).abs();
+        for c in &mut t.colors {
+            *c *= k;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use linesample::scene::Triangle;
+    use linesample::SceneDesc;
+
+    fn cube_corners() -> Vec<DVec3> {
+        (0..8)
+            .map(|i| DVec3::new((i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64) * 2.0 - 1.0)
+            .collect()
+    }
+
+    #[test]
+    fn fitted_perspective_camera_sees_the_whole_sphere() {
+        let s = Sphere::around(&cube_corners()).unwrap();
+        assert_eq!(s.center, DVec3::ZERO);
+        assert!((s.radius - 3f64.sqrt()).abs() < 1e-15);
+        for aspect in [0.5, 1.0, 2.0] {
+            let cam = default_camera(&s, aspect);
+            let (w, h) = ((100.0 * aspect) as u32, 100);
+            let c = cam.validate(w, h).unwrap();
+            // Every corner projects inside the image and in front of the near plane.
+            for p in cube_corners() {
+                let v = c.to_view(p);
+                assert!(v.z > c.near());
+                let q = c.project(v);
+                assert!(q.x > 0.0 && q.x < w as f64 && q.y > 0.0 && q.y < h as f64, "{q}");
+            }
+            // And the sphere touches the narrower side: the eye is at r / sin(half fov).
+            let d = c.eye.length();
+            let half_y = 22.5f64.to_radians();
+            let half = half_y.min((half_y.tan() * aspect).atan());
+            assert!((d - s.radius / half.sin()).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn resolve_keeps_the_view_direction_when_fitting() {
+        let s = Sphere { center: DVec3::new(5.0, 0.0, 0.0), radius: 1.0 };
+        let base = CameraDesc::Perspective {
+            eye: [0.0, 0.0, 0.0],
+            target: [1.0, 0.0, 0.0],
+            up: [0.0, 0.0, 1.0],
+            fov_y_deg: 60.0,
+            near: None,
+        };
+        let req = CameraRequest { fit: true, ..Default::default() };
+        let cam = resolve(Some(&base), &req, Some(&s), 1.0).unwrap().unwrap();
+        let CameraDesc::Perspective { eye, target, up, fov_y_deg, .. } = cam else { panic!() };
+        assert_eq!(target, [5.0, 0.0, 0.0]);
+        assert!((eye[0] - 3.0).abs() < 1e-12 && eye[1] == 0.0 && eye[2] == 0.0, "{eye:?}");
+        assert_eq!((up, fov_y_deg), ([0.0, 0.0, 1.0], 60.0));
+        // Nothing asked: the scene's camera stands.
+        assert_eq!(resolve(Some(&base), &CameraRequest::default(), Some(&s), 1.0).unwrap(), Some(base.clone()));
+        // Orthographic from a perspective base keeps the framing at the target.
+        let req = CameraRequest { kind: Some(Kind::Orthographic), ..Default::default() };
+        let CameraDesc::Orthographic { height, .. } = resolve(Some(&base), &req, Some(&s), 1.0).unwrap().unwrap() else { panic!() };
+        // Eye to target is 1 in the base camera.
+        assert!((height - 2.0 * 30f64.to_radians().tan()).abs() < 1e-12);
+        let req = CameraRequest { kind: Some(Kind::Orthographic), fov_y_deg: Some(30.0), ..Default::default() };
+        assert!(resolve(Some(&base), &req, Some(&s), 1.0).is_err());
+        // No camera and no geometry: nothing to frame.
+        let req = CameraRequest { fov_y_deg: Some(30.0), ..Default::default() };
+        assert!(resolve(None, &req, None, 1.0).is_err());
+    }
+
+    #[test]
+    fn headlight_is_lambert_per_face() {
+        let desc = SceneDesc {
+            width: 4,
+            height: 4,
+            background: [0.0; 3],
+            camera: Some(CameraDesc::Orthographic {
+                eye: [0.0, 0.0, 5.0],
+                target: [0.0, 0.0, 0.0],
+                up: [0.0, 1.0, 0.0],
+                height: 4.0,
+            }),
+            cull_backfaces: false,
+            triangles: Vec::new(),
+            meshes: Vec::new(),
+        };
+        let facing = Triangle { v: [DVec3::ZERO, DVec3::X, DVec3::Y], colors: [DVec3::ONE; 3] };
+        // Tilted 60° away from the view direction: cos = 1/2.
+        let tilt = 60f64.to_radians();
+        let tilted = Triangle {
+            v: [DVec3::ZERO, DVec3::Y, DVec3::new(tilt.cos(), 0.0, -tilt.sin())],
+            colors: [DVec3::new(0.5, 1.0, 0.0); 3],
+        };
+        let mut scene = desc.validate_with(vec![facing, tilted]).unwrap();
+        shade_headlight(&mut scene);
+        assert_eq!(scene.triangles[0].colors[0], DVec3::ONE);
+        let k = HEADLIGHT_AMBIENT + (1.0 - HEADLIGHT_AMBIENT) * 0.5;
+        assert!((scene.triangles[1].colors[2] - DVec3::new(0.5, 1.0, 0.0) * k).length() < 1e-12);
+    }
+}
