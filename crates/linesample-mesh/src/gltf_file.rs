@@ -28,7 +28,7 @@
 //! Sparse accessors, accessors without a buffer view, and quantized positions
 //! (KHR_mesh_quantization) are errors (unsupported).
 
-use crate::{read_limited, LoadError, Mesh, TriangleSink, MAX_FILE_BYTES};
+use crate::{read_limited, utf8, LoadError, Mesh, TriangleSink, MAX_FILE_BYTES};
 use base64::Engine;
 use glam::{DMat4, DVec3};
 use gltf::accessor::{DataType, Dimensions};
@@ -111,11 +111,7 @@ fn check_container(bytes: &[u8]) -> Result<(), String> {
         }
         return Ok(());
     }
-    std::str::from_utf8(bytes).map(|_| ()).map_err(|e| {
-        let at = e.valid_up_to();
-        let line = bytes[..at].iter().filter(|&&b| b == b'\n').count() + 1;
-        format!("line {line}: not UTF-8 text (invalid byte at offset {at})")
-    })
+    utf8(bytes).map(|_| ())
 }
 
 /// The bytes of every buffer, each exactly its claimed `byteLength`.

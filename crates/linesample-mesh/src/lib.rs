@@ -149,6 +149,15 @@ pub(crate) fn read_limited(path: &Path) -> Result<Vec<u8>, LoadError> {
     std::fs::read(path).map_err(|e| LoadError::new(path, format!("cannot read: {e}")))
 }
 
+/// UTF-8 text, or an error naming the line of the first bad byte.
+pub(crate) fn utf8(bytes: &[u8]) -> Result<&str, String> {
+    std::str::from_utf8(bytes).map_err(|e| {
+        let at = e.valid_up_to();
+        let line = bytes[..at].iter().filter(|&&b| b == b'\n').count() + 1;
+        format!("line {line}: not UTF-8 text (invalid byte at offset {at})")
+    })
+}
+
 /// The kinds of file [`load`] accepts, by extension.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum FileKind {
@@ -272,9 +281,7 @@ pub fn load(path: &Path) -> Result<Loaded, LoadError> {
         });
     }
     let bytes = read_limited(path)?;
-    let text = std::str::from_utf8(&bytes).map_err(|e| {
-        LoadError::new(path, format!("not UTF-8 text (invalid byte at offset {})", e.valid_up_to()))
-    })?;
+    let text = utf8(&bytes).map_err(|e| LoadError::new(path, e))?;
     let desc = SceneDesc::from_json(text).map_err(|e| LoadError::new(path, e.to_string()))?;
     let base = path.parent().unwrap_or(Path::new(""));
     let mut mesh_triangles = Vec::new();

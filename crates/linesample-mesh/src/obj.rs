@@ -25,7 +25,7 @@
 //! MTL files get the same treatment: only `newmtl` and a checked `Kd` are passed on.
 
 use crate::triangulate::{triangulate, MAX_FACE_VERTICES};
-use crate::{read_limited, LoadError, Mesh, TriangleSink};
+use crate::{read_limited, utf8, LoadError, Mesh, TriangleSink};
 use glam::DVec3;
 use std::cell::RefCell;
 use std::collections::BTreeSet;
@@ -163,15 +163,6 @@ fn add_model(
         }
     }
     Ok(())
-}
-
-/// UTF-8 text, or an error naming the line of the first bad byte.
-fn utf8(bytes: &[u8]) -> Result<&str, String> {
-    std::str::from_utf8(bytes).map_err(|e| {
-        let at = e.valid_up_to();
-        let line = bytes[..at].iter().filter(|&&b| b == b'\n').count() + 1;
-        format!("line {line}: not UTF-8 text (invalid byte at offset {at})")
-    })
 }
 
 /// The checked, rewritten OBJ text and what the check learned.
