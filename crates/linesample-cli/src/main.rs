@@ -6,6 +6,8 @@ use clap::{Args, Parser, Subcommand};
 use linesample::builtin::{self, BuiltinOptions};
 use linesample::filter::{FilterKind, FilterSpec};
 use linesample::{Method, RenderOptions, Scene};
+use linesample_mesh::view::{self, CameraRequest, Kind};
+use linesample_mesh::FileKind;
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -49,9 +51,73 @@ struct BuiltinArgs {
     count: Option<u32>,
 }
 
+/// Camera and shading options for world-space scenes (JSON with a camera or meshes, and
+/// mesh files).
+#[derive(Args, Clone, Default)]
+struct ViewArgs {
+    /// Projection (default: the scene's, else perspective).
+    #[arg(long, value_parser = ["perspective", "orthographic"])]
+    camera: Option<String>,
+    /// Eye position, `x,y,z` (default: the scene's; without one, framed with --fit).
+    #[arg(long, value_parser = parse_vec3, allow_negative_numbers = true)]
+    eye: Option<[f64; 3]>,
+    /// Point looked at, `x,y,z` (default: the scene's, else the centre of its bounds).
+    #[arg(long, value_parser = parse_vec3, allow_negative_numbers = true)]
+    target: Option<[f64; 3]>,
+    /// Up direction, `x,y,z` (default: the scene's, else 0,1,0).
+    #[arg(long, value_parser = parse_vec3, allow_negative_numbers = true)]
+    up: Option<[f64; 3]>,
+    /// Vertical field of view in degrees (perspective; default: the scene's, else 45).
+    #[arg(long)]
+    fov: Option<f64>,
+    /// Frame the whole scene (its bounding sphere), keeping the view direction.
+    #[arg(long)]
+    fit: bool,
+    /// Shading: `headlight` multiplies each triangle's colour by a Lambert term for a light
+    /// at the eye (flat per triangle), so uncoloured meshes show their shape.
+    #[arg(long, value_parser = ["none", "headlight"], default_value = "none")]
+    shade: String,
+    /// Drop back faces (counter-clockwise is front, as in OBJ and glTF).
+    #[arg(long)]
+    cull: bool,
+}
+
+fn parse_vec3(s: &str) -> Result<[f64; 3], String> {
+    let v: Vec<f64> = s
+        .split(',')
+        .map(|x| x.trim().parse::<f64>().map_err(|_| format!("'{x}' is not a number")))
+        .collect::<Result<_, _>>()?;
+    match v[..] {
+        [x, y, z] if v.iter().all(|c| c.is_finite()) => Ok([x, y, z]),
+        _ => Err(format!("expected three finite numbers x,y,z, got '{s}'")),
+    }
+}
+
+impl ViewArgs {
+    fn request(&self) -> CameraRequest {
+        CameraRequest {
+            kind: self.camera.as_deref().map(|k| match k {
+                "orthographic" => Kind::Orthographic,
+                _ => Kind::Perspective,
+            }),
+            eye: self.eye,
+            target: self.target,
+            up: self.up,
+            fov_y_deg: self.fov,
+            fit: self.fit,
+        }
+    }
+
+    /// True when any option that needs world-space geometry is given.
+    fn any(&self) -> bool {
+        !self.request().is_empty() || self.cull || self.shade != "none"
+    }
+}
+
 #[derive(Args)]
 struct RenderArgs {
-    /// A scene JSON file, or `builtin:NAME` (edge, starburst, comb, checker, tiles).
+    /// A scene JSON file, a mesh file (.obj, .gltf, .glb), or `builtin:NAME` (edge,
+    /// starburst, comb, checker, tiles).
     scene: String,
     /// Output image; the extension picks the format: .png or .exr.
     #[arg(short, long)]
@@ -82,6 +148,8 @@ struct RenderArgs {
     quiet: bool,
     #[command(flatten)]
     builtin: BuiltinArgs,
+    #[command(flatten)]
+    view: ViewArgs,
 }
 
 #[derive(Args)]
@@ -140,23 +208,55 @@ fn print_scene(a: SceneArgs) -> Result<(), String> {
     Ok(())
 }
 
-/// Loads `builtin:NAME` or a JSON file, applying size overrides.
+/// Loads `builtin:NAME`, a JSON scene or a mesh file, applying size, camera and shading
+/// options. Loader warnings go to stderr.
 fn load_scene(spec: &str, a: &RenderArgs) -> Result<Scene, String> {
     if let Some(name) = spec.strip_prefix("builtin:") {
+        if a.view.any() {
+            return Err(format!(
+                "built-in scene '{name}' is in pixel space: camera, --shade and --cull options do not apply"
+            ));
+        }
         let desc = builtin::generate(name, &builtin_options(&a.builtin, a.width, a.height))?;
         return desc
             .validate()
             .map_err(|e| format!("built-in scene '{name}': {e}"));
     }
-    let text = std::fs::read_to_string(spec).map_err(|e| format!("cannot read {spec}: {e}"))?;
-    let scene = Scene::from_json(&text).map_err(|e| format!("{spec}: {e}"))?;
-    let (w, h) = (
-        a.width.unwrap_or(scene.width),
-        a.height.unwrap_or(scene.height),
-    );
-    scene
-        .with_size(w, h)
-        .map_err(|e| format!("--width/--height: {e}"))
+    let mut loaded = linesample_mesh::load(std::path::Path::new(spec)).map_err(|e| e.to_string())?;
+    for w in &loaded.warnings {
+        eprintln!("warning: {w}");
+    }
+    let desc = &mut loaded.desc;
+    if let Some(w) = a.width {
+        desc.width = w;
+    }
+    if let Some(h) = a.height {
+        desc.height = h;
+    }
+    linesample::scene::check_image_size(desc.width, desc.height)
+        .map_err(|e| format!("--width/--height: {e}"))?;
+    let world = desc.camera.is_some() || !desc.meshes.is_empty() || loaded.kind != FileKind::Scene;
+    if !world && a.view.any() {
+        return Err(format!(
+            "{spec}: the scene is in pixel space (\"camera\": null): camera, --shade and --cull options need a camera scene or meshes"
+        ));
+    }
+    let mut req = a.view.request();
+    if world && desc.camera.is_none() && req.eye.is_none() {
+        req.fit = true; // no camera anywhere: frame the geometry
+    }
+    let aspect = desc.width as f64 / desc.height as f64;
+    let sphere = view::Sphere::around(&loaded.world_points());
+    let camera = view::resolve(loaded.desc.camera.as_ref(), &req, sphere.as_ref(), aspect)?;
+    loaded.desc.camera = camera;
+    if a.view.cull {
+        loaded.desc.cull_backfaces = true;
+    }
+    let mut scene = loaded.into_scene().map_err(|e| e.to_string())?;
+    if a.view.shade == "headlight" {
+        view::shade_headlight(&mut scene);
+    }
+    Ok(scene)
 }
 
 fn render(a: RenderArgs) -> Result<(), String> {

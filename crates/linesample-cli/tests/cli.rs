@@ -32,6 +32,7 @@ fn render_fails(dir: &Path, args: &[&str]) -> String {
 
 fn write(dir: &Path, name: &str, text: &[u8]) -> String {
     let p = dir.join(name);
+    std::fs::create_dir_all(p.parent().unwrap()).unwrap();
     std::fs::write(&p, text).unwrap();
     p.to_string_lossy().into_owned()
 }
@@ -158,9 +159,9 @@ fn non_utf8_and_missing_files_are_reported() {
     let dir = tempfile::tempdir().unwrap();
     let scene = write(dir.path(), "bin.json", &[0xff, 0xfe, 0x00, 0x7b]);
     let e = render_fails(dir.path(), &[&scene]);
-    assert!(e.contains("cannot read") && e.contains("UTF-8"), "{e}");
+    assert!(e.contains("bin.json: line 1: not UTF-8 text"), "{e}");
     let e = render_fails(dir.path(), &["/nonexistent/scene.json"]);
-    assert!(e.contains("cannot read /nonexistent/scene.json"), "{e}");
+    assert!(e.contains("/nonexistent/scene.json: cannot read"), "{e}");
 }
 
 #[test]
@@ -195,4 +196,130 @@ fn bad_output_paths_are_reported_before_rendering() {
     let s = String::from_utf8(e.get_output().stderr.clone()).unwrap();
     assert!(s.contains("unsupported output format"), "{s}");
     assert!(!tif.exists());
+}
+
+const PYRAMID: &[u8] = b"v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nv 0 0 1\n\
+f 1 2 5\nf 2 3 5\nf 3 4 5\nf 4 1 5\nf 4 3 2 1\n";
+
+/// Decodes an 8-bit PNG into RGB(A) bytes and its channel count.
+fn read_png(path: &Path) -> (Vec<u8>, usize) {
+    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    buf.truncate(info.buffer_size());
+    (buf, info.color_type.samples())
+}
+
+#[test]
+fn mesh_files_render_directly_with_camera_options() {
+    let dir = tempfile::tempdir().unwrap();
+    let obj = write(dir.path(), "pyr.obj", PYRAMID);
+    let out = dir.path().join("p.png");
+    let run = |extra: &[&str]| {
+        linesample()
+            .args(["render", &obj, "-q", "--width", "32", "--height", "24", "-o"])
+            .arg(&out)
+            .args(extra)
+            .assert()
+            .success();
+        read_png(&out)
+    };
+    // Default view: framed from +z, looking at the apex; white (uncoloured) faces.
+    let (plain, n) = run(&[]);
+    let centre = (12 * 32 + 16) * n;
+    assert_eq!(&plain[centre..centre + 3], &[255, 255, 255]);
+    assert_eq!(&plain[..3], &[0, 0, 0], "corner is background");
+    // Headlight from an oblique eye: the faces differ in brightness, none is white.
+    let (lit, n) = run(&["--eye", "3,-4,4", "--fit", "--shade", "headlight"]);
+    let mut greys: Vec<u8> = lit.chunks(n).map(|p| p[0]).filter(|&g| g > 0).collect();
+    greys.sort();
+    greys.dedup();
+    assert!(greys.len() > 3 && *greys.last().unwrap() < 255, "{greys:?}");
+    // Orthographic with culling from below: only the base (wound to face -z) is seen.
+    let (under, _) = run(&["--camera", "orthographic", "--eye", "0,0,-5", "--target", "0,0,0", "--fit", "--cull"]);
+    assert_eq!(&under[centre..centre + 3], &[255, 255, 255]);
+    // A triangle wound clockwise as seen from the default eye (+z) is culled, else drawn.
+    let back = write(dir.path(), "back.obj", b"v 0 0 0\nv 0 1 0\nv 1 0 0\nf 1 2 3\n");
+    for (cull, want) in [(false, 255u8), (true, 0)] {
+        let mut cmd = linesample();
+        cmd.args(["render", &back, "-q", "--width", "8", "--height", "8", "-o"]).arg(&out);
+        if cull {
+            cmd.arg("--cull");
+        }
+        cmd.assert().success();
+        let (px, n) = read_png(&out);
+        assert_eq!(px[(4 * 8 + 3) * n], want, "cull {cull}");
+    }
+}
+
+#[test]
+fn gltf_and_json_mesh_scenes_render() {
+    let dir = tempfile::tempdir().unwrap();
+    write(dir.path(), "m/pyr.obj", PYRAMID);
+    let scene = write(
+        dir.path(),
+        "s.json",
+        br#"{"width": 16, "height": 16,
+             "camera": {"type": "perspective", "eye": [0,0,5], "target": [0,0,0], "up": [0,1,0], "fov_y_deg": 45},
+             "meshes": [{"path": "m/pyr.obj", "color": [1, 0, 0]}]}"#,
+    );
+    let out = dir.path().join("s.png");
+    linesample()
+        .args(["render", &scene, "-q", "-o"])
+        .arg(&out)
+        .assert()
+        .success();
+    let (px, n) = read_png(&out);
+    let centre = (8 * 16 + 8) * n;
+    assert_eq!(&px[centre..centre + 3], &[255, 0, 0]);
+    // A GLB with a triangle, embedded buffer.
+    let pos: Vec<u8> = [0f32, 0., 0., 1., 0., 0., 0., 1., 0.].iter().flat_map(|x| x.to_le_bytes()).collect();
+    let json = br#"{"asset":{"version":"2.0"},"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],
+        "meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],
+        "accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]}],
+        "bufferViews":[{"buffer":0,"byteLength":36}],"buffers":[{"byteLength":36}]}"#;
+    let mut j = json.to_vec();
+    while j.len() % 4 != 0 {
+        j.push(b' ');
+    }
+    let mut glb = b"glTF".to_vec();
+    glb.extend(2u32.to_le_bytes());
+    glb.extend(((12 + 8 + j.len() + 8 + 36) as u32).to_le_bytes());
+    glb.extend((j.len() as u32).to_le_bytes());
+    glb.extend(b"JSON");
+    glb.extend(&j);
+    glb.extend(36u32.to_le_bytes());
+    glb.extend(b"BIN\0");
+    glb.extend(&pos);
+    let glb_path = write(dir.path(), "t.glb", &glb);
+    let out = dir.path().join("t.png");
+    linesample()
+        .args(["render", &glb_path, "-q", "--width", "16", "--height", "16", "-o"])
+        .arg(&out)
+        .assert()
+        .success();
+}
+
+#[test]
+fn bad_meshes_and_misplaced_camera_options_are_one_line_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let obj = write(dir.path(), "bad.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n");
+    let e = render_fails(dir.path(), &[&obj]);
+    assert!(e.contains("bad.obj: line 4: face vertex index 4 is out of range"), "{e}");
+    let glb = write(dir.path(), "bad.glb", b"glTF\x02\x00\x00\x00\xff\xff\xff\x7f");
+    let e = render_fails(dir.path(), &[&glb]);
+    assert!(e.contains("bad.glb: truncated GLB"), "{e}");
+    let e = render_fails(dir.path(), &["builtin:edge", "--fit"]);
+    assert!(e.contains("is in pixel space"), "{e}");
+    let px = write(
+        dir.path(),
+        "px.json",
+        br#"{"width": 4, "height": 4, "triangles": [{"v": [[0,0,0],[4,0,0],[0,4,0]]}]}"#,
+    );
+    let e = render_fails(dir.path(), &[&px, "--shade", "headlight"]);
+    assert!(e.contains("px.json: the scene is in pixel space"), "{e}");
+    let pyr = write(dir.path(), "pyr.obj", PYRAMID);
+    let e = render_fails(dir.path(), &[&pyr, "--camera", "orthographic", "--fov", "30"]);
+    assert!(e.contains("--fov applies to a perspective camera"), "{e}");
 }

@@ -28,6 +28,8 @@
 //!
 //! Errors are [`LoadError`]s: the file and what is wrong with it, one line.
 
+#[doc(hidden)]
+pub mod fuzz_support;
 pub mod gltf_file;
 pub mod obj;
 pub mod triangulate;

@@ -52,11 +52,11 @@ pub struct CameraRequest {
     /// Projection kind.
     pub kind: Option<Kind>,
     /// Eye position.
-    pub eye: Option<DVec3>,
+    pub eye: Option<[f64; 3]>,
     /// Point looked at.
-    pub target: Option<DVec3>,
+    pub target: Option<[f64; 3]>,
     /// Up hint.
-    pub up: Option<DVec3>,
+    pub up: Option<[f64; 3]>,
     /// Vertical field of view, degrees (perspective).
     pub fov_y_deg: Option<f64>,
     /// Frame the scene's bounds.
@@ -144,12 +144,12 @@ pub fn resolve(
         }
         None => (None, default_target, DVec3::Y),
     };
-    let target = req.target.unwrap_or(b_target);
-    let eye = req.eye.or(b_eye);
+    let target = req.target.map_or(b_target, DVec3::from_array);
+    let eye = req.eye.map(DVec3::from_array).or(b_eye);
     // Without an eye from anywhere, look down −z and frame the bounds.
     let must_fit = req.fit || eye.is_none();
     let eye = eye.unwrap_or(target + DVec3::Z);
-    let up = req.up.unwrap_or(b_up);
+    let up = req.up.map_or(b_up, DVec3::from_array);
     let base_kind = match base {
         Some(CameraDesc::Orthographic { .. }) => Kind::Orthographic,
         _ => Kind::Perspective,
