@@ -85,7 +85,11 @@ struct ViewArgs {
 fn parse_vec3(s: &str) -> Result<[f64; 3], String> {
     let v: Vec<f64> = s
         .split(',')
-        .map(|x| x.trim().parse::<f64>().map_err(|_| format!("'{x}' is not a number")))
+        .map(|x| {
+            x.trim()
+                .parse::<f64>()
+                .map_err(|_| format!("'{x}' is not a number"))
+        })
         .collect::<Result<_, _>>()?;
     match v[..] {
         [x, y, z] if v.iter().all(|c| c.is_finite()) => Ok([x, y, z]),
@@ -222,7 +226,8 @@ fn load_scene(spec: &str, a: &RenderArgs) -> Result<Scene, String> {
             .validate()
             .map_err(|e| format!("built-in scene '{name}': {e}"));
     }
-    let mut loaded = linesample_mesh::load(std::path::Path::new(spec)).map_err(|e| e.to_string())?;
+    let mut loaded =
+        linesample_mesh::load(std::path::Path::new(spec)).map_err(|e| e.to_string())?;
     for w in &loaded.warnings {
         eprintln!("warning: {w}");
     }

@@ -218,7 +218,9 @@ fn mesh_files_render_directly_with_camera_options() {
     let out = dir.path().join("p.png");
     let run = |extra: &[&str]| {
         linesample()
-            .args(["render", &obj, "-q", "--width", "32", "--height", "24", "-o"])
+            .args([
+                "render", &obj, "-q", "--width", "32", "--height", "24", "-o",
+            ])
             .arg(&out)
             .args(extra)
             .assert()
@@ -237,13 +239,27 @@ fn mesh_files_render_directly_with_camera_options() {
     greys.dedup();
     assert!(greys.len() > 3 && *greys.last().unwrap() < 255, "{greys:?}");
     // Orthographic with culling from below: only the base (wound to face -z) is seen.
-    let (under, _) = run(&["--camera", "orthographic", "--eye", "0,0,-5", "--target", "0,0,0", "--fit", "--cull"]);
+    let (under, _) = run(&[
+        "--camera",
+        "orthographic",
+        "--eye",
+        "0,0,-5",
+        "--target",
+        "0,0,0",
+        "--fit",
+        "--cull",
+    ]);
     assert_eq!(&under[centre..centre + 3], &[255, 255, 255]);
     // A triangle wound clockwise as seen from the default eye (+z) is culled, else drawn.
-    let back = write(dir.path(), "back.obj", b"v 0 0 0\nv 0 1 0\nv 1 0 0\nf 1 2 3\n");
+    let back = write(
+        dir.path(),
+        "back.obj",
+        b"v 0 0 0\nv 0 1 0\nv 1 0 0\nf 1 2 3\n",
+    );
     for (cull, want) in [(false, 255u8), (true, 0)] {
         let mut cmd = linesample();
-        cmd.args(["render", &back, "-q", "--width", "8", "--height", "8", "-o"]).arg(&out);
+        cmd.args(["render", &back, "-q", "--width", "8", "--height", "8", "-o"])
+            .arg(&out);
         if cull {
             cmd.arg("--cull");
         }
@@ -274,7 +290,10 @@ fn gltf_and_json_mesh_scenes_render() {
     let centre = (8 * 16 + 8) * n;
     assert_eq!(&px[centre..centre + 3], &[255, 0, 0]);
     // A GLB with a triangle, embedded buffer.
-    let pos: Vec<u8> = [0f32, 0., 0., 1., 0., 0., 0., 1., 0.].iter().flat_map(|x| x.to_le_bytes()).collect();
+    let pos: Vec<u8> = [0f32, 0., 0., 1., 0., 0., 0., 1., 0.]
+        .iter()
+        .flat_map(|x| x.to_le_bytes())
+        .collect();
     let json = br#"{"asset":{"version":"2.0"},"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],
         "meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],
         "accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]}],
@@ -295,7 +314,9 @@ fn gltf_and_json_mesh_scenes_render() {
     let glb_path = write(dir.path(), "t.glb", &glb);
     let out = dir.path().join("t.png");
     linesample()
-        .args(["render", &glb_path, "-q", "--width", "16", "--height", "16", "-o"])
+        .args([
+            "render", &glb_path, "-q", "--width", "16", "--height", "16", "-o",
+        ])
         .arg(&out)
         .assert()
         .success();
@@ -304,10 +325,21 @@ fn gltf_and_json_mesh_scenes_render() {
 #[test]
 fn bad_meshes_and_misplaced_camera_options_are_one_line_errors() {
     let dir = tempfile::tempdir().unwrap();
-    let obj = write(dir.path(), "bad.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n");
+    let obj = write(
+        dir.path(),
+        "bad.obj",
+        b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n",
+    );
     let e = render_fails(dir.path(), &[&obj]);
-    assert!(e.contains("bad.obj: line 4: face vertex index 4 is out of range"), "{e}");
-    let glb = write(dir.path(), "bad.glb", b"glTF\x02\x00\x00\x00\xff\xff\xff\x7f");
+    assert!(
+        e.contains("bad.obj: line 4: face vertex index 4 is out of range"),
+        "{e}"
+    );
+    let glb = write(
+        dir.path(),
+        "bad.glb",
+        b"glTF\x02\x00\x00\x00\xff\xff\xff\x7f",
+    );
     let e = render_fails(dir.path(), &[&glb]);
     assert!(e.contains("bad.glb: truncated GLB"), "{e}");
     let e = render_fails(dir.path(), &["builtin:edge", "--fit"]);
@@ -320,6 +352,9 @@ fn bad_meshes_and_misplaced_camera_options_are_one_line_errors() {
     let e = render_fails(dir.path(), &[&px, "--shade", "headlight"]);
     assert!(e.contains("px.json: the scene is in pixel space"), "{e}");
     let pyr = write(dir.path(), "pyr.obj", PYRAMID);
-    let e = render_fails(dir.path(), &[&pyr, "--camera", "orthographic", "--fov", "30"]);
+    let e = render_fails(
+        dir.path(),
+        &[&pyr, "--camera", "orthographic", "--fov", "30"],
+    );
     assert!(e.contains("--fov applies to a perspective camera"), "{e}");
 }

@@ -73,6 +73,18 @@ pub fn soup(data: &[u8]) -> Option<linesample::Image> {
         meshes: Vec::new(),
     };
     let scene = desc.validate().ok()?;
-    let method = if mode & 4 != 0 { Method::Regular } else { Method::Line };
-    render(&scene, &RenderOptions { method, ..Default::default() }, None).ok()
+    let method = if mode & 4 != 0 {
+        Method::Regular
+    } else {
+        Method::Line
+    };
+    render(
+        &scene,
+        &RenderOptions {
+            method,
+            ..Default::default()
+        },
+        None,
+    )
+    .ok()
 }

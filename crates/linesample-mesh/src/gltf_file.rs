@@ -98,7 +98,8 @@ fn check_container(bytes: &[u8]) -> Result<(), String> {
                 bytes.len()
             ));
         }
-        let word = |k: usize| u32::from_le_bytes([bytes[k], bytes[k + 1], bytes[k + 2], bytes[k + 3]]);
+        let word =
+            |k: usize| u32::from_le_bytes([bytes[k], bytes[k + 1], bytes[k + 2], bytes[k + 3]]);
         let (version, length) = (word(4), word(8) as usize);
         if version != 2 {
             return Err(format!("GLB version {version} (only 2 is supported)"));
@@ -127,10 +128,9 @@ fn resolve_buffers(doc: &gltf::Gltf, read: &BufferReader) -> Result<Vec<Vec<u8>>
         }
         let mut data = match b.source() {
             gltf::buffer::Source::Bin => {
-                let blob = doc
-                    .blob
-                    .as_deref()
-                    .ok_or_else(|| format!("{name}: refers to the GLB binary chunk, which is missing"))?;
+                let blob = doc.blob.as_deref().ok_or_else(|| {
+                    format!("{name}: refers to the GLB binary chunk, which is missing")
+                })?;
                 if (blob.len() as u64) < claimed {
                     return Err(format!(
                         "{name}: byteLength {claimed} but the GLB binary chunk has {} bytes",
@@ -166,9 +166,7 @@ fn resolve_buffers(doc: &gltf::Gltf, read: &BufferReader) -> Result<Vec<Vec<u8>>
 
 /// Decodes a base64 `data:` URI, refusing one too short for `claimed` before decoding.
 fn decode_data_uri(uri: &str, claimed: u64) -> Result<Vec<u8>, String> {
-    let (header, payload) = uri
-        .split_once(',')
-        .ok_or("data: URI without a comma")?;
+    let (header, payload) = uri.split_once(',').ok_or("data: URI without a comma")?;
     if !header.ends_with(";base64") {
         return Err("data: URI is not base64".into());
     }
@@ -211,10 +209,7 @@ fn percent_decode(s: &str) -> Result<String, String> {
 }
 
 /// An accessor's elements as `f64` components, `comps` per element, bounds-checked.
-fn read_accessor(
-    acc: &gltf::Accessor,
-    buffers: &[Vec<u8>],
-) -> Result<(Vec<f64>, usize), String> {
+fn read_accessor(acc: &gltf::Accessor, buffers: &[Vec<u8>]) -> Result<(Vec<f64>, usize), String> {
     let name = format!("accessor {}", acc.index());
     if acc.sparse().is_some() {
         return Err(format!("{name}: sparse accessors are not supported"));
@@ -245,7 +240,9 @@ fn read_accessor(
     let elem = comps * size;
     let stride = view.stride().unwrap_or(elem);
     if stride < elem {
-        return Err(format!("{name}: byteStride {stride} is less than the element size {elem}"));
+        return Err(format!(
+            "{name}: byteStride {stride} is less than the element size {elem}"
+        ));
     }
     let count = acc.count();
     if count == 0 {
@@ -284,19 +281,35 @@ fn component(t: DataType, p: &[u8], normalized: bool) -> f64 {
         DataType::U32 => u32::from_le_bytes([p[0], p[1], p[2], p[3]]) as f64,
         DataType::U16 => {
             let v = u16::from_le_bytes([p[0], p[1]]) as f64;
-            if normalized { v / 65535.0 } else { v }
+            if normalized {
+                v / 65535.0
+            } else {
+                v
+            }
         }
         DataType::U8 => {
             let v = p[0] as f64;
-            if normalized { v / 255.0 } else { v }
+            if normalized {
+                v / 255.0
+            } else {
+                v
+            }
         }
         DataType::I16 => {
             let v = i16::from_le_bytes([p[0], p[1]]) as f64;
-            if normalized { (v / 32767.0).max(-1.0) } else { v }
+            if normalized {
+                (v / 32767.0).max(-1.0)
+            } else {
+                v
+            }
         }
         DataType::I8 => {
             let v = p[0] as i8 as f64;
-            if normalized { (v / 127.0).max(-1.0) } else { v }
+            if normalized {
+                (v / 127.0).max(-1.0)
+            } else {
+                v
+            }
         }
     }
 }
@@ -328,8 +341,11 @@ impl Walker<'_> {
         // Each node is visited once: a second visit means a cycle or a node with two
         // parents (both invalid glTF); either way it is refused rather than followed.
         let mut visited = vec![false; n_nodes];
-        let mut stack: Vec<(gltf::Node, DMat4)> =
-            roots.into_iter().rev().map(|n| (n, DMat4::IDENTITY)).collect();
+        let mut stack: Vec<(gltf::Node, DMat4)> = roots
+            .into_iter()
+            .rev()
+            .map(|n| (n, DMat4::IDENTITY))
+            .collect();
         let mut skipped_modes = 0usize;
         let mut textured = false;
         while let Some((node, parent)) = stack.pop() {
@@ -339,7 +355,8 @@ impl Walker<'_> {
                     "node {i} is reached twice in the scene graph (a cycle, or a node with two parents)"
                 ));
             }
-            let local = DMat4::from_cols_array_2d(&node.transform().matrix().map(|c| c.map(f64::from)));
+            let local =
+                DMat4::from_cols_array_2d(&node.transform().matrix().map(|c| c.map(f64::from)));
             let world = parent * local;
             if !world.is_finite() {
                 return Err(format!("node {i}: its transform is not finite"));
@@ -379,18 +396,26 @@ impl Walker<'_> {
             ));
         }
         if textured {
-            self.warnings
-                .push("base colour textures are ignored (baseColorFactor and COLOR_0 are used)".into());
+            self.warnings.push(
+                "base colour textures are ignored (baseColorFactor and COLOR_0 are used)".into(),
+            );
         }
         Ok(())
     }
 
-    fn primitive(&mut self, prim: &gltf::Primitive, world: DMat4, what: &str) -> Result<(), String> {
+    fn primitive(
+        &mut self,
+        prim: &gltf::Primitive,
+        world: DMat4,
+        what: &str,
+    ) -> Result<(), String> {
         let pos_acc = prim
             .get(&gltf::Semantic::Positions)
             .ok_or("no POSITION attribute")?;
         if pos_acc.data_type() != DataType::F32 || pos_acc.dimensions() != Dimensions::Vec3 {
-            return Err("POSITION must be float VEC3 (quantized positions are not supported)".into());
+            return Err(
+                "POSITION must be float VEC3 (quantized positions are not supported)".into(),
+            );
         }
         let (pos, _) = read_accessor(&pos_acc, self.buffers)?;
         let n = pos_acc.count();
@@ -404,12 +429,16 @@ impl Walker<'_> {
             None => vec![base; n],
             Some(acc) => {
                 let ok_type = acc.data_type() == DataType::F32
-                    || (acc.normalized() && matches!(acc.data_type(), DataType::U8 | DataType::U16));
+                    || (acc.normalized()
+                        && matches!(acc.data_type(), DataType::U8 | DataType::U16));
                 if !ok_type || !matches!(acc.dimensions(), Dimensions::Vec3 | Dimensions::Vec4) {
                     return Err("COLOR_0 must be VEC3 or VEC4 of float or normalized u8/u16".into());
                 }
                 if acc.count() != n {
-                    return Err(format!("COLOR_0 has {} elements, POSITION {n}", acc.count()));
+                    return Err(format!(
+                        "COLOR_0 has {} elements, POSITION {n}",
+                        acc.count()
+                    ));
                 }
                 let (c, k) = read_accessor(&acc, self.buffers)?;
                 c.chunks_exact(k)
@@ -420,8 +449,10 @@ impl Walker<'_> {
         let indices: Vec<usize> = match prim.indices() {
             None => (0..n).collect(),
             Some(acc) => {
-                if !matches!(acc.data_type(), DataType::U8 | DataType::U16 | DataType::U32)
-                    || acc.dimensions() != Dimensions::Scalar
+                if !matches!(
+                    acc.data_type(),
+                    DataType::U8 | DataType::U16 | DataType::U32
+                ) || acc.dimensions() != Dimensions::Scalar
                 {
                     return Err("indices must be unsigned integer scalars".into());
                 }
@@ -442,11 +473,10 @@ impl Walker<'_> {
             if mirror {
                 tri.swap(1, 2);
             }
-            self.sink.push(
-                tri.map(|i| positions[i]),
-                tri.map(|i| colors[i]),
-                &|| format!("{what}, triangle {t}"),
-            )?;
+            self.sink
+                .push(tri.map(|i| positions[i]), tri.map(|i| colors[i]), &|| {
+                    format!("{what}, triangle {t}")
+                })?;
         }
         Ok(())
     }
@@ -457,8 +487,10 @@ impl Walker<'_> {
         let forward = world.transform_vector3(DVec3::NEG_Z);
         let up = world.transform_vector3(DVec3::Y);
         let (Some(forward), Some(up)) = (forward.try_normalize(), up.try_normalize()) else {
-            self.warnings
-                .push(format!("camera {}: its node transform is degenerate; ignored", cam.index()));
+            self.warnings.push(format!(
+                "camera {}: its node transform is degenerate; ignored",
+                cam.index()
+            ));
             return;
         };
         let [eye, target, up] = [eye, eye + forward, up].map(|v| v.to_array());
@@ -517,8 +549,14 @@ mod tests {
     fn strips_and_fans_unroll_with_consistent_winding() {
         // A strip over a quad row 0-1-2-3 (zig-zag) gives two counter-clockwise triangles
         // when the first is; likewise a fan.
-        assert_eq!(unroll(Mode::TriangleStrip, &[0, 1, 2, 3]), vec![[0, 1, 2], [1, 3, 2]]);
-        assert_eq!(unroll(Mode::TriangleFan, &[0, 1, 2, 3]), vec![[1, 2, 0], [2, 3, 0]]);
+        assert_eq!(
+            unroll(Mode::TriangleStrip, &[0, 1, 2, 3]),
+            vec![[0, 1, 2], [1, 3, 2]]
+        );
+        assert_eq!(
+            unroll(Mode::TriangleFan, &[0, 1, 2, 3]),
+            vec![[1, 2, 0], [2, 3, 0]]
+        );
         assert!(unroll(Mode::TriangleStrip, &[0, 1]).is_empty());
         assert_eq!(unroll(Mode::Triangles, &[0, 1, 2, 3]), vec![[0, 1, 2]]);
     }

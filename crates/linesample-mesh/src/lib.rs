@@ -135,7 +135,8 @@ impl TriangleSink {
 
 /// Reads a whole file, refusing one larger than [`MAX_FILE_BYTES`] before reading it.
 pub(crate) fn read_limited(path: &Path) -> Result<Vec<u8>, LoadError> {
-    let meta = std::fs::metadata(path).map_err(|e| LoadError::new(path, format!("cannot read: {e}")))?;
+    let meta =
+        std::fs::metadata(path).map_err(|e| LoadError::new(path, format!("cannot read: {e}")))?;
     if meta.is_dir() {
         return Err(LoadError::new(path, "is a directory, not a file"));
     }
@@ -222,12 +223,11 @@ impl Loaded {
     /// All world-space vertices (file triangles and mesh triangles), for framing. File
     /// triangles are included only when the scene has a camera (otherwise they are pixels).
     pub fn world_points(&self) -> Vec<DVec3> {
-        let mut pts: Vec<DVec3> = self
-            .mesh_triangles
-            .iter()
-            .flat_map(|t| t.v)
-            .collect();
-        if self.desc.camera.is_some() || !self.desc.meshes.is_empty() || self.kind != FileKind::Scene {
+        let mut pts: Vec<DVec3> = self.mesh_triangles.iter().flat_map(|t| t.v).collect();
+        if self.desc.camera.is_some()
+            || !self.desc.meshes.is_empty()
+            || self.kind != FileKind::Scene
+        {
             pts.extend(
                 self.desc
                     .triangles
@@ -255,7 +255,9 @@ pub fn load(path: &Path) -> Result<Loaded, LoadError> {
         let mesh = load_mesh(path)?;
         let (width, height) = match mesh.aspect {
             Some(a) if a.is_finite() && a > 0.0 => {
-                let h = (DEFAULT_SIZE as f64 / a).round().clamp(1.0, 8.0 * DEFAULT_SIZE as f64);
+                let h = (DEFAULT_SIZE as f64 / a)
+                    .round()
+                    .clamp(1.0, 8.0 * DEFAULT_SIZE as f64);
                 (DEFAULT_SIZE, h as u32)
             }
             _ => (DEFAULT_SIZE, DEFAULT_SIZE),
@@ -289,7 +291,9 @@ pub fn load(path: &Path) -> Result<Loaded, LoadError> {
     let mut mesh_triangles = Vec::new();
     let mut warnings = Vec::new();
     for (i, m) in desc.meshes.iter().enumerate() {
-        let matrix = m.matrix(i).map_err(|e| LoadError::new(path, e.to_string()))?;
+        let matrix = m
+            .matrix(i)
+            .map_err(|e| LoadError::new(path, e.to_string()))?;
         let color = m
             .color_override(i)
             .map_err(|e| LoadError::new(path, e.to_string()))?;

@@ -60,19 +60,33 @@ pub fn parse(bytes: &[u8], path: &Path, read_mtl: &MtlReader) -> Result<Mesh, Lo
         };
         let bytes = match read_mtl(&name) {
             Ok(b) => b,
-            Err(e) => return fail(format!("material library '{name}' not loaded ({e}); its faces are white")),
+            Err(e) => {
+                return fail(format!(
+                    "material library '{name}' not loaded ({e}); its faces are white"
+                ))
+            }
         };
         let text = match utf8(&bytes) {
             Ok(t) => t,
-            Err(e) => return fail(format!("material library '{name}': {e}; its faces are white")),
+            Err(e) => {
+                return fail(format!(
+                    "material library '{name}': {e}; its faces are white"
+                ))
+            }
         };
         let mtl = match sanitize_mtl(text) {
             Ok(m) => m,
-            Err(e) => return fail(format!("material library '{name}': {e}; its faces are white")),
+            Err(e) => {
+                return fail(format!(
+                    "material library '{name}': {e}; its faces are white"
+                ))
+            }
         };
         let result = tobj::load_mtl_buf(&mut mtl.as_bytes());
         if let Ok((mats, _)) = &result {
-            names.borrow_mut().extend(mats.iter().map(|m| m.name.clone()));
+            names
+                .borrow_mut()
+                .extend(mats.iter().map(|m| m.name.clone()));
         }
         result
     };
@@ -155,11 +169,9 @@ fn add_model(
             cols.push(c.unwrap_or(default));
         }
         for t in triangulate(&pts) {
-            sink.push(
-                t.map(|k| pts[k]),
-                t.map(|k| cols[k]),
-                &|| format!("object '{name}', face {f}"),
-            )?;
+            sink.push(t.map(|k| pts[k]), t.map(|k| cols[k]), &|| {
+                format!("object '{name}', face {f}")
+            })?;
         }
     }
     Ok(())
@@ -192,12 +204,10 @@ fn sanitize(text: &str) -> Result<Clean, String> {
                 }
                 4 => {}
                 6 => n_colored += 1,
-                k => {
-                    return Err(format!(
-                        "line {}: a vertex has {k} numbers (expected x y z, x y z w or x y z r g b)",
-                        lineno + 1
-                    ))
-                }
+                k => return Err(format!(
+                    "line {}: a vertex has {k} numbers (expected x y z, x y z w or x y z r g b)",
+                    lineno + 1
+                )),
             }
             n_vertices += 1;
         }
@@ -214,7 +224,11 @@ fn sanitize(text: &str) -> Result<Clean, String> {
             Some("v") => {
                 seen += 1;
                 let w: Vec<&str> = words.collect();
-                let keep = if w.len() == 6 && !colors_used { 3 } else { w.len() };
+                let keep = if w.len() == 6 && !colors_used {
+                    3
+                } else {
+                    w.len()
+                };
                 out.push_str("v ");
                 out.push_str(&w[..keep].join(" "));
             }
@@ -360,8 +374,8 @@ mod tests {
 
     #[test]
     fn relative_and_slash_indices_resolve() {
-        let m = parse_str("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvn 0 0 1\nf -3/1/1 -2//1 3/1\n")
-            .unwrap();
+        let m =
+            parse_str("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvn 0 0 1\nf -3/1/1 -2//1 3/1\n").unwrap();
         assert_eq!(m.triangles.len(), 1);
         assert_eq!(m.triangles[0].v[1], DVec3::X);
         assert!(m.warnings.is_empty(), "{:?}", m.warnings);
@@ -370,7 +384,10 @@ mod tests {
     #[test]
     fn index_zero_and_forward_references_are_errors_with_lines() {
         let e = parse_str("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 0\n").unwrap_err();
-        assert_eq!(e.to_string(), "t.obj: line 4: face vertex index 0 is out of range (3 vertices defined so far)");
+        assert_eq!(
+            e.to_string(),
+            "t.obj: line 4: face vertex index 0 is out of range (3 vertices defined so far)"
+        );
         let e = parse_str("v 0 0 0\nf 1 2 3\nv 1 0 0\nv 0 1 0\n").unwrap_err();
         assert!(e.message.starts_with("line 2: face vertex index 2"), "{e}");
         let e = parse_str("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 -99999999999999999999\n").unwrap_err();
@@ -384,7 +401,10 @@ mod tests {
     fn non_finite_and_malformed_numbers_are_errors() {
         for (text, want) in [
             ("v nan 0 0\n", "line 1: 'nan' is not a finite number"),
-            ("v 0 0 0\nv inf 0 0\n", "line 2: 'inf' is not a finite number"),
+            (
+                "v 0 0 0\nv inf 0 0\n",
+                "line 2: 'inf' is not a finite number",
+            ),
             ("v 1e999 0 0\n", "line 1: '1e999' is not a finite number"),
             ("v 0 zero 0\n", "line 1: 'zero' is not a number"),
             ("v 0 0\n", "line 1: a vertex has 2 numbers"),
@@ -397,8 +417,16 @@ mod tests {
 
     #[test]
     fn non_utf8_names_the_line() {
-        let e = parse(b"v 0 0 0\nv 1 0 0\n# caf\xe9\n", Path::new("t.obj"), &no_mtl).unwrap_err();
-        assert_eq!(e.to_string(), "t.obj: line 3: not UTF-8 text (invalid byte at offset 21)");
+        let e = parse(
+            b"v 0 0 0\nv 1 0 0\n# caf\xe9\n",
+            Path::new("t.obj"),
+            &no_mtl,
+        )
+        .unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "t.obj: line 3: not UTF-8 text (invalid byte at offset 21)"
+        );
     }
 
     #[test]
@@ -411,7 +439,11 @@ mod tests {
             &mtl,
         )
         .unwrap();
-        assert!(m.warnings.iter().any(|w| w.contains("Kd needs three")), "{:?}", m.warnings);
+        assert!(
+            m.warnings.iter().any(|w| w.contains("Kd needs three")),
+            "{:?}",
+            m.warnings
+        );
         assert_eq!(m.triangles[0].colors[0], DVec3::ONE);
     }
 
@@ -419,14 +451,26 @@ mod tests {
     fn partial_vertex_colours_are_ignored_with_a_warning() {
         let m = parse_str("v 0 0 0 1 0 0\nv 1 0 0\nv 0 1 0 0 0 1\nf 1 2 3\n").unwrap();
         assert_eq!(m.triangles[0].colors, [DVec3::ONE; 3]);
-        assert!(m.warnings[0].contains("only some vertices"), "{:?}", m.warnings);
+        assert!(
+            m.warnings[0].contains("only some vertices"),
+            "{:?}",
+            m.warnings
+        );
     }
 
     #[test]
     fn degenerate_faces_are_skipped_and_counted() {
         let m = parse_str("v 0 0 0\nv 1 0 0\nv 2 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 4\nf 1 2\n").unwrap();
         assert_eq!(m.triangles.len(), 1);
-        assert!(m.warnings.iter().any(|w| w.contains("1 degenerate")), "{:?}", m.warnings);
-        assert!(m.warnings.iter().any(|w| w.contains("fewer than three")), "{:?}", m.warnings);
+        assert!(
+            m.warnings.iter().any(|w| w.contains("1 degenerate")),
+            "{:?}",
+            m.warnings
+        );
+        assert!(
+            m.warnings.iter().any(|w| w.contains("fewer than three")),
+            "{:?}",
+            m.warnings
+        );
     }
 }

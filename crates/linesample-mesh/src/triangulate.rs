@@ -113,7 +113,12 @@ mod tests {
 
     fn area(pts: &[DVec3], tris: &[[usize; 3]]) -> f64 {
         tris.iter()
-            .map(|t| (pts[t[1]] - pts[t[0]]).cross(pts[t[2]] - pts[t[0]]).length() / 2.0)
+            .map(|t| {
+                (pts[t[1]] - pts[t[0]])
+                    .cross(pts[t[2]] - pts[t[0]])
+                    .length()
+                    / 2.0
+            })
             .sum()
     }
 
@@ -155,7 +160,10 @@ mod tests {
             assert!((area(&pts, &tris) - want).abs() < 1e-12 * want.max(1.0));
             for t in &tris {
                 let c = (pts[t[0]] + pts[t[1]] + pts[t[2]]) / 3.0;
-                assert!(is_inside_polygon(c.truncate(), &pts), "{t:?} leaves the polygon");
+                assert!(
+                    is_inside_polygon(c.truncate(), &pts),
+                    "{t:?} leaves the polygon"
+                );
                 // Winding kept: each triangle turns the same way as the polygon.
                 let n = (pts[t[1]] - pts[t[0]]).cross(pts[t[2]] - pts[t[0]]);
                 assert!(n.z * shoelace(&pts) > 0.0, "{t:?} flipped");
@@ -170,10 +178,31 @@ mod tests {
         check_polygon(&[v(0.0, 0.0), v(4.0, 2.0), v(0.0, 4.0), v(1.0, 2.0)]);
         check_polygon(&[v(1.0, 2.0), v(0.0, 0.0), v(4.0, 2.0), v(0.0, 4.0)]);
         // An L shape and a comb.
-        check_polygon(&[v(0., 0.), v(3., 0.), v(3., 1.), v(1., 1.), v(1., 3.), v(0., 3.)]);
+        check_polygon(&[
+            v(0., 0.),
+            v(3., 0.),
+            v(3., 1.),
+            v(1., 1.),
+            v(1., 3.),
+            v(0., 3.),
+        ]);
         let comb: Vec<DVec3> = [
-            (0., 0.), (7., 0.), (7., 3.), (6., 3.), (6., 1.), (5., 1.), (5., 3.), (4., 3.),
-            (4., 1.), (3., 1.), (3., 3.), (2., 3.), (2., 1.), (1., 1.), (1., 3.), (0., 3.),
+            (0., 0.),
+            (7., 0.),
+            (7., 3.),
+            (6., 3.),
+            (6., 1.),
+            (5., 1.),
+            (5., 3.),
+            (4., 3.),
+            (4., 1.),
+            (3., 1.),
+            (3., 3.),
+            (2., 3.),
+            (2., 1.),
+            (1., 1.),
+            (1., 3.),
+            (0., 3.),
         ]
         .iter()
         .map(|&(x, y)| v(x, y))
@@ -191,10 +220,16 @@ mod tests {
         let pts: Vec<DVec3> = l.iter().map(|&(x, y)| a * x + b * y).collect();
         let tris = triangulate(&pts);
         assert_eq!(tris.len(), 4);
-        assert!((area(&pts, &tris) - 5.0).abs() < 1e-12, "{}", area(&pts, &tris));
+        assert!(
+            (area(&pts, &tris) - 5.0).abs() < 1e-12,
+            "{}",
+            area(&pts, &tris)
+        );
         let n = newell_normal(&pts).normalize();
         for t in &tris {
-            let tn = (pts[t[1]] - pts[t[0]]).cross(pts[t[2]] - pts[t[0]]).normalize();
+            let tn = (pts[t[1]] - pts[t[0]])
+                .cross(pts[t[2]] - pts[t[0]])
+                .normalize();
             assert!(tn.dot(n) > 1.0 - 1e-12);
         }
     }
@@ -203,8 +238,14 @@ mod tests {
     fn non_simple_polygons_still_terminate() {
         let v = |x: f64, y: f64| DVec3::new(x, y, 0.0);
         // A bow tie and a collinear "polygon".
-        assert_eq!(triangulate(&[v(0., 0.), v(2., 2.), v(2., 0.), v(0., 2.)]).len(), 2);
-        assert_eq!(triangulate(&[v(0., 0.), v(1., 0.), v(2., 0.), v(3., 0.)]).len(), 2);
+        assert_eq!(
+            triangulate(&[v(0., 0.), v(2., 2.), v(2., 0.), v(0., 2.)]).len(),
+            2
+        );
+        assert_eq!(
+            triangulate(&[v(0., 0.), v(1., 0.), v(2., 0.), v(3., 0.)]).len(),
+            2
+        );
         assert!(triangulate(&[v(0., 0.), v(1., 0.)]).is_empty());
     }
 }

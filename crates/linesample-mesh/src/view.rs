@@ -87,8 +87,12 @@ pub fn default_camera(sphere: &Sphere, aspect: f64) -> CameraDesc {
 
 fn parts(c: &CameraDesc) -> (DVec3, DVec3, DVec3) {
     match c {
-        CameraDesc::Perspective { eye, target, up, .. }
-        | CameraDesc::Orthographic { eye, target, up, .. } => (
+        CameraDesc::Perspective {
+            eye, target, up, ..
+        }
+        | CameraDesc::Orthographic {
+            eye, target, up, ..
+        } => (
             DVec3::from_array(*eye),
             DVec3::from_array(*target),
             DVec3::from_array(*up),
@@ -232,7 +236,9 @@ mod tests {
 
     fn cube_corners() -> Vec<DVec3> {
         (0..8)
-            .map(|i| DVec3::new((i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64) * 2.0 - 1.0)
+            .map(|i| {
+                DVec3::new((i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64) * 2.0 - 1.0
+            })
             .collect()
     }
 
@@ -250,7 +256,10 @@ mod tests {
                 let v = c.to_view(p);
                 assert!(v.z > c.near());
                 let q = c.project(v);
-                assert!(q.x > 0.0 && q.x < w as f64 && q.y > 0.0 && q.y < h as f64, "{q}");
+                assert!(
+                    q.x > 0.0 && q.x < w as f64 && q.y > 0.0 && q.y < h as f64,
+                    "{q}"
+                );
             }
             // And the sphere touches the narrower side: the eye is at r / sin(half fov).
             let d = c.eye.length();
@@ -262,7 +271,10 @@ mod tests {
 
     #[test]
     fn resolve_keeps_the_view_direction_when_fitting() {
-        let s = Sphere { center: DVec3::new(5.0, 0.0, 0.0), radius: 1.0 };
+        let s = Sphere {
+            center: DVec3::new(5.0, 0.0, 0.0),
+            radius: 1.0,
+        };
         let base = CameraDesc::Perspective {
             eye: [0.0, 0.0, 0.0],
             target: [1.0, 0.0, 0.0],
@@ -270,23 +282,55 @@ mod tests {
             fov_y_deg: 60.0,
             near: None,
         };
-        let req = CameraRequest { fit: true, ..Default::default() };
+        let req = CameraRequest {
+            fit: true,
+            ..Default::default()
+        };
         let cam = resolve(Some(&base), &req, Some(&s), 1.0).unwrap().unwrap();
-        let CameraDesc::Perspective { eye, target, up, fov_y_deg, .. } = cam else { panic!() };
+        let CameraDesc::Perspective {
+            eye,
+            target,
+            up,
+            fov_y_deg,
+            ..
+        } = cam
+        else {
+            panic!()
+        };
         assert_eq!(target, [5.0, 0.0, 0.0]);
-        assert!((eye[0] - 3.0).abs() < 1e-12 && eye[1] == 0.0 && eye[2] == 0.0, "{eye:?}");
+        assert!(
+            (eye[0] - 3.0).abs() < 1e-12 && eye[1] == 0.0 && eye[2] == 0.0,
+            "{eye:?}"
+        );
         assert_eq!((up, fov_y_deg), ([0.0, 0.0, 1.0], 60.0));
         // Nothing asked: the scene's camera stands.
-        assert_eq!(resolve(Some(&base), &CameraRequest::default(), Some(&s), 1.0).unwrap(), Some(base.clone()));
+        assert_eq!(
+            resolve(Some(&base), &CameraRequest::default(), Some(&s), 1.0).unwrap(),
+            Some(base.clone())
+        );
         // Orthographic from a perspective base keeps the framing at the target.
-        let req = CameraRequest { kind: Some(Kind::Orthographic), ..Default::default() };
-        let CameraDesc::Orthographic { height, .. } = resolve(Some(&base), &req, Some(&s), 1.0).unwrap().unwrap() else { panic!() };
+        let req = CameraRequest {
+            kind: Some(Kind::Orthographic),
+            ..Default::default()
+        };
+        let CameraDesc::Orthographic { height, .. } =
+            resolve(Some(&base), &req, Some(&s), 1.0).unwrap().unwrap()
+        else {
+            panic!()
+        };
         // Eye to target is 1 in the base camera.
         assert!((height - 2.0 * 30f64.to_radians().tan()).abs() < 1e-12);
-        let req = CameraRequest { kind: Some(Kind::Orthographic), fov_y_deg: Some(30.0), ..Default::default() };
+        let req = CameraRequest {
+            kind: Some(Kind::Orthographic),
+            fov_y_deg: Some(30.0),
+            ..Default::default()
+        };
         assert!(resolve(Some(&base), &req, Some(&s), 1.0).is_err());
         // No camera and no geometry: nothing to frame.
-        let req = CameraRequest { fov_y_deg: Some(30.0), ..Default::default() };
+        let req = CameraRequest {
+            fov_y_deg: Some(30.0),
+            ..Default::default()
+        };
         assert!(resolve(None, &req, None, 1.0).is_err());
     }
 
@@ -306,11 +350,18 @@ mod tests {
             triangles: Vec::new(),
             meshes: Vec::new(),
         };
-        let facing = Triangle { v: [DVec3::ZERO, DVec3::X, DVec3::Y], colors: [DVec3::ONE; 3] };
+        let facing = Triangle {
+            v: [DVec3::ZERO, DVec3::X, DVec3::Y],
+            colors: [DVec3::ONE; 3],
+        };
         // Tilted 60° away from the view direction: cos = 1/2.
         let tilt = 60f64.to_radians();
         let tilted = Triangle {
-            v: [DVec3::ZERO, DVec3::Y, DVec3::new(tilt.cos(), 0.0, -tilt.sin())],
+            v: [
+                DVec3::ZERO,
+                DVec3::Y,
+                DVec3::new(tilt.cos(), 0.0, -tilt.sin()),
+            ],
             colors: [DVec3::new(0.5, 1.0, 0.0); 3],
         };
         let mut scene = desc.validate_with(vec![facing, tilted]).unwrap();

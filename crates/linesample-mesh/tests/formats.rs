@@ -32,7 +32,11 @@ fn obj_concave_polygons_quads_materials_and_relative_mtl() {
     assert!(m.warnings.is_empty(), "{:?}", m.warnings);
     // The L (area 5) becomes 4 triangles, the quad 2; colours from Kd.
     assert_eq!(m.triangles.len(), 6);
-    let red: Vec<_> = m.triangles.iter().filter(|t| t.colors[0] == DVec3::X).collect();
+    let red: Vec<_> = m
+        .triangles
+        .iter()
+        .filter(|t| t.colors[0] == DVec3::X)
+        .collect();
     let blue: Vec<_> = m
         .triangles
         .iter()
@@ -59,19 +63,34 @@ fn obj_vertex_colours_and_missing_mtl_warning() {
     let m = load_mesh(&p).unwrap();
     assert_eq!(m.triangles[0].colors, [DVec3::X, DVec3::Y, DVec3::Z]);
     assert!(
-        m.warnings.iter().any(|w| w.starts_with("material library 'nowhere.mtl' not loaded")),
+        m.warnings
+            .iter()
+            .any(|w| w.starts_with("material library 'nowhere.mtl' not loaded")),
         "{:?}",
         m.warnings
     );
-    assert!(m.warnings.iter().any(|w| w.contains("material 'ghost'")), "{:?}", m.warnings);
+    assert!(
+        m.warnings.iter().any(|w| w.contains("material 'ghost'")),
+        "{:?}",
+        m.warnings
+    );
     // Through `load`, warnings name the file.
     let l = load(&p).unwrap();
-    assert!(l.warnings[0].starts_with(&p.display().to_string()), "{:?}", l.warnings);
+    assert!(
+        l.warnings[0].starts_with(&p.display().to_string()),
+        "{:?}",
+        l.warnings
+    );
 }
 
 fn quad_mesh() -> TriMesh {
     TriMesh {
-        verts: vec![[0.0, 0.0, 0.0], [2.0, 0.0, 0.0], [2.0, 1.0, 0.0], [0.0, 1.0, 0.0]],
+        verts: vec![
+            [0.0, 0.0, 0.0],
+            [2.0, 0.0, 0.0],
+            [2.0, 1.0, 0.0],
+            [0.0, 1.0, 0.0],
+        ],
         faces: vec![[0, 1, 2], [0, 2, 3]],
     }
 }
@@ -149,14 +168,32 @@ fn gltf_node_graph_transforms_strips_and_colours() {
     // Mesh 1 (non-indexed: 4 vertices → 1 triangle; the line primitive skipped) at z = 5.
     // Node 3 is not in the scene.
     assert_eq!(m.triangles.len(), 3, "{:?}", m.triangles);
-    assert_eq!(m.triangles[0].v, [DVec3::new(10.0, 0.0, 0.0), DVec3::new(12.0, 0.0, 0.0), DVec3::new(10.0, 2.0, 0.0)]);
+    assert_eq!(
+        m.triangles[0].v,
+        [
+            DVec3::new(10.0, 0.0, 0.0),
+            DVec3::new(12.0, 0.0, 0.0),
+            DVec3::new(10.0, 2.0, 0.0)
+        ]
+    );
     // Strip's second triangle is (1, 3, 2).
     assert_eq!(m.triangles[1].v[1], DVec3::new(12.0, 2.0, 0.0));
     // COLOR_0 × baseColorFactor (alpha ignored).
-    assert_eq!(m.triangles[0].colors, [DVec3::new(0.5, 0.0, 0.0), DVec3::new(0.0, 0.5, 0.0), DVec3::new(0.0, 0.0, 0.5)]);
+    assert_eq!(
+        m.triangles[0].colors,
+        [
+            DVec3::new(0.5, 0.0, 0.0),
+            DVec3::new(0.0, 0.5, 0.0),
+            DVec3::new(0.0, 0.0, 0.5)
+        ]
+    );
     assert_eq!(m.triangles[2].v[0], DVec3::new(10.0, 0.0, 5.0));
     assert_eq!(m.triangles[2].colors[0], DVec3::ONE);
-    assert!(m.warnings.iter().any(|w| w.contains("point/line")), "{:?}", m.warnings);
+    assert!(
+        m.warnings.iter().any(|w| w.contains("point/line")),
+        "{:?}",
+        m.warnings
+    );
 }
 
 #[test]
@@ -181,8 +218,14 @@ fn gltf_mirroring_transform_keeps_front_faces_front() {
 fn gltf_float_and_u16_colours() {
     let dir = tempfile::tempdir().unwrap();
     let mut bin = f32s(&[0., 0., 0., 1., 0., 0., 0., 1., 0.]);
-    bin.extend(f32s(&[0.25, 0.5, 1.0, 0.0, 1.0, 0.0, 0.0, 0.5, 0.0, 0.0, 1.0, 1.0]));
-    bin.extend([65535u16, 0, 0, 0, 0, 65535, 0, 0, 0, 0, 65535, 0].iter().flat_map(|x| x.to_le_bytes()));
+    bin.extend(f32s(&[
+        0.25, 0.5, 1.0, 0.0, 1.0, 0.0, 0.0, 0.5, 0.0, 0.0, 1.0, 1.0,
+    ]));
+    bin.extend(
+        [65535u16, 0, 0, 0, 0, 65535, 0, 0, 0, 0, 65535, 0]
+            .iter()
+            .flat_map(|x| x.to_le_bytes()),
+    );
     let body = r#""scenes": [{"nodes": [0, 1]}],
         "nodes": [{"mesh": 0}, {"mesh": 1}],
         "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "COLOR_0": 1}}]},
@@ -217,10 +260,20 @@ fn gltf_cameras_become_camera_descriptions() {
     let persp = r#"{"type": "perspective", "perspective": {"yfov": 0.5, "znear": 0.1, "aspectRatio": 2.0}}"#;
     let p = write(dir.path(), "p.gltf", doc(&body(persp), &bin).as_bytes());
     let m = load_mesh(&p).unwrap();
-    let Some(CameraDesc::Perspective { eye, target, up, fov_y_deg, near }) = m.camera else {
+    let Some(CameraDesc::Perspective {
+        eye,
+        target,
+        up,
+        fov_y_deg,
+        near,
+    }) = m.camera
+    else {
         panic!("{:?}", m.camera)
     };
-    assert_eq!((eye, target, up), ([0.0, 0.0, 5.0], [0.0, 0.0, 4.0], [0.0, 1.0, 0.0]));
+    assert_eq!(
+        (eye, target, up),
+        ([0.0, 0.0, 5.0], [0.0, 0.0, 4.0], [0.0, 1.0, 0.0])
+    );
     assert!((fov_y_deg - 0.5f64.to_degrees()).abs() < 1e-5);
     assert!((near.unwrap() - 0.1).abs() < 1e-7);
     // The aspect ratio shapes the default image; the camera frames the file as authored.
@@ -229,14 +282,23 @@ fn gltf_cameras_become_camera_descriptions() {
     let scene = load_scene(&p).unwrap();
     assert!(scene.camera.is_some());
     let ortho = r#"{"type": "orthographic", "orthographic": {"xmag": 3, "ymag": 1.5, "znear": 0, "zfar": 10}}"#;
-    let m = load_mesh(&write(dir.path(), "o.gltf", doc(&body(ortho), &bin).as_bytes())).unwrap();
+    let m = load_mesh(&write(
+        dir.path(),
+        "o.gltf",
+        doc(&body(ortho), &bin).as_bytes(),
+    ))
+    .unwrap();
     assert!(matches!(m.camera, Some(CameraDesc::Orthographic { height, .. }) if height == 3.0));
 }
 
 #[test]
 fn json_scene_places_meshes_with_transforms_and_colour() {
     let dir = tempfile::tempdir().unwrap();
-    write(dir.path(), "m/tri.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    write(
+        dir.path(),
+        "m/tri.obj",
+        b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
+    );
     let (j, _) = gltf_json(&quad_mesh(), &[], &Storage::DataUri);
     write(dir.path(), "m/quad.gltf", j.as_bytes());
     let scene = r#"{"width": 16, "height": 16,
@@ -249,7 +311,14 @@ fn json_scene_places_meshes_with_transforms_and_colour() {
     let s = load_scene(&p).unwrap();
     assert_eq!(s.triangles.len(), 4);
     assert_eq!(s.triangles[0].colors[0], DVec3::Y);
-    assert_eq!(s.triangles[1].v, [DVec3::new(5.0, 0.0, 0.0), DVec3::new(7.0, 0.0, 0.0), DVec3::new(5.0, 2.0, 0.0)]);
+    assert_eq!(
+        s.triangles[1].v,
+        [
+            DVec3::new(5.0, 0.0, 0.0),
+            DVec3::new(7.0, 0.0, 0.0),
+            DVec3::new(5.0, 2.0, 0.0)
+        ]
+    );
     assert_eq!(s.triangles[2].colors, [DVec3::new(0.5, 0.0, 0.0); 3]);
     // The mirror (x → −x) keeps the quad's winding counter-clockwise seen from +z.
     let t = &s.triangles[2];
@@ -259,13 +328,24 @@ fn json_scene_places_meshes_with_transforms_and_colour() {
     // Errors name the scene file and the field, or the mesh file.
     let bad = scene.replace("m/tri.obj", "m/none.obj");
     let e = load_scene(&write(dir.path(), "bad.json", bad.as_bytes())).unwrap_err();
-    assert!(e.path.ends_with("none.obj") && e.message.starts_with("cannot read"), "{e}");
+    assert!(
+        e.path.ends_with("none.obj") && e.message.starts_with("cannot read"),
+        "{e}"
+    );
     let bad = scene.replace("m/tri.obj", "scene.json");
     let e = load_scene(&write(dir.path(), "bad2.json", bad.as_bytes())).unwrap_err();
-    assert!(e.to_string().contains("meshes[0].path: 'scene.json' is not a mesh file"), "{e}");
+    assert!(
+        e.to_string()
+            .contains("meshes[0].path: 'scene.json' is not a mesh file"),
+        "{e}"
+    );
     let bad = scene.replace("\"scale\": [2, 2, 2]", "\"scale\": [0, 2, 2]");
     let e = load_scene(&write(dir.path(), "bad3.json", bad.as_bytes())).unwrap_err();
-    assert!(e.to_string().contains("meshes[0].transform: the transform is singular"), "{e}");
+    assert!(
+        e.to_string()
+            .contains("meshes[0].transform: the transform is singular"),
+        "{e}"
+    );
     let bad = scene.replace("\"camera\": {", "\"camera\": null, \"x\": {");
     let e = load_scene(&write(dir.path(), "bad4.json", bad.as_bytes())).unwrap_err();
     assert!(e.to_string().contains("unknown field `x`"), "{e}");

@@ -29,7 +29,15 @@ fn render_file(path: &Path, method: Method) -> Image {
     l.desc.background = [0.1, 0.2, 0.3];
     l.desc.camera = Some(camera());
     let scene = l.into_scene().unwrap();
-    render(&scene, &RenderOptions { method, ..Default::default() }, None).unwrap()
+    render(
+        &scene,
+        &RenderOptions {
+            method,
+            ..Default::default()
+        },
+        None,
+    )
+    .unwrap()
 }
 
 #[test]
@@ -42,9 +50,17 @@ fn obj_gltf_glb_and_json_render_the_same_image() {
     write(
         dir.path(),
         "m.mtl",
-        format!("newmtl red\nKd {} {} {}\nnewmtl blue\nKd {} {} {}\n", red[0], red[1], red[2], blue[0], blue[1], blue[2]).as_bytes(),
+        format!(
+            "newmtl red\nKd {} {} {}\nnewmtl blue\nKd {} {} {}\n",
+            red[0], red[1], red[2], blue[0], blue[1], blue[2]
+        )
+        .as_bytes(),
     );
-    let obj = write(dir.path(), "m.obj", obj_text(&m, Some("m.mtl"), &[("red", 0, 30), ("blue", 30, 80)]).as_bytes());
+    let obj = write(
+        dir.path(),
+        "m.obj",
+        obj_text(&m, Some("m.mtl"), &[("red", 0, 30), ("blue", 30, 80)]).as_bytes(),
+    );
     let groups = [(red, 0, 30), (blue, 30, 80)];
     let (gj, _) = gltf_json(&m, &groups, &Storage::DataUri);
     let gltf = write(dir.path(), "m.gltf", gj.as_bytes());
@@ -55,7 +71,12 @@ fn obj_gltf_glb_and_json_render_the_same_image() {
         .faces
         .iter()
         .enumerate()
-        .map(|(k, f)| TriangleDesc::flat(f.map(|i| m.verts[i as usize]), if k < 30 { red } else { blue }))
+        .map(|(k, f)| {
+            TriangleDesc::flat(
+                f.map(|i| m.verts[i as usize]),
+                if k < 30 { red } else { blue },
+            )
+        })
         .collect();
     let desc = SceneDesc {
         width: 40,
@@ -70,24 +91,42 @@ fn obj_gltf_glb_and_json_render_the_same_image() {
     // A JSON scene that places the OBJ as a mesh.
     let mut with_mesh: SceneDesc = desc.clone();
     with_mesh.triangles.clear();
-    with_mesh.meshes = vec![linesample::scene::MeshDesc { path: "m.obj".into(), transform: None, color: None }];
+    with_mesh.meshes = vec![linesample::scene::MeshDesc {
+        path: "m.obj".into(),
+        transform: None,
+        color: None,
+    }];
     let json_mesh = write(dir.path(), "mesh.json", with_mesh.to_json().as_bytes());
 
     for method in [Method::Line, Method::Regular] {
         let want = render_file(&json, method);
         // Not a trivial image: both colours and the background appear.
-        let has = |c: [f32; 3]| want.pixels.iter().any(|p| p.iter().zip(c).all(|(a, b)| (a - b).abs() < 1e-6));
+        let has = |c: [f32; 3]| {
+            want.pixels
+                .iter()
+                .any(|p| p.iter().zip(c).all(|(a, b)| (a - b).abs() < 1e-6))
+        };
         assert!(has([1.0, 0.25, 0.0]) && has([0.0, 0.5, 0.75]) && has([0.1, 0.2, 0.3]));
         for p in [&obj, &gltf, &glb_path, &json_mesh] {
             let got = render_file(p, method);
             // Exactly equal: the same triangles in the same order with the same numbers.
-            assert!(got.pixels == want.pixels, "{} differs ({method:?})", p.display());
+            assert!(
+                got.pixels == want.pixels,
+                "{} differs ({method:?})",
+                p.display()
+            );
         }
     }
 }
 
 /// A scene of one icosphere mesh under a camera.
-fn sphere_scene(m: &TriMesh, cam: CameraDesc, size: (u32, u32), color: [f64; 3], bg: [f64; 3]) -> Scene {
+fn sphere_scene(
+    m: &TriMesh,
+    cam: CameraDesc,
+    size: (u32, u32),
+    color: [f64; 3],
+    bg: [f64; 3],
+) -> Scene {
     let triangles = m
         .faces
         .iter()
@@ -137,13 +176,28 @@ fn inside_a_closed_sphere_the_image_is_one_colour() {
     for mesh in [base.clone(), base.flipped()] {
         let scene = sphere_scene(&mesh, cam.clone(), (48, 32), color, [1.0, 0.0, 0.0]);
         let clipped = straddling(&scene);
-        assert!(clipped > 20, "only {clipped} triangles cross the near plane");
+        assert!(
+            clipped > 20,
+            "only {clipped} triangles cross the near plane"
+        );
         for method in [Method::Line, Method::Regular] {
-            let img = render(&scene, &RenderOptions { method, ..Default::default() }, None).unwrap();
+            let img = render(
+                &scene,
+                &RenderOptions {
+                    method,
+                    ..Default::default()
+                },
+                None,
+            )
+            .unwrap();
             let worst = img
                 .pixels
                 .iter()
-                .map(|p| (0..3).map(|c| (p[c] as f64 - color[c]).abs()).fold(0.0, f64::max))
+                .map(|p| {
+                    (0..3)
+                        .map(|c| (p[c] as f64 - color[c]).abs())
+                        .fold(0.0, f64::max)
+                })
                 .fold(0.0, f64::max);
             // f32 pixels: 1e-6 is a few ulps at these values; a crack shows red (≥ 1e-3
             // for any gap wider than a thousandth of a pixel along a line sample).
@@ -190,14 +244,22 @@ fn a_sphere_seen_from_outside_has_no_background_inside_its_silhouette() {
                 let p = img.pixels[(j * w + i) as usize];
                 if angle < inner - 2.0 * px {
                     inside += 1;
-                    let dev = (0..3).map(|k| (p[k] as f64 - color[k]).abs()).fold(0.0, f64::max);
+                    let dev = (0..3)
+                        .map(|k| (p[k] as f64 - color[k]).abs())
+                        .fold(0.0, f64::max);
                     assert!(dev < 1e-6, "pixel ({i}, {j}) deviates by {dev}");
                 } else if angle > (1.0f64 / 1.6).asin() + 2.0 * px {
                     outside_bg += 1;
-                    assert!((p[2] - 1.0).abs() < 1e-6, "pixel ({i}, {j}) is not background");
+                    assert!(
+                        (p[2] - 1.0).abs() < 1e-6,
+                        "pixel ({i}, {j}) is not background"
+                    );
                 }
             }
         }
-        assert!(inside > 300 && outside_bg > 100, "{inside} inside, {outside_bg} outside");
+        assert!(
+            inside > 300 && outside_bg > 100,
+            "{inside} inside, {outside_bg} outside"
+        );
     }
 }

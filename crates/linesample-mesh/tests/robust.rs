@@ -49,30 +49,58 @@ fn the_valid_body_loads() {
 
 #[test]
 fn a_ten_gigabyte_buffer_claim_is_refused_before_allocating() {
-    let e = err(gltf(body(3, 10_000_000_000, "[{\"mesh\": 0}]", 36).as_bytes()));
-    assert_eq!(e, "x.gltf: buffer 0: byteLength 10000000000 exceeds the limit of 2147483648 bytes");
+    let e = err(gltf(
+        body(3, 10_000_000_000, "[{\"mesh\": 0}]", 36).as_bytes(),
+    ));
+    assert_eq!(
+        e,
+        "x.gltf: buffer 0: byteLength 10000000000 exceeds the limit of 2147483648 bytes"
+    );
     // Under the limit but far more than the data URI holds.
-    let e = err(gltf(body(3, 1_000_000_000, "[{\"mesh\": 0}]", 36).as_bytes()));
-    assert!(e.contains("byteLength 1000000000 but the data: URI holds at most"), "{e}");
+    let e = err(gltf(
+        body(3, 1_000_000_000, "[{\"mesh\": 0}]", 36).as_bytes(),
+    ));
+    assert!(
+        e.contains("byteLength 1000000000 but the data: URI holds at most"),
+        "{e}"
+    );
     // In a GLB: more than the binary chunk.
     let (j, bin) = gltf_json(&tiny_gltf_parts(), &[], &Storage::Glb);
-    let j = j.replace(&format!("\"byteLength\": {}}}]", bin.len()), "\"byteLength\": 2000000000}]");
+    let j = j.replace(
+        &format!("\"byteLength\": {}}}]", bin.len()),
+        "\"byteLength\": 2000000000}]",
+    );
     let e = err(gltf(&glb(&j, &bin)));
-    assert!(e.contains("byteLength 2000000000 but the GLB binary chunk has"), "{e}");
+    assert!(
+        e.contains("byteLength 2000000000 but the GLB binary chunk has"),
+        "{e}"
+    );
     // An external file shorter than claimed (checked from its size, not by reading it).
     let dir = tempfile::tempdir().unwrap();
     let (j, bin) = gltf_json(&tiny_gltf_parts(), &[], &Storage::External("t.bin"));
     write(dir.path(), "t.bin", &bin[..10]);
     let e = load_mesh(&write(dir.path(), "t.gltf", j.as_bytes())).unwrap_err();
-    assert!(e.message.contains("'t.bin' has 10 bytes but the file claims 48"), "{e}");
+    assert!(
+        e.message
+            .contains("'t.bin' has 10 bytes but the file claims 48"),
+        "{e}"
+    );
 }
 
 #[test]
 fn absurd_accessor_counts_and_views_are_refused() {
-    let e = err(gltf(body(4_000_000_000, 36, "[{\"mesh\": 0}]", 36).as_bytes()));
-    assert!(e.contains("accessor 0: 4000000000 elements of 12 bytes"), "{e}");
+    let e = err(gltf(
+        body(4_000_000_000, 36, "[{\"mesh\": 0}]", 36).as_bytes(),
+    ));
+    assert!(
+        e.contains("accessor 0: 4000000000 elements of 12 bytes"),
+        "{e}"
+    );
     let e = err(gltf(body(3, 36, "[{\"mesh\": 0}]", 4_000_000).as_bytes()));
-    assert!(e.contains("buffer view 0: bytes 0..+4000000 run past buffer 0 (36 bytes)"), "{e}");
+    assert!(
+        e.contains("buffer view 0: bytes 0..+4000000 run past buffer 0 (36 bytes)"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -93,19 +121,34 @@ fn bad_indices_are_refused() {
         b64(&bin)
     );
     let e = err(gltf(text.as_bytes()));
-    assert_eq!(e, "x.gltf: mesh 0 primitive 0 (node 0): index 2 is 7, but there are 3 vertices");
+    assert_eq!(
+        e,
+        "x.gltf: mesh 0 primitive 0 (node 0): index 2 is 7, but there are 3 vertices"
+    );
     // An index to a missing accessor is caught by the gltf crate's validation.
-    let e = err(gltf(text.replace("\"indices\": 1", "\"indices\": 9").as_bytes()));
+    let e = err(gltf(
+        text.replace("\"indices\": 1", "\"indices\": 9").as_bytes(),
+    ));
     assert!(e.starts_with("x.gltf: invalid glTF"), "{e}");
 }
 
 #[test]
 fn cyclic_and_shared_nodes_are_refused() {
     // 0 → 1 → 0: a cycle.
-    let e = err(gltf(body(3, 36, r#"[{"mesh": 0, "children": [1]}, {"children": [0]}]"#, 36).as_bytes()));
+    let e = err(gltf(
+        body(
+            3,
+            36,
+            r#"[{"mesh": 0, "children": [1]}, {"children": [0]}]"#,
+            36,
+        )
+        .as_bytes(),
+    ));
     assert!(e.contains("node 0 is reached twice"), "{e}");
     // A self-loop.
-    let e = err(gltf(body(3, 36, r#"[{"mesh": 0, "children": [0]}]"#, 36).as_bytes()));
+    let e = err(gltf(
+        body(3, 36, r#"[{"mesh": 0, "children": [0]}]"#, 36).as_bytes(),
+    ));
     assert!(e.contains("node 0 is reached twice"), "{e}");
     // A node listed twice: a "diamond" that would double the work at each level.
     let e = err(gltf(
@@ -134,11 +177,19 @@ fn nan_positions_are_refused() {
         .flat_map(|x| x.to_le_bytes())
         .collect();
     let text = body(3, 36, "[{\"mesh\": 0}]", 36).replace(
-        &b64(&[0f32, 0., 0., 1., 0., 0., 0., 1., 0.].iter().flat_map(|x| x.to_le_bytes()).collect::<Vec<u8>>()),
+        &b64(&[0f32, 0., 0., 1., 0., 0., 0., 1., 0.]
+            .iter()
+            .flat_map(|x| x.to_le_bytes())
+            .collect::<Vec<u8>>()),
         &b64(&bin),
     );
     let e = err(gltf(text.as_bytes()));
-    assert!(e.contains("mesh 0 primitive 0 (node 0): mesh 0 primitive 0, triangle 0: a vertex is not finite"), "{e}");
+    assert!(
+        e.contains(
+            "mesh 0 primitive 0 (node 0): mesh 0 primitive 0, triangle 0: a vertex is not finite"
+        ),
+        "{e}"
+    );
 }
 
 #[test]
@@ -170,13 +221,27 @@ fn truncated_and_corrupt_glb_never_panics() {
 #[test]
 fn non_utf8_files_name_the_place() {
     let e = err(gltf(b"{\"asset\": {\"version\": \"2.0\xff\"}}"));
-    assert_eq!(e, "x.gltf: line 1: not UTF-8 text (invalid byte at offset 26)");
+    assert_eq!(
+        e,
+        "x.gltf: line 1: not UTF-8 text (invalid byte at offset 26)"
+    );
     let dir = tempfile::tempdir().unwrap();
-    let p = write(dir.path(), "s.json", b"{\"width\": 4,\n \"height\": 4, \xc3\x28}");
+    let p = write(
+        dir.path(),
+        "s.json",
+        b"{\"width\": 4,\n \"height\": 4, \xc3\x28}",
+    );
     let e = load_scene(&p).unwrap_err();
-    assert!(e.to_string().ends_with("s.json: line 2: not UTF-8 text (invalid byte at offset 27)"), "{e}");
+    assert!(
+        e.to_string()
+            .ends_with("s.json: line 2: not UTF-8 text (invalid byte at offset 27)"),
+        "{e}"
+    );
     let e = obj::parse(b"v 0 0 0\n\xff\n", Path::new("o.obj"), &no_mtl).unwrap_err();
-    assert_eq!(e.to_string(), "o.obj: line 2: not UTF-8 text (invalid byte at offset 8)");
+    assert_eq!(
+        e.to_string(),
+        "o.obj: line 2: not UTF-8 text (invalid byte at offset 8)"
+    );
 }
 
 #[test]
@@ -200,7 +265,12 @@ fn missing_files_directories_and_empty_meshes_are_clear() {
     assert_eq!(e.message, "is a directory, not a file");
     let p = write(dir.path(), "empty.obj", b"# nothing\n");
     let e = load_scene(&p).unwrap_err();
-    assert!(e.to_string().ends_with("empty.obj: meshes: the meshes hold no triangles") || e.message.contains("no triangles"), "{e}");
+    assert!(
+        e.to_string()
+            .ends_with("empty.obj: meshes: the meshes hold no triangles")
+            || e.message.contains("no triangles"),
+        "{e}"
+    );
     let e = load_mesh(&write(dir.path(), "bad.gltf", b"{\"asset\": 1}")).unwrap_err();
     assert!(e.message.starts_with("invalid glTF"), "{e}");
 }
@@ -212,6 +282,15 @@ fn data_uri_problems_are_named() {
     assert!(e.contains("buffer 0: bad base64"), "{e}");
     let e = err(gltf(ok.replace(";base64,", ",").as_bytes()));
     assert!(e.contains("buffer 0: data: URI is not base64"), "{e}");
-    let e = err(gltf(ok.replace("data:application/octet-stream;base64,", "http://example.invalid/").as_bytes()));
-    assert!(e.contains("is not a relative file path or a data: URI"), "{e}");
+    let e = err(gltf(
+        ok.replace(
+            "data:application/octet-stream;base64,",
+            "http://example.invalid/",
+        )
+        .as_bytes(),
+    ));
+    assert!(
+        e.contains("is not a relative file path or a data: URI"),
+        "{e}"
+    );
 }

@@ -519,7 +519,10 @@ mod tests {
         assert_eq!(desc.meshes.len(), 3);
         assert!(desc.triangles.is_empty());
         let e = desc.validate().unwrap_err().to_string();
-        assert!(e.starts_with("meshes: mesh files must be read by a loader"), "{e}");
+        assert!(
+            e.starts_with("meshes: mesh files must be read by a loader"),
+            "{e}"
+        );
         // The loader found no triangles in them.
         let e = desc.validate_with(Vec::new()).unwrap_err().to_string();
         assert_eq!(e, "meshes: the meshes hold no triangles");
@@ -539,7 +542,10 @@ mod tests {
             Some(DVec3::new(1.0, 0.0, 0.0))
         );
         // Row-major: the translation is the last column.
-        let q = desc.meshes[2].matrix(2).unwrap().transform_point3(DVec3::ONE);
+        let q = desc.meshes[2]
+            .matrix(2)
+            .unwrap()
+            .transform_point3(DVec3::ONE);
         assert_eq!(q, DVec3::new(6.0, 7.0, 8.0));
     }
 

@@ -46,7 +46,10 @@ fn schema_lists_exactly_the_fields_a_full_scene_serializes() {
         keys(&full["meshes"][0]["transform"])
     );
     // The matrix form serializes as four rows of four.
-    assert_eq!(full["meshes"][1]["transform"][3].as_array().unwrap().len(), 4);
+    assert_eq!(
+        full["meshes"][1]["transform"][3].as_array().unwrap().len(),
+        4
+    );
     assert_eq!(
         s["$defs"]["matrix"]["minItems"].as_u64(),
         Some(4),

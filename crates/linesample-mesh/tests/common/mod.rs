@@ -42,18 +42,43 @@ impl TriMesh {
 pub fn icosphere(n: u32) -> TriMesh {
     let t = (1.0 + 5f64.sqrt()) / 2.0;
     let mut verts: Vec<[f64; 3]> = [
-        [-1.0, t, 0.0], [1.0, t, 0.0], [-1.0, -t, 0.0], [1.0, -t, 0.0],
-        [0.0, -1.0, t], [0.0, 1.0, t], [0.0, -1.0, -t], [0.0, 1.0, -t],
-        [t, 0.0, -1.0], [t, 0.0, 1.0], [-t, 0.0, -1.0], [-t, 0.0, 1.0],
+        [-1.0, t, 0.0],
+        [1.0, t, 0.0],
+        [-1.0, -t, 0.0],
+        [1.0, -t, 0.0],
+        [0.0, -1.0, t],
+        [0.0, 1.0, t],
+        [0.0, -1.0, -t],
+        [0.0, 1.0, -t],
+        [t, 0.0, -1.0],
+        [t, 0.0, 1.0],
+        [-t, 0.0, -1.0],
+        [-t, 0.0, 1.0],
     ]
     .iter()
     .map(|v| normalize(*v))
     .collect();
     let mut faces: Vec<[u32; 3]> = vec![
-        [0, 11, 5], [0, 5, 1], [0, 1, 7], [0, 7, 10], [0, 10, 11],
-        [1, 5, 9], [5, 11, 4], [11, 10, 2], [10, 7, 6], [7, 1, 8],
-        [3, 9, 4], [3, 4, 2], [3, 2, 6], [3, 6, 8], [3, 8, 9],
-        [4, 9, 5], [2, 4, 11], [6, 2, 10], [8, 6, 7], [9, 8, 1],
+        [0, 11, 5],
+        [0, 5, 1],
+        [0, 1, 7],
+        [0, 7, 10],
+        [0, 10, 11],
+        [1, 5, 9],
+        [5, 11, 4],
+        [11, 10, 2],
+        [10, 7, 6],
+        [7, 1, 8],
+        [3, 9, 4],
+        [3, 4, 2],
+        [3, 2, 6],
+        [3, 6, 8],
+        [3, 8, 9],
+        [4, 9, 5],
+        [2, 4, 11],
+        [6, 2, 10],
+        [8, 6, 7],
+        [9, 8, 1],
     ];
     for _ in 0..n {
         let mut mid = std::collections::HashMap::new();
@@ -110,7 +135,9 @@ pub fn b64(data: &[u8]) -> String {
     const A: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
     let mut s = String::new();
     for c in data.chunks(3) {
-        let n = (c[0] as u32) << 16 | (*c.get(1).unwrap_or(&0) as u32) << 8 | *c.get(2).unwrap_or(&0) as u32;
+        let n = (c[0] as u32) << 16
+            | (*c.get(1).unwrap_or(&0) as u32) << 8
+            | *c.get(2).unwrap_or(&0) as u32;
         for k in 0..4 {
             if k <= c.len() {
                 s.push(A[(n >> (18 - 6 * k) & 63) as usize] as char);
@@ -151,15 +178,22 @@ pub enum Storage<'a> {
 
 /// glTF JSON for one mesh, one primitive per material group `(r, g, b, first face, end)`
 /// (or one white primitive when `groups` is empty), one node, the default scene.
-pub fn gltf_json(m: &TriMesh, groups: &[([f64; 3], usize, usize)], storage: &Storage) -> (String, Vec<u8>) {
+pub fn gltf_json(
+    m: &TriMesh,
+    groups: &[([f64; 3], usize, usize)],
+    storage: &Storage,
+) -> (String, Vec<u8>) {
     let (bin, ioff) = pack(m);
     let n = m.verts.len();
-    let (lo, hi) = m.verts.iter().fold(([f64::MAX; 3], [f64::MIN; 3]), |(lo, hi), v| {
-        (
-            [0, 1, 2].map(|k| lo[k].min(v[k] as f32 as f64)),
-            [0, 1, 2].map(|k| hi[k].max(v[k] as f32 as f64)),
-        )
-    });
+    let (lo, hi) = m
+        .verts
+        .iter()
+        .fold(([f64::MAX; 3], [f64::MIN; 3]), |(lo, hi), v| {
+            (
+                [0, 1, 2].map(|k| lo[k].min(v[k] as f32 as f64)),
+                [0, 1, 2].map(|k| hi[k].max(v[k] as f32 as f64)),
+            )
+        });
     let whole = [([1.0, 1.0, 1.0], 0, m.faces.len())];
     let groups: &[([f64; 3], usize, usize)] = if groups.is_empty() { &whole } else { groups };
     let mut accessors = vec![format!(
@@ -183,7 +217,10 @@ pub fn gltf_json(m: &TriMesh, groups: &[([f64; 3], usize, usize)], storage: &Sto
         ));
     }
     let uri = match storage {
-        Storage::DataUri => format!(r#", "uri": "data:application/octet-stream;base64,{}""#, b64(&bin)),
+        Storage::DataUri => format!(
+            r#", "uri": "data:application/octet-stream;base64,{}""#,
+            b64(&bin)
+        ),
         Storage::External(name) => format!(r#", "uri": "{name}""#),
         Storage::Glb => String::new(),
     };
