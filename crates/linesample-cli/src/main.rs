@@ -32,7 +32,7 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Render a scene to a PNG (8-bit sRGB) or OpenEXR (linear f32) image.
-    Render(RenderArgs),
+    Render(Box<RenderArgs>),
     /// Print a built-in scene as JSON (edit it, then render the file).
     Scene(SceneArgs),
 }
@@ -182,7 +182,7 @@ fn scene_list() -> String {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Render(a) => render(a),
+        Command::Render(a) => render(*a),
         Command::Scene(a) => print_scene(a),
     };
     match result {

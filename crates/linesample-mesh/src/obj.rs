@@ -204,10 +204,12 @@ fn sanitize(text: &str) -> Result<Clean, String> {
                 }
                 4 => {}
                 6 => n_colored += 1,
-                k => return Err(format!(
+                k => {
+                    return Err(format!(
                     "line {}: a vertex has {k} numbers (expected x y z, x y z w or x y z r g b)",
                     lineno + 1
-                )),
+                ))
+                }
             }
             n_vertices += 1;
         }
