@@ -348,11 +348,12 @@ fn place(out: &mut Vec<Triangle>, tris: Vec<Triangle>, m: DMat4, color: Option<D
     }
 }
 
-/// Loads and validates a scene or mesh file. A mesh file without a camera gets the default
-/// view ([`view::default_camera`], framed to its bounds).
+/// Loads and validates a scene or mesh file. A mesh file, or a JSON scene with meshes, that
+/// has no camera gets the default view ([`view::default_camera`], framed to its bounds).
 pub fn load_scene(path: &Path) -> Result<Scene, LoadError> {
     let mut loaded = load(path)?;
-    if loaded.kind != FileKind::Scene && loaded.desc.camera.is_none() {
+    let world = loaded.kind != FileKind::Scene || !loaded.desc.meshes.is_empty();
+    if world && loaded.desc.camera.is_none() {
         let aspect = loaded.desc.width as f64 / loaded.desc.height as f64;
         let sphere = view::Sphere::around(&loaded.world_points());
         loaded.desc.camera = sphere.map(|s| view::default_camera(&s, aspect));
