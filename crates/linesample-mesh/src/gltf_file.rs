@@ -68,7 +68,7 @@ pub fn load(path: &Path) -> Result<Mesh, LoadError> {
 pub fn parse(bytes: &[u8], path: &Path, read_buffer: &BufferReader) -> Result<Mesh, LoadError> {
     let err = |m: String| LoadError::new(path, m);
     check_container(bytes).map_err(err)?;
-    let doc = gltf::Gltf::from_slice(bytes).map_err(|e| err(format!("invalid glTF: {e}")))?;
+    let doc = parse_document(bytes).map_err(err)?;
     let buffers = resolve_buffers(&doc, read_buffer).map_err(err)?;
     let mut walker = Walker {
         buffers: &buffers,
@@ -85,6 +85,34 @@ pub fn parse(bytes: &[u8], path: &Path, read_buffer: &BufferReader) -> Result<Me
         camera: walker.camera,
         aspect: walker.aspect,
         warnings,
+    })
+}
+
+/// Parses and validates the document. The `gltf` crate's own validation indexes the
+/// accessor list with each primitive's `POSITION` before checking that index (found by
+/// fuzzing: `fuzz/corpus/fuzz_gltf/crash-position-accessor-out-of-range.glb`), so that index
+/// is checked here first, then the crate validates the rest.
+fn parse_document(bytes: &[u8]) -> Result<gltf::Gltf, String> {
+    let raw = gltf::Gltf::from_slice_without_validation(bytes)
+        .map_err(|e| format!("invalid glTF: {e}"))?;
+    let root = raw.document.into_json();
+    for (m, mesh) in root.meshes.iter().enumerate() {
+        for (p, prim) in mesh.primitives.iter().enumerate() {
+            let pos = gltf::json::validation::Checked::Valid(gltf::Semantic::Positions);
+            if let Some(i) = prim.attributes.get(&pos) {
+                if i.value() >= root.accessors.len() {
+                    return Err(format!(
+                        "invalid glTF: meshes[{m}].primitives[{p}].attributes.POSITION: accessor {} does not exist",
+                        i.value()
+                    ));
+                }
+            }
+        }
+    }
+    let document = gltf::Document::from_json(root).map_err(|e| format!("invalid glTF: {e}"))?;
+    Ok(gltf::Gltf {
+        document,
+        blob: raw.blob,
     })
 }
 

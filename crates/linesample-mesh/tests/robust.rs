@@ -294,3 +294,22 @@ fn data_uri_problems_are_named() {
         "{e}"
     );
 }
+
+/// Regression: the first crash cargo-fuzz found. A primitive whose POSITION names an
+/// accessor that does not exist made the `gltf-json` validator index out of bounds.
+#[test]
+fn fuzz_crash_position_accessor_out_of_range() {
+    let data = std::fs::read(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../fuzz/corpus/fuzz_gltf/crash-position-accessor-out-of-range.glb"
+    ))
+    .unwrap();
+    let e = err(gltf(&data));
+    assert!(
+        e.contains("meshes[0].primitives[1].attributes.POSITION: accessor 5 does not exist"),
+        "{e}"
+    );
+    let text = body(3, 36, "[{\"mesh\": 0}]", 36).replace("\"POSITION\": 0", "\"POSITION\": 99");
+    let e = err(gltf(text.as_bytes()));
+    assert!(e.contains("accessor 99 does not exist"), "{e}");
+}
