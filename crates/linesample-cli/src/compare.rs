@@ -3,7 +3,7 @@
 
 use crate::output::{write_bytes, write_image, Format};
 use crate::report::sheet::{contact_sheet, Panel};
-use crate::{load_scene, BuiltinArgs, FilterArgs};
+use crate::{load_scene, BuiltinArgs, FilterArgs, ViewArgs};
 use clap::Args;
 use linesample::metrics::{abs_error_map, heatmap, Colormap, Summary};
 use linesample::{render, FilterSpec, Image, Method, RenderOptions, Scene};
@@ -45,6 +45,8 @@ pub struct CompareArgs {
     height: Option<u32>,
     #[command(flatten)]
     builtin: BuiltinArgs,
+    #[command(flatten)]
+    view: ViewArgs,
     /// Output directory (created if missing).
     #[arg(short, long)]
     output: PathBuf,
@@ -116,7 +118,7 @@ fn file_label(m: &Method) -> String {
 
 /// Runs `compare`.
 pub fn run(a: CompareArgs) -> Result<(), String> {
-    let scene = load_scene(&a.scene, a.width, a.height, &a.builtin)?;
+    let scene = load_scene(&a.scene, a.width, a.height, &a.builtin, &a.view)?;
     let methods = parse_methods(&a.methods)?;
     let cmp = Comparison {
         scene: &scene,
@@ -324,6 +326,7 @@ pub fn figure(a: FigureArgs) -> Result<(), String> {
         None,
         None,
         &BuiltinArgs::default(),
+        &ViewArgs::default(),
     )?;
     let methods: Vec<Method> = ["point:256", "line", "point:16", "regular"]
         .iter()

@@ -285,6 +285,7 @@ pub fn to_image(plot: &Plot) -> Image {
         background: [1.0; 3],
         camera: None,
         cull_backfaces: false,
+        meshes: Vec::new(),
         triangles: tris,
     };
     let mut img = match desc.validate() {

@@ -72,6 +72,7 @@ fn fully_covered_and_empty_pixels_are_exact() {
         background: [0.0; 3],
         camera: None,
         cull_backfaces: false,
+        meshes: Vec::new(),
         triangles: vec![TriangleDesc::flat(
             [
                 [-50.0, -50.0, 0.0],
@@ -232,6 +233,7 @@ fn border_pixels_converge_to_the_integral_over_the_plane() {
         background: [0.0; 3],
         camera: None,
         cull_backfaces: false,
+        meshes: Vec::new(),
         triangles: vec![TriangleDesc::flat(
             [[0.3, -50.0, 0.0], [80.0, 2.0, 0.0], [0.3, 50.0, 0.0]],
             [1.0; 3],
