@@ -345,3 +345,24 @@ pub fn figure(a: FigureArgs) -> Result<(), String> {
     };
     compare(&cmp, &a.output).map(|_| ())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn figure_scenes_load_with_default_options() {
+        // Regression: `ViewArgs::default()` once read as a shading request, which pixel-space
+        // scenes refuse, so `figure` failed before rendering anything.
+        for name in ["starburst", "comb"] {
+            let s = load_scene(
+                &format!("builtin:{name}"),
+                None,
+                None,
+                &BuiltinArgs::default(),
+                &ViewArgs::default(),
+            );
+            assert!(s.is_ok(), "{name}: {:?}", s.err());
+        }
+    }
+}

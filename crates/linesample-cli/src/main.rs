@@ -130,7 +130,9 @@ impl ViewArgs {
 
     /// True when any option that needs world-space geometry is given.
     fn any(&self) -> bool {
-        !self.request().is_empty() || self.cull || self.shade != "none"
+        // `shade` is "none" from the command line and empty from `Default`; only a real
+        // shading request counts.
+        !self.request().is_empty() || self.cull || self.shade == "headlight"
     }
 }
 
