@@ -20,9 +20,10 @@
 //! so the output does not depend on the thread count.
 
 use crate::output;
+use crate::FilterArgs;
 use clap::Args;
 use linesample::animation::{builtin_animation, Animation, AnimationDesc, AnimationOptions};
-use linesample::filter::{FilterKind, FilterSpec};
+use linesample::filter::FilterSpec;
 use linesample::{Method, RenderOptions};
 use rayon::prelude::*;
 use std::io::{BufWriter, IsTerminal};
@@ -98,34 +99,6 @@ impl AnimationSource {
             .validate()
             .map_err(|e| format!("{}: {e}", self.scene))?;
         Ok((anim, desc))
-    }
-}
-
-/// The filter options of `render`.
-#[derive(Args, Clone, Debug)]
-pub struct FilterArgs {
-    /// Filter: gaussian (the paper's: sigma 0.5, radius 1), box, tent, mitchell.
-    #[arg(long, default_value = "gaussian")]
-    pub filter: String,
-    /// Gaussian standard deviation in pixels (gaussian only).
-    #[arg(long, allow_negative_numbers = true)]
-    pub sigma: Option<f64>,
-    /// Filter radius in pixels (default: gaussian 1, box 0.5, tent 1, mitchell 2).
-    #[arg(long, allow_negative_numbers = true)]
-    pub radius: Option<f64>,
-}
-
-impl FilterArgs {
-    /// The validated filter spec.
-    pub fn spec(&self) -> Result<FilterSpec, String> {
-        let kind: FilterKind = self.filter.parse().map_err(|e| format!("--filter: {e}"))?;
-        let spec = FilterSpec {
-            kind,
-            sigma: self.sigma,
-            radius: self.radius,
-        };
-        spec.build().map_err(|e| format!("filter: {e}"))?;
-        Ok(spec)
     }
 }
 
@@ -208,38 +181,7 @@ pub fn frame_name(f: u32, n: u32, ext: &str) -> String {
     format!("frame-{f:0digits$}.{ext}")
 }
 
-/// Writes `bytes` to `path` atomically (temporary file in the same directory, then rename).
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), String> {
-    write_atomic_with(path, |f| {
-        use std::io::Write;
-        f.write_all(bytes)
-    })
-}
-
-/// Writes `path` atomically through `write`.
-pub fn write_atomic_with(
-    path: &Path,
-    write: impl FnOnce(&mut std::fs::File) -> std::io::Result<()>,
-) -> Result<(), String> {
-    let err = |e: &dyn std::fmt::Display| format!("cannot write {}: {e}", path.display());
-    let dir = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
-    };
-    let mut tmp = tempfile::Builder::new()
-        .prefix(".linesample-")
-        .tempfile_in(dir)
-        .map_err(|e| err(&e))?;
-    write(tmp.as_file_mut()).map_err(|e| err(&e))?;
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        std::fs::set_permissions(tmp.path(), std::fs::Permissions::from_mode(0o644))
-            .map_err(|e| err(&e))?;
-    }
-    tmp.persist(path).map_err(|e| err(&e.error))?;
-    Ok(())
-}
+pub use crate::output::{write_bytes as write_atomic, write_with as write_atomic_with};
 
 /// An animated PNG of 8-bit sRGB RGB frames, all `width × height`, at `fps`, looping.
 pub fn write_apng(
@@ -329,7 +271,7 @@ pub fn run(a: AnimateArgs) -> Result<(), String> {
         "animation": serde_json::from_str::<serde_json::Value>(&desc.to_json())
             .map_err(|e| e.to_string())?,
         "method": a.method,
-        "filter": {"kind": a.filter.filter, "sigma": a.filter.sigma, "radius": a.filter.radius},
+        "filter": a.filter.spec()?.build().map(|f| f.describe()).map_err(|e| format!("filter: {e}"))?,
         "format": a.format,
     });
     let manifest = serde_json::to_string_pretty(&manifest).map_err(|e| e.to_string())? + "\n";

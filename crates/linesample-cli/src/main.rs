@@ -151,14 +151,16 @@ pub struct FilterArgs {
 }
 
 impl FilterArgs {
-    /// The filter these arguments select (parameters validated when built).
+    /// The filter these arguments select, with its parameters validated.
     pub fn spec(&self) -> Result<FilterSpec, String> {
         let kind: FilterKind = self.filter.parse().map_err(|e| format!("--filter: {e}"))?;
-        Ok(FilterSpec {
+        let spec = FilterSpec {
             kind,
             sigma: self.sigma,
             radius: self.radius,
-        })
+        };
+        spec.build().map_err(|e| format!("filter: {e}"))?;
+        Ok(spec)
     }
 }
 

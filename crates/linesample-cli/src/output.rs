@@ -77,12 +77,20 @@ pub fn write_image(image: &Image, path: &Path, format: Format) -> Result<(), Str
 
 /// Writes `bytes` to `path` atomically.
 pub fn write_bytes(path: &Path, bytes: &[u8]) -> Result<(), String> {
+    write_with(path, |f| std::io::Write::write_all(f, bytes))
+}
+
+/// Writes `path` atomically through `write`, which fills a temporary file beside it.
+pub fn write_with(
+    path: &Path,
+    write: impl FnOnce(&mut std::fs::File) -> std::io::Result<()>,
+) -> Result<(), String> {
     let err = |e: &dyn std::fmt::Display| format!("cannot write {}: {e}", path.display());
     let mut tmp = tempfile::Builder::new()
         .prefix(".linesample-")
         .tempfile_in(parent_dir(path))
         .map_err(|e| err(&e))?;
-    std::io::Write::write_all(&mut tmp, bytes).map_err(|e| err(&e))?;
+    write(tmp.as_file_mut()).map_err(|e| err(&e))?;
     finish(tmp, path)
 }
 

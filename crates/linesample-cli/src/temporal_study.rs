@@ -25,8 +25,10 @@
 //! applies and to `grid:32` otherwise, and says so in its output.
 
 use crate::animate::{
-    frame_bar, render_options, set_threads, write_apng, write_atomic, AnimationSource, FilterArgs,
+    frame_bar, render_options, set_threads, write_apng, write_atomic, AnimationSource,
 };
+use crate::report::plot::{self, Plot, Series, PALETTE};
+use crate::FilterArgs;
 use clap::Args;
 use linesample::animation::Animation;
 use linesample::filter::FilterSpec;
@@ -301,19 +303,14 @@ pub fn run(a: StudyArgs) -> Result<(), String> {
     let traces = ctx.traces();
     write_atomic(&dir.join("pixel-trace.csv"), traces_csv(&traces).as_bytes())?;
     let title = format!(
-        "{} — pixel ({}, {}) over time",
+        "{}: pixel ({}, {}) over time",
         a.source.scene, pixel.0, pixel.1
     );
-    write_atomic(
-        &dir.join("pixel-trace.svg"),
-        trace_svg(&traces, &title).as_bytes(),
-    )?;
-    // The same plot as a PNG, rasterized by linesample itself (line sampling).
-    let plot = trace_scene(&traces)?;
-    let opts = render_options(Method::Line, FilterSpec::default());
-    let image = linesample::render(&plot, &opts, None).map_err(|e| e.to_string())?;
+    // SVG, and PNG rasterized by linesample itself (line sampling), with the same layout.
+    let plot = trace_plot(&traces, &title);
+    write_atomic(&dir.join("pixel-trace.svg"), plot::to_svg(&plot).as_bytes())?;
     let png = dir.join("pixel-trace.png");
-    crate::output::write_image(&image, &png, crate::output::Format::Png)?;
+    crate::output::write_image(&plot::to_image(&plot), &png, crate::output::Format::Png)?;
     write_side_by_side(&dir.join("side-by-side.png"), &refrun, &runs, a.fps)?;
     print!("{}", ctx.table());
     println!("wrote {}", dir.display());
@@ -551,206 +548,25 @@ fn traces_csv(traces: &[(String, Vec<f64>)]) -> String {
     s
 }
 
-/// The plot's geometry: image size, margins (left, right, top, bottom) and the maps from
-/// frame index and value to image coordinates, shared by the SVG and the PNG.
-struct PlotFrame {
-    w: f64,
-    h: f64,
-    l: f64,
-    r: f64,
-    t: f64,
-    b: f64,
-    n: usize,
-    lo: f64,
-    hi: f64,
-}
-
-impl PlotFrame {
-    fn new(traces: &[(String, Vec<f64>)]) -> PlotFrame {
-        let (mut lo, mut hi) = traces
-            .iter()
-            .flat_map(|(_, v)| v.iter().copied())
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-                (a.min(v), b.max(v))
-            });
-        if !(hi - lo).is_finite() {
-            (lo, hi) = (0.0, 1.0);
-        } else if hi - lo <= 1e-12 {
-            // A constant trace: centre it in a unit range.
-            lo -= 0.5;
-            hi += 0.5;
-        }
-        let pad = 0.05 * (hi - lo);
-        PlotFrame {
-            w: 720.0,
-            h: 400.0,
-            l: 70.0,
-            r: 150.0,
-            t: 40.0,
-            b: 50.0,
-            n: traces.first().map_or(0, |t| t.1.len()).max(2),
-            lo: lo - pad,
-            hi: hi + pad,
-        }
+/// The pixel-trace plot: frames on x, value on y, the reference first.
+fn trace_plot(traces: &[(String, Vec<f64>)], title: &str) -> Plot {
+    let series = traces
+        .iter()
+        .enumerate()
+        .map(|(k, (name, values))| Series {
+            name: name.clone(),
+            color: PALETTE[(k + PALETTE.len() - 1) % PALETTE.len()],
+            points: values
+                .iter()
+                .enumerate()
+                .map(|(f, &v)| (f as f64, v))
+                .collect(),
+        })
+        .collect();
+    Plot {
+        title: title.into(),
+        x_label: "frame".into(),
+        y_label: "pixel value (luminance)".into(),
+        series,
     }
-
-    fn x(&self, i: usize) -> f64 {
-        self.l + (self.w - self.l - self.r) * i as f64 / (self.n - 1) as f64
-    }
-
-    fn y(&self, v: f64) -> f64 {
-        self.t + (self.h - self.t - self.b) * (self.hi - v) / (self.hi - self.lo)
-    }
-}
-
-/// The pixel-trace plot as a scene for linesample itself: each polyline segment a
-/// 1.6-pixel-wide quad (two triangles), the plot frame as thin grey bars, a colour swatch
-/// per trace in the legend column (in the order of the SVG's legend). Rendered with line
-/// sampling, it is the PNG version of the SVG without text.
-fn trace_scene(traces: &[(String, Vec<f64>)]) -> Result<linesample::Scene, String> {
-    use linesample::film::srgb8_to_linear;
-    use linesample::scene::TriangleDesc;
-    let pf = PlotFrame::new(traces);
-    let (w, h) = (pf.w as u32, pf.h as u32);
-    // From the `edge` generator so that fields other branches add to scenes keep defaults.
-    let opts = linesample::builtin::BuiltinOptions {
-        width: Some(w),
-        height: Some(h),
-        ..Default::default()
-    };
-    let mut desc = linesample::builtin::generate("edge", &opts)?;
-    desc.background = [1.0; 3];
-    let mut tris = vec![];
-    let mut quad = |a: [f64; 2], b: [f64; 2], half: f64, z: f64, c: [f64; 3]| {
-        let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-        let len = dx.hypot(dy);
-        if len < 1e-9 {
-            return;
-        }
-        let (nx, ny) = (-dy / len * half, dx / len * half);
-        let p = |q: [f64; 2], s: f64| [q[0] + s * nx, q[1] + s * ny, z];
-        tris.push(TriangleDesc::flat([p(a, 1.0), p(b, 1.0), p(b, -1.0)], c));
-        tris.push(TriangleDesc::flat([p(a, 1.0), p(b, -1.0), p(a, -1.0)], c));
-    };
-    let grey = [srgb8_to_linear(136) as f64; 3];
-    let (x0, x1, y0, y1) = (pf.l, pf.w - pf.r, pf.t, pf.h - pf.b);
-    for (a, b) in [
-        ([x0, y0], [x1, y0]),
-        ([x1, y0], [x1, y1]),
-        ([x1, y1], [x0, y1]),
-        ([x0, y1], [x0, y0]),
-    ] {
-        quad(a, b, 0.5, 100.0, grey);
-    }
-    for (k, (_, v)) in traces.iter().enumerate() {
-        let hex = COLOURS[k % COLOURS.len()];
-        let byte = |i: usize| u8::from_str_radix(&hex[i..i + 2], 16).unwrap_or(0);
-        let c = [1, 3, 5].map(|i| srgb8_to_linear(byte(i)) as f64);
-        // Earlier traces (the reference first) are nearer, drawn on top.
-        let z = k as f64;
-        for i in 1..v.len() {
-            quad(
-                [pf.x(i - 1), pf.y(v[i - 1])],
-                [pf.x(i), pf.y(v[i])],
-                0.8,
-                z,
-                c,
-            );
-        }
-        let ly = pf.t + 16.0 * k as f64 + 8.0;
-        quad([x1 + 10.0, ly], [x1 + 30.0, ly], 1.5, z, c);
-    }
-    desc.triangles = tris;
-    desc.validate()
-        .map_err(|e| format!("pixel-trace plot: {e}"))
-}
-
-/// Line colours of the plot, in order (reference first).
-const COLOURS: [&str; 6] = [
-    "#000000", "#d62728", "#1f77b4", "#2ca02c", "#ff7f0e", "#9467bd",
-];
-
-/// A hand-written SVG line plot: frames on x, value on y (range of the data, padded), one
-/// polyline per trace with a marker per frame, a legend.
-pub fn trace_svg(traces: &[(String, Vec<f64>)], title: &str) -> String {
-    let pf = PlotFrame::new(traces);
-    let (w, h, l, r, t, b, n) = (pf.w, pf.h, pf.l, pf.r, pf.t, pf.b, pf.n);
-    let (lo, hi) = (pf.lo, pf.hi);
-    let x = |i: usize| pf.x(i);
-    let y = |v: f64| pf.y(v);
-    let mut s = format!(
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" \
-         font-family=\"sans-serif\" font-size=\"12\">\n\
-         <rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n\
-         <text x=\"{l}\" y=\"20\" font-size=\"14\">{}</text>\n\
-         <rect x=\"{l}\" y=\"{t}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"#888\"/>\n",
-        xml_escape(title),
-        w - l - r,
-        h - t - b
-    );
-    for k in 0..=4 {
-        let v = lo + (hi - lo) * k as f64 / 4.0;
-        let _ = writeln!(
-            s,
-            "<text x=\"{}\" y=\"{:.1}\" text-anchor=\"end\">{v:.4}</text>",
-            l - 6.0,
-            y(v) + 4.0
-        );
-        let i = (n - 1) * k / 4;
-        let _ = writeln!(
-            s,
-            "<text x=\"{:.1}\" y=\"{}\" text-anchor=\"middle\">{i}</text>",
-            x(i),
-            h - b + 18.0
-        );
-    }
-    let _ = writeln!(
-        s,
-        "<text x=\"{:.1}\" y=\"{}\" text-anchor=\"middle\">frame</text>\n\
-         <text x=\"16\" y=\"{:.1}\" transform=\"rotate(-90 16 {:.1})\" text-anchor=\"middle\">\
-         pixel value (linear)</text>",
-        l + (w - l - r) / 2.0,
-        h - 10.0,
-        t + (h - t - b) / 2.0,
-        t + (h - t - b) / 2.0
-    );
-    for (k, (label, v)) in traces.iter().enumerate() {
-        let c = COLOURS[k % COLOURS.len()];
-        let pts: Vec<String> = v
-            .iter()
-            .enumerate()
-            .map(|(i, &v)| format!("{:.2},{:.2}", x(i), y(v)))
-            .collect();
-        let _ = writeln!(
-            s,
-            "<polyline fill=\"none\" stroke=\"{c}\" stroke-width=\"1.5\" points=\"{}\"/>",
-            pts.join(" ")
-        );
-        for p in &pts {
-            let (px, py) = p.split_once(',').unwrap_or(("0", "0"));
-            let _ = writeln!(
-                s,
-                "<circle cx=\"{px}\" cy=\"{py}\" r=\"1.8\" fill=\"{c}\"/>"
-            );
-        }
-        let ly = t + 16.0 * k as f64 + 8.0;
-        let _ = writeln!(
-            s,
-            "<line x1=\"{}\" y1=\"{ly}\" x2=\"{}\" y2=\"{ly}\" stroke=\"{c}\" stroke-width=\"2\"/>\
-             <text x=\"{}\" y=\"{}\">{}</text>",
-            w - r + 10.0,
-            w - r + 30.0,
-            w - r + 36.0,
-            ly + 4.0,
-            xml_escape(label)
-        );
-    }
-    s.push_str("</svg>\n");
-    s
-}
-
-fn xml_escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
 }
