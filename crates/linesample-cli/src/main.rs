@@ -5,7 +5,7 @@ mod output;
 use clap::{Args, Parser, Subcommand};
 use linesample::builtin::{self, BuiltinOptions};
 use linesample::filter::{FilterKind, FilterSpec};
-use linesample::{Method, RenderOptions, Scene};
+use linesample::{Engine, Method, RenderOptions, Scene};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -59,6 +59,10 @@ struct RenderArgs {
     /// Antialiasing method.
     #[arg(long, default_value = "line", value_parser = ["line", "regular"])]
     method: String,
+    /// Engine: scanline (whole rows and columns, the fast one) or pixel (each pixel on its
+    /// own, the reference); both give the same image.
+    #[arg(long, default_value = "scanline", value_parser = ["scanline", "pixel"])]
+    engine: String,
     /// Filter: gaussian (the paper's: sigma 0.5, radius 1), box, tent, mitchell.
     #[arg(long, default_value = "gaussian", value_parser = ["gaussian", "box", "tent", "mitchell"])]
     filter: String,
@@ -180,6 +184,7 @@ fn render(a: RenderArgs) -> Result<(), String> {
             sigma: a.sigma,
             radius: a.radius,
         },
+        engine: a.engine.parse::<Engine>()?,
     };
     let bar = Progress::new(scene.height as u64, a.quiet);
     let image = linesample::render(&scene, &options, Some(&|n| bar.advance(n)))

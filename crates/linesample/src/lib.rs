@@ -34,5 +34,5 @@ mod testutil;
 
 pub use film::Image;
 pub use filter::{FilterKind, FilterSpec};
-pub use render::{render, Method, RenderOptions};
+pub use render::{render, Engine, Method, RenderOptions};
 pub use scene::{Scene, SceneDesc, SceneError};

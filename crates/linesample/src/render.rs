@@ -3,7 +3,7 @@
 use crate::accel::TriangleGrid;
 use crate::film::{to_pixel, Image};
 use crate::filter::{Filter, FilterError, FilterSpec};
-use crate::method::{line_pixel, regular};
+use crate::method::{line_pixel, regular, scanline};
 use crate::scene::Scene;
 use crate::setup::{prepare, ScreenTriangle};
 use std::sync::Arc;
@@ -38,6 +38,39 @@ impl std::str::FromStr for Method {
     }
 }
 
+/// How a method is computed; every engine gives the same image (see the tests of
+/// [`crate::method::scanline`]), they differ in speed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Engine {
+    /// Whole scanlines (rows and columns), samples cut out of their visible spans: the fast
+    /// engine (Jones & Perry §3.2).
+    #[default]
+    Scanline,
+    /// Each pixel on its own, from the triangle grid: the reference engine.
+    Pixel,
+}
+
+impl Engine {
+    /// The CLI name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Engine::Scanline => "scanline",
+            Engine::Pixel => "pixel",
+        }
+    }
+}
+
+impl std::str::FromStr for Engine {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "scanline" => Ok(Engine::Scanline),
+            "pixel" => Ok(Engine::Pixel),
+            _ => Err(format!("unknown engine '{s}' (expected scanline or pixel)")),
+        }
+    }
+}
+
 /// Everything that selects how a scene is rendered.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RenderOptions {
@@ -45,6 +78,8 @@ pub struct RenderOptions {
     pub method: Method,
     /// Filter (ignored by `regular`).
     pub filter: FilterSpec,
+    /// Engine (scanline by default).
+    pub engine: Engine,
 }
 
 impl Default for RenderOptions {
@@ -53,6 +88,7 @@ impl Default for RenderOptions {
         RenderOptions {
             method: Method::Line,
             filter: FilterSpec::default(),
+            engine: Engine::Scanline,
         }
     }
 }
@@ -103,6 +139,15 @@ pub fn render(
     options: &RenderOptions,
     progress: Option<&(dyn Fn(u64) + Sync)>,
 ) -> Result<Image, RenderError> {
+    if options.engine == Engine::Scanline {
+        let filter = options.filter.build()?;
+        let tris = prepare(scene, filter.radius());
+        let (w, h, bg) = (scene.width, scene.height, scene.background);
+        return Ok(match options.method {
+            Method::Line => scanline::render_line(&tris, filter.as_ref(), w, h, bg, progress),
+            Method::Regular => scanline::regular::render_regular(&tris, w, h, bg, progress),
+        });
+    }
     let prepared = Prepared::new(scene, &options.filter)?;
     let mut image = Image::new(scene.width, scene.height);
     let engine = prepared.line_engine(scene);

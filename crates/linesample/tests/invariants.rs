@@ -26,6 +26,7 @@ fn watertight_tiles_render_constant_at_offsets_and_rotations() {
                 let opts = RenderOptions {
                     method: Method::Line,
                     filter: FilterSpec::of(kind),
+                    ..Default::default()
                 };
                 let img = render(&scene, &opts, None).unwrap();
                 let bad = img.pixels.iter().position(|p| *p != expected);

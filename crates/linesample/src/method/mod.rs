@@ -2,3 +2,4 @@
 
 pub mod line_pixel;
 pub mod regular;
+pub mod scanline;

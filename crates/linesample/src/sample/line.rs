@@ -6,7 +6,18 @@
 //! the part inside the triangle is the interval where all three are non-negative, found from
 //! the values at the centre and the slopes alone. When the sample is collinear with an edge
 //! (`s_k = 0` and `E_k(c) = 0`) the top-left rule of [`crate::edge`] decides (footnote 3).
+//!
+//! **Shared arithmetic.** The parameter where edge `k` crosses the sample is computed as
+//! `t_k = X_k − c` from the crossing `X_k` of the edge with the *whole* line through the
+//! sample ([`line_crossing`]), a quantity that depends only on the line, not on the pixel.
+//! The scanline engine ([`crate::method::scanline`]) cuts every pixel's sample out of the
+//! same `X_k`, so both engines see bit-identical segment ends and make the same discrete
+//! decisions (which edge bounds a segment, whether a segment reaching a vertex on the line
+//! is empty, whether a segment ends exactly at the sample's end), and the crossing is the
+//! same for every pixel along the line. `X_k` is built from the canonical edge equation, so
+//! a shared edge still gives both of its triangles the identical crossing.
 
+use crate::edge::EdgeEquation;
 use crate::setup::ScreenTriangle;
 use glam::DVec2;
 
@@ -90,34 +101,77 @@ impl Segment {
     }
 }
 
+/// How one edge equation meets a whole line `y = line` (horizontal) or `x = line` (vertical).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum LineCrossing {
+    /// The line enters the triangle's side of the edge at coordinate `X` along it (the edge
+    /// bounds the inside from below: inside for coordinates `> X`).
+    Enter(f64),
+    /// The line leaves the inside at `X` (inside for coordinates `< X`).
+    Leave(f64),
+    /// The edge is parallel to the line, which lies on its inner side (or on it, owned).
+    Inside,
+    /// Parallel, on the outer side (or on it, not owned): the line misses the triangle.
+    Outside,
+}
+
+/// Where edge `e` crosses the line at `line` (a `y` for [`Axis::Horizontal`], an `x` for
+/// [`Axis::Vertical`]).
+///
+/// From `E = a·(x − oₓ) + b·(y − o_y) = 0` on `y = line`: `X = oₓ − b·(line − o_y)/a`, and
+/// the same with the roles of x, y and a, b swapped. A shared edge has `(a, b)` negated in its
+/// other triangle and the same origin, so both get the same `X` bit for bit (negation is
+/// exact). For a parallel edge the value of `E` on the line is `b·(line − o_y)` (resp.
+/// `a·(line − oₓ)`), exactly what [`crate::edge::EdgeEquation::eval`] gives there.
+#[inline]
+pub fn line_crossing(e: &EdgeEquation, axis: Axis, line: f64) -> LineCrossing {
+    let (slope, across, o_along, o_across) = match axis {
+        Axis::Horizontal => (e.a, e.b, e.origin.x, e.origin.y),
+        Axis::Vertical => (e.b, e.a, e.origin.y, e.origin.x),
+    };
+    let offset = across * (line - o_across);
+    if slope > 0.0 {
+        LineCrossing::Enter(o_along - offset / slope)
+    } else if slope < 0.0 {
+        LineCrossing::Leave(o_along - offset / slope)
+    } else if offset < 0.0 || (offset == 0.0 && !e.owns_boundary) {
+        LineCrossing::Outside
+    } else {
+        LineCrossing::Inside
+    }
+}
+
 /// Intersects a line sample with a triangle; `None` when the intersection is empty or a
-/// single point.
+/// single point. Ties between edges crossing at the same parameter go to the lower edge
+/// index; an edge crossing exactly at `±R` is the sample's own end, not an edge.
 #[inline]
 pub fn intersect(tri: &ScreenTriangle, index: u32, s: &LineSample) -> Option<Segment> {
     let (cx, cy) = (s.center.x, s.center.y);
+    let (line, along) = match s.axis {
+        Axis::Horizontal => (cy, cx),
+        Axis::Vertical => (cx, cy),
+    };
     let (mut lo, mut hi) = (-s.radius, s.radius);
     let (mut e_lo, mut e_hi) = (None, None);
     for (k, e) in tri.edges.iter().enumerate() {
-        let value = e.eval(cx, cy);
-        let slope = match s.axis {
-            Axis::Horizontal => e.a,
-            Axis::Vertical => e.b,
-        };
-        if slope > 0.0 {
-            let t = -value / slope;
-            if t > lo {
-                lo = t;
-                e_lo = Some(k as u8);
+        match line_crossing(e, s.axis, line) {
+            LineCrossing::Enter(x) => {
+                let t = x - along;
+                if t > lo {
+                    lo = t;
+                    e_lo = Some(k as u8);
+                }
             }
-        } else if slope < 0.0 {
-            let t = -value / slope;
-            if t < hi {
-                hi = t;
-                e_hi = Some(k as u8);
+            LineCrossing::Leave(x) => {
+                let t = x - along;
+                if t < hi {
+                    hi = t;
+                    e_hi = Some(k as u8);
+                }
             }
-        } else if value < 0.0 || (value == 0.0 && !e.owns_boundary) {
+            LineCrossing::Inside => {}
             // Parallel to the sample: all outside, or on a boundary this triangle does not own.
-            return None;
+            LineCrossing::Outside => return None,
         }
     }
     if lo >= hi {

@@ -1,0 +1,108 @@
+//! Triangles binned by bands of scanlines, so each line visits only the triangles that can
+//! reach it, and lines can be processed in parallel in any order.
+//!
+//! A classic scanline renderer keeps one active-edge table and steps it from line to line;
+//! that serializes the lines. Here every band of [`BAND`] consecutive lines has its own list
+//! (CSR, increasing triangle order), each triangle listed in the bands its bounds reach; a
+//! line filters its band's list by the exact test the per-pixel engine uses
+//! ([`crate::sample::line::LineSample::may_hit`]'s across-the-line part). Storage is one
+//! entry per (triangle, band) pair: `O(triangles)` for triangles shorter than a band,
+//! `O(triangles × height / BAND)` at worst.
+
+use crate::sample::line::Axis;
+use crate::setup::ScreenTriangle;
+
+/// Lines per band. Sixteen keeps the per-line filtering cheap (a triangle listed in a band
+/// is active on most of its lines once triangles are taller than a few pixels) while the
+/// lists stay short.
+pub const BAND: u32 = 16;
+
+/// Triangle lists per band of lines `(j + 0.5)`, `j` in `0..lines`.
+#[derive(Clone, Debug)]
+pub struct LineBands {
+    axis: Axis,
+    offsets: Vec<u32>,
+    items: Vec<u32>,
+}
+
+/// The across-the-line bounds `[lo, hi]` of a triangle for lines of `axis`.
+#[inline]
+pub fn across_bounds(t: &ScreenTriangle, axis: Axis) -> (f64, f64) {
+    match axis {
+        Axis::Horizontal => (t.bounds[1], t.bounds[3]),
+        Axis::Vertical => (t.bounds[0], t.bounds[2]),
+    }
+}
+
+/// The along-the-line bounds `[lo, hi]` of a triangle for lines of `axis`.
+#[inline]
+pub fn along_bounds(t: &ScreenTriangle, axis: Axis) -> (f64, f64) {
+    across_bounds(t, axis.other())
+}
+
+impl LineBands {
+    /// Bins `tris` for `lines` lines along `axis` (rows for horizontal lines).
+    pub fn new(tris: &[ScreenTriangle], axis: Axis, lines: u32) -> Self {
+        let bands = lines.div_ceil(BAND).max(1);
+        let range = |t: &ScreenTriangle| -> Option<(u32, u32)> {
+            let (lo, hi) = across_bounds(t, axis);
+            // Lines j with lo ≤ j + 0.5 ≤ hi, widened by one line against rounding; the exact
+            // test is made per line.
+            let j0 = ((lo - 0.5).ceil() - 1.0).max(0.0);
+            let j1 = ((hi - 0.5).floor() + 1.0).min(lines as f64 - 1.0);
+            (j0 <= j1).then(|| (j0 as u32 / BAND, j1 as u32 / BAND))
+        };
+        let mut offsets = vec![0u32; bands as usize + 1];
+        for t in tris {
+            if let Some((b0, b1)) = range(t) {
+                for b in b0..=b1 {
+                    offsets[b as usize + 1] += 1;
+                }
+            }
+        }
+        for b in 1..offsets.len() {
+            offsets[b] += offsets[b - 1];
+        }
+        let mut fill = offsets.clone();
+        let mut items = vec![0u32; offsets[bands as usize] as usize];
+        for (i, t) in tris.iter().enumerate() {
+            if let Some((b0, b1)) = range(t) {
+                for b in b0..=b1 {
+                    items[fill[b as usize] as usize] = i as u32;
+                    fill[b as usize] += 1;
+                }
+            }
+        }
+        LineBands {
+            axis,
+            offsets,
+            items,
+        }
+    }
+
+    /// The triangles that may reach line `j`, in increasing order.
+    #[inline]
+    pub fn candidates(&self, j: u32) -> &[u32] {
+        let b = ((j / BAND) as usize).min(self.offsets.len() - 2);
+        &self.items[self.offsets[b] as usize..self.offsets[b + 1] as usize]
+    }
+
+    /// The triangles active on line `j` (the line `j + 0.5` lies within their bounds).
+    pub fn active<'a>(
+        &'a self,
+        tris: &'a [ScreenTriangle],
+        j: u32,
+    ) -> impl Iterator<Item = u32> + 'a {
+        let line = j as f64 + 0.5;
+        let axis = self.axis;
+        self.candidates(j).iter().copied().filter(move |&k| {
+            let (lo, hi) = across_bounds(&tris[k as usize], axis);
+            line >= lo && line <= hi
+        })
+    }
+
+    /// Number of stored (triangle, band) entries, for memory reports.
+    pub fn entries(&self) -> usize {
+        self.items.len()
+    }
+}

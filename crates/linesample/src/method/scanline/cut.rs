@@ -1,0 +1,106 @@
+//! Each pixel's line sample cut out of its line's visible spans, filtered and weighed.
+//!
+//! The sample of the pixel centred at `c` along the line is `[c − R, c + R]`; a span `[x₀, x₁]`
+//! becomes the local piece `[max(−R, x₀ − c), min(R, x₁ − c)]`, the same numbers the
+//! per-pixel engine computes (its segment ends are `X − c`, see
+//! [`crate::sample::line`]). A span running past the sample's end is cut there without an
+//! edge: only boundaries strictly inside `(−R, R)` add their weight, as in the per-pixel
+//! engine, whose pieces meet only inside the sample. The filtering is
+//! [`crate::method::line_pixel::LineEngine::filter_visible`]'s: runs of one flat colour are
+//! merged (a fully covered footprint gives `c·1` exactly), other pieces use the first moment.
+
+use super::spans::{LineContext, LineSpans, BACKGROUND};
+use crate::filter::Filter;
+use crate::sample::line::Axis;
+use glam::DVec3;
+
+/// Filters every pixel's sample along one line; `out[i]` gets the value and the weight of
+/// the pixel centred at `i + 0.5` along the line.
+pub fn filter_line(
+    ctx: &LineContext<'_>,
+    filter: &dyn Filter,
+    line: f64,
+    spans: &LineSpans,
+    out: &mut [([f32; 3], f32)],
+) {
+    let r = filter.radius();
+    let mut first = 0; // first span that can reach the current sample
+    for (i, px) in out.iter_mut().enumerate() {
+        let c = i as f64 + 0.5;
+        while first + 1 < spans.owner.len() && spans.x[first + 1] - c <= -r {
+            first += 1;
+        }
+        let (value, weight) = sample(ctx, filter, line, c, r, spans, first);
+        *px = (
+            [value.x as f32, value.y as f32, value.z as f32],
+            weight as f32,
+        );
+    }
+}
+
+/// One sample centred at `c`, starting the scan of spans at `first`.
+#[inline]
+fn sample(
+    ctx: &LineContext<'_>,
+    f: &dyn Filter,
+    line: f64,
+    c: f64,
+    r: f64,
+    spans: &LineSpans,
+    first: usize,
+) -> (DVec3, f64) {
+    let (cx, cy) = match ctx.axis {
+        Axis::Horizontal => (c, line),
+        Axis::Vertical => (line, c),
+    };
+    let colour = |owner: u32| -> (DVec3, DVec3) {
+        if owner == BACKGROUND {
+            return (ctx.background, DVec3::ZERO);
+        }
+        let plane = &ctx.tris[owner as usize].color;
+        let slope = match ctx.axis {
+            Axis::Horizontal => plane.dx,
+            Axis::Vertical => plane.dy,
+        };
+        (plane.at(cx, cy), slope)
+    };
+    let mut value = DVec3::ZERO;
+    let mut weight = 0.0;
+    let mut run: Option<(f64, DVec3)> = None;
+    let mut k = first;
+    let n = spans.owner.len();
+    while k < n {
+        let t0 = (spans.x[k] - c).max(-r);
+        if t0 >= r {
+            break;
+        }
+        let t1 = (spans.x[k + 1] - c).min(r);
+        if t1 > t0 {
+            let (c0, c1) = colour(spans.owner[k]);
+            if c1 == DVec3::ZERO {
+                match run {
+                    Some((_, rc)) if rc == c0 => {}
+                    Some((start, rc)) => {
+                        value += rc * (f.cdf(t0) - f.cdf(start));
+                        run = Some((t0, c0));
+                    }
+                    None => run = Some((t0, c0)),
+                }
+            } else {
+                if let Some((start, rc)) = run.take() {
+                    value += rc * (f.cdf(t0) - f.cdf(start));
+                }
+                value += c0 * (f.cdf(t1) - f.cdf(t0)) + c1 * (f.moment(t1) - f.moment(t0));
+            }
+            // The boundary at the span's end, if it is strictly inside the sample.
+            if t1 < r && k + 1 < n {
+                weight += spans.weight[k];
+            }
+        }
+        k += 1;
+    }
+    if let Some((start, rc)) = run {
+        value += rc * (f.cdf(r) - f.cdf(start));
+    }
+    (value, weight)
+}

@@ -1,0 +1,524 @@
+//! Visible spans along one whole scanline: each active triangle's interval on the line,
+//! then the lower envelope of their depth lines, exact (Jones & Perry §3.2).
+//!
+//! **Intervals.** A triangle's interval on the line `y = line` (or `x = line`) is bounded by
+//! the crossings [`line_crossing`] of its edges, the very numbers the per-pixel engine cuts
+//! its samples from ([`crate::sample::line::intersect`] takes `t = X − c`); ties between two
+//! edges at one crossing go to the lower edge index, as there.
+//!
+//! **Visibility** is a sweep over the sorted interval ends. Between two consecutive ends the
+//! set of covering triangles is fixed and each depth is linear, so the visible surface is the
+//! lower envelope of a fixed set of lines: start from the nearest just right of the interval's
+//! start (ties: smaller slope, then lower source, then lower index — the per-pixel engine's
+//! order at a point just inside), then jump to the earliest crossing with a line of smaller
+//! slope, repeatedly. Each jump lowers the owner's slope, so an interval with `k` covering
+//! triangles costs at most `k` jumps of `O(k)`; the envelope is exact up to the rounding of
+//! the crossing positions (no sampling of depth anywhere).
+//!
+//! **Boundaries** between visible spans are classified exactly as
+//! [`crate::visibility::resolve`] classifies them (an edge ending the left span or starting
+//! the right one, the nearer one's edge when both, a created edge where two surfaces swap);
+//! the colour-jump rule and `sin²θ` of [`crate::method::line_pixel`] are applied once per
+//! boundary here, so the per-pixel step only sums weights.
+
+use crate::method::line_pixel::COLOR_JUMP_EPS;
+use crate::sample::line::{line_crossing, Axis, LineCrossing};
+use crate::setup::ScreenTriangle;
+use glam::DVec3;
+
+/// Owner value of a background span.
+pub const BACKGROUND: u32 = u32::MAX;
+
+/// A triangle's interval on the line, with its depth along it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LineSeg {
+    /// Start coordinate along the line.
+    pub x0: f64,
+    /// End coordinate.
+    pub x1: f64,
+    /// Edge crossed at `x0` (`None`: cut by the line's domain).
+    pub e0: Option<u8>,
+    /// Edge crossed at `x1`.
+    pub e1: Option<u8>,
+    /// Screen-triangle index.
+    pub tri: u32,
+    /// Source index (depth ties).
+    pub source: u32,
+    /// Depth at `z_origin`.
+    z_base: f64,
+    /// Depth slope along the line.
+    z_slope: f64,
+    /// Where `z_base` is taken.
+    z_origin: f64,
+}
+
+impl LineSeg {
+    /// Depth at `x`.
+    #[inline]
+    pub fn depth(&self, x: f64) -> f64 {
+        self.z_base + self.z_slope * (x - self.z_origin)
+    }
+}
+
+/// The interval of `tri` on the line `line` of `axis`, cut to `[lo, hi]`; `None` if empty or
+/// a point. Mirrors [`crate::sample::line::intersect`] with the sample replaced by the line.
+#[inline]
+pub fn clip_to_line(
+    tri: &ScreenTriangle,
+    index: u32,
+    axis: Axis,
+    line: f64,
+    lo: f64,
+    hi: f64,
+) -> Option<LineSeg> {
+    let (mut x0, mut x1) = (lo, hi);
+    let (mut e0, mut e1) = (None, None);
+    for (k, e) in tri.edges.iter().enumerate() {
+        match line_crossing(e, axis, line) {
+            LineCrossing::Enter(x) => {
+                if x > x0 {
+                    x0 = x;
+                    e0 = Some(k as u8);
+                }
+            }
+            LineCrossing::Leave(x) => {
+                if x < x1 {
+                    x1 = x;
+                    e1 = Some(k as u8);
+                }
+            }
+            LineCrossing::Inside => {}
+            LineCrossing::Outside => return None,
+        }
+    }
+    if x0 >= x1 {
+        return None;
+    }
+    let (z_base, z_slope, z_origin) = match axis {
+        Axis::Horizontal => (
+            tri.depth0 + tri.depth_dy * (line - tri.p[0].y),
+            tri.depth_dx,
+            tri.p[0].x,
+        ),
+        Axis::Vertical => (
+            tri.depth0 + tri.depth_dx * (line - tri.p[0].x),
+            tri.depth_dy,
+            tri.p[0].y,
+        ),
+    };
+    Some(LineSeg {
+        x0,
+        x1,
+        e0,
+        e1,
+        tri: index,
+        source: tri.source,
+        z_base,
+        z_slope,
+        z_origin,
+    })
+}
+
+/// What separates two visible spans, with the triangles it refers to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Bound {
+    /// Edge `edge` of triangle `tri`.
+    Edge {
+        /// Screen-triangle index.
+        tri: u32,
+        /// Edge index.
+        edge: u8,
+    },
+    /// Where triangles `a` (left) and `b` (right) interpenetrate.
+    Created {
+        /// Visible on the left.
+        a: u32,
+        /// Visible on the right.
+        b: u32,
+    },
+}
+
+/// The visible spans of one line: span `k` is `[x[k], x[k + 1]]`, seen owner `owner[k]`
+/// ([`BACKGROUND`] or a triangle index); `weight[k]` is the edge weight (`sin²θ` against the
+/// line, 0 where the colour does not jump) of the boundary at `x[k + 1]`.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct LineSpans {
+    /// Span ends, increasing, `owner.len() + 1` of them.
+    pub x: Vec<f64>,
+    /// Visible triangle of each span.
+    pub owner: Vec<u32>,
+    /// Boundary between each span and the next.
+    pub bound: Vec<Option<Bound>>,
+    /// Edge weight of each boundary.
+    pub weight: Vec<f64>,
+}
+
+/// Reusable buffers of the sweep.
+#[derive(Debug, Default)]
+pub struct SweepScratch {
+    /// The segments of the current line.
+    pub segs: Vec<LineSeg>,
+    events: Vec<(f64, u32)>,
+    active: Vec<u32>,
+    /// Visible pieces before classification: (start, segment index or BACKGROUND).
+    pieces: Vec<(f64, u32)>,
+}
+
+const START: u32 = 1 << 31;
+
+/// Everything a line needs to know about the scene.
+#[derive(Clone, Copy)]
+pub struct LineContext<'a> {
+    /// Screen triangles.
+    pub tris: &'a [ScreenTriangle],
+    /// Line orientation.
+    pub axis: Axis,
+    /// Background colour.
+    pub background: DVec3,
+}
+
+impl LineContext<'_> {
+    /// Computes the visible spans of the line `line` over `[lo, hi]` from the segments in
+    /// `scratch.segs` (filled by the caller with [`clip_to_line`], in increasing triangle
+    /// order).
+    pub fn sweep(
+        &self,
+        line: f64,
+        lo: f64,
+        hi: f64,
+        scratch: &mut SweepScratch,
+        out: &mut LineSpans,
+    ) {
+        let SweepScratch {
+            segs,
+            events,
+            active,
+            pieces,
+        } = scratch;
+        events.clear();
+        active.clear();
+        pieces.clear();
+        for (i, s) in segs.iter().enumerate() {
+            events.push((s.x0, i as u32 | START));
+            events.push((s.x1, i as u32));
+        }
+        events.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let mut pos = lo;
+        let mut k = 0;
+        while k < events.len() {
+            let x = events[k].0;
+            if x > pos {
+                envelope(segs, active, pos, x, pieces);
+                pos = x;
+            }
+            while k < events.len() && events[k].0 == x {
+                let e = events[k].1;
+                if e & START != 0 {
+                    active.push(e & !START);
+                } else if let Some(p) = active.iter().position(|&a| a == e) {
+                    active.swap_remove(p);
+                }
+                k += 1;
+            }
+        }
+        if hi > pos {
+            envelope(segs, active, pos, hi, pieces);
+        }
+        self.classify(line, segs, pieces, hi, out);
+    }
+
+    /// Turns pieces into spans and classifies and weighs each boundary.
+    fn classify(
+        &self,
+        line: f64,
+        segs: &[LineSeg],
+        pieces: &[(f64, u32)],
+        hi: f64,
+        out: &mut LineSpans,
+    ) {
+        out.x.clear();
+        out.owner.clear();
+        out.bound.clear();
+        out.weight.clear();
+        for &(x, s) in pieces {
+            out.x.push(x);
+            out.owner.push(if s == BACKGROUND {
+                BACKGROUND
+            } else {
+                segs[s as usize].tri
+            });
+        }
+        out.x.push(hi);
+        for w in pieces.windows(2) {
+            let ((_, l), (x, r)) = (w[0], w[1]);
+            let seg = |s: u32| (s != BACKGROUND).then(|| &segs[s as usize]);
+            let ends = seg(l).and_then(|a| (a.x1 == x).then_some(()).and(a.e1.map(|e| (a, e))));
+            let starts = seg(r).and_then(|b| (b.x0 == x).then_some(()).and(b.e0.map(|e| (b, e))));
+            let bound = match (ends, starts) {
+                (Some((a, ea)), Some((b, eb))) => {
+                    if a.depth(x) <= b.depth(x) {
+                        Some(Bound::Edge {
+                            tri: a.tri,
+                            edge: ea,
+                        })
+                    } else {
+                        Some(Bound::Edge {
+                            tri: b.tri,
+                            edge: eb,
+                        })
+                    }
+                }
+                (Some((a, ea)), None) => Some(Bound::Edge {
+                    tri: a.tri,
+                    edge: ea,
+                }),
+                (None, Some((b, eb))) => Some(Bound::Edge {
+                    tri: b.tri,
+                    edge: eb,
+                }),
+                (None, None) => match (seg(l), seg(r)) {
+                    (Some(a), Some(b)) => Some(Bound::Created { a: a.tri, b: b.tri }),
+                    _ => None,
+                },
+            };
+            let weight = match bound {
+                Some(b)
+                    if self.colour_jumps(line, x, seg(l).map(|s| s.tri), seg(r).map(|s| s.tri)) =>
+                {
+                    self.sin2(b)
+                }
+                _ => 0.0,
+            };
+            out.bound.push(bound);
+            out.weight.push(weight);
+        }
+    }
+
+    /// The colour of `owner` at coordinate `x` along line `line`.
+    #[inline]
+    pub fn colour_at(&self, owner: Option<u32>, line: f64, x: f64) -> DVec3 {
+        match owner {
+            None => self.background,
+            Some(t) => {
+                let plane = &self.tris[t as usize].color;
+                match self.axis {
+                    Axis::Horizontal => plane.at(x, line),
+                    Axis::Vertical => plane.at(line, x),
+                }
+            }
+        }
+    }
+
+    /// Whether the colour changes across a boundary at `x` (see
+    /// [`crate::method::line_pixel`]'s module docs on edge weights).
+    fn colour_jumps(&self, line: f64, x: f64, l: Option<u32>, r: Option<u32>) -> bool {
+        let jump = (self.colour_at(l, line, x) - self.colour_at(r, line, x))
+            .abs()
+            .max_element();
+        jump > COLOR_JUMP_EPS
+    }
+
+    /// `sin²θ` between the line and a boundary (the per-pixel engine's `boundary_sin2`).
+    fn sin2(&self, b: Bound) -> f64 {
+        let to_x = match b {
+            Bound::Edge { tri, edge } => {
+                self.tris[tri as usize].edges[edge as usize].sin2_to_x_axis()
+            }
+            Bound::Created { a, b } => {
+                let na = self.tris[a as usize].normal();
+                let nb = self.tris[b as usize].normal();
+                let d = na.cross(nb);
+                let len2 = d.x * d.x + d.y * d.y;
+                if len2 == 0.0 {
+                    return 0.0;
+                }
+                d.y * d.y / len2
+            }
+        };
+        match self.axis {
+            Axis::Horizontal => to_x,
+            Axis::Vertical => 1.0 - to_x,
+        }
+    }
+}
+
+/// Appends a visible piece starting at `x`, merging with the previous one of the same owner.
+#[inline]
+fn push(pieces: &mut Vec<(f64, u32)>, x: f64, owner: u32) {
+    if pieces.last().is_none_or(|p| p.1 != owner) {
+        pieces.push((x, owner));
+    }
+}
+
+/// The lower envelope of the depth lines of `active` over `[u, v]` (see the module docs).
+fn envelope(segs: &[LineSeg], active: &[u32], u: f64, v: f64, pieces: &mut Vec<(f64, u32)>) {
+    let Some(&first) = active.first() else {
+        push(pieces, u, BACKGROUND);
+        return;
+    };
+    // Nearest just right of u: depth, then slope, then source, then index.
+    let key = |s: u32, x: f64| {
+        let g = &segs[s as usize];
+        (g.depth(x), g.z_slope, g.source, s)
+    };
+    let less = |a: (f64, f64, u32, u32), b: (f64, f64, u32, u32)| {
+        a.0.total_cmp(&b.0)
+            .then(a.1.total_cmp(&b.1))
+            .then(a.2.cmp(&b.2))
+            .then(a.3.cmp(&b.3))
+            .is_lt()
+    };
+    let mut owner = first;
+    let mut best = key(first, u);
+    for &s in &active[1..] {
+        let k = key(s, u);
+        if less(k, best) {
+            owner = s;
+            best = k;
+        }
+    }
+    let mut cur = u;
+    loop {
+        push(pieces, cur, owner);
+        let o = &segs[owner as usize];
+        let zo = o.depth(cur);
+        // Earliest crossing by a line of smaller slope (it is nearer from there on).
+        let mut next: Option<(f64, f64, u32, u32)> = None;
+        for &s in active {
+            let g = &segs[s as usize];
+            if s == owner || g.z_slope >= o.z_slope {
+                continue;
+            }
+            let gap = g.depth(cur) - zo;
+            // A line already level or nearer at `cur` (rounding) takes over at once.
+            let x = if gap <= 0.0 {
+                cur
+            } else {
+                cur + gap / (o.z_slope - g.z_slope)
+            };
+            if x >= v {
+                continue;
+            }
+            let cand = (x, g.z_slope, g.source, s);
+            if next.is_none_or(|n| less(cand, n)) {
+                next = Some(cand);
+            }
+        }
+        match next {
+            None => return,
+            Some((x, _, _, s)) => {
+                let x = x.max(cur);
+                if x > cur {
+                    cur = x;
+                } else if let Some(last) = pieces.last_mut() {
+                    // Zero-length piece: the new owner takes over at the same point.
+                    if last.0 == cur && last.1 == owner {
+                        pieces.pop();
+                    }
+                }
+                owner = s;
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::setup::flat_triangle;
+
+    fn ctx(tris: &[ScreenTriangle]) -> LineContext<'_> {
+        LineContext {
+            tris,
+            axis: Axis::Horizontal,
+            background: DVec3::ZERO,
+        }
+    }
+
+    fn spans(tris: &[ScreenTriangle], line: f64) -> LineSpans {
+        let c = ctx(tris);
+        let mut s = SweepScratch::default();
+        for (i, t) in tris.iter().enumerate() {
+            if let Some(g) = clip_to_line(t, i as u32, Axis::Horizontal, line, -10.0, 30.0) {
+                s.segs.push(g);
+            }
+        }
+        let mut out = LineSpans::default();
+        c.sweep(line, -10.0, 30.0, &mut s, &mut out);
+        out
+    }
+
+    #[test]
+    fn nearer_triangle_hides_the_farther_ones_edge() {
+        // A (far) covers x ∈ [2, 8] on y = 2.5 (its left edge x = 2); B (near) covers [0, 3].
+        let a = flat_triangle(
+            0,
+            [[2.0, 0.0, 1.0], [8.0, 2.5, 1.0], [2.0, 5.0, 1.0]],
+            [1.0, 0.0, 0.0],
+        )
+        .unwrap();
+        let b = flat_triangle(
+            1,
+            [[0.0, 0.0, 0.5], [3.0, 2.5, 0.5], [0.0, 5.0, 0.5]],
+            [0.0, 0.0, 1.0],
+        )
+        .unwrap();
+        let s = spans(&[a, b], 2.5);
+        assert_eq!(s.x, vec![-10.0, 0.0, 3.0, 8.0, 30.0]);
+        assert_eq!(s.owner, vec![BACKGROUND, 1, 0, BACKGROUND]);
+        // B's vertex at x = 3 ends it on its edge 1 or 0 (both reach the vertex; ties go to
+        // the lower index); A's hidden left edge at x = 2 never appears.
+        assert!(matches!(s.bound[1], Some(Bound::Edge { tri: 1, .. })));
+        assert!(matches!(s.bound[2], Some(Bound::Edge { tri: 0, .. })));
+        assert!(s.weight.iter().all(|&w| w > 0.0));
+    }
+
+    #[test]
+    fn interpenetrating_planes_swap_at_their_crossing() {
+        // depth_A = x − 2.5, depth_B = 2.5 − x: A nearer left of x = 2.5.
+        let v = [[-10.0, -10.0], [20.0, -10.0], [-10.0, 20.0]];
+        let a = flat_triangle(0, v.map(|p| [p[0], p[1], p[0] - 2.5]), [1.0, 0.0, 0.0]).unwrap();
+        let b = flat_triangle(1, v.map(|p| [p[0], p[1], 2.5 - p[0]]), [0.0, 0.0, 1.0]).unwrap();
+        let s = spans(&[a, b], 2.5);
+        let k = s.owner.iter().position(|&o| o == 1).unwrap();
+        assert_eq!(s.owner[k - 1], 0);
+        assert_eq!(s.x[k], 2.5);
+        assert_eq!(s.bound[k - 1], Some(Bound::Created { a: 0, b: 1 }));
+        // The created edge is vertical: weight 1 against a horizontal line.
+        assert_eq!(s.weight[k - 1], 1.0);
+    }
+
+    #[test]
+    fn envelope_of_a_fan_of_lines_visits_each_in_slope_order() {
+        // Three planes crossing pairwise inside one interval: z = 0.3x, 1 − 0.1x (crosses the
+        // first at 2.5), 3 − 0.5x (crosses the second at 5).
+        let big = [[-20.0, -20.0], [40.0, -20.0], [-20.0, 40.0]];
+        let plane = |src: u32, z0: f64, m: f64| {
+            flat_triangle(
+                src,
+                big.map(|p| [p[0], p[1], z0 + m * p[0]]),
+                [src as f64; 3],
+            )
+            .unwrap()
+        };
+        let s = spans(
+            &[plane(0, 0.0, 0.3), plane(1, 1.0, -0.1), plane(2, 3.0, -0.5)],
+            1.5,
+        );
+        // The planes cover the line from its start at −10 to their hypotenuse at x = 18.5.
+        assert_eq!(s.owner, vec![0, 1, 2, BACKGROUND]);
+        assert!(
+            (s.x[1] - 2.5).abs() < 1e-12 && (s.x[2] - 5.0).abs() < 1e-12,
+            "{:?}",
+            s.x
+        );
+        assert_eq!(s.x[3], 18.5);
+        assert_eq!(
+            s.bound[..2],
+            [
+                Some(Bound::Created { a: 0, b: 1 }),
+                Some(Bound::Created { a: 1, b: 2 })
+            ]
+        );
+    }
+}

@@ -1,0 +1,236 @@
+//! The scanline engines against the per-pixel ones: line sampling agrees to 1e-5 (the
+//! scanline engine keeps its intermediate images in `f32`, whose rounding is ~6e-8, and
+//! depth crossings are located by a different but equally exact formula), regular sampling
+//! is bit-identical; and neither depends on the thread count.
+
+use crate::builtin::{generate, BuiltinOptions, BUILTINS};
+use crate::filter::{FilterKind, FilterSpec};
+use crate::render::{render, Engine, Method, RenderOptions};
+use crate::scene::{Scene, SceneDesc, TriangleDesc};
+use proptest::prelude::*;
+
+/// Tolerance of line sampling between engines (see the module docs).
+const TOL: f32 = 1e-5;
+
+fn both(scene: &Scene, method: Method, filter: FilterSpec) -> (crate::Image, crate::Image) {
+    let opts = |engine| RenderOptions {
+        method,
+        filter,
+        engine,
+    };
+    (
+        render(scene, &opts(Engine::Scanline), None).unwrap(),
+        render(scene, &opts(Engine::Pixel), None).unwrap(),
+    )
+}
+
+/// Asserts agreement and reports the worst pixel.
+fn assert_agree(scene: &Scene, filter: FilterSpec, what: &str) {
+    let (a, b) = both(scene, Method::Line, filter);
+    let (mut worst, mut at) = (0.0f32, 0);
+    for (k, (p, q)) in a.pixels.iter().zip(&b.pixels).enumerate() {
+        let d = (0..3).map(|c| (p[c] - q[c]).abs()).fold(0.0, f32::max);
+        if d > worst {
+            (worst, at) = (d, k);
+        }
+    }
+    let (i, j) = (at as u32 % a.width, at as u32 / a.width);
+    assert!(
+        worst <= TOL,
+        "{what}, {filter:?}: max diff {worst} at pixel ({i}, {j}): scanline {:?}, pixel {:?}",
+        a.pixels[at],
+        b.pixels[at]
+    );
+    let (ra, rb) = both(scene, Method::Regular, filter);
+    assert_eq!(ra, rb, "{what}: regular engines differ");
+}
+
+fn filters() -> [FilterSpec; 4] {
+    FilterKind::ALL.map(FilterSpec::of)
+}
+
+#[test]
+fn every_builtin_agrees_at_several_angles_and_offsets() {
+    for (name, _) in BUILTINS {
+        for (angle, offset) in [
+            (0.0, 0.0),
+            (0.0, 0.5),
+            (17.0, 0.25),
+            (45.0, 0.5),
+            (90.0, 1.0),
+        ] {
+            let o = BuiltinOptions {
+                width: Some(48),
+                height: Some(40),
+                angle,
+                offset,
+                ..Default::default()
+            };
+            let scene = generate(name, &o).unwrap().validate().unwrap();
+            for f in filters() {
+                assert_agree(&scene, f, &format!("{name} angle {angle} offset {offset}"));
+            }
+        }
+    }
+}
+
+#[test]
+fn output_is_identical_for_every_thread_count() {
+    let o = BuiltinOptions {
+        width: Some(300),
+        height: Some(90),
+        angle: 11.0,
+        offset: 0.3,
+        ..Default::default()
+    };
+    let scene = generate("starburst", &o).unwrap().validate().unwrap();
+    for method in [Method::Line, Method::Regular] {
+        let opts = RenderOptions {
+            method,
+            ..Default::default()
+        };
+        let with = |n: usize| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(n)
+                .build()
+                .unwrap()
+                .install(|| render(&scene, &opts, None).unwrap())
+        };
+        let one = with(1);
+        assert_eq!(one, with(2), "{method:?}");
+        assert_eq!(one, with(3), "{method:?}");
+    }
+}
+
+/// A coordinate: random, or snapped to a multiple of 1/2 (pixel-centre lines and, for the
+/// radius-1 and radius-1/2 filters, sample ends), or to a quarter.
+fn coord(lo: f64, hi: f64) -> impl Strategy<Value = f64> {
+    prop_oneof![
+        (lo..hi),
+        (lo..hi).prop_map(|v| (v * 2.0).round() / 2.0),
+        (lo..hi).prop_map(|v| (v * 4.0).round() / 4.0),
+    ]
+}
+
+fn colour() -> impl Strategy<Value = [f64; 3]> {
+    prop_oneof![
+        Just([1.0, 1.0, 1.0]),
+        Just([0.2, 0.5, 0.9]),
+        [0.0..1.0f64, 0.0..1.0f64, 0.0..1.0f64],
+    ]
+}
+
+/// One triangle: anywhere (large or small), sub-pixel, or with an edge along a pixel-centre
+/// row or column. Depth is constant (exact ties, like the built-ins) or per vertex (tilted
+/// planes that interpenetrate); colour flat or per vertex.
+fn triangle(w: f64, h: f64) -> impl Strategy<Value = TriangleDesc> {
+    let anywhere = [
+        (coord(-3.0, w + 3.0), coord(-3.0, h + 3.0)),
+        (coord(-3.0, w + 3.0), coord(-3.0, h + 3.0)),
+        (coord(-3.0, w + 3.0), coord(-3.0, h + 3.0)),
+    ]
+    .prop_map(|v| v.map(|(x, y)| [x, y]));
+    let tiny = (
+        coord(0.0, w),
+        coord(0.0, h),
+        [(-0.8..0.8f64, -0.8..0.8f64), (-0.8..0.8f64, -0.8..0.8f64)],
+    )
+        .prop_map(|(x, y, d)| [[x, y], [x + d[0].0, y + d[0].1], [x + d[1].0, y + d[1].1]]);
+    let on_centre_line = (
+        0..h as i32,
+        coord(-3.0, w + 3.0),
+        coord(-3.0, w + 3.0),
+        (coord(-3.0, w + 3.0), coord(-3.0, h + 3.0)),
+        any::<bool>(),
+    )
+        .prop_map(|(j, x0, x1, (x2, y2), columns)| {
+            let c = j as f64 + 0.5;
+            let v = [[x0, c], [x1, c], [x2, y2]];
+            if columns {
+                v.map(|p| [p[1], p[0]])
+            } else {
+                v
+            }
+        });
+    let shape = prop_oneof![anywhere, tiny, on_centre_line];
+    let depth = prop_oneof![
+        (0.0..1.0f64).prop_map(|d| [d; 3]),
+        [0.0..1.0f64, 0.0..1.0f64, 0.0..1.0f64],
+    ];
+    let colours = prop_oneof![
+        colour().prop_map(|c| [c; 3]),
+        [colour(), colour(), colour()]
+    ];
+    (shape, depth, colours).prop_map(|(p, z, c)| TriangleDesc {
+        v: [0, 1, 2].map(|k| [p[k][0], p[k][1], z[k]]),
+        color: c[0],
+        colors: Some(c),
+    })
+}
+
+fn scene_of(triangles: Vec<TriangleDesc>, w: u32, h: u32) -> Option<Scene> {
+    SceneDesc {
+        width: w,
+        height: h,
+        background: [0.05, 0.0, 0.1],
+        camera: None,
+        cull_backfaces: false,
+        triangles,
+    }
+    .validate()
+    .ok()
+}
+
+/// A watertight fan of `n` triangles around `c`, alternately two colours or all one: shared
+/// edges inside one colour carry no weight, between colours they do, in both engines alike.
+fn fan(c: [f64; 2], n: usize, r: f64, one_colour: bool) -> Vec<TriangleDesc> {
+    let at = |k: usize| {
+        let a = std::f64::consts::TAU * (k % n) as f64 / n as f64 + 0.3;
+        [c[0] + r * a.cos(), c[1] + r * a.sin()]
+    };
+    (0..n)
+        .map(|k| {
+            let col = if one_colour || k % 2 == 0 {
+                [0.9, 0.6, 0.1]
+            } else {
+                [0.1, 0.3, 0.8]
+            };
+            let (p, q) = (at(k), at(k + 1));
+            TriangleDesc::flat(
+                [[c[0], c[1], 0.5], [p[0], p[1], 0.5], [q[0], q[1], 0.5]],
+                col,
+            )
+        })
+        .collect()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(96))]
+
+    #[test]
+    fn random_scenes_agree(
+        tris in prop::collection::vec(triangle(20.0, 16.0), 1..14),
+        filter in 0..4usize,
+    ) {
+        if let Some(scene) = scene_of(tris, 20, 16) {
+            assert_agree(&scene, filters()[filter], "random scene");
+        }
+    }
+
+    #[test]
+    fn meshes_with_shared_edges_agree(
+        cx in coord(4.0, 16.0),
+        cy in coord(4.0, 12.0),
+        n in 3..12usize,
+        r in 1.0..9.0f64,
+        one in any::<bool>(),
+        extra in prop::collection::vec(triangle(20.0, 16.0), 0..4),
+        filter in 0..4usize,
+    ) {
+        let mut tris = fan([cx, cy], n, r, one);
+        tris.extend(extra);
+        if let Some(scene) = scene_of(tris, 20, 16) {
+            assert_agree(&scene, filters()[filter], "fan");
+        }
+    }
+}
