@@ -1,5 +1,6 @@
 //! `linesample`: render triangle scenes with line sampling and the reference methods.
 
+mod bench;
 mod output;
 
 use clap::{Args, Parser, Subcommand};
@@ -33,6 +34,8 @@ enum Command {
     Render(RenderArgs),
     /// Print a built-in scene as JSON (edit it, then render the file).
     Scene(SceneArgs),
+    /// Time every method on a fixed suite of scenes (see docs/benchmarks.md).
+    Bench(bench::BenchArgs),
 }
 
 /// Options that shape a built-in scene.
@@ -44,14 +47,15 @@ struct BuiltinArgs {
     /// Sub-pixel shift in pixels (see `linesample scene --help`).
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     offset: f64,
-    /// Spikes (starburst), teeth (comb), square size (checker) or cell size (tiles).
+    /// Spikes (starburst), teeth (comb), square size (checker), cell size (tiles) or
+    /// triangles (random).
     #[arg(long)]
     count: Option<u32>,
 }
 
 #[derive(Args)]
 struct RenderArgs {
-    /// A scene JSON file, or `builtin:NAME` (edge, starburst, comb, checker, tiles).
+    /// A scene JSON file, or `builtin:NAME` (edge, starburst, comb, checker, tiles, random).
     scene: String,
     /// Output image; the extension picks the format: .png or .exr.
     #[arg(short, long)]
@@ -116,6 +120,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Render(a) => render(a),
         Command::Scene(a) => print_scene(a),
+        Command::Bench(a) => bench::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

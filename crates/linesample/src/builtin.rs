@@ -20,12 +20,12 @@ pub struct BuiltinOptions {
     /// along (1, 1) for `checker` and `tiles`, of the centre for `starburst`).
     pub offset: f64,
     /// Count: spikes (`starburst`), teeth (`comb`), square size in px (`checker`), cell
-    /// size in px (`tiles`).
+    /// size in px (`tiles`), triangles (`random`).
     pub count: Option<u32>,
 }
 
 /// A built-in scene's name and one-line description.
-pub const BUILTINS: [(&str, &str); 5] = [
+pub const BUILTINS: [(&str, &str); 6] = [
     (
         "edge",
         "one straight edge through the image centre (--angle, --offset)",
@@ -46,6 +46,10 @@ pub const BUILTINS: [(&str, &str); 5] = [
         "tiles",
         "a watertight one-colour mesh, some edges on pixel centres (--angle, --offset)",
     ),
+    (
+        "random",
+        "random thin triangles, deterministic (--count triangles, default 1000; --offset)",
+    ),
 ];
 
 /// Generates the named scene.
@@ -59,6 +63,7 @@ pub fn generate(name: &str, o: &BuiltinOptions) -> Result<SceneDesc, String> {
         "comb" => comb(o),
         "checker" => checker(o),
         "tiles" => tiles(o),
+        "random" => random(o),
         _ => {
             let names: Vec<&str> = BUILTINS.iter().map(|b| b.0).collect();
             return Err(format!(
@@ -248,6 +253,39 @@ fn tiles(o: &BuiltinOptions) -> SceneDesc {
     scene(w, h, tris)
 }
 
+/// `count` thin triangles (default 1000) scattered over the image, the benchmark's stress
+/// scene: each has its apex at a uniformly random point, a random direction, a length of
+/// 4–24 px and a base 0.2–1.2 px wide (so most cross several pixels but cover little of
+/// each), a random constant depth in `[0, 1)` and a random grey-to-colour tint. The sequence
+/// is a fixed function of the triangle index (SplitMix64), so the scene is the same on every
+/// machine; the first `n` triangles of a larger count are the scene of count `n`.
+fn random(o: &BuiltinOptions) -> SceneDesc {
+    let (w, h) = (o.width.unwrap_or(256), o.height.unwrap_or(256));
+    let n = o.count.unwrap_or(1000);
+    let tris = (0..n as u64)
+        .map(|k| {
+            let r = |m: u64| hash(k.wrapping_mul(8).wrapping_add(m) ^ 0x5EED_0000_0000);
+            let apex = [r(0) * w as f64 + o.offset, r(1) * h as f64 + o.offset];
+            let dir = r(2) * 2.0 * PI;
+            let len = 4.0 + 20.0 * r(3);
+            let half = 0.5 * (0.2 + r(4)) / len; // half-angle giving the base width
+            let ray = |phi: f64| [apex[0] + len * phi.cos(), apex[1] + len * phi.sin()];
+            let (b0, b1) = (ray(dir - half), ray(dir + half));
+            let depth = r(5);
+            let color = [0.2 + 0.8 * r(6), 0.2 + 0.8 * r(7), 0.6];
+            TriangleDesc::flat(
+                [
+                    [apex[0], apex[1], depth],
+                    [b0[0], b0[1], depth],
+                    [b1[0], b1[1], depth],
+                ],
+                color,
+            )
+        })
+        .collect();
+    scene(w, h, tris)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -274,6 +312,25 @@ mod tests {
         let t = &d.triangles[3];
         assert!((t.v[1][0] - t.v[0][0] - 1.01).abs() < 1e-12);
         assert!((t.v[0][1] - t.v[2][1] - 100.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn random_scene_is_deterministic_and_thin() {
+        let o = |count| BuiltinOptions {
+            count: Some(count),
+            ..Default::default()
+        };
+        let small = generate("random", &o(10)).unwrap();
+        let large = generate("random", &o(100)).unwrap();
+        assert_eq!(small.triangles[..], large.triangles[..10]);
+        for t in &large.triangles {
+            let [a, b, c] = t.v;
+            let area = 0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1])).abs();
+            let len = ((b[0] - a[0]).hypot(b[1] - a[1])).max((c[0] - a[0]).hypot(c[1] - a[1]));
+            assert!((4.0..=24.0 + 1e-9).contains(&len), "{len}");
+            // Base at most 1.2 px: area ≤ len · 1.2 / 2.
+            assert!(area <= 0.6 * len + 1e-9, "{area} {len}");
+        }
     }
 
     #[test]

@@ -64,7 +64,8 @@ fn every_builtin_agrees_at_several_angles_and_offsets() {
                 height: Some(40),
                 angle,
                 offset,
-                ..Default::default()
+                // The random scene's default 1000 triangles would be slow in the per-pixel engine.
+                count: (name == "random").then_some(150),
             };
             let scene = generate(name, &o).unwrap().validate().unwrap();
             for f in filters() {
