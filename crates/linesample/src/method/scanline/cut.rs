@@ -8,33 +8,43 @@
 //! engine, whose pieces meet only inside the sample. The filtering is
 //! [`crate::method::line_pixel::LineEngine::filter_visible`]'s: runs of one flat colour are
 //! merged (a fully covered footprint gives `c·1` exactly), other pieces use the first moment.
+//! A sample inside one flat span skips the filter altogether (same value, bit for bit, since
+//! every filter's `T(−R) = 0` and `T(R) = 1` exactly): that is most pixels of most images.
 
 use super::spans::{LineContext, LineSpans, BACKGROUND};
 use crate::filter::Filter;
 use crate::sample::line::Axis;
 use glam::DVec3;
 
-/// Filters every pixel's sample along one line; `out[i]` gets the value and the weight of
-/// the pixel centred at `i + 0.5` along the line.
+/// Filters every pixel's sample along one line; `values[i]` and `weights[i]` get the value
+/// and the edge weight of the pixel centred at `i + 0.5` along the line.
 pub fn filter_line(
     ctx: &LineContext<'_>,
     filter: &dyn Filter,
     line: f64,
     spans: &LineSpans,
-    out: &mut [([f32; 3], f32)],
+    values: &mut [[f32; 3]],
+    weights: &mut [f32],
 ) {
     let r = filter.radius();
     let mut first = 0; // first span that can reach the current sample
-    for (i, px) in out.iter_mut().enumerate() {
+    for (i, (px, wt)) in values.iter_mut().zip(weights.iter_mut()).enumerate() {
         let c = i as f64 + 0.5;
         while first + 1 < spans.owner.len() && spans.x[first + 1] - c <= -r {
             first += 1;
         }
+        // Fast path: the sample lies inside one span of constant colour. The general path
+        // would give `0 + colour·(T(R) − T(−R)) = colour·1`, exactly this, and no weight.
+        if let Some(colour) = spans.flat[first] {
+            if spans.x[first] - c <= -r && spans.x[first + 1] - c >= r {
+                *px = [colour.x as f32, colour.y as f32, colour.z as f32];
+                *wt = 0.0;
+                continue;
+            }
+        }
         let (value, weight) = sample(ctx, filter, line, c, r, spans, first);
-        *px = (
-            [value.x as f32, value.y as f32, value.z as f32],
-            weight as f32,
-        );
+        *px = [value.x as f32, value.y as f32, value.z as f32];
+        *wt = weight as f32;
     }
 }
 

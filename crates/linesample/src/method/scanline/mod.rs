@@ -42,9 +42,11 @@ use bands::LineBands;
 use glam::DVec3;
 use spans::{clip_to_line, LineContext, LineSpans, SweepScratch};
 
-/// Columns per band of the vertical pass: bounds the column buffer to
-/// `COLUMN_BAND × height × 16` bytes while leaving every thread many columns.
-pub const COLUMN_BAND: usize = 256;
+/// Columns per band of the vertical pass. The band's buffer (`COLUMN_BAND × height × 16`
+/// bytes: 512 KiB at a height of 1024) stays in the L2 cache between the column pass that
+/// writes it and the blend that reads it; with 256 columns it did not, and the 2048² Fig. 5
+/// render spent most of its time in memory stalls (`perf`, see docs/benchmarks.md).
+pub const COLUMN_BAND: usize = 32;
 
 /// Per-thread buffers of one line.
 #[derive(Debug, Default)]
@@ -87,7 +89,7 @@ impl Pass<'_> {
     }
 
     /// Filters every sample on line `j` into `out`.
-    fn line(&self, j: u32, s: &mut LineScratch, out: &mut [([f32; 3], f32)]) {
+    fn line(&self, j: u32, s: &mut LineScratch, values: &mut [[f32; 3]], weights: &mut [f32]) {
         let line = j as f64 + 0.5;
         let r = self.filter.radius();
         // The domain reaches past every sample on the line, so its ends are never inside one.
@@ -100,7 +102,7 @@ impl Pass<'_> {
             }
         }
         self.ctx.sweep(line, lo, hi, &mut s.sweep, &mut s.spans);
-        cut::filter_line(&self.ctx, self.filter, line, &s.spans, out);
+        cut::filter_line(&self.ctx, self.filter, line, &s.spans, values, weights);
     }
 }
 
@@ -118,11 +120,14 @@ pub fn render_line(
     if w == 0 || h == 0 {
         return image;
     }
-    // Horizontal pass: values and weights of each row.
-    let mut horizontal = vec![([0.0f32; 3], 0.0f32); w * h];
+    // Horizontal pass: values straight into the image, weights into their own plane.
+    let mut horizontal_weight = vec![0.0f32; w * h];
     {
         let pass = Pass::new(tris, filter, background, Axis::Horizontal, (width, height));
-        for_each_chunk(&mut horizontal, w, |j, row, s| pass.line(j as u32, s, row));
+        let f = |j: usize, px: &mut [[f32; 3]], wt: &mut [f32], s: &mut LineScratch| {
+            pass.line(j as u32, s, px, wt)
+        };
+        for_each_pair(&mut image.pixels, &mut horizontal_weight, w, 1, f);
     }
     // Progress is counted in rows: the first half for the row pass, the rest by column bands.
     let half = height as u64 / 2;
@@ -132,27 +137,39 @@ pub fn render_line(
     }
     // Vertical pass in bands of columns, each blended into the image.
     let pass = Pass::new(tris, filter, background, Axis::Vertical, (width, height));
-    let mut columns = vec![([0.0f32; 3], 0.0f32); COLUMN_BAND.min(w) * h];
+    let band_len = COLUMN_BAND.min(w) * h;
+    let mut column_values = vec![[0.0f32; 3]; band_len];
+    let mut column_weights = vec![0.0f32; band_len];
     for band in (0..w).step_by(COLUMN_BAND) {
         let n = COLUMN_BAND.min(w - band);
-        let buf = &mut columns[..n * h];
-        for_each_chunk(buf, h, |k, col, s| pass.line((band + k) as u32, s, col));
-        let buf = &columns[..n * h];
-        let blend_row = |j: usize, px: &mut [[f32; 3]], _: &mut ()| {
-            for k in 0..n {
-                let i = band + k;
-                let (vh, wh) = horizontal[j * w + i];
-                let (vv, wv) = buf[k * h + j];
-                let c = cubic_blend(
-                    DVec3::from_array(vh.map(f64::from)),
-                    DVec3::from_array(vv.map(f64::from)),
-                    wh as f64,
-                    wv as f64,
-                );
-                px[i] = [c.x as f32, c.y as f32, c.z as f32];
-            }
+        let f = |k: usize, px: &mut [[f32; 3]], wt: &mut [f32], s: &mut LineScratch| {
+            pass.line((band + k) as u32, s, px, wt)
         };
-        for_each_chunk(&mut image.pixels, w, blend_row);
+        for_each_pair(
+            &mut column_values[..n * h],
+            &mut column_weights[..n * h],
+            h,
+            1,
+            f,
+        );
+        let (vv, wv) = (&column_values[..n * h], &column_weights[..n * h]);
+        // Rows of a band are short: hand them to threads 64 at a time.
+        for_each_pair(
+            &mut image.pixels,
+            &mut horizontal_weight,
+            w,
+            64,
+            |j, px, wh, _: &mut ()| {
+                for k in 0..n {
+                    let i = band + k;
+                    let (v, wgt) = (vv[k * h + j], wv[k * h + j]);
+                    // Equal values blend to themselves exactly (v + (v − v)·s = v).
+                    if v != px[i] {
+                        px[i] = blend(px[i], v, wh[i], wgt);
+                    }
+                }
+            },
+        );
         if let Some(p) = progress {
             let done = half + (height as u64 - half) * (band + n) as u64 / w as u64;
             p(done - reported);
@@ -160,6 +177,48 @@ pub fn render_line(
         }
     }
     image
+}
+
+/// The cubic blend of a pixel's two samples, in `f64`.
+#[inline]
+fn blend(vh: [f32; 3], vv: [f32; 3], wh: f32, wv: f32) -> [f32; 3] {
+    let c = cubic_blend(
+        DVec3::from_array(vh.map(f64::from)),
+        DVec3::from_array(vv.map(f64::from)),
+        wh as f64,
+        wv as f64,
+    );
+    [c.x as f32, c.y as f32, c.z as f32]
+}
+
+/// Runs `f(index, a_chunk, b_chunk, scratch)` over matching chunks of `len` items of `a`
+/// and `b` (one line of values and of weights), in parallel when the `parallel` feature is
+/// on, at least `min_len` chunks per task. Chunks are independent, so the result does not
+/// depend on the thread count or the scheduling.
+fn for_each_pair<A: Send, B: Send, S: Default + Send>(
+    a: &mut [A],
+    b: &mut [B],
+    len: usize,
+    min_len: usize,
+    f: impl Fn(usize, &mut [A], &mut [B], &mut S) + Sync,
+) {
+    #[cfg(feature = "parallel")]
+    {
+        use rayon::prelude::*;
+        a.par_chunks_mut(len)
+            .zip(b.par_chunks_mut(len))
+            .enumerate()
+            .with_min_len(min_len)
+            .for_each_init(S::default, |s, (j, (x, y))| f(j, x, y, s));
+    }
+    #[cfg(not(feature = "parallel"))]
+    {
+        let _ = min_len;
+        let mut s = S::default();
+        for (j, (x, y)) in a.chunks_mut(len).zip(b.chunks_mut(len)).enumerate() {
+            f(j, x, y, &mut s);
+        }
+    }
 }
 
 /// Runs `f(index, chunk, scratch)` over consecutive chunks of `len` items, in parallel

@@ -151,6 +151,8 @@ pub struct LineSpans {
     pub bound: Vec<Option<Bound>>,
     /// Edge weight of each boundary.
     pub weight: Vec<f64>,
+    /// The constant colour of each span whose owner is the background or a flat triangle.
+    pub flat: Vec<Option<DVec3>>,
 }
 
 /// Reusable buffers of the sweep.
@@ -240,12 +242,20 @@ impl LineContext<'_> {
         out.owner.clear();
         out.bound.clear();
         out.weight.clear();
+        out.flat.clear();
         for &(x, s) in pieces {
             out.x.push(x);
-            out.owner.push(if s == BACKGROUND {
+            let owner = if s == BACKGROUND {
                 BACKGROUND
             } else {
                 segs[s as usize].tri
+            };
+            out.owner.push(owner);
+            out.flat.push(if owner == BACKGROUND {
+                Some(self.background)
+            } else {
+                let plane = &self.tris[owner as usize].color;
+                plane.is_flat().then_some(plane.base)
             });
         }
         out.x.push(hi);
