@@ -85,6 +85,38 @@ pub fn suite() -> Vec<Case> {
         options: sized(4096, Some(1_000_000)),
         default: false,
     });
+    // Scaling series (not in the default selection), each doubling one quantity: pixels
+    // (Fig. 5 at 256² … 2048²), triangles (random at 1024², 12.5k … 200k), and edge
+    // crossings per line at a fixed image and coverage pattern (the comb's tooth count).
+    for size in [256u32, 512, 1024, 2048] {
+        cases.push(Case {
+            name: format!("scale-pixels-{size}"),
+            scene: "starburst",
+            options: sized(size, None),
+            default: false,
+        });
+    }
+    for count in [12_500u32, 25_000, 50_000, 100_000, 200_000] {
+        cases.push(Case {
+            name: format!("scale-tris-{count}"),
+            scene: "random",
+            options: sized(1024, Some(count)),
+            default: false,
+        });
+    }
+    for count in [128u32, 256, 512, 1024, 2023] {
+        cases.push(Case {
+            name: format!("scale-crossings-{count}"),
+            scene: "comb",
+            options: BuiltinOptions {
+                width: Some(2048),
+                height: Some(512),
+                count: Some(count),
+                ..Default::default()
+            },
+            default: false,
+        });
+    }
     cases
 }
 

@@ -1,0 +1,103 @@
+//! Shared code of the benchmarks: the same 2D triangles for linesample and for tiny-skia.
+//!
+//! tiny-skia (a port of Skia's CPU rasterizer) fills each triangle as an antialiased path,
+//! in order, with source-over blending: what a 2D user would pick to draw these scenes. It
+//! computes coverage by an analytic sparse scan converter and blends per shape, so it has no
+//! visibility (later shapes are painted over earlier ones) and conflates coverage at shared
+//! edges; the built-in benchmark scenes are flat-coloured and at one depth, where that is the
+//! expected picture.
+
+use linesample::builtin::{generate, BuiltinOptions};
+use linesample::Scene;
+use tiny_skia::{FillRule, Paint, PathBuilder, Pixmap, Transform};
+
+/// A built-in scene at `size × size`.
+pub fn scene(name: &str, size: u32) -> Scene {
+    let o = BuiltinOptions {
+        width: Some(size),
+        height: Some(size),
+        ..Default::default()
+    };
+    generate(name, &o)
+        .and_then(|d| d.validate().map_err(|e| e.to_string()))
+        .unwrap_or_else(|e| panic!("built-in scene {name}: {e}"))
+}
+
+/// The scene's triangles as tiny-skia paths with their colours, back to front in scene order.
+pub struct SkiaScene {
+    width: u32,
+    height: u32,
+    background: [f64; 3],
+    shapes: Vec<(tiny_skia::Path, [f64; 3])>,
+}
+
+impl SkiaScene {
+    /// Converts a pixel-space scene (no camera); per-vertex colours are averaged.
+    pub fn new(scene: &Scene) -> Self {
+        let shapes = scene
+            .triangles
+            .iter()
+            .filter_map(|t| {
+                let mut pb = PathBuilder::new();
+                pb.move_to(t.v[0].x as f32, t.v[0].y as f32);
+                pb.line_to(t.v[1].x as f32, t.v[1].y as f32);
+                pb.line_to(t.v[2].x as f32, t.v[2].y as f32);
+                pb.close();
+                let c = (t.colors[0] + t.colors[1] + t.colors[2]) / 3.0;
+                pb.finish().map(|p| (p, c.to_array()))
+            })
+            .collect();
+        SkiaScene {
+            width: scene.width,
+            height: scene.height,
+            background: scene.background.to_array(),
+            shapes,
+        }
+    }
+
+    /// Fills every triangle, antialiased, into a new pixmap.
+    pub fn render(&self) -> Pixmap {
+        let mut pixmap = Pixmap::new(self.width, self.height).expect("non-empty image");
+        let rgba = |c: [f64; 3]| {
+            tiny_skia::Color::from_rgba(c[0] as f32, c[1] as f32, c[2] as f32, 1.0)
+                .expect("colour in range")
+        };
+        pixmap.fill(rgba(self.background));
+        let mut paint = Paint {
+            anti_alias: true,
+            ..Default::default()
+        };
+        for (path, c) in &self.shapes {
+            paint.set_color(rgba(*c));
+            pixmap.fill_path(path, &paint, FillRule::Winding, Transform::identity(), None);
+        }
+        pixmap
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tiny_skia_and_line_sampling_see_the_same_coverage() {
+        // Mean brightness is the covered fraction for white-on-black; both antialiased
+        // methods must agree on it closely (the comb's teeth cover about half the rows).
+        let s = scene("starburst", 128);
+        let skia = SkiaScene::new(&s).render();
+        let skia_mean = skia
+            .pixels()
+            .iter()
+            .map(|p| p.red() as f64 / 255.0)
+            .sum::<f64>()
+            / skia.pixels().len() as f64;
+        let line = linesample::render(&s, &Default::default(), None).unwrap();
+        let line_mean =
+            line.pixels.iter().map(|p| p[0] as f64).sum::<f64>() / line.pixels.len() as f64;
+        assert!(skia_mean > 0.01, "{skia_mean}");
+        assert!(
+            (skia_mean - line_mean).abs() < 0.01 * 2.0,
+            "{skia_mean} vs {line_mean}"
+        );
+    }
+}
