@@ -1,7 +1,11 @@
 //! Criterion: tiny-skia's antialiased path fill beside linesample's line sampling and
 //! regular sampling, on the same 2D triangles at the same size, one thread each.
 //!
-//! `cargo bench -p linesample-bench` (add `-- --quick` for a shorter run).
+//! `cargo bench -p linesample-bench --bench fill` (add `-- --warm-up-time 1
+//! --measurement-time 3` for a shorter run).
+
+// criterion_group! generates an undocumented public function.
+#![allow(missing_docs)]
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use linesample::{Engine, Method, RenderOptions};

@@ -27,24 +27,35 @@ pub fn filter_line(
     weights: &mut [f32],
 ) {
     let r = filter.radius();
+    let n = values.len().min(weights.len());
     let mut first = 0; // first span that can reach the current sample
-    for (i, (px, wt)) in values.iter_mut().zip(weights.iter_mut()).enumerate() {
+    let mut i = 0;
+    while i < n {
         let c = i as f64 + 0.5;
         while first + 1 < spans.owner.len() && spans.x[first + 1] - c <= -r {
             first += 1;
         }
-        // Fast path: the sample lies inside one span of constant colour. The general path
-        // would give `0 + colour·(T(R) − T(−R)) = colour·1`, exactly this, and no weight.
+        // Fast path: samples inside one span of constant colour. The general path would give
+        // `0 + colour·(T(R) − T(−R)) = colour·1`, exactly this, and no weight. The test is
+        // the general path's own (`x₀ − c ≤ −R` and `x₁ − c ≥ R`), and once it holds the
+        // first part holds for every later pixel, so the run ends where the second fails.
         if let Some(colour) = spans.flat[first] {
-            if spans.x[first] - c <= -r && spans.x[first + 1] - c >= r {
-                *px = [colour.x as f32, colour.y as f32, colour.z as f32];
-                *wt = 0.0;
+            let (x0, x1) = (spans.x[first], spans.x[first + 1]);
+            if x0 - c <= -r && x1 - c >= r {
+                let mut end = i + 1;
+                while end < n && x1 - (end as f64 + 0.5) >= r {
+                    end += 1;
+                }
+                values[i..end].fill([colour.x as f32, colour.y as f32, colour.z as f32]);
+                weights[i..end].fill(0.0);
+                i = end;
                 continue;
             }
         }
         let (value, weight) = sample(ctx, filter, line, c, r, spans, first);
-        *px = [value.x as f32, value.y as f32, value.z as f32];
-        *wt = weight as f32;
+        values[i] = [value.x as f32, value.y as f32, value.z as f32];
+        weights[i] = weight as f32;
+        i += 1;
     }
 }
 
