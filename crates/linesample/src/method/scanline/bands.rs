@@ -50,7 +50,7 @@ impl LineBands {
             // test is made per line.
             let j0 = ((lo - 0.5).ceil() - 1.0).max(0.0);
             let j1 = ((hi - 0.5).floor() + 1.0).min(lines as f64 - 1.0);
-            (j0 <= j1).then(|| (j0 as u32 / BAND, j1 as u32 / BAND))
+            (j0 <= j1).then_some((j0 as u32 / BAND, j1 as u32 / BAND))
         };
         let mut offsets = vec![0u32; bands as usize + 1];
         for t in tris {
