@@ -196,3 +196,68 @@ fn bad_output_paths_are_reported_before_rendering() {
     assert!(s.contains("unsupported output format"), "{s}");
     assert!(!tif.exists());
 }
+
+#[test]
+fn engine_flag_is_validated() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("p.png");
+    let bad = linesample()
+        .args(["render", "builtin:edge", "--engine", "fast", "-o"])
+        .arg(&out)
+        .assert()
+        .failure();
+    let stderr = String::from_utf8(bad.get_output().stderr.clone()).unwrap();
+    assert!(
+        stderr.contains("'fast'") && stderr.contains("scanline"),
+        "{stderr}"
+    );
+    assert!(!out.exists());
+    linesample()
+        .args(["render", "builtin:edge", "--engine", "pixel", "-q", "-o"])
+        .arg(&out)
+        .assert()
+        .success();
+    assert!(std::fs::read(&out).unwrap().starts_with(b"\x89PNG"));
+}
+
+#[test]
+fn bench_writes_json_and_rejects_unknown_cases() {
+    let dir = tempfile::tempdir().unwrap();
+    let json = dir.path().join("b.json");
+    let assert = linesample()
+        .args([
+            "bench",
+            "--scenes",
+            "starburst-512",
+            "--runs",
+            "1",
+            "--threads",
+            "1",
+        ])
+        .arg("--json")
+        .arg(&json)
+        .assert()
+        .success();
+    let stdout = String::from_utf8(assert.get_output().stdout.clone()).unwrap();
+    assert!(stdout.contains("line/regular"), "{stdout}");
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let results = doc["results"].as_array().unwrap();
+    let methods: Vec<&str> = results
+        .iter()
+        .map(|r| r["method"].as_str().unwrap())
+        .collect();
+    assert_eq!(methods, ["line", "regular"]);
+    assert!(results
+        .iter()
+        .all(|r| r["median_s"].as_f64().unwrap() > 0.0));
+    let bad = linesample()
+        .args(["bench", "--scenes", "nope"])
+        .assert()
+        .failure();
+    let stderr = String::from_utf8(bad.get_output().stderr.clone()).unwrap();
+    assert!(
+        stderr.starts_with("error: --scenes: no case named 'nope'"),
+        "{stderr}"
+    );
+}
