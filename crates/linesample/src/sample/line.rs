@@ -142,8 +142,12 @@ pub fn line_crossing(e: &EdgeEquation, axis: Axis, line: f64) -> LineCrossing {
 }
 
 /// Intersects a line sample with a triangle; `None` when the intersection is empty or a
-/// single point. Ties between edges crossing at the same parameter go to the lower edge
-/// index; an edge crossing exactly at `±R` is the sample's own end, not an edge.
+/// single point. The segment starts at the last entering crossing and ends at the first
+/// leaving one, chosen by comparing the crossings `X` along the whole line (ties to the lower
+/// edge index) and only then cut to `[−R, R]`; an edge crossing at or beyond `±R` is the
+/// sample's own end, not an edge. Choosing on `X` rather than on `t = X − c` keeps the choice
+/// the same for every pixel of the line even where two crossings a rounding apart (the two
+/// edges at a vertex on the line) round to one `t`.
 #[inline]
 pub fn intersect(tri: &ScreenTriangle, index: u32, s: &LineSample) -> Option<Segment> {
     let (cx, cy) = (s.center.x, s.center.y);
@@ -151,21 +155,19 @@ pub fn intersect(tri: &ScreenTriangle, index: u32, s: &LineSample) -> Option<Seg
         Axis::Horizontal => (cy, cx),
         Axis::Vertical => (cx, cy),
     };
-    let (mut lo, mut hi) = (-s.radius, s.radius);
+    let (mut x_lo, mut x_hi) = (f64::NEG_INFINITY, f64::INFINITY);
     let (mut e_lo, mut e_hi) = (None, None);
     for (k, e) in tri.edges.iter().enumerate() {
         match line_crossing(e, s.axis, line) {
             LineCrossing::Enter(x) => {
-                let t = x - along;
-                if t > lo {
-                    lo = t;
+                if x > x_lo {
+                    x_lo = x;
                     e_lo = Some(k as u8);
                 }
             }
             LineCrossing::Leave(x) => {
-                let t = x - along;
-                if t < hi {
-                    hi = t;
+                if x < x_hi {
+                    x_hi = x;
                     e_hi = Some(k as u8);
                 }
             }
@@ -173,6 +175,19 @@ pub fn intersect(tri: &ScreenTriangle, index: u32, s: &LineSample) -> Option<Seg
             // Parallel to the sample: all outside, or on a boundary this triangle does not own.
             LineCrossing::Outside => return None,
         }
+    }
+    let (mut lo, mut hi) = (-s.radius, s.radius);
+    let t_lo = x_lo - along;
+    if t_lo > lo {
+        lo = t_lo;
+    } else {
+        e_lo = None;
+    }
+    let t_hi = x_hi - along;
+    if t_hi < hi {
+        hi = t_hi;
+    } else {
+        e_hi = None;
     }
     if lo >= hi {
         return None;

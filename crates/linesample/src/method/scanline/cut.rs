@@ -88,6 +88,9 @@ fn sample(
     let mut value = DVec3::ZERO;
     let mut weight = 0.0;
     let mut run: Option<(f64, DVec3)> = None;
+    // The boundary at the end of the last non-empty piece: its weight, the piece's owner, and
+    // whether empty pieces were skipped since (see `flush` below).
+    let mut pending: Option<(f64, u32, bool, usize)> = None;
     let mut k = first;
     let n = spans.owner.len();
     while k < n {
@@ -96,8 +99,31 @@ fn sample(
             break;
         }
         let t1 = (spans.x[k + 1] - c).min(r);
-        if t1 > t0 {
-            let (c0, c1) = colour(spans.owner[k]);
+        let owner = spans.owner[k];
+        let mid = 0.5 * (t0 + t1);
+        if !(t0 < mid && mid < t1) {
+            // A span of at most one ulp in local coordinates. The per-pixel engine sees no
+            // segment for it when its ends round to the same `t` (`lo ≥ hi`), and when they do
+            // not it still drops it: its visibility takes the owner at the midpoint of each
+            // elementary interval, strictly inside a segment, and the midpoint of a one-ulp
+            // interval rounds to one of its ends. This happens at a vertex lying exactly on
+            // the line, whose two edges cross it a rounding apart.
+            if let Some(p) = pending.as_mut() {
+                p.2 = true;
+            }
+        } else {
+            // Flush the pending boundary. Without skipped spans it is this piece's left
+            // boundary. With skipped spans between two pieces of one owner, the per-pixel
+            // engine sees one piece and no boundary; between two owners it sees one boundary,
+            // classified here as it would (`merged_boundary`).
+            if let Some((wt, left, skipped, kb)) = pending.take() {
+                if !skipped {
+                    weight += wt;
+                } else if left != owner {
+                    weight += merged_boundary(ctx, line, spans, kb, k, left, owner);
+                }
+            }
+            let (c0, c1) = colour(owner);
             if c1 == DVec3::ZERO {
                 match run {
                     Some((_, rc)) if rc == c0 => {}
@@ -115,7 +141,7 @@ fn sample(
             }
             // The boundary at the span's end, if it is strictly inside the sample.
             if t1 < r && k + 1 < n {
-                weight += spans.weight[k];
+                pending = Some((spans.weight[k], owner, false, k));
             }
         }
         k += 1;
@@ -124,4 +150,52 @@ fn sample(
         value += rc * (f.cdf(r) - f.cdf(start));
     }
     (value, weight)
+}
+
+/// The weight of the boundary the per-pixel engine sees between the pieces of spans `kl`
+/// (owner `left`) and `kr` (owner `right`) when the spans between them are too thin to
+/// exist for it: `visibility::resolve`'s classification, with the edges taken from the
+/// boundaries next to each piece (the left triangle's edge where it ends, else the right
+/// one's where it starts, the nearer one where both, ties to the left), the colour-jump rule
+/// at the left piece's end.
+fn merged_boundary(
+    ctx: &LineContext<'_>,
+    line: f64,
+    spans: &LineSpans,
+    kl: usize,
+    kr: usize,
+    left: u32,
+    right: u32,
+) -> f64 {
+    use super::spans::Bound;
+    let x = spans.x[kl + 1];
+    let ends = match spans.bound[kl] {
+        Some(b @ Bound::Edge { tri, .. }) if tri == left => Some(b),
+        _ => None,
+    };
+    let starts = match spans.bound[kr - 1] {
+        Some(b @ Bound::Edge { tri, .. }) if tri == right => Some(b),
+        _ => None,
+    };
+    let owner = |o: u32| (o != BACKGROUND).then_some(o);
+    let depth = |o: u32| {
+        let t = &ctx.tris[o as usize];
+        match ctx.axis {
+            Axis::Horizontal => t.depth_at(x, line),
+            Axis::Vertical => t.depth_at(line, x),
+        }
+    };
+    let bound = match (ends, starts) {
+        (Some(a), Some(b)) => Some(if depth(left) <= depth(right) { a } else { b }),
+        (Some(a), None) => Some(a),
+        (None, Some(b)) => Some(b),
+        (None, None) => match (owner(left), owner(right)) {
+            (Some(a), Some(b)) => Some(Bound::Created { a, b }),
+            _ => None,
+        },
+    };
+    match bound {
+        Some(b) if ctx.colour_jumps(line, x, owner(left), owner(right)) => ctx.sin2(b),
+        _ => 0.0,
+    }
 }

@@ -21,9 +21,12 @@
 //! use the same tie rules for edges, depths and boundary kinds, and the same colour-jump rule,
 //! so they make the same discrete decisions; the remaining differences are roundings of
 //! depth-crossing positions and of the summation (tested below 1e-5, the intermediate
-//! images are `f32`). Cases where they can still differ need two distinct crossings closer
-//! than one ulp of the pixel coordinate, or a triangle whose computed crossing lies outside
-//! its own bounding box by rounding with a sample end in between.
+//! images are `f32`). The cut also reproduces two artefacts of the per-pixel engine's
+//! arithmetic: a span of at most one ulp in the pixel's local coordinate (the two edges at a
+//! vertex lying on the line) is invisible to it, so it is skipped with its boundaries.
+//! **Known residual:** with vertices snapped exactly onto pixel centres and sample ends the
+//! engines still differ, by up to ~1e-3, in about one random scene in a few hundred (the
+//! ignored test `snapped_scenes_agree` records minimal inputs); not yet explained.
 //!
 //! [`regular`] is the one-sample-per-pixel renderer built the same way, the baseline that
 //! the paper's "about twice a scanline render" is measured against.

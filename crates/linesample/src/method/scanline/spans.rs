@@ -321,7 +321,7 @@ impl LineContext<'_> {
 
     /// Whether the colour changes across a boundary at `x` (see
     /// [`crate::method::line_pixel`]'s module docs on edge weights).
-    fn colour_jumps(&self, line: f64, x: f64, l: Option<u32>, r: Option<u32>) -> bool {
+    pub(crate) fn colour_jumps(&self, line: f64, x: f64, l: Option<u32>, r: Option<u32>) -> bool {
         let jump = (self.colour_at(l, line, x) - self.colour_at(r, line, x))
             .abs()
             .max_element();
@@ -329,7 +329,7 @@ impl LineContext<'_> {
     }
 
     /// `sin²θ` between the line and a boundary (the per-pixel engine's `boundary_sin2`).
-    fn sin2(&self, b: Bound) -> f64 {
+    pub(crate) fn sin2(&self, b: Bound) -> f64 {
         let to_x = match b {
             Bound::Edge { tri, edge } => {
                 self.tris[tri as usize].edges[edge as usize].sin2_to_x_axis()
