@@ -151,6 +151,7 @@ pub fn compare(c: &Comparison, dir: &Path) -> Result<Vec<Row>, String> {
             method: m,
             filter: c.filter,
             seed: c.seed,
+            ..Default::default()
         };
         let t = Instant::now();
         let img = render(c.scene, &opts, None).map_err(|e| format!("{m}: {e}"))?;

@@ -1,6 +1,7 @@
 //! `linesample`: render triangle scenes with line sampling and the reference methods.
 
 mod animate;
+mod bench;
 mod compare;
 mod edge_study;
 mod output;
@@ -10,7 +11,7 @@ mod temporal_study;
 use clap::{Args, Parser, Subcommand};
 use linesample::builtin::{self, BuiltinOptions};
 use linesample::filter::{FilterKind, FilterSpec};
-use linesample::{Method, RenderOptions, Scene};
+use linesample::{Engine, Method, RenderOptions, Scene};
 use linesample_mesh::view::{self, CameraRequest, Kind};
 use linesample_mesh::FileKind;
 use std::io::IsTerminal;
@@ -51,6 +52,8 @@ enum Command {
     Animate(animate::AnimateArgs),
     /// Measure each method's flicker on an animation against a reference sequence.
     TemporalStudy(temporal_study::StudyArgs),
+    /// Time every method on a fixed suite of scenes (see docs/benchmarks.md).
+    Bench(bench::BenchArgs),
 }
 
 /// Options that shape a built-in scene.
@@ -62,7 +65,8 @@ pub struct BuiltinArgs {
     /// Sub-pixel shift in pixels (see `linesample scene --help`).
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     offset: f64,
-    /// Spikes (starburst), teeth (comb), square size (checker) or cell size (tiles).
+    /// Spikes (starburst), teeth (comb), square size (checker), cell size (tiles) or
+    /// triangles (random).
     #[arg(long)]
     count: Option<u32>,
 }
@@ -175,6 +179,10 @@ struct RenderArgs {
     /// Antialiasing method.
     #[arg(long, default_value = "line", value_parser = ["line", "regular", "point", "analytic"])]
     method: String,
+    /// Engine of `line` and `regular`: scanline (whole rows and columns, the fast one) or
+    /// pixel (each pixel on its own, the reference); both give the same image.
+    #[arg(long, default_value = "scanline", value_parser = ["scanline", "pixel"])]
+    engine: String,
     /// Samples per pixel area of `point`.
     #[arg(long, default_value_t = linesample::render::DEFAULT_SPP)]
     spp: u32,
@@ -237,6 +245,7 @@ fn main() -> ExitCode {
         Command::Figure(a) => compare::figure(a),
         Command::Animate(a) => animate::run(a),
         Command::TemporalStudy(a) => temporal_study::run(a),
+        Command::Bench(a) => bench::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -347,6 +356,7 @@ fn render(a: RenderArgs) -> Result<(), String> {
         method,
         seed: a.seed,
         filter: a.filter.spec()?,
+        engine: a.engine.parse::<Engine>()?,
     };
     let bar = Progress::new(scene.height as u64, a.quiet);
     let image = linesample::render(&scene, &options, Some(&|n| bar.advance(n)))

@@ -3,7 +3,7 @@
 use crate::accel::TriangleGrid;
 use crate::film::{to_pixel, Image};
 use crate::filter::{Filter, FilterError, FilterSpec};
-use crate::method::{analytic, line_pixel, point, regular};
+use crate::method::{analytic, line_pixel, point, regular, scanline};
 use crate::sample::stratified::Sampler;
 use crate::scene::Scene;
 use crate::setup::{prepare, ScreenTriangle};
@@ -103,6 +103,39 @@ fn parse_point(s: &str) -> Result<Method, String> {
     Ok(Method::Point { spp, sampler })
 }
 
+/// How a method is computed; every engine gives the same image (see the tests of
+/// [`crate::method::scanline`]), they differ in speed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Engine {
+    /// Whole scanlines (rows and columns), samples cut out of their visible spans: the fast
+    /// engine (Jones & Perry §3.2).
+    #[default]
+    Scanline,
+    /// Each pixel on its own, from the triangle grid: the reference engine.
+    Pixel,
+}
+
+impl Engine {
+    /// The CLI name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Engine::Scanline => "scanline",
+            Engine::Pixel => "pixel",
+        }
+    }
+}
+
+impl std::str::FromStr for Engine {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "scanline" => Ok(Engine::Scanline),
+            "pixel" => Ok(Engine::Pixel),
+            _ => Err(format!("unknown engine '{s}' (expected scanline or pixel)")),
+        }
+    }
+}
+
 /// Everything that selects how a scene is rendered.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RenderOptions {
@@ -112,6 +145,8 @@ pub struct RenderOptions {
     pub filter: FilterSpec,
     /// Seed of the stochastic methods (`point`); the image is a function of it.
     pub seed: u64,
+    /// Engine (scanline by default).
+    pub engine: Engine,
 }
 
 impl Default for RenderOptions {
@@ -121,6 +156,7 @@ impl Default for RenderOptions {
             method: Method::Line,
             filter: FilterSpec::default(),
             seed: 0,
+            engine: Engine::Scanline,
         }
     }
 }
@@ -174,6 +210,28 @@ pub fn render(
     options: &RenderOptions,
     progress: Option<&(dyn Fn(u64) + Sync)>,
 ) -> Result<Image, RenderError> {
+    if options.engine == Engine::Scanline {
+        let filter = options.filter.build()?;
+        let tris = prepare(scene, filter.radius());
+        let (w, h, bg) = (scene.width, scene.height, scene.background);
+        match options.method {
+            Method::Line => {
+                return Ok(scanline::render_line(
+                    &tris,
+                    filter.as_ref(),
+                    w,
+                    h,
+                    bg,
+                    progress,
+                ))
+            }
+            Method::Regular => {
+                return Ok(scanline::regular::render_regular(&tris, w, h, bg, progress))
+            }
+            // Point sampling and the analytic method have one engine each, below.
+            Method::Point { .. } | Method::Analytic => {}
+        }
+    }
     let prepared = Prepared::new(scene, &options.filter)?;
     // Methods that are not computed pixel by pixel return here.
     match options.method {

@@ -4,3 +4,4 @@ pub mod analytic;
 pub mod line_pixel;
 pub mod point;
 pub mod regular;
+pub mod scanline;

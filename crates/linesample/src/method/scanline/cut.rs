@@ -1,0 +1,201 @@
+//! Each pixel's line sample cut out of its line's visible spans, filtered and weighed.
+//!
+//! The sample of the pixel centred at `c` along the line is `[c − R, c + R]`; a span `[x₀, x₁]`
+//! becomes the local piece `[max(−R, x₀ − c), min(R, x₁ − c)]`, the same numbers the
+//! per-pixel engine computes (its segment ends are `X − c`, see
+//! [`crate::sample::line`]). A span running past the sample's end is cut there without an
+//! edge: only boundaries strictly inside `(−R, R)` add their weight, as in the per-pixel
+//! engine, whose pieces meet only inside the sample. The filtering is
+//! [`crate::method::line_pixel::LineEngine::filter_visible`]'s: runs of one flat colour are
+//! merged (a fully covered footprint gives `c·1` exactly), other pieces use the first moment.
+//! A sample inside one flat span skips the filter altogether (same value, bit for bit, since
+//! every filter's `T(−R) = 0` and `T(R) = 1` exactly): that is most pixels of most images.
+
+use super::spans::{LineContext, LineSpans, BACKGROUND};
+use crate::filter::Filter;
+use crate::sample::line::Axis;
+use glam::DVec3;
+
+/// Filters every pixel's sample along one line; `values[i]` and `weights[i]` get the value
+/// and the edge weight of the pixel centred at `i + 0.5` along the line.
+pub fn filter_line(
+    ctx: &LineContext<'_>,
+    filter: &dyn Filter,
+    line: f64,
+    spans: &LineSpans,
+    values: &mut [[f32; 3]],
+    weights: &mut [f32],
+) {
+    let r = filter.radius();
+    let n = values.len().min(weights.len());
+    let mut first = 0; // first span that can reach the current sample
+    let mut i = 0;
+    while i < n {
+        let c = i as f64 + 0.5;
+        while first + 1 < spans.owner.len() && spans.x[first + 1] - c <= -r {
+            first += 1;
+        }
+        // Fast path: samples inside one span of constant colour. The general path would give
+        // `0 + colour·(T(R) − T(−R)) = colour·1`, exactly this, and no weight. The test is
+        // the general path's own (`x₀ − c ≤ −R` and `x₁ − c ≥ R`), and once it holds the
+        // first part holds for every later pixel, so the run ends where the second fails.
+        if let Some(colour) = spans.flat[first] {
+            let (x0, x1) = (spans.x[first], spans.x[first + 1]);
+            if x0 - c <= -r && x1 - c >= r {
+                let mut end = i + 1;
+                while end < n && x1 - (end as f64 + 0.5) >= r {
+                    end += 1;
+                }
+                values[i..end].fill([colour.x as f32, colour.y as f32, colour.z as f32]);
+                weights[i..end].fill(0.0);
+                i = end;
+                continue;
+            }
+        }
+        let (value, weight) = sample(ctx, filter, line, c, r, spans, first);
+        values[i] = [value.x as f32, value.y as f32, value.z as f32];
+        weights[i] = weight as f32;
+        i += 1;
+    }
+}
+
+/// One sample centred at `c`, starting the scan of spans at `first`.
+#[inline]
+fn sample(
+    ctx: &LineContext<'_>,
+    f: &dyn Filter,
+    line: f64,
+    c: f64,
+    r: f64,
+    spans: &LineSpans,
+    first: usize,
+) -> (DVec3, f64) {
+    let (cx, cy) = match ctx.axis {
+        Axis::Horizontal => (c, line),
+        Axis::Vertical => (line, c),
+    };
+    let colour = |owner: u32| -> (DVec3, DVec3) {
+        if owner == BACKGROUND {
+            return (ctx.background, DVec3::ZERO);
+        }
+        let plane = &ctx.tris[owner as usize].color;
+        let slope = match ctx.axis {
+            Axis::Horizontal => plane.dx,
+            Axis::Vertical => plane.dy,
+        };
+        (plane.at(cx, cy), slope)
+    };
+    let mut value = DVec3::ZERO;
+    let mut weight = 0.0;
+    let mut run: Option<(f64, DVec3)> = None;
+    // The boundary at the end of the last non-empty piece: its weight, the piece's owner, and
+    // whether empty pieces were skipped since (see `flush` below).
+    let mut pending: Option<(f64, u32, bool, usize)> = None;
+    let mut k = first;
+    let n = spans.owner.len();
+    while k < n {
+        let t0 = (spans.x[k] - c).max(-r);
+        if t0 >= r {
+            break;
+        }
+        let t1 = (spans.x[k + 1] - c).min(r);
+        let owner = spans.owner[k];
+        let mid = 0.5 * (t0 + t1);
+        if !(t0 < mid && mid < t1) {
+            // A span of at most one ulp in local coordinates. The per-pixel engine sees no
+            // segment for it when its ends round to the same `t` (`lo ≥ hi`), and when they do
+            // not it still drops it: its visibility takes the owner at the midpoint of each
+            // elementary interval, strictly inside a segment, and the midpoint of a one-ulp
+            // interval rounds to one of its ends. This happens at a vertex lying exactly on
+            // the line, whose two edges cross it a rounding apart.
+            if let Some(p) = pending.as_mut() {
+                p.2 = true;
+            }
+        } else {
+            // Flush the pending boundary. Without skipped spans it is this piece's left
+            // boundary. With skipped spans between two pieces of one owner, the per-pixel
+            // engine sees one piece and no boundary; between two owners it sees one boundary,
+            // classified here as it would (`merged_boundary`).
+            if let Some((wt, left, skipped, kb)) = pending.take() {
+                if !skipped {
+                    weight += wt;
+                } else if left != owner {
+                    weight += merged_boundary(ctx, line, spans, kb, k, left, owner);
+                }
+            }
+            let (c0, c1) = colour(owner);
+            if c1 == DVec3::ZERO {
+                match run {
+                    Some((_, rc)) if rc == c0 => {}
+                    Some((start, rc)) => {
+                        value += rc * (f.cdf(t0) - f.cdf(start));
+                        run = Some((t0, c0));
+                    }
+                    None => run = Some((t0, c0)),
+                }
+            } else {
+                if let Some((start, rc)) = run.take() {
+                    value += rc * (f.cdf(t0) - f.cdf(start));
+                }
+                value += c0 * (f.cdf(t1) - f.cdf(t0)) + c1 * (f.moment(t1) - f.moment(t0));
+            }
+            // The boundary at the span's end, if it is strictly inside the sample.
+            if t1 < r && k + 1 < n {
+                pending = Some((spans.weight[k], owner, false, k));
+            }
+        }
+        k += 1;
+    }
+    if let Some((start, rc)) = run {
+        value += rc * (f.cdf(r) - f.cdf(start));
+    }
+    (value, weight)
+}
+
+/// The weight of the boundary the per-pixel engine sees between the pieces of spans `kl`
+/// (owner `left`) and `kr` (owner `right`) when the spans between them are too thin to
+/// exist for it: `visibility::resolve`'s classification, with the edges taken from the
+/// boundaries next to each piece (the left triangle's edge where it ends, else the right
+/// one's where it starts, the nearer one where both, ties to the left), the colour-jump rule
+/// at the left piece's end.
+fn merged_boundary(
+    ctx: &LineContext<'_>,
+    line: f64,
+    spans: &LineSpans,
+    kl: usize,
+    kr: usize,
+    left: u32,
+    right: u32,
+) -> f64 {
+    use super::spans::Bound;
+    let x = spans.x[kl + 1];
+    let ends = match spans.bound[kl] {
+        Some(b @ Bound::Edge { tri, .. }) if tri == left => Some(b),
+        _ => None,
+    };
+    let starts = match spans.bound[kr - 1] {
+        Some(b @ Bound::Edge { tri, .. }) if tri == right => Some(b),
+        _ => None,
+    };
+    let owner = |o: u32| (o != BACKGROUND).then_some(o);
+    let depth = |o: u32| {
+        let t = &ctx.tris[o as usize];
+        match ctx.axis {
+            Axis::Horizontal => t.depth_at(x, line),
+            Axis::Vertical => t.depth_at(line, x),
+        }
+    };
+    let bound = match (ends, starts) {
+        (Some(a), Some(b)) => Some(if depth(left) <= depth(right) { a } else { b }),
+        (Some(a), None) => Some(a),
+        (None, Some(b)) => Some(b),
+        (None, None) => match (owner(left), owner(right)) {
+            (Some(a), Some(b)) => Some(Bound::Created { a, b }),
+            _ => None,
+        },
+    };
+    match bound {
+        Some(b) if ctx.colour_jumps(line, x, owner(left), owner(right)) => ctx.sin2(b),
+        _ => 0.0,
+    }
+}
