@@ -95,8 +95,21 @@ impl AnimationSource {
     /// The validated animation and its description.
     pub fn load(&self) -> Result<(Animation, AnimationDesc), String> {
         let desc = self.desc()?;
+        // Meshes of an inline base scene load relative to the animation file.
+        let mesh_triangles = match &desc.scene {
+            Some(scene) if !scene.meshes.is_empty() => {
+                let (tris, warnings) =
+                    linesample_mesh::resolve_meshes(scene, std::path::Path::new(&self.scene))
+                        .map_err(|e| e.to_string())?;
+                for w in warnings {
+                    eprintln!("warning: {w}");
+                }
+                tris
+            }
+            _ => Vec::new(),
+        };
         let anim = desc
-            .validate()
+            .validate_with(mesh_triangles)
             .map_err(|e| format!("{}: {e}", self.scene))?;
         Ok((anim, desc))
     }
@@ -104,9 +117,6 @@ impl AnimationSource {
 
 /// Render options for `method` and `filter`, every other option at its default.
 pub fn render_options(method: Method, filter: FilterSpec) -> RenderOptions {
-    // `..Default::default()` is redundant on this branch but keeps options that other
-    // branches add to `RenderOptions` (the point sampler's seed) at their defaults.
-    #[allow(clippy::needless_update)]
     RenderOptions {
         method,
         filter,

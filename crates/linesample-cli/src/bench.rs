@@ -162,6 +162,35 @@ pub fn methods() -> Vec<MethodSpec> {
             options: with(Method::Regular, Engine::Pixel),
             default: false,
         },
+        // Supersampling and the exact reference: opt-in (`--methods`), since point:256 and
+        // analytic take minutes at 2048² on the large scenes.
+        MethodSpec {
+            name: "point:16",
+            options: with(
+                Method::Point {
+                    spp: 16,
+                    sampler: linesample::sample::stratified::Sampler::Stratified,
+                },
+                Engine::Pixel,
+            ),
+            default: false,
+        },
+        MethodSpec {
+            name: "point:256",
+            options: with(
+                Method::Point {
+                    spp: 256,
+                    sampler: linesample::sample::stratified::Sampler::Stratified,
+                },
+                Engine::Pixel,
+            ),
+            default: false,
+        },
+        MethodSpec {
+            name: "analytic",
+            options: with(Method::Analytic, Engine::Pixel),
+            default: false,
+        },
     ]
 }
 

@@ -242,3 +242,47 @@ fn temporal_study_refuses_unknown_methods_given_explicitly() {
         stderr_of(&a)
     );
 }
+
+#[test]
+fn animation_with_a_mesh_scene_moves_the_mesh() {
+    // The base scene's meshes load relative to the animation file, and tracks index them
+    // after the scene's own triangles (here: none, so the mesh is triangles 0 and 1).
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir_all(dir.path().join("m")).unwrap();
+    std::fs::write(
+        dir.path().join("m/quad.obj"),
+        "v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nf 1 2 3 4\n",
+    )
+    .unwrap();
+    let anim = dir.path().join("a.json");
+    std::fs::write(
+        &anim,
+        r#"{"scene": {"width": 16, "height": 16,
+             "camera": {"type": "orthographic", "eye": [0,0,5], "target": [0,0,0], "up": [0,1,0], "height": 8},
+             "meshes": [{"path": "m/quad.obj", "color": [1, 0, 0]}]},
+            "frames": 2,
+            "tracks": [{"keys": [{"frame": 0, "translate": [0, 0, 0]}, {"frame": 1, "translate": [2, 0, 0]}]}]}"#,
+    )
+    .unwrap();
+    let out = dir.path().join("out");
+    linesample()
+        .args(["animate"])
+        .arg(&anim)
+        .args(["--quiet", "-o"])
+        .arg(&out)
+        .assert()
+        .success();
+    let read = |f: &str| std::fs::read(out.join(f)).unwrap();
+    let (a, b) = (read("frame-0000.png"), read("frame-0001.png"));
+    assert_ne!(a, b, "the mesh should have moved");
+    // A missing mesh file is an error naming it.
+    std::fs::remove_file(dir.path().join("m/quad.obj")).unwrap();
+    let e = linesample()
+        .args(["animate"])
+        .arg(&anim)
+        .args(["--quiet", "--force", "-o"])
+        .arg(&out)
+        .assert()
+        .failure();
+    assert!(stderr_of(&e).contains("quad.obj"), "{}", stderr_of(&e));
+}

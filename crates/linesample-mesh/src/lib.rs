@@ -287,6 +287,23 @@ pub fn load(path: &Path) -> Result<Loaded, LoadError> {
     let bytes = read_limited(path)?;
     let text = utf8(&bytes).map_err(|e| LoadError::new(path, e))?;
     let desc = SceneDesc::from_json(text).map_err(|e| LoadError::new(path, e.to_string()))?;
+    let (mesh_triangles, warnings) = resolve_meshes(&desc, path)?;
+    Ok(Loaded {
+        path: path.to_path_buf(),
+        kind,
+        desc,
+        mesh_triangles,
+        warnings,
+    })
+}
+
+/// Loads the `meshes` of a scene description written in the file `path` (mesh paths are
+/// relative to its folder): their triangles, transformed and coloured, in mesh order, and the
+/// loaders' warnings. Used for scene files and for the scenes embedded in animation files.
+pub fn resolve_meshes(
+    desc: &SceneDesc,
+    path: &Path,
+) -> Result<(Vec<Triangle>, Vec<String>), LoadError> {
     let base = path.parent().unwrap_or(Path::new(""));
     let mut mesh_triangles = Vec::new();
     let mut warnings = Vec::new();
@@ -321,13 +338,7 @@ pub fn load(path: &Path) -> Result<Loaded, LoadError> {
         }
         place(&mut mesh_triangles, mesh.triangles, matrix, color);
     }
-    Ok(Loaded {
-        path: path.to_path_buf(),
-        kind,
-        desc,
-        mesh_triangles,
-        warnings,
-    })
+    Ok((mesh_triangles, warnings))
 }
 
 /// Appends `tris` transformed by `m` (a mirroring transform reverses the winding back, so

@@ -27,7 +27,7 @@
 
 use crate::builtin::{self, BuiltinOptions};
 use crate::camera::{Camera, CameraDesc};
-use crate::scene::{Scene, SceneDesc, SceneError, TriangleDesc};
+use crate::scene::{Scene, SceneDesc, SceneError, Triangle, TriangleDesc};
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
@@ -353,15 +353,28 @@ impl AnimationDesc {
         }
     }
 
-    /// Validates the description into an [`Animation`].
+    /// Validates the description into an [`Animation`]. A base scene with `meshes` needs
+    /// [`AnimationDesc::validate_with`], since the core reads no files.
     pub fn validate(&self) -> Result<Animation, AnimationError> {
+        self.validate_with(Vec::new())
+    }
+
+    /// Validates with the base scene's mesh triangles, loaded by the caller (the
+    /// `linesample-mesh` crate): they follow the scene's own `triangles` in the list that
+    /// tracks index, mesh by mesh in file order.
+    pub fn validate_with(
+        &self,
+        mesh_triangles: Vec<Triangle>,
+    ) -> Result<Animation, AnimationError> {
         let desc = self.base_desc()?;
         let prefix = if self.scene.is_some() {
             "scene"
         } else {
             "scene_builtin"
         };
-        let base = desc.validate().map_err(|e| nested(prefix, e))?;
+        let base = desc
+            .validate_with(mesh_triangles)
+            .map_err(|e| nested(prefix, e))?;
         if self.frames == 0 || self.frames > MAX_FRAMES {
             return Err(invalid(
                 "frames",
