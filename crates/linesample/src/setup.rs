@@ -5,9 +5,11 @@
 //! functions of the pixel position (`depth(x, y) = d₀ + d_x·(x − x₀) + d_y·(y − y₀)`, the
 //! same form for each colour channel), fitted through the three projected vertices. For
 //! pixel-space scenes this is exact. Under a perspective camera depth is exact (it is affine
-//! in `1/z`, see [`crate::camera`]); vertex colours are interpolated affinely in screen space,
-//! not perspective-correctly.
+//! in `1/z`, see [`crate::camera`]); vertex colours, which are a ratio of affine functions
+//! there, are made affine to within [`PERSPECTIVE_COLOUR_TOLERANCE`] by subdividing the
+//! triangle ([`subdivide_for_colour`]).
 
+use crate::camera::{Camera, Projection};
 use crate::edge::EdgeEquation;
 use crate::scene::Scene;
 use glam::{DVec2, DVec3};
@@ -204,18 +206,90 @@ pub fn prepare(scene: &Scene, margin: f64) -> Vec<ScreenTriangle> {
                 }
                 for k in 1..poly.len() - 1 {
                     let idx = [0, k, k + 1];
-                    let v = idx.map(|j| proj[j]);
-                    let c = idx.map(|j| poly[j].color);
-                    if let Some(t) = ScreenTriangle::new(source, v, c) {
-                        if visible(&t) {
-                            out.push(t);
+                    let flat = idx.iter().all(|&j| poly[j].color == poly[0].color);
+                    let perspective = matches!(cam.projection, Projection::Perspective { .. });
+                    if flat || !perspective {
+                        let v = idx.map(|j| proj[j]);
+                        let c = idx.map(|j| poly[j].color);
+                        if let Some(t) = ScreenTriangle::new(source, v, c) {
+                            if visible(&t) {
+                                out.push(t);
+                            }
                         }
+                    } else {
+                        let tri = idx.map(|j| poly[j]);
+                        subdivide_for_colour(&cam, source, tri, 0, &mut |t| {
+                            if visible(&t) {
+                                out.push(t);
+                            }
+                        });
                     }
                 }
             }
         }
     }
     out
+}
+
+/// Largest error, in colour units, of vertex colours interpolated affinely in screen space
+/// against perspective-correct interpolation, that [`subdivide_for_colour`] leaves.
+pub const PERSPECTIVE_COLOUR_TOLERANCE: f64 = 1e-3;
+
+/// Deepest 4-way subdivision (4⁷ = 16384 pieces per triangle at most).
+const MAX_COLOUR_SUBDIVISION: u32 = 7;
+
+/// Emits a view-space triangle with vertex colours as screen triangles whose affine colour
+/// planes are within [`PERSPECTIVE_COLOUR_TOLERANCE`] of perspective-correct interpolation.
+///
+/// Under a perspective camera a colour that is affine on the world-space triangle is a
+/// ratio of two affine functions of pixel position, which the engines' affine colour planes
+/// (exact with the first-moment table) cannot hold. The deviation of the affine screen-space
+/// interpolant is largest inside the triangle and shrinks 4× per midpoint subdivision (it is
+/// second order in the size), so the triangle is split in world space — every engine then
+/// sees the same, consistent geometry — until the deviation measured at the three edge
+/// midpoints and the centroid is below the tolerance. Shared edges split at the same world
+/// midpoints, so neighbours stay watertight up to rounding.
+fn subdivide_for_colour(
+    cam: &Camera,
+    source: u32,
+    tri: [ClipVertex; 3],
+    depth: u32,
+    emit: &mut dyn FnMut(ScreenTriangle),
+) {
+    let proj = tri.map(|v| cam.project(v.pos));
+    let Some(t) = ScreenTriangle::new(source, proj, tri.map(|v| v.color)) else {
+        return;
+    };
+    let mid = |a: ClipVertex, b: ClipVertex| ClipVertex {
+        pos: (a.pos + b.pos) * 0.5,
+        color: (a.color + b.color) * 0.5,
+    };
+    let centroid = ClipVertex {
+        pos: (tri[0].pos + tri[1].pos + tri[2].pos) / 3.0,
+        color: (tri[0].color + tri[1].color + tri[2].color) / 3.0,
+    };
+    let probes = [
+        mid(tri[0], tri[1]),
+        mid(tri[1], tri[2]),
+        mid(tri[2], tri[0]),
+        centroid,
+    ];
+    let deviation = probes
+        .iter()
+        .map(|p| {
+            let q = cam.project(p.pos);
+            (t.color.at(q.x, q.y) - p.color).abs().max_element()
+        })
+        .fold(0.0, f64::max);
+    if deviation <= PERSPECTIVE_COLOUR_TOLERANCE || depth >= MAX_COLOUR_SUBDIVISION {
+        emit(t);
+        return;
+    }
+    let [a, b, c] = tri;
+    let (ab, bc, ca) = (probes[0], probes[1], probes[2]);
+    for sub in [[a, ab, ca], [ab, b, bc], [ca, bc, c], [ab, bc, ca]] {
+        subdivide_for_colour(cam, source, sub, depth + 1, emit);
+    }
 }
 
 /// Counter-clockwise as seen by the camera (y up) is clockwise in y-down pixel space, i.e.
@@ -316,6 +390,79 @@ mod tests {
             v
         });
         assert!(clip_near(behind, 0.1).is_empty());
+    }
+
+    #[test]
+    fn vertex_colours_are_perspective_correct_to_the_stated_tolerance() {
+        // A floor triangle seen at a grazing angle, red at the near vertex, blue far away:
+        // the colour at each pixel centre (regular sampling reads the colour plane there) must
+        // match the colour found by casting the pixel's ray into the world-space triangle.
+        use crate::scene::{SceneDesc, TriangleDesc};
+        let (w, h) = (48u32, 32u32);
+        let v = [[-3.0, -1.0, -1.0], [3.0, -1.0, -1.0], [0.0, -1.0, -40.0]];
+        let colors = [[1.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]];
+        let desc = SceneDesc {
+            width: w,
+            height: h,
+            background: [0.0; 3],
+            camera: Some(CameraDesc::Perspective {
+                eye: [0.0, 0.0, 0.0],
+                target: [0.0, -0.3, -1.0],
+                up: [0.0, 1.0, 0.0],
+                fov_y_deg: 60.0,
+                near: None,
+            }),
+            cull_backfaces: false,
+            triangles: vec![TriangleDesc {
+                v,
+                color: [1.0; 3],
+                colors: Some(colors),
+            }],
+            meshes: Vec::new(),
+        };
+        let scene = desc.validate().unwrap();
+        let cam = scene.camera.unwrap();
+        let tris = prepare(&scene, 1.0);
+        assert!(
+            tris.len() > 4,
+            "the triangle should have been subdivided: {}",
+            tris.len()
+        );
+        let (p0, p1, p2) = (
+            DVec3::from_array(v[0]),
+            DVec3::from_array(v[1]),
+            DVec3::from_array(v[2]),
+        );
+        let normal = (p1 - p0).cross(p2 - p0);
+        let Projection::Perspective { tan_half_fov, .. } = cam.projection else {
+            unreachable!()
+        };
+        let mut checked = 0;
+        for j in 0..h {
+            for i in 0..w {
+                let (x, y) = (i as f64 + 0.5, j as f64 + 0.5);
+                let Some(t) = tris.iter().find(|t| t.contains(x, y)) else {
+                    continue;
+                };
+                let ndc = DVec2::new(x / w as f64 * 2.0 - 1.0, 1.0 - y / h as f64 * 2.0);
+                let dir = cam.forward
+                    + cam.right * (ndc.x * tan_half_fov * cam.aspect)
+                    + cam.up * (ndc.y * tan_half_fov);
+                let s = (p0 - cam.eye).dot(normal) / dir.dot(normal);
+                let hit = cam.eye + dir * s;
+                // Barycentric weight of the far (blue) vertex.
+                let area = normal.length();
+                let w2 = (p1 - p0).cross(hit - p0).length() / area;
+                let exact = DVec3::new(1.0 - w2, 0.0, w2);
+                let got = t.color.at(x, y);
+                assert!(
+                    (got - exact).abs().max_element() <= PERSPECTIVE_COLOUR_TOLERANCE + 1e-9,
+                    "pixel ({i}, {j}): {got} vs {exact}"
+                );
+                checked += 1;
+            }
+        }
+        assert!(checked > 200, "{checked}");
     }
 
     #[test]
