@@ -335,15 +335,7 @@ pub fn load_scene(
 fn render(a: RenderArgs) -> Result<(), String> {
     let format = output::Format::from_path(&a.output)?;
     output::check_writable(&a.output)?;
-    if let Some(n) = a.threads {
-        if n == 0 {
-            return Err("--threads must be at least 1".into());
-        }
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
-            .build_global()
-            .map_err(|e| format!("cannot start {n} threads: {e}"))?;
-    }
+    animate::set_threads(a.threads)?;
     let scene = load_scene(&a.scene, a.width, a.height, &a.builtin, &a.view)?;
     let method = match a.method.as_str() {
         "point" => Method::Point {
