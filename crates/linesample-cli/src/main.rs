@@ -27,7 +27,8 @@ use std::time::{Duration, Instant};
     long_about = "Renders scenes of triangles with line sampling: two perpendicular line \
                   samples per pixel, intersected with the triangles, visibility resolved along \
                   each, filtered exactly in 1D and blended by the orientation of the edges \
-                  they cross. Regular sampling is there for comparison.\n\n\
+                  they cross. Point supersampling, regular sampling and the exact analytic method are \
+                  there to measure it against.\n\n\
                   Quick start:\n  linesample render builtin:starburst -o starburst.png"
 )]
 struct Cli {
