@@ -191,7 +191,7 @@ pub fn frame_name(f: u32, n: u32, ext: &str) -> String {
     format!("frame-{f:0digits$}.{ext}")
 }
 
-pub use crate::output::{write_bytes as write_atomic, write_with as write_atomic_with};
+use crate::output::{write_bytes, write_with};
 
 /// An animated PNG of 8-bit sRGB RGB frames, all `width × height`, at `fps`, looping.
 pub fn write_apng(
@@ -203,7 +203,7 @@ pub fn write_apng(
 ) -> Result<(), String> {
     let n = frames.len() as u32;
     let mut result = Ok(());
-    write_atomic_with(path, |file| {
+    write_with(path, |file| {
         let io = |e: png::EncodingError| std::io::Error::other(e.to_string());
         let mut enc = png::Encoder::new(BufWriter::new(file), width, height);
         enc.set_color(png::ColorType::Rgb);
@@ -297,7 +297,7 @@ pub fn run(a: AnimateArgs) -> Result<(), String> {
             }
         }
     }
-    write_atomic(&run_json, manifest.as_bytes())?;
+    write_bytes(&run_json, manifest.as_bytes())?;
 
     let n = anim.frames();
     let format = if a.format == "exr" {

@@ -1,7 +1,7 @@
 //! `linesample compare` and `linesample figure`: several methods on one scene, measured
 //! against a reference, written as images, error maps, a contact sheet and metric tables.
 
-use crate::output::{write_bytes, write_image, Format};
+use crate::output::{file_label, write_bytes, write_image, Format};
 use crate::report::sheet::{contact_sheet, Panel};
 use crate::{load_scene, BuiltinArgs, FilterArgs, ViewArgs};
 use clap::Args;
@@ -111,11 +111,6 @@ fn parse_methods(list: &[String]) -> Result<Vec<Method>, String> {
         .collect()
 }
 
-/// A file-name-safe label: `point:16` → `point-16`.
-fn file_label(m: &Method) -> String {
-    m.to_string().replace(':', "-")
-}
-
 /// Runs `compare`.
 pub fn run(a: CompareArgs) -> Result<(), String> {
     let scene = load_scene(&a.scene, a.width, a.height, &a.builtin, &a.view)?;
@@ -175,7 +170,7 @@ pub fn compare(c: &Comparison, dir: &Path) -> Result<Vec<Row>, String> {
         };
         write_image(
             &img,
-            &dir.join(format!("{}.png", file_label(&m))),
+            &dir.join(format!("{}.png", file_label(&m.to_string()))),
             Format::Png,
         )?;
         rows.push(Row {
@@ -198,7 +193,7 @@ pub fn compare(c: &Comparison, dir: &Path) -> Result<Vec<Row>, String> {
         )?;
         write_image(
             &heat,
-            &dir.join(format!("{}-error.png", file_label(&row.method))),
+            &dir.join(format!("{}-error.png", file_label(&row.method.to_string()))),
             Format::Png,
         )?;
         errors.push(heat);

@@ -1,5 +1,6 @@
 //! `linesample edge-study`: the paper's Fig. 4, pixel value against edge distance.
 
+use crate::output::write_bytes;
 use crate::report::plot::{self, Plot, Series, PALETTE};
 use crate::FilterArgs;
 use clap::Args;
@@ -80,13 +81,18 @@ pub fn run(a: EdgeStudyArgs) -> Result<(), String> {
             "angle_deg": s.angle_deg, "max_error": s.max_error, "at_distance": s.at_distance
         })).collect::<Vec<_>>(),
     });
-    write_text(
+    write_bytes(
         &a.output.join("summary.json"),
-        &serde_json::to_string_pretty(&json).unwrap_or_default(),
+        serde_json::to_string_pretty(&json)
+            .unwrap_or_default()
+            .as_bytes(),
     )?;
     let (values, errors) = plots(&a.angles, &points, &a.reference);
     for (plot, stem) in [(values, "edge-study"), (errors, "edge-study-error")] {
-        write_text(&a.output.join(format!("{stem}.svg")), &plot::to_svg(&plot))?;
+        write_bytes(
+            &a.output.join(format!("{stem}.svg")),
+            plot::to_svg(&plot).as_bytes(),
+        )?;
         let img = plot::to_image(&plot);
         crate::output::write_image(
             &img,
@@ -185,10 +191,5 @@ fn write_csv(points: &[EdgePoint], path: &Path) -> Result<(), String> {
             p.error()
         );
     }
-    write_text(path, &s)
-}
-
-/// Writes a text file atomically (temporary file, then rename).
-pub fn write_text(path: &Path, text: &str) -> Result<(), String> {
-    crate::output::write_bytes(path, text.as_bytes())
+    write_bytes(path, s.as_bytes())
 }

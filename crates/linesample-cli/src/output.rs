@@ -125,3 +125,16 @@ fn write_exr(image: &Image, path: &Path) -> Result<(), exr::error::Error> {
         (p[0], p[1], p[2])
     })
 }
+
+/// A label usable in a file name (`point:16` → `point-16`).
+pub fn file_label(s: &str) -> String {
+    s.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '.' {
+                c
+            } else {
+                '-'
+            }
+        })
+        .collect()
+}

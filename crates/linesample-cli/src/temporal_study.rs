@@ -24,9 +24,8 @@
 //! `analytic` is not available in this build, the study falls back to `edge-exact` where it
 //! applies and to `grid:32` otherwise, and says so in its output.
 
-use crate::animate::{
-    frame_bar, render_options, set_threads, write_apng, write_atomic, AnimationSource,
-};
+use crate::animate::{frame_bar, render_options, set_threads, write_apng, AnimationSource};
+use crate::output::{file_label, write_bytes};
 use crate::report::plot::{self, Plot, Series, PALETTE};
 use crate::FilterArgs;
 use clap::Args;
@@ -290,8 +289,8 @@ pub fn run(a: StudyArgs) -> Result<(), String> {
         notes: &notes,
     };
     let dir = &a.output;
-    write_atomic(&dir.join("flicker.md"), ctx.markdown().as_bytes())?;
-    write_atomic(&dir.join("flicker.json"), ctx.json()?.as_bytes())?;
+    write_bytes(&dir.join("flicker.md"), ctx.markdown().as_bytes())?;
+    write_bytes(&dir.join("flicker.json"), ctx.json()?.as_bytes())?;
     for (run, (_, sd)) in runs.iter().zip(&stats) {
         let rgb: Vec<u8> = sd
             .iter()
@@ -301,14 +300,14 @@ pub fn run(a: StudyArgs) -> Result<(), String> {
         write_rgb_png(&dir.join(name), w, h, &rgb)?;
     }
     let traces = ctx.traces();
-    write_atomic(&dir.join("pixel-trace.csv"), traces_csv(&traces).as_bytes())?;
+    write_bytes(&dir.join("pixel-trace.csv"), traces_csv(&traces).as_bytes())?;
     let title = format!(
         "{}: pixel ({}, {}) over time",
         a.source.scene, pixel.0, pixel.1
     );
     // SVG, and PNG rasterized by linesample itself (line sampling), with the same layout.
     let plot = trace_plot(&traces, &title);
-    write_atomic(&dir.join("pixel-trace.svg"), plot::to_svg(&plot).as_bytes())?;
+    write_bytes(&dir.join("pixel-trace.svg"), plot::to_svg(&plot).as_bytes())?;
     let png = dir.join("pixel-trace.png");
     crate::output::write_image(&plot::to_image(&plot), &png, crate::output::Format::Png)?;
     write_side_by_side(&dir.join("side-by-side.png"), &refrun, &runs, a.fps)?;
@@ -332,19 +331,6 @@ fn busiest_pixel(lum: &[Vec<f64>], w: u32) -> (u32, u32) {
     ((best.0 as u32) % w, (best.0 as u32) / w)
 }
 
-/// A label usable in a file name (`point:16` → `point-16`).
-fn file_label(s: &str) -> String {
-    s.chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() || c == '-' || c == '.' {
-                c
-            } else {
-                '-'
-            }
-        })
-        .collect()
-}
-
 fn write_rgb_png(path: &Path, w: u32, h: u32, rgb: &[u8]) -> Result<(), String> {
     let mut bytes = vec![];
     {
@@ -355,7 +341,7 @@ fn write_rgb_png(path: &Path, w: u32, h: u32, rgb: &[u8]) -> Result<(), String> 
         wr.write_image_data(rgb).map_err(|e| e.to_string())?;
         wr.finish().map_err(|e| e.to_string())?;
     }
-    write_atomic(path, &bytes)
+    write_bytes(path, &bytes)
 }
 
 /// The reference and the methods side by side, 2-pixel grey gaps, as an APNG.

@@ -141,28 +141,9 @@ pub struct CameraKeyDesc {
     pub height: Option<f64>,
 }
 
-/// An animation that could not be read or is invalid.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-pub enum AnimationError {
-    /// The text is not valid JSON for the animation format.
-    #[error("line {line}, column {column}: {message}")]
-    Json {
-        /// 1-based line.
-        line: usize,
-        /// 1-based column.
-        column: usize,
-        /// What serde_json reported.
-        message: String,
-    },
-    /// A field holds a bad value.
-    #[error("{field}: {message}")]
-    Invalid {
-        /// Path of the field, e.g. `tracks[1].keys[0].scale`.
-        field: String,
-        /// What is wrong with it.
-        message: String,
-    },
-}
+/// An animation that could not be read or is invalid: the same two cases as a scene (a JSON
+/// position, or a field path such as `tracks[1].keys[0].scale`).
+pub type AnimationError = SceneError;
 
 fn invalid(field: impl Into<String>, message: impl Into<String>) -> AnimationError {
     AnimationError::Invalid {
@@ -311,16 +292,7 @@ impl Animation {
 impl AnimationDesc {
     /// Parses animation JSON text (no validation beyond the JSON shape).
     pub fn from_json(text: &str) -> Result<AnimationDesc, AnimationError> {
-        serde_json::from_str(text).map_err(|e| AnimationError::Json {
-            line: e.line(),
-            column: e.column(),
-            message: e
-                .to_string()
-                .split(" at line ")
-                .next()
-                .unwrap_or("")
-                .to_string(),
-        })
+        serde_json::from_str(text).map_err(AnimationError::from)
     }
 
     /// Pretty JSON text of this description.

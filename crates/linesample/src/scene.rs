@@ -225,6 +225,18 @@ pub struct Scene {
     pub triangles: Vec<Triangle>,
 }
 
+impl From<serde_json::Error> for SceneError {
+    /// The serde_json error as [`SceneError::Json`], its position moved into the fields.
+    fn from(e: serde_json::Error) -> Self {
+        let text = e.to_string();
+        SceneError::Json {
+            line: e.line(),
+            column: e.column(),
+            message: text.split(" at line ").next().unwrap_or("").to_string(),
+        }
+    }
+}
+
 /// A scene that could not be read or is invalid.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum SceneError {
@@ -324,16 +336,7 @@ fn check_triangle(i: usize, t: &TriangleDesc) -> Result<Triangle, SceneError> {
 impl SceneDesc {
     /// Parses scene JSON text into a description (not yet validated).
     pub fn from_json(text: &str) -> Result<SceneDesc, SceneError> {
-        serde_json::from_str(text).map_err(|e| SceneError::Json {
-            line: e.line(),
-            column: e.column(),
-            message: e
-                .to_string()
-                .split(" at line ")
-                .next()
-                .unwrap_or("")
-                .to_string(),
-        })
+        serde_json::from_str(text).map_err(SceneError::from)
     }
 
     /// Validates the description into a [`Scene`]. A scene with `meshes` is refused: the

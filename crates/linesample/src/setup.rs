@@ -81,6 +81,19 @@ impl ScreenTriangle {
         DVec3::new(-self.depth_dx, -self.depth_dy, 1.0)
     }
 
+    /// `sin²θ` between the x axis and the created edge where this triangle's plane meets
+    /// `other`'s: the xy part of the cross product of the two [`normal`](Self::normal)s;
+    /// 0 when the planes are parallel (no edge).
+    pub fn created_edge_sin2_to_x_axis(&self, other: &ScreenTriangle) -> f64 {
+        let d = self.normal().cross(other.normal());
+        let len2 = d.x * d.x + d.y * d.y;
+        if len2 == 0.0 {
+            0.0
+        } else {
+            d.y * d.y / len2
+        }
+    }
+
     /// Builds a screen triangle from projected vertices `(x, y, depth)` and colours.
     /// Returns `None` for a triangle of zero screen area (seen edge-on) or a non-finite one.
     pub fn new(source: u32, v: [DVec3; 3], colors: [DVec3; 3]) -> Option<Self> {

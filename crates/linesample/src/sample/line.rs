@@ -31,6 +31,16 @@ pub enum Axis {
 }
 
 impl Axis {
+    /// `sin²θ` to this axis of a direction whose `sin²θ` to the x axis is `to_x`
+    /// (the two add to 1).
+    #[inline]
+    pub fn sin2_from_x(self, to_x: f64) -> f64 {
+        match self {
+            Axis::Horizontal => to_x,
+            Axis::Vertical => 1.0 - to_x,
+        }
+    }
+
     /// The other axis.
     pub fn other(self) -> Axis {
         match self {

@@ -181,21 +181,10 @@ impl<'a> LineEngine<'a> {
             BoundaryKind::Edge { seg, edge } => {
                 self.tris[segs[seg].tri as usize].edges[edge as usize].sin2_to_x_axis()
             }
-            BoundaryKind::Created { a, b } => {
-                let na = self.tris[segs[a].tri as usize].normal();
-                let nb = self.tris[segs[b].tri as usize].normal();
-                let d = na.cross(nb);
-                let len2 = d.x * d.x + d.y * d.y;
-                if len2 == 0.0 {
-                    return 0.0;
-                }
-                d.y * d.y / len2
-            }
+            BoundaryKind::Created { a, b } => self.tris[segs[a].tri as usize]
+                .created_edge_sin2_to_x_axis(&self.tris[segs[b].tri as usize]),
         };
-        match axis {
-            Axis::Horizontal => to_x,
-            Axis::Vertical => 1.0 - to_x,
-        }
+        axis.sin2_from_x(to_x)
     }
 
     /// Both samples of pixel `(i, j)` and their blend.

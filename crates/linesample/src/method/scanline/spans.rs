@@ -335,20 +335,10 @@ impl LineContext<'_> {
                 self.tris[tri as usize].edges[edge as usize].sin2_to_x_axis()
             }
             Bound::Created { a, b } => {
-                let na = self.tris[a as usize].normal();
-                let nb = self.tris[b as usize].normal();
-                let d = na.cross(nb);
-                let len2 = d.x * d.x + d.y * d.y;
-                if len2 == 0.0 {
-                    return 0.0;
-                }
-                d.y * d.y / len2
+                self.tris[a as usize].created_edge_sin2_to_x_axis(&self.tris[b as usize])
             }
         };
-        match self.axis {
-            Axis::Horizontal => to_x,
-            Axis::Vertical => 1.0 - to_x,
-        }
+        self.axis.sin2_from_x(to_x)
     }
 }
 
