@@ -43,36 +43,26 @@ pub fn along_bounds(t: &ScreenTriangle, axis: Axis) -> (f64, f64) {
 impl LineBands {
     /// Bins `tris` for `lines` lines along `axis` (rows for horizontal lines).
     pub fn new(tris: &[ScreenTriangle], axis: Axis, lines: u32) -> Self {
+        Self::from_indices(tris, 0..tris.len() as u32, axis, lines)
+    }
+
+    /// Bins the triangles `indices` (increasing) of `tris` for `lines` lines along `axis`.
+    pub fn from_indices(
+        tris: &[ScreenTriangle],
+        indices: impl Iterator<Item = u32> + Clone,
+        axis: Axis,
+        lines: u32,
+    ) -> Self {
         let bands = lines.div_ceil(BAND).max(1);
-        let range = |t: &ScreenTriangle| -> Option<(u32, u32)> {
-            let (lo, hi) = across_bounds(t, axis);
+        let range = |k: u32| -> Option<(u32, u32)> {
+            let (lo, hi) = across_bounds(&tris[k as usize], axis);
             // Lines j with lo ≤ j + 0.5 ≤ hi, widened by one line against rounding; the exact
             // test is made per line.
             let j0 = ((lo - 0.5).ceil() - 1.0).max(0.0);
             let j1 = ((hi - 0.5).floor() + 1.0).min(lines as f64 - 1.0);
             (j0 <= j1).then_some((j0 as u32 / BAND, j1 as u32 / BAND))
         };
-        let mut offsets = vec![0u32; bands as usize + 1];
-        for t in tris {
-            if let Some((b0, b1)) = range(t) {
-                for b in b0..=b1 {
-                    offsets[b as usize + 1] += 1;
-                }
-            }
-        }
-        for b in 1..offsets.len() {
-            offsets[b] += offsets[b - 1];
-        }
-        let mut fill = offsets.clone();
-        let mut items = vec![0u32; offsets[bands as usize] as usize];
-        for (i, t) in tris.iter().enumerate() {
-            if let Some((b0, b1)) = range(t) {
-                for b in b0..=b1 {
-                    items[fill[b as usize] as usize] = i as u32;
-                    fill[b as usize] += 1;
-                }
-            }
-        }
+        let (offsets, items) = bin(indices, bands as usize, range);
         LineBands {
             axis,
             offsets,
@@ -105,4 +95,35 @@ impl LineBands {
     pub fn entries(&self) -> usize {
         self.items.len()
     }
+}
+
+/// Lists `items` (in their order) in every bin of the inclusive range `range(item)` gives:
+/// compressed rows, `offsets[b]..offsets[b + 1]` indexing bin `b`'s part of the items.
+pub fn bin(
+    items: impl Iterator<Item = u32> + Clone,
+    bins: usize,
+    range: impl Fn(u32) -> Option<(u32, u32)>,
+) -> (Vec<u32>, Vec<u32>) {
+    let mut offsets = vec![0u32; bins + 1];
+    for k in items.clone() {
+        if let Some((b0, b1)) = range(k) {
+            for b in b0..=b1 {
+                offsets[b as usize + 1] += 1;
+            }
+        }
+    }
+    for b in 1..offsets.len() {
+        offsets[b] += offsets[b - 1];
+    }
+    let mut fill = offsets.clone();
+    let mut out = vec![0u32; offsets[bins] as usize];
+    for k in items {
+        if let Some((b0, b1)) = range(k) {
+            for b in b0..=b1 {
+                out[fill[b as usize] as usize] = k;
+                fill[b as usize] += 1;
+            }
+        }
+    }
+    (offsets, out)
 }

@@ -16,13 +16,15 @@ use crate::filter::Filter;
 use crate::sample::line::Axis;
 use glam::DVec3;
 
-/// Filters every pixel's sample along one line; `values[i]` and `weights[i]` get the value
-/// and the edge weight of the pixel centred at `i + 0.5` along the line.
+/// Filters the samples of pixels `first ..` along one line; `values[i]` and `weights[i]` get
+/// the value and the edge weight of the pixel centred at `first + i + 0.5` along the line.
+/// The spans must reach past every one of these samples.
 pub fn filter_line(
     ctx: &LineContext<'_>,
     filter: &dyn Filter,
     line: f64,
     spans: &LineSpans,
+    first_pixel: u32,
     values: &mut [[f32; 3]],
     weights: &mut [f32],
 ) {
@@ -31,7 +33,7 @@ pub fn filter_line(
     let mut first = 0; // first span that can reach the current sample
     let mut i = 0;
     while i < n {
-        let c = i as f64 + 0.5;
+        let c = (first_pixel as usize + i) as f64 + 0.5;
         while first + 1 < spans.owner.len() && spans.x[first + 1] - c <= -r {
             first += 1;
         }
@@ -43,7 +45,7 @@ pub fn filter_line(
             let (x0, x1) = (spans.x[first], spans.x[first + 1]);
             if x0 - c <= -r && x1 - c >= r {
                 let mut end = i + 1;
-                while end < n && x1 - (end as f64 + 0.5) >= r {
+                while end < n && x1 - ((first_pixel as usize + end) as f64 + 0.5) >= r {
                     end += 1;
                 }
                 values[i..end].fill([colour.x as f32, colour.y as f32, colour.z as f32]);

@@ -9,12 +9,25 @@
 //! 3. cuts every pixel's sample `[c − R, c + R]` out of the span list, filters it with the
 //!    1D tables and sums the edge weights of the boundaries inside it ([`cut`]).
 //!
-//! Rows fill the horizontal image and its weight plane; columns are done in bands of
-//! [`COLUMN_BAND`] columns into a column-major buffer that is blended
-//! ([`crate::blend::cubic_blend`]) into the image before the next band. Storage is the image,
-//! one `f32` weight plane, the band buffer and the line lists: `O(width × height +
-//! triangles)`, nothing per pixel that grows with depth complexity. Lines are independent, so
-//! they run in parallel and the output does not depend on the thread count.
+//! **Strips.** The image is made in strips of [`strip_rows`] rows, each finished before the
+//! next: the strip's rows (whole horizontal lines) write their values into the image and
+//! their weights into a strip-sized plane; then every column's vertical line is swept over
+//! the strip only (from `R + 1` above its first centre to `R + 1` below its last, so no sample
+//! of the strip reaches the ends of that piece of line), its samples cut and blended
+//! ([`crate::blend::cubic_blend`]) straight into the strip's pixels. The triangles a piece of
+//! column can meet come from per-strip column bands ([`StripColumns`]). A strip's pixels and
+//! weights (`rows × width × 16` bytes, at most [`STRIP_BYTES`]) stay in the L2 cache from
+//! the row pass to the blend. An earlier layout swept whole columns, 32 at a time, into a
+//! band buffer and blended it into the full-height image: the blend then read every image
+//! row once per band from memory, and at 2048² it took 30 % of the render (`perf`, see
+//! docs/benchmarks.md); the strips removed that pass.
+//!
+//! Storage is the image, per thread one strip of weights and one column of samples, and the
+//! bins (`O(triangles)` for triangles smaller than a strip): `O(width × height +
+//! triangles)`, nothing per pixel that grows with depth complexity. Strips are independent,
+//! so they run in parallel and the output does not depend on the thread count. A span on a
+//! piece of column is the span of the whole column cut to the piece: depths along a line are
+//! taken from the triangle's own origin, not from where it is clipped.
 //!
 //! **Agreement with the per-pixel engine** ([`crate::method::line_pixel`]). Both cut their
 //! samples from the same line crossings (`t = X − c`, [`crate::sample::line::line_crossing`]),
@@ -45,11 +58,17 @@ use bands::LineBands;
 use glam::DVec3;
 use spans::{clip_to_line, LineContext, LineSpans, SweepScratch};
 
-/// Columns per band of the vertical pass. The band's buffer (`COLUMN_BAND × height × 16`
-/// bytes: 512 KiB at a height of 1024) stays in the L2 cache between the column pass that
-/// writes it and the blend that reads it; with 256 columns it did not, and the 2048² Fig. 5
-/// render spent most of its time in memory stalls (`perf`, see docs/benchmarks.md).
-pub const COLUMN_BAND: usize = 32;
+/// Largest strip, in bytes of pixels and weights (16 per pixel): half the 2 MiB L2 cache of
+/// the machine in docs/benchmarks.md, leaving room for the lines' spans and the tables.
+pub const STRIP_BYTES: usize = 1 << 20;
+
+/// Rows per strip for an image `width` pixels wide: a power of two between 4 and 64 that
+/// keeps the strip within [`STRIP_BYTES`]. Fewer rows mean more, shorter pieces of column.
+pub fn strip_rows(width: u32) -> u32 {
+    let fit = (STRIP_BYTES / (16 * width.max(1) as usize)).max(1);
+    let largest_power_of_two = 1usize << (usize::BITS - 1 - fit.leading_zeros());
+    largest_power_of_two.clamp(4, 64) as u32
+}
 
 /// Per-thread buffers of one line.
 #[derive(Debug, Default)]
@@ -58,55 +77,135 @@ pub struct LineScratch {
     spans: LineSpans,
 }
 
-/// Everything one pass over lines of one orientation needs.
-struct Pass<'a> {
-    ctx: LineContext<'a>,
-    bands: LineBands,
-    filter: &'a dyn Filter,
-    /// Extent of the lines: pixel centres `0.5 .. len − 0.5` along them.
-    len: u32,
+/// Per-thread buffers of one strip.
+#[derive(Debug, Default)]
+struct StripScratch {
+    line: LineScratch,
+    /// Horizontal edge weights of the strip, row-major.
+    weights: Vec<f32>,
+    /// One column's vertical values and weights over the strip.
+    column_values: Vec<[f32; 3]>,
+    column_weights: Vec<f32>,
 }
 
-impl Pass<'_> {
-    fn new<'a>(
-        tris: &'a [ScreenTriangle],
-        filter: &'a dyn Filter,
-        background: DVec3,
-        axis: Axis,
-        (width, height): (u32, u32),
-    ) -> Pass<'a> {
-        let (lines, len) = match axis {
-            Axis::Horizontal => (height, width),
-            Axis::Vertical => (width, height),
+/// For each strip, the triangles that can reach its pieces of column, binned by bands of
+/// columns.
+pub struct StripColumns {
+    /// Triangles per strip (compressed rows over strips).
+    offsets: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl StripColumns {
+    /// Lists every triangle in the strips of `rows` rows whose pieces of column (the strip
+    /// widened by `reach` on both sides) its vertical bounds meet.
+    pub fn new(tris: &[ScreenTriangle], rows: u32, strips: u32, reach: f64) -> Self {
+        let range = |k: u32| -> Option<(u32, u32)> {
+            let (lo, hi) = bands::across_bounds(&tris[k as usize], Axis::Horizontal);
+            // Strip s covers [s·rows − reach, (s + 1)·rows + reach]; one strip more each way
+            // against rounding (the exact test is the clip).
+            let s0 = ((lo - reach) / rows as f64).floor() - 1.0;
+            let s1 = ((hi + reach) / rows as f64).floor() + 1.0;
+            let (s0, s1) = (s0.max(0.0), s1.min(strips as f64 - 1.0));
+            (s0 <= s1).then_some((s0 as u32, s1 as u32))
         };
-        Pass {
-            ctx: LineContext {
-                tris,
-                axis,
-                background,
-            },
-            bands: LineBands::new(tris, axis, lines),
-            filter,
-            len,
-        }
+        let (offsets, items) = bands::bin(0..tris.len() as u32, strips as usize, range);
+        StripColumns { offsets, items }
     }
 
-    /// Filters every sample on line `j` into `out`.
-    fn line(&self, j: u32, s: &mut LineScratch, values: &mut [[f32; 3]], weights: &mut [f32]) {
-        let line = j as f64 + 0.5;
+    /// The triangles of strip `s`, increasing.
+    pub fn strip(&self, s: u32) -> &[u32] {
+        &self.items[self.offsets[s as usize] as usize..self.offsets[s as usize + 1] as usize]
+    }
+}
+
+/// What a strip needs: the scene, the filter and the row bands.
+struct Strips<'a> {
+    tris: &'a [ScreenTriangle],
+    filter: &'a dyn Filter,
+    background: DVec3,
+    rows: LineBands,
+    columns: StripColumns,
+    /// Rows per strip.
+    strip: u32,
+    width: u32,
+}
+
+impl Strips<'_> {
+    /// Renders the strip `s`, whose pixels are `px` (row-major, full rows).
+    fn render(&self, s: u32, px: &mut [[f32; 3]], scratch: &mut StripScratch) {
+        let w = self.width as usize;
+        let n = px.len() / w;
+        let y0 = s * self.strip;
         let r = self.filter.radius();
-        // The domain reaches past every sample on the line, so its ends are never inside one.
-        let (lo, hi) = (-r - 1.0, self.len as f64 + r + 1.0);
-        s.sweep.segs.clear();
-        for k in self.bands.active(self.ctx.tris, j) {
-            let t = &self.ctx.tris[k as usize];
-            if let Some(g) = clip_to_line(t, k, self.ctx.axis, line, lo, hi) {
-                s.sweep.segs.push(g);
+        let StripScratch {
+            line,
+            weights,
+            column_values,
+            column_weights,
+        } = scratch;
+        weights.resize(n * w, 0.0);
+        column_values.resize(n, [0.0; 3]);
+        column_weights.resize(n, 0.0);
+        // Rows: values straight into the image, weights into the strip's plane.
+        let ctx = LineContext {
+            tris: self.tris,
+            axis: Axis::Horizontal,
+            background: self.background,
+        };
+        let (lo, hi) = (-r - 1.0, self.width as f64 + r + 1.0);
+        for (k, (row, wt)) in px.chunks_mut(w).zip(weights.chunks_mut(w)).enumerate() {
+            let j = y0 + k as u32;
+            let active = self.rows.active(self.tris, j);
+            sweep_line(&ctx, active, j, (lo, hi), line);
+            cut::filter_line(&ctx, self.filter, j as f64 + 0.5, &line.spans, 0, row, wt);
+        }
+        // Columns over the strip, blended into it.
+        let ctx = LineContext {
+            axis: Axis::Vertical,
+            ..ctx
+        };
+        let subset = self.columns.strip(s);
+        let bands = LineBands::from_indices(
+            self.tris,
+            subset.iter().copied(),
+            Axis::Vertical,
+            self.width,
+        );
+        let (lo, hi) = (y0 as f64 - r - 1.0, (y0 as usize + n) as f64 + r + 1.0);
+        for i in 0..w {
+            let active = bands.active(self.tris, i as u32);
+            sweep_line(&ctx, active, i as u32, (lo, hi), line);
+            let (vv, wv) = (&mut column_values[..n], &mut column_weights[..n]);
+            cut::filter_line(&ctx, self.filter, i as f64 + 0.5, &line.spans, y0, vv, wv);
+            for k in 0..n {
+                let (p, v) = (&mut px[k * w + i], vv[k]);
+                // Equal values blend to themselves exactly (v + (v − v)·s = v).
+                if v != *p {
+                    *p = blend(*p, v, weights[k * w + i], wv[k]);
+                }
             }
         }
-        self.ctx.sweep(line, lo, hi, &mut s.sweep, &mut s.spans);
-        cut::filter_line(&self.ctx, self.filter, line, &s.spans, values, weights);
     }
+}
+
+/// The visible spans of line `j` (centre `j + 0.5`) over `[lo, hi]` into `s.spans`, from the
+/// triangles `active` (increasing).
+fn sweep_line(
+    ctx: &LineContext<'_>,
+    active: impl Iterator<Item = u32>,
+    j: u32,
+    (lo, hi): (f64, f64),
+    s: &mut LineScratch,
+) {
+    let line = j as f64 + 0.5;
+    s.sweep.segs.clear();
+    for k in active {
+        if let Some(g) = clip_to_line(&ctx.tris[k as usize], k, ctx.axis, line, lo, hi) {
+            s.sweep.segs.push(g);
+        }
+    }
+    ctx.sweep(line, lo, hi, &mut s.sweep, &mut s.spans);
 }
 
 /// Renders with line sampling by scanlines (see the module docs).
@@ -118,70 +217,51 @@ pub fn render_line(
     background: DVec3,
     progress: Option<&(dyn Fn(u64) + Sync)>,
 ) -> Image {
+    render_line_in_strips(
+        tris,
+        filter,
+        (width, height),
+        background,
+        strip_rows(width),
+        progress,
+    )
+}
+
+/// [`render_line`] with strips of `strip` rows (tests vary it; the output depends on it only
+/// through the rounding of depth crossings).
+pub fn render_line_in_strips(
+    tris: &[ScreenTriangle],
+    filter: &dyn Filter,
+    (width, height): (u32, u32),
+    background: DVec3,
+    strip: u32,
+    progress: Option<&(dyn Fn(u64) + Sync)>,
+) -> Image {
     let (w, h) = (width as usize, height as usize);
     let mut image = Image::new(width, height);
     if w == 0 || h == 0 {
         return image;
     }
-    // Horizontal pass: values straight into the image, weights into their own plane.
-    let mut horizontal_weight = vec![0.0f32; w * h];
-    {
-        let pass = Pass::new(tris, filter, background, Axis::Horizontal, (width, height));
-        let f = |j: usize, px: &mut [[f32; 3]], wt: &mut [f32], s: &mut LineScratch| {
-            pass.line(j as u32, s, px, wt)
-        };
-        for_each_pair(&mut image.pixels, &mut horizontal_weight, w, 1, f);
-    }
-    // Progress is counted in rows: the first half for the row pass, the rest by column bands.
-    let half = height as u64 / 2;
-    let mut reported = half;
-    if let Some(p) = progress {
-        p(half);
-    }
-    // Vertical pass in bands of columns, each blended into the image.
-    let pass = Pass::new(tris, filter, background, Axis::Vertical, (width, height));
-    let band_len = COLUMN_BAND.min(w) * h;
-    let mut column_values = vec![[0.0f32; 3]; band_len];
-    let mut column_weights = vec![0.0f32; band_len];
-    for band in (0..w).step_by(COLUMN_BAND) {
-        let n = COLUMN_BAND.min(w - band);
-        let f = |k: usize, px: &mut [[f32; 3]], wt: &mut [f32], s: &mut LineScratch| {
-            pass.line((band + k) as u32, s, px, wt)
-        };
-        for_each_pair(
-            &mut column_values[..n * h],
-            &mut column_weights[..n * h],
-            h,
-            1,
-            f,
-        );
-        let (vv, wv) = (&column_values[..n * h], &column_weights[..n * h]);
-        // Rows of a band are short: hand them to threads 64 at a time.
-        for_each_pair(
-            &mut image.pixels,
-            &mut horizontal_weight,
-            w,
-            64,
-            |j, px, wh, _: &mut ()| {
-                for k in 0..n {
-                    let i = band + k;
-                    let (v, wgt) = (vv[k * h + j], wv[k * h + j]);
-                    // Equal values blend to themselves exactly (v + (v − v)·s = v).
-                    if v != px[i] {
-                        px[i] = blend(px[i], v, wh[i], wgt);
-                    }
-                }
-            },
-        );
+    let strip = strip.max(1);
+    let strips = height.div_ceil(strip);
+    let job = Strips {
+        tris,
+        filter,
+        background,
+        rows: LineBands::new(tris, Axis::Horizontal, height),
+        columns: StripColumns::new(tris, strip, strips, filter.radius() + 2.0),
+        strip,
+        width,
+    };
+    let f = |s: usize, px: &mut [[f32; 3]], scratch: &mut StripScratch| {
+        job.render(s as u32, px, scratch);
         if let Some(p) = progress {
-            let done = half + (height as u64 - half) * (band + n) as u64 / w as u64;
-            p(done - reported);
-            reported = done;
+            p((px.len() / w) as u64);
         }
-    }
+    };
+    for_each_chunk(&mut image.pixels, strip as usize * w, f);
     image
 }
-
 /// The cubic blend of a pixel's two samples, in `f64`.
 #[inline]
 fn blend(vh: [f32; 3], vv: [f32; 3], wh: f32, wv: f32) -> [f32; 3] {
@@ -192,36 +272,6 @@ fn blend(vh: [f32; 3], vv: [f32; 3], wh: f32, wv: f32) -> [f32; 3] {
         wv as f64,
     );
     [c.x as f32, c.y as f32, c.z as f32]
-}
-
-/// Runs `f(index, a_chunk, b_chunk, scratch)` over matching chunks of `len` items of `a`
-/// and `b` (one line of values and of weights), in parallel when the `parallel` feature is
-/// on, at least `min_len` chunks per task. Chunks are independent, so the result does not
-/// depend on the thread count or the scheduling.
-fn for_each_pair<A: Send, B: Send, S: Default + Send>(
-    a: &mut [A],
-    b: &mut [B],
-    len: usize,
-    min_len: usize,
-    f: impl Fn(usize, &mut [A], &mut [B], &mut S) + Sync,
-) {
-    #[cfg(feature = "parallel")]
-    {
-        use rayon::prelude::*;
-        a.par_chunks_mut(len)
-            .zip(b.par_chunks_mut(len))
-            .enumerate()
-            .with_min_len(min_len)
-            .for_each_init(S::default, |s, (j, (x, y))| f(j, x, y, s));
-    }
-    #[cfg(not(feature = "parallel"))]
-    {
-        let _ = min_len;
-        let mut s = S::default();
-        for (j, (x, y)) in a.chunks_mut(len).zip(b.chunks_mut(len)).enumerate() {
-            f(j, x, y, &mut s);
-        }
-    }
 }
 
 /// Runs `f(index, chunk, scratch)` over consecutive chunks of `len` items, in parallel

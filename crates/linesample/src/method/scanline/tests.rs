@@ -25,9 +25,30 @@ fn both(scene: &Scene, method: Method, filter: FilterSpec) -> (crate::Image, cra
     )
 }
 
-/// Asserts agreement and reports the worst pixel.
+/// The scanline line engine with strips of `rows` rows.
+fn in_strips(scene: &Scene, filter: FilterSpec, rows: u32) -> crate::Image {
+    let f = filter.build().unwrap();
+    let tris = crate::setup::prepare(scene, f.radius());
+    let size = (scene.width, scene.height);
+    super::render_line_in_strips(&tris, f.as_ref(), size, scene.background, rows, None)
+}
+
+/// Asserts agreement, with the default strips and with strips of 1 and 3 rows (so that
+/// pieces of column start and end everywhere, and the last strip is short), and reports
+/// the worst pixel.
 fn assert_agree(scene: &Scene, filter: FilterSpec, what: &str) {
     let (a, b) = both(scene, Method::Line, filter);
+    assert_close(&a, &b, filter, what);
+    for rows in [1, 3] {
+        let a = in_strips(scene, filter, rows);
+        assert_close(&a, &b, filter, &format!("{what}, strips of {rows} rows"));
+    }
+    let (ra, rb) = both(scene, Method::Regular, filter);
+    assert_eq!(ra, rb, "{what}: regular engines differ");
+}
+
+/// Asserts that the scanline image `a` is within [`TOL`] of the per-pixel image `b`.
+fn assert_close(a: &crate::Image, b: &crate::Image, filter: FilterSpec, what: &str) {
     let (mut worst, mut at) = (0.0f32, 0);
     for (k, (p, q)) in a.pixels.iter().zip(&b.pixels).enumerate() {
         let d = (0..3).map(|c| (p[c] - q[c]).abs()).fold(0.0, f32::max);
@@ -42,8 +63,6 @@ fn assert_agree(scene: &Scene, filter: FilterSpec, what: &str) {
         a.pixels[at],
         b.pixels[at]
     );
-    let (ra, rb) = both(scene, Method::Regular, filter);
-    assert_eq!(ra, rb, "{what}: regular engines differ");
 }
 
 fn filters() -> [FilterSpec; 4] {
@@ -79,13 +98,17 @@ fn every_builtin_agrees_at_several_angles_and_offsets() {
 #[test]
 fn output_is_identical_for_every_thread_count() {
     let o = BuiltinOptions {
-        width: Some(300),
+        width: Some(2100),
         height: Some(90),
         angle: 11.0,
         offset: 0.3,
         ..Default::default()
     };
     let scene = generate("starburst", &o).unwrap().validate().unwrap();
+    assert!(
+        super::strip_rows(2100) < 90,
+        "the image must span several strips"
+    );
     for method in [Method::Line, Method::Regular] {
         let opts = RenderOptions {
             method,
@@ -266,5 +289,23 @@ proptest! {
         if let Some(scene) = scene_of(fan_tris, 20, 16) {
             assert_agree(&scene, filters()[filter], "snapped fan");
         }
+    }
+}
+
+#[test]
+fn strips_fit_the_cache_budget() {
+    for (width, rows) in [
+        (1, 64),
+        (512, 64),
+        (1024, 64),
+        (2048, 32),
+        (4096, 16),
+        (1 << 20, 4),
+    ] {
+        assert_eq!(super::strip_rows(width), rows, "width {width}");
+    }
+    for width in [100, 300, 2048, 3000] {
+        let rows = super::strip_rows(width) as usize;
+        assert!(rows * width as usize * 16 <= super::STRIP_BYTES);
     }
 }
