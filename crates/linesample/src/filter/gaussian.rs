@@ -1,7 +1,7 @@
 //! The radially truncated Gaussian, the paper's filter (Jones & Perry §4: σ = 0.5, truncated
 //! at R = 1 and normalized; see `shared/paper/READING.md` for why R = 1).
 
-use super::table::AngleTable;
+use super::table::{middle_intervals, AngleTable};
 use super::{Filter, Support};
 use std::f64::consts::{PI, SQRT_2};
 
@@ -27,11 +27,12 @@ impl Gaussian {
         let z = 2.0 * PI * sigma * sigma * (1.0 - (-radius * radius / (2.0 * sigma * sigma)).exp());
         let inv_z = 1.0 / z;
         let m = move |t: f64| marginal(sigma, radius, inv_z, t);
-        let raw = AngleTable::new(radius, m, None);
+        let n = middle_intervals(radius, sigma);
+        let raw = AngleTable::new(radius, m, None, n);
         // Normalize by the tabulated total (≈ 1 already) so that T(R) is exactly 1.
         let total = raw.last();
         let cdf = raw.divided_by(total);
-        let moment = AngleTable::new(radius, move |t| t * m(t), Some(total));
+        let moment = AngleTable::new(radius, move |t| t * m(t), Some(total), n);
         Gaussian {
             sigma,
             radius,
@@ -44,6 +45,16 @@ impl Gaussian {
     /// The standard deviation σ.
     pub fn sigma(&self) -> f64 {
         self.sigma
+    }
+
+    /// The table of the normalized marginal's integral `T(t)`.
+    pub fn cdf_table(&self) -> &AngleTable {
+        &self.cdf
+    }
+
+    /// The table of the first moment `∫ s·m(s) ds`.
+    pub fn moment_table(&self) -> &AngleTable {
+        &self.moment
     }
 }
 

@@ -28,6 +28,24 @@ pub fn filter_line(
     values: &mut [[f32; 3]],
     weights: &mut [f32],
 ) {
+    // The paper's filter is called statically, so its table lookups inline (about a tenth of
+    // a 2048² comb render went to the dynamic calls).
+    match filter.as_gaussian() {
+        Some(g) => filter_samples(ctx, g, line, spans, first_pixel, values, weights),
+        None => filter_samples(ctx, filter, line, spans, first_pixel, values, weights),
+    }
+}
+
+/// [`filter_line`] for one filter type.
+fn filter_samples<F: Filter + ?Sized>(
+    ctx: &LineContext<'_>,
+    filter: &F,
+    line: f64,
+    spans: &LineSpans,
+    first_pixel: u32,
+    values: &mut [[f32; 3]],
+    weights: &mut [f32],
+) {
     let r = filter.radius();
     let n = values.len().min(weights.len());
     let mut first = 0; // first span that can reach the current sample
@@ -61,11 +79,33 @@ pub fn filter_line(
     }
 }
 
+/// The last value of a table lookup: the end of one piece is the start of the next, so each
+/// boundary is looked up once.
+struct Memo {
+    t: f64,
+    value: f64,
+}
+
+impl Memo {
+    const EMPTY: Memo = Memo {
+        t: f64::NAN,
+        value: 0.0,
+    };
+
+    #[inline]
+    fn get(&mut self, t: f64, lookup: impl FnOnce(f64) -> f64) -> f64 {
+        if t != self.t {
+            (self.t, self.value) = (t, lookup(t));
+        }
+        self.value
+    }
+}
+
 /// One sample centred at `c`, starting the scan of spans at `first`.
 #[inline]
-fn sample(
+fn sample<F: Filter + ?Sized>(
     ctx: &LineContext<'_>,
-    f: &dyn Filter,
+    f: &F,
     line: f64,
     c: f64,
     r: f64,
@@ -89,6 +129,10 @@ fn sample(
     };
     let mut value = DVec3::ZERO;
     let mut weight = 0.0;
+    let (mut cdf_memo, mut moment_memo) = (Memo::EMPTY, Memo::EMPTY);
+    let mut cdf = |t: f64| cdf_memo.get(t, |t| f.cdf(t));
+    let mut moment = |t: f64| moment_memo.get(t, |t| f.moment(t));
+    // The current run of one flat colour: the table value at its start, and the colour.
     let mut run: Option<(f64, DVec3)> = None;
     // The boundary at the end of the last non-empty piece: its weight, the piece's owner, and
     // whether empty pieces were skipped since (see `flush` below).
@@ -130,16 +174,18 @@ fn sample(
                 match run {
                     Some((_, rc)) if rc == c0 => {}
                     Some((start, rc)) => {
-                        value += rc * (f.cdf(t0) - f.cdf(start));
-                        run = Some((t0, c0));
+                        let at = cdf(t0);
+                        value += rc * (at - start);
+                        run = Some((at, c0));
                     }
-                    None => run = Some((t0, c0)),
+                    None => run = Some((cdf(t0), c0)),
                 }
             } else {
                 if let Some((start, rc)) = run.take() {
-                    value += rc * (f.cdf(t0) - f.cdf(start));
+                    value += rc * (cdf(t0) - start);
                 }
-                value += c0 * (f.cdf(t1) - f.cdf(t0)) + c1 * (f.moment(t1) - f.moment(t0));
+                let (f0, m0) = (cdf(t0), moment(t0));
+                value += c0 * (cdf(t1) - f0) + c1 * (moment(t1) - m0);
             }
             // The boundary at the span's end, if it is strictly inside the sample.
             if t1 < r && k + 1 < n {
@@ -149,7 +195,7 @@ fn sample(
         k += 1;
     }
     if let Some((start, rc)) = run {
-        value += rc * (f.cdf(r) - f.cdf(start));
+        value += rc * (cdf(r) - start);
     }
     (value, weight)
 }
