@@ -62,10 +62,7 @@ fn filter_samples<F: Filter + ?Sized>(
         if let Some(colour) = spans.flat[first] {
             let (x0, x1) = (spans.x[first], spans.x[first + 1]);
             if x0 - c <= -r && x1 - c >= r {
-                let mut end = i + 1;
-                while end < n && x1 - ((first_pixel as usize + end) as f64 + 0.5) >= r {
-                    end += 1;
-                }
+                let end = run_end(i, n, first_pixel, x1, r);
                 values[i..end].fill([colour.x as f32, colour.y as f32, colour.z as f32]);
                 weights[i..end].fill(0.0);
                 i = end;
@@ -77,6 +74,27 @@ fn filter_samples<F: Filter + ?Sized>(
         weights[i] = weight as f32;
         i += 1;
     }
+}
+
+/// One past the last pixel `p` of `i..n` whose sample ends inside a span ending at `x1`
+/// (`x1 − c ≥ R` with `c = first_pixel + p + 0.5`), given that pixel `i`'s does: the estimate
+/// from `x1 − R` settled by the test itself, so the answer is the pixel-by-pixel scan's.
+#[inline]
+fn run_end(i: usize, n: usize, first_pixel: u32, x1: f64, r: f64) -> usize {
+    let inside = |p: usize| x1 - ((first_pixel as usize + p) as f64 + 0.5) >= r;
+    let estimate = (x1 - r - 0.5).floor() - first_pixel as f64 + 1.0;
+    let mut end = if estimate >= n as f64 {
+        n
+    } else {
+        (estimate.max(0.0) as usize).clamp(i + 1, n)
+    };
+    while end > i + 1 && !inside(end - 1) {
+        end -= 1;
+    }
+    while end < n && inside(end) {
+        end += 1;
+    }
+    end
 }
 
 /// The last value of a table lookup: the end of one piece is the start of the next, so each
@@ -116,9 +134,9 @@ fn sample<F: Filter + ?Sized>(
         Axis::Horizontal => (c, line),
         Axis::Vertical => (line, c),
     };
-    let colour = |owner: u32| -> (DVec3, DVec3) {
-        if owner == BACKGROUND {
-            return (ctx.background, DVec3::ZERO);
+    let colour = |k: usize, owner: u32| -> (DVec3, DVec3) {
+        if let Some(flat) = spans.flat[k] {
+            return (flat, DVec3::ZERO);
         }
         let plane = &ctx.tris[owner as usize].color;
         let slope = match ctx.axis {
@@ -169,7 +187,7 @@ fn sample<F: Filter + ?Sized>(
                     weight += merged_boundary(ctx, line, spans, kb, k, left, owner);
                 }
             }
-            let (c0, c1) = colour(owner);
+            let (c0, c1) = colour(k, owner);
             if c1 == DVec3::ZERO {
                 match run {
                     Some((_, rc)) if rc == c0 => {}

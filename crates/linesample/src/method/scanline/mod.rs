@@ -70,6 +70,10 @@ pub fn strip_rows(width: u32) -> u32 {
     largest_power_of_two.clamp(4, 64) as u32
 }
 
+/// Columns swept before their samples are blended into the strip, row by row: the blend
+/// then reads a few neighbouring pixels per row instead of one per row.
+pub const COLUMN_GROUP: usize = 8;
+
 /// Per-thread buffers of one line.
 #[derive(Debug, Default)]
 pub struct LineScratch {
@@ -83,7 +87,7 @@ struct StripScratch {
     line: LineScratch,
     /// Horizontal edge weights of the strip, row-major.
     weights: Vec<f32>,
-    /// One column's vertical values and weights over the strip.
+    /// A group of columns' vertical values and weights over the strip, column by column.
     column_values: Vec<[f32; 3]>,
     column_weights: Vec<f32>,
 }
@@ -145,8 +149,6 @@ impl Strips<'_> {
             column_weights,
         } = scratch;
         weights.resize(n * w, 0.0);
-        column_values.resize(n, [0.0; 3]);
-        column_weights.resize(n, 0.0);
         // Rows: values straight into the image, weights into the strip's plane.
         let ctx = LineContext {
             tris: self.tris,
@@ -173,16 +175,26 @@ impl Strips<'_> {
             self.width,
         );
         let (lo, hi) = (y0 as f64 - r - 1.0, (y0 as usize + n) as f64 + r + 1.0);
-        for i in 0..w {
-            let active = bands.active(self.tris, i as u32);
-            sweep_line(&ctx, active, i as u32, (lo, hi), line);
-            let (vv, wv) = (&mut column_values[..n], &mut column_weights[..n]);
-            cut::filter_line(&ctx, self.filter, i as f64 + 0.5, &line.spans, y0, vv, wv);
+        column_values.resize(COLUMN_GROUP * n, [0.0; 3]);
+        column_weights.resize(COLUMN_GROUP * n, 0.0);
+        for i0 in (0..w).step_by(COLUMN_GROUP) {
+            let g = COLUMN_GROUP.min(w - i0);
+            let slots = column_values.chunks_mut(n).zip(column_weights.chunks_mut(n));
+            for (i, (vv, wv)) in (i0..i0 + g).zip(slots) {
+                let active = bands.active(self.tris, i as u32);
+                sweep_line(&ctx, active, i as u32, (lo, hi), line);
+                cut::filter_line(&ctx, self.filter, i as f64 + 0.5, &line.spans, y0, vv, wv);
+            }
+            // Blend the group row by row: `g` neighbouring pixels per row of the strip.
             for k in 0..n {
-                let (p, v) = (&mut px[k * w + i], vv[k]);
-                // Equal values blend to themselves exactly (v + (v − v)·s = v).
-                if v != *p {
-                    *p = blend(*p, v, weights[k * w + i], wv[k]);
+                let at = k * w + i0;
+                let (row, hw) = (&mut px[at..at + g], &weights[at..at + g]);
+                for (c, (p, &wh)) in row.iter_mut().zip(hw).enumerate() {
+                    let v = column_values[c * n + k];
+                    // Equal values blend to themselves exactly (v + (v − v)·s = v).
+                    if v != *p {
+                        *p = blend(*p, v, wh, column_weights[c * n + k]);
+                    }
                 }
             }
         }
