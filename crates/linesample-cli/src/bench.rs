@@ -1,26 +1,52 @@
 //! `linesample bench`: a fixed suite of scenes timed with every method.
 //!
-//! Each case is a built-in scene at a fixed size; each method renders it once to warm up and
-//! then `--runs` times (default 5), and the median is reported, single-threaded and with all
-//! threads (two rayon pools, never the global one). Ratios between methods are taken within
-//! one run of the bench, so machine noise affects both sides alike. Peak memory is the
-//! process's resident high-water mark (`VmHWM` in `/proc/self/status`), reset before each
-//! case through `/proc/self/clear_refs` where the kernel allows it, so it covers the scene,
-//! its setup and the render of that case.
+//! Each case is a scene at a fixed size (a built-in, or the 3D torus of [`mesh`]); each method
+//! renders it once to warm up and then `--runs` times (default 5), and the median is
+//! reported, single-threaded and with all threads (two rayon pools, never the global one).
+//! Ratios between methods are taken within one run of the bench, so machine noise affects
+//! both sides alike. Peak memory is the process's resident high-water mark (`VmHWM` in
+//! `/proc/self/status`), reset before each case through `/proc/self/clear_refs` where the
+//! kernel allows it, so it covers the scene, its setup and the render of that case.
+//!
+//! **RMSE against the analytic reference.** For each case marked [`Case::rmse`] (and unless
+//! `--no-rmse`), the bench first renders the case once with `Method::Analytic` on the pixel
+//! engine, with the same [`RenderOptions`] defaults as the methods (the paper's Gaussian,
+//! seed 0), on the largest thread pool asked for, and prints how long it took. Each timed
+//! method's *last timed image* (not an extra render) is then compared with it by
+//! [`metrics::rmse`] (linear light, every channel of every pixel), printed at the end of the
+//! method's row and written as `rmse_vs_analytic` in the JSON (`null` where not computed).
+//! The peak-memory mark is reset after the reference is rendered, so with RMSE on a case's
+//! peak includes the reference image held during the timings (12 B per pixel: 48 MiB at
+//! 2048²) but not the reference render itself nor the transient of building the scene; use
+//! `--no-rmse` for memory figures.
+//!
+//! *Which cases are affordable* is a per-case flag, not a formula of the triangle count: the
+//! analytic method integrates the filter exactly over every visible triangle piece in each
+//! pixel's support, so its cost follows the depth complexity and the number of pieces per
+//! pixel, which one count does not capture. The rule: a case gets a reference when its
+//! analytic render was measured at **at most 15 s** with 2 threads in a release build on the
+//! 2-core bench machine (`docs/benchmarks.md`). Measured (load average ≈ 2.7):
+//! starburst-512 0.21 s, starburst-2048 2.4 s, comb-2048 1.2 s, torus1e5-512 3.8 s,
+//! torus1e5-2048 13.3 s; random 10⁴ at 2048² 2.0 s (render command). Random 10⁵ at 512² took
+//! 32 s, so random 10⁵ and 10⁶, the 4096² case and the scaling series (built to time cost
+//! growth) are timing-only.
 //!
 //! The method list is [`methods`]: a name and the [`RenderOptions`] it stands for. Methods
-//! added to the library (point sampling, the analytic reference) join the suite by adding an
-//! entry there; [`RATIOS`] lists the ratios to print when both of their methods ran.
+//! added to the library join the suite by adding an entry there; [`RATIOS`] lists the ratios
+//! to print when both of their methods ran.
 
 use clap::Args;
 use linesample::builtin::{self, BuiltinOptions};
-use linesample::{Engine, Method, RenderOptions, Scene};
+use linesample::film::Image;
+use linesample::{metrics, Engine, Method, RenderOptions, Scene};
 use std::time::Instant;
+
+mod mesh;
 
 #[derive(Args)]
 pub struct BenchArgs {
     /// Cases to run, comma-separated names or prefixes from the suite (default: all but the
-    /// 4096² one). `--scenes list` prints the suite.
+    /// 4096² one and the scaling series). `--scenes list` prints the suite.
     #[arg(long, value_delimiter = ',')]
     scenes: Vec<String>,
     /// Methods to run, comma-separated (default: line, regular; line-pixel is the per-pixel
@@ -36,21 +62,62 @@ pub struct BenchArgs {
     /// Also write the results as JSON to this file.
     #[arg(long)]
     json: Option<std::path::PathBuf>,
+    /// Skip the analytic reference and the RMSE column (timing-only runs). By default each
+    /// case whose analytic render is affordable (measured at ≤ 15 s on 2 threads, release
+    /// build: Fig. 5/6 and the torus at 512² and 2048², random 10³ and 10⁴; `--scenes list`
+    /// marks them) is rendered once with `analytic` (pixel engine, default filter and seed)
+    /// on the largest thread pool, and each method's last timed image is compared with it.
+    #[arg(long)]
+    no_rmse: bool,
 }
 
 /// One case of the suite.
 pub struct Case {
     /// Name shown and selected with `--scenes`.
     pub name: String,
-    /// Built-in scene.
-    pub scene: &'static str,
-    /// Its options (size, count).
-    pub options: BuiltinOptions,
+    /// What it renders.
+    pub source: Source,
     /// In the default selection.
     pub default: bool,
+    /// The analytic reference is affordable: each method's RMSE against it is reported
+    /// (unless `--no-rmse`). See the module doc for the rule.
+    pub rmse: bool,
 }
 
-/// The fixed suite: the paper's Fig. 5 and Fig. 6 scenes and random thin triangles.
+/// Where a case's scene comes from.
+pub enum Source {
+    /// A built-in scene and its options (size, count).
+    Builtin(&'static str, BuiltinOptions),
+    /// The torus of [`mesh`] at `width × height` with `major × minor` quads.
+    Torus {
+        /// Image width.
+        width: u32,
+        /// Image height.
+        height: u32,
+        /// Segments around the axis.
+        major: u32,
+        /// Segments around the tube.
+        minor: u32,
+    },
+}
+
+impl Case {
+    /// The scene, validated.
+    pub fn scene(&self) -> Result<Scene, String> {
+        let desc = match &self.source {
+            Source::Builtin(name, options) => builtin::generate(name, options)?,
+            Source::Torus {
+                width,
+                height,
+                major,
+                minor,
+            } => mesh::torus(*width, *height, *major, *minor),
+        };
+        desc.validate().map_err(|e| format!("{}: {e}", self.name))
+    }
+}
+
+/// The fixed suite: the paper's Fig. 5 and Fig. 6 scenes, random thin triangles, a 3D mesh.
 pub fn suite() -> Vec<Case> {
     let mut cases = vec![];
     let sized = |w: u32, count: Option<u32>| BuiltinOptions {
@@ -59,66 +126,85 @@ pub fn suite() -> Vec<Case> {
         count,
         ..Default::default()
     };
+    let builtin = |name: String, scene, options, default, rmse| Case {
+        name,
+        source: Source::Builtin(scene, options),
+        default,
+        rmse,
+    };
     for size in [512, 2048] {
         for scene in ["starburst", "comb"] {
-            cases.push(Case {
-                name: format!("{scene}-{size}"),
-                scene,
-                options: sized(size, None),
-                default: true,
-            });
+            let name = format!("{scene}-{size}");
+            cases.push(builtin(name, scene, sized(size, None), true, true));
         }
     }
     for size in [512, 2048] {
         for count in [1_000u32, 10_000, 100_000, 1_000_000] {
-            cases.push(Case {
-                name: format!("random{}-{size}", count_name(count)),
-                scene: "random",
-                options: sized(size, Some(count)),
-                default: true,
-            });
+            let name = format!("random{}-{size}", count_name(count));
+            let rmse = count <= RMSE_MAX_RANDOM;
+            cases.push(builtin(
+                name,
+                "random",
+                sized(size, Some(count)),
+                true,
+                rmse,
+            ));
         }
     }
-    cases.push(Case {
-        name: "random1e6-4096".into(),
-        scene: "random",
-        options: sized(4096, Some(1_000_000)),
-        default: false,
-    });
+    for size in [512, 2048] {
+        cases.push(Case {
+            name: format!("torus1e5-{size}"),
+            source: Source::Torus {
+                width: size,
+                height: size,
+                major: mesh::MAJOR,
+                minor: mesh::MINOR,
+            },
+            default: true,
+            rmse: true,
+        });
+    }
+    let random = sized(4096, Some(1_000_000));
+    cases.push(builtin(
+        "random1e6-4096".into(),
+        "random",
+        random,
+        false,
+        false,
+    ));
     // Scaling series (not in the default selection), each doubling one quantity: pixels
     // (Fig. 5 at 256² … 2048²), triangles (random at 1024², 12.5k … 200k), and edge
     // crossings per line at a fixed image and coverage pattern (the comb's tooth count).
+    // Timing only: no reference.
     for size in [256u32, 512, 1024, 2048] {
-        cases.push(Case {
-            name: format!("scale-pixels-{size}"),
-            scene: "starburst",
-            options: sized(size, None),
-            default: false,
-        });
+        let name = format!("scale-pixels-{size}");
+        cases.push(builtin(name, "starburst", sized(size, None), false, false));
     }
     for count in [12_500u32, 25_000, 50_000, 100_000, 200_000] {
-        cases.push(Case {
-            name: format!("scale-tris-{count}"),
-            scene: "random",
-            options: sized(1024, Some(count)),
-            default: false,
-        });
+        let name = format!("scale-tris-{count}");
+        cases.push(builtin(
+            name,
+            "random",
+            sized(1024, Some(count)),
+            false,
+            false,
+        ));
     }
     for count in [128u32, 256, 512, 1024, 2023] {
-        cases.push(Case {
-            name: format!("scale-crossings-{count}"),
-            scene: "comb",
-            options: BuiltinOptions {
-                width: Some(2048),
-                height: Some(512),
-                count: Some(count),
-                ..Default::default()
-            },
-            default: false,
-        });
+        let options = BuiltinOptions {
+            width: Some(2048),
+            height: Some(512),
+            count: Some(count),
+            ..Default::default()
+        };
+        let name = format!("scale-crossings-{count}");
+        cases.push(builtin(name, "comb", options, false, false));
     }
     cases
 }
+
+/// Largest random-triangle count with a reference (module doc: 10⁵ at 512² took 32 s).
+const RMSE_MAX_RANDOM: u32 = 10_000;
 
 fn count_name(n: u32) -> String {
     format!("1e{}", (n as f64).log10().round() as u32)
@@ -213,6 +299,16 @@ struct Row {
     min_s: f64,
     max_s: f64,
     peak_mib: Option<f64>,
+    /// RMSE of the last timed image against the analytic reference, where computed.
+    rmse: Option<f64>,
+}
+
+/// When and how the analytic reference of one case was rendered (its image lives only while
+/// its case runs).
+struct Reference {
+    case: String,
+    threads: usize,
+    seconds: f64,
 }
 
 /// Runs the bench.
@@ -220,12 +316,13 @@ pub fn run(a: BenchArgs) -> Result<(), String> {
     let suite = suite();
     if a.scenes.iter().any(|s| s == "list") {
         for c in &suite {
+            let r = if c.rmse { "  [rmse vs analytic]" } else { "" };
             let d = if c.default {
                 ""
             } else {
                 "  (not in the default selection)"
             };
-            println!("{}{d}", c.name);
+            println!("{}{r}{d}", c.name);
         }
         return Ok(());
     }
@@ -280,16 +377,36 @@ pub fn run(a: BenchArgs) -> Result<(), String> {
         a.runs
     );
     let mut rows = vec![];
+    let mut references = vec![];
+    let largest = pools.iter().max_by_key(|(n, _)| *n);
     for case in cases {
         reset_peak();
-        let scene: Scene = builtin::generate(case.scene, &case.options)?
-            .validate()
-            .map_err(|e| format!("{}: {e}", case.name))?;
+        let scene = case.scene()?;
         let pixels = scene.width as u64 * scene.height as u64;
+        let reference = match largest {
+            Some((n, pool)) if case.rmse && !a.no_rmse => {
+                let (r, image) = pool.install(|| reference(case, &scene, *n))?;
+                println!(
+                    "{:<18} analytic reference: {:.3} s on {n} thr",
+                    case.name, r.seconds
+                );
+                references.push(r);
+                // The peak of the timed renders, with the reference image held.
+                reset_peak();
+                Some(image)
+            }
+            _ => None,
+        };
         for (n, pool) in &pools {
             for m in &chosen {
-                let times = pool.install(|| time_runs(&scene, &m.options, a.runs))?;
-                let row = summarize(case, &scene, pixels, *n, m.name, times);
+                let (times, image) = pool.install(|| time_runs(&scene, &m.options, a.runs))?;
+                let mut row = summarize(case, &scene, pixels, *n, m.name, times);
+                if let Some(r) = &reference {
+                    let e = metrics::rmse(&image, r)
+                        .map_err(|e| format!("{}: rmse of {}: {e}", case.name, m.name))?;
+                    row.rmse = Some(e);
+                }
+                drop(image);
                 print_row(&row);
                 rows.push(row);
             }
@@ -297,21 +414,48 @@ pub fn run(a: BenchArgs) -> Result<(), String> {
         }
     }
     if let Some(path) = &a.json {
-        write_json(path, &rows, a.runs, cores)?;
+        write_json(path, &rows, &references, a.runs, cores)?;
     }
     Ok(())
 }
 
-fn time_runs(scene: &Scene, options: &RenderOptions, runs: usize) -> Result<Vec<f64>, String> {
-    linesample::render(scene, options, None).map_err(|e| e.to_string())?;
+/// Renders the analytic reference of `case` (same filter and seed defaults as the methods).
+fn reference(case: &Case, scene: &Scene, threads: usize) -> Result<(Reference, Image), String> {
+    let options = RenderOptions {
+        method: Method::Analytic,
+        engine: Engine::Pixel,
+        ..Default::default()
+    };
+    let start = Instant::now();
+    let image = linesample::render(scene, &options, None)
+        .map_err(|e| format!("{}: analytic reference: {e}", case.name))?;
+    let r = Reference {
+        case: case.name.clone(),
+        threads,
+        seconds: start.elapsed().as_secs_f64(),
+    };
+    Ok((r, image))
+}
+
+/// One warm-up and `runs` timed renders; returns the times and the last timed image.
+fn time_runs(
+    scene: &Scene,
+    options: &RenderOptions,
+    runs: usize,
+) -> Result<(Vec<f64>, Image), String> {
+    let render = || linesample::render(scene, options, None).map_err(|e| e.to_string());
+    drop(render()?);
     let mut times = Vec::with_capacity(runs);
+    let mut last = None;
     for _ in 0..runs {
+        // The previous image is freed before the next render starts, as in a plain loop.
+        drop(last.take());
         let start = Instant::now();
-        let image = linesample::render(scene, options, None).map_err(|e| e.to_string())?;
+        let image = render()?;
         times.push(start.elapsed().as_secs_f64());
-        std::hint::black_box(image);
+        last = Some(std::hint::black_box(image));
     }
-    Ok(times)
+    Ok((times, last.expect("runs ≥ 1 is checked by run()")))
 }
 
 fn summarize(
@@ -338,6 +482,7 @@ fn summarize(
         min_s: t[0],
         max_s: t[t.len() - 1],
         peak_mib: peak_mib(),
+        rmse: None,
     }
 }
 
@@ -345,8 +490,9 @@ fn print_row(r: &Row) {
     let mem = r
         .peak_mib
         .map_or("?".to_string(), |m| format!("{m:.0} MiB"));
+    let rmse = r.rmse.map_or(String::new(), |e| format!("  rmse {e:.6}"));
     println!(
-        "{:<18} {:>8} tris  {} thr  {:<14} {:>9.4} s  (min {:.4}, max {:.4})  {:>7.1} Mpx/s  peak {mem}",
+        "{:<18} {:>8} tris  {} thr  {:<14} {:>9.4} s  (min {:.4}, max {:.4})  {:>7.1} Mpx/s  peak {mem}{rmse}",
         r.case,
         r.triangles,
         r.threads,
@@ -387,6 +533,7 @@ fn peak_mib() -> Option<f64> {
 fn write_json(
     path: &std::path::Path,
     rows: &[Row],
+    references: &[Reference],
     runs: usize,
     cores: usize,
 ) -> Result<(), String> {
@@ -403,10 +550,20 @@ fn write_json(
                 "min_s": r.min_s,
                 "max_s": r.max_s,
                 "peak_mib": r.peak_mib,
+                "rmse_vs_analytic": r.rmse,
             })
         })
         .collect();
-    let doc = serde_json::json!({ "runs": runs, "cores": cores, "results": results });
+    let references: Vec<serde_json::Value> = references
+        .iter()
+        .map(|r| serde_json::json!({ "case": r.case, "threads": r.threads, "seconds": r.seconds }))
+        .collect();
+    let doc = serde_json::json!({
+        "runs": runs,
+        "cores": cores,
+        "results": results,
+        "references": references,
+    });
     let text = serde_json::to_string_pretty(&doc).map_err(|e| e.to_string())?;
     std::fs::write(path, text + "\n").map_err(|e| format!("cannot write {}: {e}", path.display()))
 }

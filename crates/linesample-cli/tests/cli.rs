@@ -530,3 +530,111 @@ fn bench_writes_json_and_rejects_unknown_cases() {
         "{stderr}"
     );
 }
+
+/// Runs `linesample bench` with `args` and `--json`; returns stdout and the JSON results.
+fn bench_json(args: &[&str]) -> (String, Vec<serde_json::Value>) {
+    let dir = tempfile::tempdir().unwrap();
+    let json = dir.path().join("b.json");
+    let assert = linesample()
+        .arg("bench")
+        .args(args)
+        .arg("--json")
+        .arg(&json)
+        .assert()
+        .success();
+    let stdout = String::from_utf8(assert.get_output().stdout.clone()).unwrap();
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    (stdout, doc["results"].as_array().unwrap().clone())
+}
+
+#[test]
+fn bench_reports_rmse_against_analytic() {
+    let (stdout, results) = bench_json(&[
+        "--scenes",
+        "starburst-512",
+        "--runs",
+        "1",
+        "--threads",
+        "1",
+        "--methods",
+        "line,regular,analytic",
+    ]);
+    assert!(
+        stdout.contains("starburst-512      analytic reference:"),
+        "{stdout}"
+    );
+    let rmse = |m: &str| {
+        let r = results.iter().find(|r| r["method"] == m).unwrap();
+        r["rmse_vs_analytic"].as_f64().unwrap()
+    };
+    let (line, regular, analytic) = (rmse("line"), rmse("regular"), rmse("analytic"));
+    assert!(line.is_finite() && regular.is_finite(), "{line} {regular}");
+    // Line sampling antialiases the thin spikes; one point per pixel does not.
+    assert!(
+        line > 0.0 && line < regular,
+        "line {line}, regular {regular}"
+    );
+    // The reference is rendered with the methods' own defaults, and the render is
+    // deterministic: the timed analytic image equals it exactly.
+    assert_eq!(analytic, 0.0);
+    // The text rows carry the same values.
+    let rows: Vec<&str> = stdout.lines().filter(|l| l.contains(" tris ")).collect();
+    assert_eq!(rows.len(), 3, "{stdout}");
+    assert!(rows.iter().all(|l| l.contains("  rmse ")), "{stdout}");
+    assert!(rows[0].ends_with(&format!("rmse {line:.6}")), "{}", rows[0]);
+}
+
+#[test]
+fn bench_no_rmse_skips_the_reference() {
+    let (stdout, results) = bench_json(&[
+        "--scenes",
+        "starburst-512",
+        "--runs",
+        "1",
+        "--threads",
+        "1",
+        "--no-rmse",
+    ]);
+    assert!(
+        !stdout.contains("rmse") && !stdout.contains("analytic"),
+        "{stdout}"
+    );
+    assert_eq!(results.len(), 2);
+    // The field is there, null.
+    assert!(results.iter().all(|r| r["rmse_vs_analytic"].is_null()));
+    assert!(results
+        .iter()
+        .all(|r| r.as_object().unwrap().contains_key("rmse_vs_analytic")));
+}
+
+#[test]
+fn bench_has_the_mesh_case_and_renders_it() {
+    let list = linesample()
+        .args(["bench", "--scenes", "list"])
+        .assert()
+        .success();
+    let list = String::from_utf8(list.get_output().stdout.clone()).unwrap();
+    for name in ["torus1e5-512", "torus1e5-2048"] {
+        let line = list.lines().find(|l| l.starts_with(name)).unwrap();
+        // In the default selection, with a reference.
+        assert!(!line.contains("not in the default"), "{line}");
+        assert!(line.contains("[rmse vs analytic]"), "{line}");
+    }
+    // Timing only: the 512² reference alone takes seconds.
+    let (_, results) = bench_json(&[
+        "--scenes",
+        "torus1e5-512",
+        "--runs",
+        "1",
+        "--threads",
+        "1",
+        "--methods",
+        "line",
+        "--no-rmse",
+    ]);
+    assert_eq!(results.len(), 1);
+    assert!(results[0]["triangles"].as_u64().unwrap() >= 100_000);
+    assert_eq!(results[0]["pixels"].as_u64().unwrap(), 512 * 512);
+    assert!(results[0]["median_s"].as_f64().unwrap() > 0.0);
+}
