@@ -531,8 +531,8 @@ fn bench_writes_json_and_rejects_unknown_cases() {
     );
 }
 
-/// Runs `linesample bench` with `args` and `--json`; returns stdout and the JSON results.
-fn bench_json(args: &[&str]) -> (String, Vec<serde_json::Value>) {
+/// Runs `linesample bench` with `args` and `--json`; returns stdout and the JSON document.
+fn bench_json(args: &[&str]) -> (String, serde_json::Value) {
     let dir = tempfile::tempdir().unwrap();
     let json = dir.path().join("b.json");
     let assert = linesample()
@@ -545,12 +545,12 @@ fn bench_json(args: &[&str]) -> (String, Vec<serde_json::Value>) {
     let stdout = String::from_utf8(assert.get_output().stdout.clone()).unwrap();
     let doc: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
-    (stdout, doc["results"].as_array().unwrap().clone())
+    (stdout, doc)
 }
 
 #[test]
 fn bench_reports_rmse_against_analytic() {
-    let (stdout, results) = bench_json(&[
+    let (stdout, doc) = bench_json(&[
         "--scenes",
         "starburst-512",
         "--runs",
@@ -560,6 +560,11 @@ fn bench_reports_rmse_against_analytic() {
         "--methods",
         "line,regular,analytic",
     ]);
+    let results = doc["results"].as_array().unwrap();
+    let refs = doc["references"].as_array().unwrap();
+    assert_eq!(refs.len(), 1);
+    assert_eq!(refs[0]["case"], "starburst-512");
+    assert!(refs[0]["seconds"].as_f64().unwrap() > 0.0);
     assert!(
         stdout.contains("starburst-512      analytic reference:"),
         "{stdout}"
@@ -587,7 +592,7 @@ fn bench_reports_rmse_against_analytic() {
 
 #[test]
 fn bench_no_rmse_skips_the_reference() {
-    let (stdout, results) = bench_json(&[
+    let (stdout, doc) = bench_json(&[
         "--scenes",
         "starburst-512",
         "--runs",
@@ -596,6 +601,8 @@ fn bench_no_rmse_skips_the_reference() {
         "1",
         "--no-rmse",
     ]);
+    let results = doc["results"].as_array().unwrap();
+    assert!(doc["references"].as_array().unwrap().is_empty());
     assert!(
         !stdout.contains("rmse") && !stdout.contains("analytic"),
         "{stdout}"
@@ -622,7 +629,7 @@ fn bench_has_the_mesh_case_and_renders_it() {
         assert!(line.contains("[rmse vs analytic]"), "{line}");
     }
     // Timing only: the 512² reference alone takes seconds.
-    let (_, results) = bench_json(&[
+    let (_, doc) = bench_json(&[
         "--scenes",
         "torus1e5-512",
         "--runs",
@@ -633,6 +640,7 @@ fn bench_has_the_mesh_case_and_renders_it() {
         "line",
         "--no-rmse",
     ]);
+    let results = doc["results"].as_array().unwrap();
     assert_eq!(results.len(), 1);
     assert!(results[0]["triangles"].as_u64().unwrap() >= 100_000);
     assert_eq!(results[0]["pixels"].as_u64().unwrap(), 512 * 512);
