@@ -31,14 +31,20 @@
 //! that choice: the `2⌈R⌉` halo rows of each band are shaded twice (12.5 % more shading for
 //! the paper's filter, R = 1, with 16-row bands).
 
-use crate::accel::TriangleGrid;
+#[cfg(test)]
+mod identity;
+mod raster;
+#[cfg(test)]
+mod reference;
+
+use crate::accel::{TriangleGrid, CELL};
 use crate::film::{to_pixel, Image};
 use crate::filter::Filter;
-use crate::sample::point::shade_point;
 use crate::sample::rng::pixel_stream;
 use crate::sample::stratified::{for_each_sample, Sampler};
 use crate::setup::ScreenTriangle;
 use glam::DVec3;
+use raster::{ceil_i64, floor_i64, Layout, Run, NONE};
 
 /// Rows per band, the unit of parallel work (see the module docs).
 pub const BAND: u32 = 16;
@@ -46,6 +52,11 @@ pub const BAND: u32 = 16;
 /// Largest accepted samples per pixel (2²⁰): beyond it a render takes hours, and a typo is
 /// likelier than intent.
 pub const MAX_SPP: u32 = 1 << 20;
+
+/// Most samples resolved together (a run of pixels of one source row, or one pixel when
+/// `N` is larger). 2048 holds a whole 8-pixel grid cell up to `N = 256` in ~64 KiB of
+/// buffers (positions, z-buffer), within a core's L2 cache.
+pub const RUN_SAMPLES: u32 = 2048;
 
 /// The supersampling engine over a set of screen triangles.
 pub struct PointEngine<'a> {
@@ -59,10 +70,11 @@ pub struct PointEngine<'a> {
     sampler: Sampler,
     seed: u64,
     halo: i64,
+    layout: Layout,
 }
 
 /// Per-pixel sums of one band.
-#[derive(Clone, Copy, Default)]
+#[derive(Clone, Copy, Debug, Default)]
 struct Accum {
     /// `Σ w·L`.
     sum: DVec3,
@@ -103,6 +115,7 @@ impl<'a> PointEngine<'a> {
             sampler,
             seed,
             halo: r.ceil() as i64,
+            layout: Layout::new(sampler, spp.max(1)),
         }
     }
 
@@ -135,50 +148,8 @@ impl<'a> PointEngine<'a> {
 
     /// Computes the rows `j0 .. j0 + out.len()/width` into `out`.
     fn band(&self, j0: u32, out: &mut [[f32; 3]]) {
-        let w = self.width as usize;
-        let rows = (out.len() / w) as u32;
-        let mut acc = vec![Accum::default(); out.len()];
-        let (h, r) = (self.halo, self.filter.radius());
-        let (j0i, j1i) = (j0 as i64, (j0 + rows) as i64);
-        for sj in j0i - h..j1i + h {
-            for si in -h..self.width as i64 + h {
-                let candidates = self.grid.candidates(
-                    si.clamp(0, self.width as i64 - 1) as u32,
-                    sj.clamp(0, self.height as i64 - 1) as u32,
-                );
-                let own = (si >= 0 && si < self.width as i64 && sj >= j0i && sj < j1i)
-                    .then(|| (sj - j0i) as usize * w + si as usize);
-                let mut rng = pixel_stream(self.seed, si, sj);
-                for_each_sample(self.sampler, self.spp, &mut rng, |u, v| {
-                    let (x, y) = (si as f64 + u, sj as f64 + v);
-                    // Output pixels whose centre (i + ½, j + ½) is within R of the sample.
-                    let i_lo = ((x - 0.5 - r).ceil() as i64).max(0);
-                    let i_hi = ((x - 0.5 + r).floor() as i64).min(self.width as i64 - 1);
-                    let j_lo = ((y - 0.5 - r).ceil() as i64).max(j0i);
-                    let j_hi = ((y - 0.5 + r).floor() as i64).min(j1i - 1);
-                    if (i_lo > i_hi || j_lo > j_hi) && own.is_none() {
-                        return; // reaches no pixel of this band: no need to shade it
-                    }
-                    let c =
-                        shade_point(self.tris, candidates.iter().copied(), x, y, self.background);
-                    if let Some(k) = own {
-                        acc[k].own += c;
-                    }
-                    for j in j_lo..=j_hi {
-                        let dy = y - (j as f64 + 0.5);
-                        let row = (j - j0i) as usize * w;
-                        for i in i_lo..=i_hi {
-                            let wgt = self.filter.evaluate(x - (i as f64 + 0.5), dy);
-                            if wgt != 0.0 {
-                                let a = &mut acc[row + i as usize];
-                                a.sum += c * wgt;
-                                a.weight += wgt;
-                            }
-                        }
-                    }
-                });
-            }
-        }
+        let rows = (out.len() / self.width as usize) as u32;
+        let acc = self.accumulate(j0, rows);
         let inv_n = 1.0 / self.spp as f64;
         for (px, a) in out.iter_mut().zip(&acc) {
             let value = if a.weight > 0.0 {
@@ -187,6 +158,114 @@ impl<'a> PointEngine<'a> {
                 a.own * inv_n
             };
             *px = to_pixel(value);
+        }
+    }
+
+    /// The sums of rows `j0 .. j0 + rows`: source rows of the band and its halo in order, each
+    /// cut into runs ([`Self::runs`]) whose samples are generated, resolved triangle by
+    /// triangle ([`Run::resolve`]) and splatted in the reference order.
+    fn accumulate(&self, j0: u32, rows: u32) -> Vec<Accum> {
+        let w = self.width as usize;
+        let mut acc = vec![Accum::default(); rows as usize * w];
+        let (h, r) = (self.halo, self.filter.radius());
+        let (j0i, j1i) = (j0 as i64, (j0 + rows) as i64);
+        let (wf, slack) = (
+            self.width as f64,
+            1e-9 * (4.0 + r + (self.width + j1i as u32) as f64),
+        );
+        // A sample is needed when it reaches a pixel of the band (within R of a centre) or
+        // is an image pixel's own: nothing outside this box, widened by a margin far above
+        // rounding, is.
+        let clip = [
+            (0.5 - r).min(0.0) - slack,
+            (j0i as f64 + 0.5 - r).min(j0i as f64) - slack,
+            (wf - 0.5 + r).max(wf) + slack,
+            (j1i as f64 - 0.5 + r).max(j1i as f64) + slack,
+        ];
+        let mut run = Run::default();
+        for sj in j0i - h..j1i + h {
+            let cy = sj.clamp(0, self.height as i64 - 1) as u32;
+            for (si0, si1) in self.runs() {
+                let cx = si0.clamp(0, self.width as i64 - 1) as u32;
+                run.clear();
+                for si in si0..si1 {
+                    let mut rng = pixel_stream(self.seed, si, sj);
+                    for_each_sample(self.sampler, self.spp, &mut rng, |u, v| {
+                        run.xs.push(si as f64 + u);
+                        run.ys.push(sj as f64 + v);
+                    });
+                }
+                let candidates = self.grid.candidates(cx, cy);
+                run.resolve(self.tris, candidates, (si0, sj), &self.layout, clip);
+                self.splat(&run, (si0, sj), (j0i, j1i), &mut acc);
+            }
+        }
+        acc
+    }
+
+    /// The runs of one source row, `[si0, si1)` from `−halo` to `width + halo`: consecutive
+    /// pixels whose clamped position shares a grid cell (so one candidate list serves them
+    /// all, the list each had in the reference), at most [`RUN_SAMPLES`] samples (or one
+    /// pixel) each.
+    fn runs(&self) -> impl Iterator<Item = (i64, i64)> + '_ {
+        let (h, w) = (self.halo, self.width as i64);
+        let most = (RUN_SAMPLES / self.spp).max(1) as i64;
+        let cell = move |si: i64| si.clamp(0, w - 1) / CELL as i64;
+        let mut si0 = -h;
+        std::iter::from_fn(move || {
+            if si0 >= w + h {
+                return None;
+            }
+            let mut si1 = si0 + 1;
+            while si1 < w + h && si1 - si0 < most && cell(si1) == cell(si0) {
+                si1 += 1;
+            }
+            let run = (si0, si1);
+            si0 = si1;
+            Some(run)
+        })
+    }
+
+    /// Adds a resolved run's samples to the band's sums, in sample order: each shaded as
+    /// `shade_point` would, then weighted into the pixels whose filter covers it — the
+    /// reference's arithmetic in the reference's order, so every sum is bit-identical.
+    fn splat(&self, run: &Run, (si0, sj): (i64, i64), (j0i, j1i): (i64, i64), acc: &mut [Accum]) {
+        let (w, r, n) = (self.width as usize, self.filter.radius(), self.spp as usize);
+        for (p, chunk) in run.xs.chunks(n).enumerate() {
+            let si = si0 + p as i64;
+            let own = (si >= 0 && si < self.width as i64 && sj >= j0i && sj < j1i)
+                .then(|| (sj - j0i) as usize * w + si as usize);
+            for (s, &x) in chunk.iter().enumerate() {
+                let k = p * n + s;
+                let y = run.ys[k];
+                // Output pixels whose centre (i + ½, j + ½) is within R of the sample.
+                let i_lo = ceil_i64(x - 0.5 - r).max(0);
+                let i_hi = floor_i64(x - 0.5 + r).min(self.width as i64 - 1);
+                let j_lo = ceil_i64(y - 0.5 - r).max(j0i);
+                let j_hi = floor_i64(y - 0.5 + r).min(j1i - 1);
+                if (i_lo > i_hi || j_lo > j_hi) && own.is_none() {
+                    continue; // reaches no pixel of this band
+                }
+                let c = match run.tri[k] {
+                    NONE => self.background,
+                    t => self.tris[t as usize].color.at(x, y),
+                };
+                if let Some(o) = own {
+                    acc[o].own += c;
+                }
+                for j in j_lo..=j_hi {
+                    let dy = y - (j as f64 + 0.5);
+                    let row = (j - j0i) as usize * w;
+                    for i in i_lo..=i_hi {
+                        let wgt = self.filter.evaluate(x - (i as f64 + 0.5), dy);
+                        if wgt != 0.0 {
+                            let a = &mut acc[row + i as usize];
+                            a.sum += c * wgt;
+                            a.weight += wgt;
+                        }
+                    }
+                }
+            }
         }
     }
 }
