@@ -14,6 +14,7 @@
 
 use crate::sample::stratified::{stratified_rows, Sampler};
 use crate::setup::ScreenTriangle;
+use glam::DVec2;
 use std::ops::Range;
 
 /// No triangle (the sample sees the background).
@@ -73,31 +74,6 @@ impl Layout {
             rows,
         }
     }
-
-    /// Calls `f` with the index ranges of a pixel's samples whose cells meet
-    /// `[u0, u1] × [v0, v1]` (pixel-local coordinates, already widened by the caller).
-    #[inline]
-    fn for_each_range(&self, u0: f64, u1: f64, v0: f64, v1: f64, mut f: impl FnMut(Range<usize>)) {
-        if self.rows.is_empty() {
-            return f(0..self.n);
-        }
-        let nf = self.n as f64;
-        for &(first, k) in &self.rows {
-            if (first + k) as f64 / nf < v0 {
-                continue;
-            }
-            if first as f64 / nf > v1 {
-                break; // rows go down the pixel
-            }
-            // Cell c meets [u0, u1] when c ≤ u1·k and c + 1 ≥ u0·k.
-            let kf = k as f64;
-            let lo = ceil_i64(u0 * kf - 1.0).max(0);
-            let hi = floor_i64(u1 * kf).min(k as i64 - 1);
-            if lo <= hi {
-                f(first + lo as usize..first + hi as usize + 1);
-            }
-        }
-    }
 }
 
 /// The samples of a run of consecutive source pixels of one source row, and the nearest
@@ -143,7 +119,7 @@ impl Run {
         // Far above the rounding of `si + u` and of the bounds' differences (≈ 1e-16 of the
         // coordinates' size), far below a stratum: only costs a few extra tests.
         let slack = 1e-9 * (4.0 + si0.abs() as f64 + pixels as f64 + sj.abs() as f64);
-        let (yf, n) = (sj as f64, layout.n);
+        let (yf, n, nf) = (sj as f64, layout.n, layout.n as f64);
         for &idx in candidates {
             let t = &tris[idx as usize];
             let b = t.bounds;
@@ -152,17 +128,46 @@ impl Run {
             if bx0 > bx1 || by0 > by1 || by1 < yf || by0 > yf + 1.0 {
                 continue;
             }
-            // Pixel si holds samples with x in [si, si + 1].
-            let p_lo = (ceil_i64(bx0) - 1 - si0).max(0);
-            let p_hi = (floor_i64(bx1) - si0).min(pixels - 1);
-            for p in p_lo..=p_hi {
-                let xf = (si0 + p) as f64;
-                let base = p as usize * n;
-                layout.for_each_range(bx0 - xf, bx1 - xf, by0 - yf, by1 - yf, |range| {
-                    for k in base + range.start..base + range.end {
+            if layout.rows.is_empty() {
+                // Random samples may lie anywhere in their pixel: test all of each pixel
+                // the bounds reach.
+                for p in pixel_range(bx0, bx1, si0, pixels) {
+                    for k in p * n..(p + 1) * n {
                         self.test(t, idx, k);
                     }
-                });
+                }
+                continue;
+            }
+            // The clipped strip's extent is computed from the vertices: allow for its
+            // rounding (≈ 1e-15 of the coordinates) and for `contains` admitting points that
+            // far outside.
+            let size =
+                t.p.iter()
+                    .fold(0.0f64, |m, q| m.max(q.x.abs()).max(q.y.abs()));
+            let s = slack + 1e-12 * size;
+            for &(first, k) in &layout.rows {
+                // The stratum row: its samples have y in [sj + first/N, sj + (first + k)/N].
+                let ya = (yf + first as f64 / nf - slack).max(by0);
+                if ya > by1 {
+                    break; // rows go down the pixel
+                }
+                let yb = (yf + (first + k) as f64 / nf + slack).min(by1);
+                let Some((xa, xb)) = (ya <= yb).then(|| x_extent(&t.p, ya, yb)).flatten() else {
+                    continue;
+                };
+                let (xa, xb) = ((xa - s).max(bx0), (xb + s).min(bx1));
+                let kf = k as f64;
+                for p in pixel_range(xa, xb, si0, pixels) {
+                    let xf = (si0 + p as i64) as f64;
+                    // Cell c spans [c/k, (c + 1)/k]: it meets [xa, xb] when
+                    // c ≤ (xb − si)·k and c + 1 ≥ (xa − si)·k.
+                    let lo = ceil_i64((xa - xf) * kf - 1.0).max(0) as usize;
+                    let hi = floor_i64((xb - xf) * kf).min(k as i64 - 1);
+                    let base = p * n + first;
+                    for c in lo as i64..=hi {
+                        self.test(t, idx, base + c as usize);
+                    }
+                }
             }
         }
     }
@@ -184,6 +189,38 @@ impl Run {
             self.tri[k] = idx;
         }
     }
+}
+
+/// The pixels of a run (indices from its first, `si0`) holding samples with x in `[x0, x1]`:
+/// pixel `si` holds x in `[si, si + 1]`.
+#[inline]
+fn pixel_range(x0: f64, x1: f64, si0: i64, pixels: i64) -> Range<usize> {
+    let lo = (ceil_i64(x0) - 1 - si0).max(0);
+    let hi = (floor_i64(x1) - si0).min(pixels - 1);
+    lo as usize..(hi + 1).max(lo) as usize
+}
+
+/// The x-extent of the triangle `p` within the strip `ya ≤ y ≤ yb`, or `None` when it misses
+/// the strip: the clipped polygon's corners are the vertices inside the strip and the
+/// crossings of the edges with its two lines (convexity), up to the rounding of the
+/// crossings.
+fn x_extent(p: &[DVec2; 3], ya: f64, yb: f64) -> Option<(f64, f64)> {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for k in 0..3 {
+        let (a, b) = (p[k], p[(k + 1) % 3]);
+        if a.y >= ya && a.y <= yb {
+            lo = lo.min(a.x);
+            hi = hi.max(a.x);
+        }
+        for yl in [ya, yb] {
+            if (a.y < yl) != (b.y < yl) {
+                let x = a.x + (yl - a.y) * (b.x - a.x) / (b.y - a.y);
+                lo = lo.min(x);
+                hi = hi.max(x);
+            }
+        }
+    }
+    (lo <= hi).then_some((lo, hi))
 }
 
 #[cfg(test)]
@@ -227,8 +264,10 @@ mod tests {
 
     #[test]
     fn every_sample_lies_in_its_layout_cell() {
-        // The sub-ranges rely on sample `first + c` of a row lying in its cell: check it on
-        // the generator itself, for squares and non-squares.
+        // The strips rely on sample `first + c` of a stratum row lying in the cell
+        // [c/k, (c+1)/k] × [first/N, (first+k)/N]: check it on the generator itself, for
+        // squares and non-squares, up to a margin far below `resolve`'s slack.
+        let e = 1e-14;
         for n in [1u32, 2, 5, 8, 16, 17, 99, 256] {
             let layout = Layout::new(Sampler::Stratified, n);
             let mut pts = Vec::new();
@@ -236,13 +275,45 @@ mod tests {
             crate::sample::stratified::for_each_sample(Sampler::Stratified, n, &mut rng, |u, v| {
                 pts.push((u, v))
             });
-            for (k, &(u, v)) in pts.iter().enumerate() {
-                // A degenerate box at the sample must list it.
-                let mut found = false;
-                let e = 1e-12; // the margin `resolve` adds, much smaller here
-                layout.for_each_range(u - e, u + e, v - e, v + e, |r| found |= r.contains(&k));
-                assert!(found, "n = {n}, sample {k} at ({u}, {v})");
+            assert_eq!(layout.rows.iter().map(|r| r.1).sum::<usize>(), pts.len());
+            for &(first, k) in &layout.rows {
+                let (v0, v1) = (first as f64 / n as f64, (first + k) as f64 / n as f64);
+                for c in 0..k {
+                    let (u, v) = pts[first + c];
+                    let (u0, u1) = (c as f64 / k as f64, (c + 1) as f64 / k as f64);
+                    assert!(
+                        u >= u0 - e && u <= u1 + e,
+                        "n = {n}, sample {}: u {u}",
+                        first + c
+                    );
+                    assert!(
+                        v >= v0 - e && v <= v1 + e,
+                        "n = {n}, sample {}: v {v}",
+                        first + c
+                    );
+                }
             }
         }
+    }
+
+    #[test]
+    fn strip_extent_is_that_of_the_clipped_triangle() {
+        let p = [
+            DVec2::new(0.0, 0.0),
+            DVec2::new(4.0, 2.0),
+            DVec2::new(1.0, 4.0),
+        ];
+        // y in [1, 3]: crossings of edge 0→1 at y = 1 (x = 2) and edge 2→0 at y = 1
+        // (x = 0.25), vertex (4, 2) inside, edge 1→2 at y = 3 (x = 2.5), edge 2→0 at y = 3
+        // (x = 0.75).
+        assert_eq!(x_extent(&p, 1.0, 3.0), Some((0.25, 4.0)));
+        assert_eq!(x_extent(&p, 4.0, 5.0), Some((1.0, 1.0)));
+        assert_eq!(x_extent(&p, 4.5, 5.0), None);
+        // A strip inside the triangle's span with no vertex: only crossings.
+        let (lo, hi) = x_extent(&p, 0.5, 0.5).unwrap();
+        assert!(
+            (lo - 0.125).abs() < 1e-15 && (hi - 1.0).abs() < 1e-15,
+            "{lo} {hi}"
+        );
     }
 }
