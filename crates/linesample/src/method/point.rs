@@ -1,10 +1,10 @@
 //! Point sampling (supersampling): the stochastic reference of Jones & Perry §4.
 //!
 //! Each pixel's unit square gets `N` point samples ([`crate::sample::stratified`]); each is
-//! shaded with the nearest visible triangle ([`shade_point`]: top-left rule on edges, depth
-//! ties to the lower source index) and *splatted* into every pixel whose filter covers it,
-//! with weight `f(x − cᵢⱼ)` for `cᵢⱼ` that pixel's centre. A pixel's value is the weighted
-//! mean of the samples it received,
+//! shaded with the nearest visible triangle (as [`crate::sample::point::shade_point`]:
+//! top-left rule on edges, depth ties to the lower source index) and *splatted* into every
+//! pixel whose filter covers it, with weight `f(x − cᵢⱼ)` for `cᵢⱼ` that pixel's centre. A
+//! pixel's value is the weighted mean of the samples it received,
 //!
 //! ```text
 //! I(i, j) = Σₖ f(xₖ − cᵢⱼ) · L(xₖ) / Σₖ f(xₖ − cᵢⱼ),
@@ -30,6 +30,45 @@
 //! so every floating-point sum is the same whatever the thread count or scheduling. Cost of
 //! that choice: the `2⌈R⌉` halo rows of each band are shaded twice (12.5 % more shading for
 //! the paper's filter, R = 1, with 16-row bands).
+//!
+//! **Engine: runs of samples, triangle by triangle.** Shading each sample on its own (the
+//! first engine, kept as `point/reference.rs` for the tests) walks its grid cell's whole
+//! triangle list once per sample. Instead each source row of a band is cut into *runs* of
+//! consecutive pixels whose (clamped) position falls in one grid cell — so one candidate
+//! list serves the run, the very list each pixel had — of at most [`RUN_SAMPLES`] samples
+//! (at least one pixel). A run's samples are generated into a buffer (same streams, same
+//! order), then `Run::resolve` (`point/raster.rs`) walks the candidate list once: for each
+//! triangle and each *stratum row* its bounds reach (a sub-scanline of `k` cells across the
+//! run), it computes the triangle's x-extent on that strip and tests only the samples whose
+//! cells meet it, keeping the nearest per sample in a z-buffer `(depth, source, triangle)`.
+//! Random samples have no strata: a triangle tests every sample of each pixel its bounds
+//! reach. Finally the run is splatted sample by sample in the original order.
+//!
+//! **Bit-identical to the reference** (checked by `point/identity.rs`, a property test of
+//! every sum's bits). Samples: the same `pixel_stream`/`for_each_sample` calls, positions
+//! `si + u`, `sj + v`. Visibility: per sample, the same triangles in the same (increasing)
+//! order meet the same bounds test, [`ScreenTriangle::contains`] (top-left rule) and tuple
+//! comparison of `(depth, source)` as in [`crate::sample::point::shade_point`]; strips and
+//! cell ranges only drop samples that the bounds or the edges reject, and are widened by a
+//! slack (≥ 1e-9 px, plus 1e-12 of the coordinates) far above rounding. Colour: the
+//! winner's `color.at(x, y)`. Sums: the same filter calls and additions, in source-pixel
+//! row-major then sample order. Only samples that reach no pixel of the band may go
+//! unresolved (the reference skipped them too).
+//!
+//! **Measured** (`linesample bench --scenes starburst-512,comb-512,random1e4-512 --methods
+//! line,point:16,point:256 --runs 3 --threads 1`; `docs/benchmarks.md`, "Point sampler"):
+//! 1.1–1.7× faster than the first engine on starburst and comb, 1.6–2.2× on 10⁴ random
+//! triangles, at 16 and 256 samples (the range over repeated runs on a shared machine).
+//! Visibility was only 14 % (starburst) to 37 % (10⁴ triangles) of the first engine's time
+//! and is now 6–9 %. What remains is the splat and the sample generation, fixed by
+//! bit-identity: four filter calls per sample for the paper's Gaussian (a 2 × 2 block of
+//! centres in range), `exp` in π/4 of them; the filter alone is ~45 % of a render (`perf`,
+//! starburst point:16 and comb point:256). `f64::ceil`/`floor` were libm calls on x86-64's
+//! baseline (9 % of the first engine): the splat ranges use exact integer versions.
+//!
+//! **Memory.** Per band being computed: its sums (`16·width` pixels × 56 bytes) and one run,
+//! `max(RUN_SAMPLES, N)` samples × 32 bytes (positions and z-buffer): 64 KiB up to N = 2048,
+//! 32 MiB at [`MAX_SPP`]. Nothing grows with `N × image`.
 
 #[cfg(test)]
 mod identity;
