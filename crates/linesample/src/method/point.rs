@@ -208,10 +208,8 @@ impl<'a> PointEngine<'a> {
         let mut acc = vec![Accum::default(); rows as usize * w];
         let (h, r) = (self.halo, self.filter.radius());
         let (j0i, j1i) = (j0 as i64, (j0 + rows) as i64);
-        let (wf, slack) = (
-            self.width as f64,
-            1e-9 * (4.0 + r + (self.width + j1i as u32) as f64),
-        );
+        let wf = self.width as f64;
+        let slack = 1e-9 * (4.0 + r + wf + j1i as f64);
         // A sample is needed when it reaches a pixel of the band (within R of a centre) or
         // is an image pixel's own: nothing outside this box, widened by a margin far above
         // rounding, is.
