@@ -179,7 +179,9 @@ impl Strips<'_> {
         column_weights.resize(COLUMN_GROUP * n, 0.0);
         for i0 in (0..w).step_by(COLUMN_GROUP) {
             let g = COLUMN_GROUP.min(w - i0);
-            let slots = column_values.chunks_mut(n).zip(column_weights.chunks_mut(n));
+            let slots = column_values
+                .chunks_mut(n)
+                .zip(column_weights.chunks_mut(n));
             for (i, (vv, wv)) in (i0..i0 + g).zip(slots) {
                 let active = bands.active(self.tris, i as u32);
                 sweep_line(&ctx, active, i as u32, (lo, hi), line);
