@@ -54,20 +54,40 @@ impl LineBands {
         lines: u32,
     ) -> Self {
         let bands = lines.div_ceil(BAND).max(1);
-        let range = |k: u32| -> Option<(u32, u32)> {
-            let (lo, hi) = across_bounds(&tris[k as usize], axis);
-            // Lines j with lo ≤ j + 0.5 ≤ hi, widened by one line against rounding; the exact
-            // test is made per line.
-            let j0 = ((lo - 0.5).ceil() - 1.0).max(0.0);
-            let j1 = ((hi - 0.5).floor() + 1.0).min(lines as f64 - 1.0);
-            (j0 <= j1).then_some((j0 as u32 / BAND, j1 as u32 / BAND))
-        };
-        let (offsets, items) = bin(indices, bands as usize, range);
+        let range = |k: u32| band_range(&tris[k as usize], axis, lines);
+        let (offsets, items) = bin(indices, bands as usize, range, |_, _| true);
         LineBands {
             axis,
             offsets,
             items,
         }
+    }
+
+    /// [`Self::from_indices`] for pieces of line that run only over `along` (the lines'
+    /// coordinate range): a triangle is listed in a band only if it meets the band's
+    /// rectangle, widened by a pixel against rounding. A thin triangle crossing a band's
+    /// bounding box diagonally (a starburst wedge) is listed only where it really is, which
+    /// matters when the pieces are short.
+    pub fn from_indices_within(
+        tris: &[ScreenTriangle],
+        indices: impl Iterator<Item = u32> + Clone,
+        axis: Axis,
+        lines: u32,
+        along: (f64, f64),
+    ) -> Self {
+        let mut bands = Self::from_indices(tris, std::iter::empty(), axis, lines);
+        let count = bands.offsets.len() - 1;
+        let range = |k: u32| band_range(&tris[k as usize], axis, lines);
+        let meets = |k: u32, b: u32| {
+            let across = ((b * BAND) as f64 - 1.0, ((b + 1) * BAND) as f64 + 1.0);
+            let (x, y) = match axis {
+                Axis::Horizontal => ((along.0 - 1.0, along.1 + 1.0), across),
+                Axis::Vertical => (across, (along.0 - 1.0, along.1 + 1.0)),
+            };
+            meets_rectangle(&tris[k as usize], x, y)
+        };
+        (bands.offsets, bands.items) = bin(indices, count, range, meets);
+        bands
     }
 
     /// The triangles that may reach line `j`, in increasing order.
@@ -97,17 +117,37 @@ impl LineBands {
     }
 }
 
-/// Lists `items` (in their order) in every bin of the inclusive range `range(item)` gives:
-/// compressed rows, `offsets[b]..offsets[b + 1]` indexing bin `b`'s part of the items.
+/// The bands of lines `j` with `lo ≤ j + 0.5 ≤ hi` for the triangle's across-the-line
+/// bounds, widened by one line against rounding (the exact test is made per line).
+fn band_range(t: &ScreenTriangle, axis: Axis, lines: u32) -> Option<(u32, u32)> {
+    let (lo, hi) = across_bounds(t, axis);
+    let j0 = ((lo - 0.5).ceil() - 1.0).max(0.0);
+    let j1 = ((hi - 0.5).floor() + 1.0).min(lines as f64 - 1.0);
+    (j0 <= j1).then_some((j0 as u32 / BAND, j1 as u32 / BAND))
+}
+
+/// Whether the triangle may meet the rectangle `x × y`: false only when all four corners are
+/// strictly outside one edge (its bounding box is tested by the caller's band range).
+fn meets_rectangle(t: &ScreenTriangle, x: (f64, f64), y: (f64, f64)) -> bool {
+    let corners = [(x.0, y.0), (x.1, y.0), (x.0, y.1), (x.1, y.1)];
+    t.edges
+        .iter()
+        .all(|e| corners.iter().any(|&(cx, cy)| e.eval(cx, cy) >= 0.0))
+}
+
+/// Lists `items` (in their order) in every bin `b` of the inclusive range `range(item)` gives
+/// for which `keep(item, b)`: compressed rows, `offsets[b]..offsets[b + 1]` indexing bin `b`'s
+/// part of the items.
 pub fn bin(
     items: impl Iterator<Item = u32> + Clone,
     bins: usize,
     range: impl Fn(u32) -> Option<(u32, u32)>,
+    keep: impl Fn(u32, u32) -> bool,
 ) -> (Vec<u32>, Vec<u32>) {
     let mut offsets = vec![0u32; bins + 1];
     for k in items.clone() {
         if let Some((b0, b1)) = range(k) {
-            for b in b0..=b1 {
+            for b in (b0..=b1).filter(|&b| keep(k, b)) {
                 offsets[b as usize + 1] += 1;
             }
         }
@@ -119,7 +159,7 @@ pub fn bin(
     let mut out = vec![0u32; offsets[bins] as usize];
     for k in items {
         if let Some((b0, b1)) = range(k) {
-            for b in b0..=b1 {
+            for b in (b0..=b1).filter(|&b| keep(k, b)) {
                 out[fill[b as usize] as usize] = k;
                 fill[b as usize] += 1;
             }

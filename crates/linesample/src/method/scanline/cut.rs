@@ -16,23 +16,69 @@ use crate::filter::Filter;
 use crate::sample::line::Axis;
 use glam::DVec3;
 
-/// Filters the samples of pixels `first ..` along one line; `values[i]` and `weights[i]` get
-/// the value and the edge weight of the pixel centred at `first + i + 0.5` along the line.
-/// The spans must reach past every one of these samples.
+/// Where a line's filtered samples go: `i` counts the line's samples from the first one cut.
+pub trait SampleSink {
+    /// Number of samples to cut.
+    fn samples(&self) -> usize;
+    /// Samples `start..end` lie inside one span of flat colour `colour`: that is their value
+    /// (exactly), and their edge weight is 0.
+    fn flat(&mut self, start: usize, end: usize, colour: [f32; 3]);
+    /// Sample `i` has value `value` and edge weight `weight`.
+    fn sample(&mut self, i: usize, value: [f32; 3], weight: f32);
+}
+
+/// The weight stored for a sample cut by the fast path (inside one flat span): `−0.0`,
+/// which is 0 in every comparison and sum (`−0 + w = w`, `−0 == 0`), so the blend is the
+/// same as with `+0.0`, but its bits say that the sample's value is the flat colour of the
+/// surface visible at the pixel centre.
+pub const FLAT: f32 = -0.0;
+
+/// Whether a stored weight is [`FLAT`].
+#[inline]
+pub fn is_flat(weight: f32) -> bool {
+    weight.to_bits() == FLAT.to_bits()
+}
+
+/// A sink that stores values and weights in two slices (flat samples' weights as [`FLAT`]).
+pub struct Store<'a> {
+    /// Values, one per sample.
+    pub values: &'a mut [[f32; 3]],
+    /// Edge weights, one per sample.
+    pub weights: &'a mut [f32],
+}
+
+impl SampleSink for Store<'_> {
+    fn samples(&self) -> usize {
+        self.values.len().min(self.weights.len())
+    }
+    #[inline]
+    fn flat(&mut self, start: usize, end: usize, colour: [f32; 3]) {
+        self.values[start..end].fill(colour);
+        self.weights[start..end].fill(FLAT);
+    }
+    #[inline]
+    fn sample(&mut self, i: usize, value: [f32; 3], weight: f32) {
+        self.values[i] = value;
+        self.weights[i] = weight;
+    }
+}
+
+/// Filters the samples of pixels `first_pixel ..` along one line into `sink`: sample `i` is
+/// the pixel centred at `first_pixel + i + 0.5` along the line. The spans must reach past
+/// every one of these samples.
 pub fn filter_line(
     ctx: &LineContext<'_>,
     filter: &dyn Filter,
     line: f64,
     spans: &LineSpans,
     first_pixel: u32,
-    values: &mut [[f32; 3]],
-    weights: &mut [f32],
+    sink: &mut impl SampleSink,
 ) {
     // The paper's filter is called statically, so its table lookups inline (about a tenth of
     // a 2048² comb render went to the dynamic calls).
     match filter.as_gaussian() {
-        Some(g) => filter_samples(ctx, g, line, spans, first_pixel, values, weights),
-        None => filter_samples(ctx, filter, line, spans, first_pixel, values, weights),
+        Some(g) => filter_samples(ctx, g, line, spans, first_pixel, sink),
+        None => filter_samples(ctx, filter, line, spans, first_pixel, sink),
     }
 }
 
@@ -43,11 +89,10 @@ fn filter_samples<F: Filter + ?Sized>(
     line: f64,
     spans: &LineSpans,
     first_pixel: u32,
-    values: &mut [[f32; 3]],
-    weights: &mut [f32],
+    sink: &mut impl SampleSink,
 ) {
     let r = filter.radius();
-    let n = values.len().min(weights.len());
+    let n = sink.samples();
     let mut first = 0; // first span that can reach the current sample
     let mut i = 0;
     while i < n {
@@ -63,15 +108,14 @@ fn filter_samples<F: Filter + ?Sized>(
             let (x0, x1) = (spans.x[first], spans.x[first + 1]);
             if x0 - c <= -r && x1 - c >= r {
                 let end = run_end(i, n, first_pixel, x1, r);
-                values[i..end].fill([colour.x as f32, colour.y as f32, colour.z as f32]);
-                weights[i..end].fill(0.0);
+                sink.flat(i, end, [colour.x as f32, colour.y as f32, colour.z as f32]);
                 i = end;
                 continue;
             }
         }
         let (value, weight) = sample(ctx, filter, line, c, r, spans, first);
-        values[i] = [value.x as f32, value.y as f32, value.z as f32];
-        weights[i] = weight as f32;
+        let value = [value.x as f32, value.y as f32, value.z as f32];
+        sink.sample(i, value, weight as f32);
         i += 1;
     }
 }

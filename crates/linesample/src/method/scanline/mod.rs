@@ -70,10 +70,6 @@ pub fn strip_rows(width: u32) -> u32 {
     largest_power_of_two.clamp(4, 64) as u32
 }
 
-/// Columns swept before their samples are blended into the strip, row by row: the blend
-/// then reads a few neighbouring pixels per row instead of one per row.
-pub const COLUMN_GROUP: usize = 8;
-
 /// Per-thread buffers of one line.
 #[derive(Debug, Default)]
 pub struct LineScratch {
@@ -87,9 +83,6 @@ struct StripScratch {
     line: LineScratch,
     /// Horizontal edge weights of the strip, row-major.
     weights: Vec<f32>,
-    /// A group of columns' vertical values and weights over the strip, column by column.
-    column_values: Vec<[f32; 3]>,
-    column_weights: Vec<f32>,
 }
 
 /// For each strip, the triangles that can reach its pieces of column, binned by bands of
@@ -113,7 +106,8 @@ impl StripColumns {
             let (s0, s1) = (s0.max(0.0), s1.min(strips as f64 - 1.0));
             (s0 <= s1).then_some((s0 as u32, s1 as u32))
         };
-        let (offsets, items) = bands::bin(0..tris.len() as u32, strips as usize, range);
+        let (offsets, items) =
+            bands::bin(0..tris.len() as u32, strips as usize, range, |_, _| true);
         StripColumns { offsets, items }
     }
 
@@ -142,12 +136,7 @@ impl Strips<'_> {
         let n = px.len() / w;
         let y0 = s * self.strip;
         let r = self.filter.radius();
-        let StripScratch {
-            line,
-            weights,
-            column_values,
-            column_weights,
-        } = scratch;
+        let StripScratch { line, weights } = scratch;
         weights.resize(n * w, 0.0);
         // Rows: values straight into the image, weights into the strip's plane.
         let ctx = LineContext {
@@ -160,45 +149,96 @@ impl Strips<'_> {
             let j = y0 + k as u32;
             let active = self.rows.active(self.tris, j);
             sweep_line(&ctx, active, j, (lo, hi), line);
-            cut::filter_line(&ctx, self.filter, j as f64 + 0.5, &line.spans, 0, row, wt);
+            let mut store = cut::Store {
+                values: row,
+                weights: wt,
+            };
+            cut::filter_line(
+                &ctx,
+                self.filter,
+                j as f64 + 0.5,
+                &line.spans,
+                0,
+                &mut store,
+            );
         }
-        // Columns over the strip, blended into it.
+        // Columns over the strip, blended into it as they are cut.
         let ctx = LineContext {
             axis: Axis::Vertical,
             ..ctx
         };
-        let subset = self.columns.strip(s);
-        let bands = LineBands::from_indices(
-            self.tris,
-            subset.iter().copied(),
-            Axis::Vertical,
-            self.width,
-        );
         let (lo, hi) = (y0 as f64 - r - 1.0, (y0 as usize + n) as f64 + r + 1.0);
-        column_values.resize(COLUMN_GROUP * n, [0.0; 3]);
-        column_weights.resize(COLUMN_GROUP * n, 0.0);
-        for i0 in (0..w).step_by(COLUMN_GROUP) {
-            let g = COLUMN_GROUP.min(w - i0);
-            let slots = column_values
-                .chunks_mut(n)
-                .zip(column_weights.chunks_mut(n));
-            for (i, (vv, wv)) in (i0..i0 + g).zip(slots) {
-                let active = bands.active(self.tris, i as u32);
-                sweep_line(&ctx, active, i as u32, (lo, hi), line);
-                cut::filter_line(&ctx, self.filter, i as f64 + 0.5, &line.spans, y0, vv, wv);
-            }
-            // Blend the group row by row: `g` neighbouring pixels per row of the strip.
-            for k in 0..n {
-                let at = k * w + i0;
-                let (row, hw) = (&mut px[at..at + g], &weights[at..at + g]);
-                for (c, (p, &wh)) in row.iter_mut().zip(hw).enumerate() {
-                    let v = column_values[c * n + k];
-                    // Equal values blend to themselves exactly (v + (v − v)·s = v).
-                    if v != *p {
-                        *p = blend(*p, v, wh, column_weights[c * n + k]);
-                    }
+        let subset = self.columns.strip(s).iter().copied();
+        let bands =
+            LineBands::from_indices_within(self.tris, subset, Axis::Vertical, self.width, (lo, hi));
+        for i in 0..w {
+            let active = bands.active(self.tris, i as u32);
+            sweep_line(&ctx, active, i as u32, (lo, hi), line);
+            let mut sink = BlendColumn {
+                px,
+                horizontal_weights: weights,
+                width: w,
+                column: i,
+                rows: n,
+            };
+            cut::filter_line(
+                &ctx,
+                self.filter,
+                i as f64 + 0.5,
+                &line.spans,
+                y0,
+                &mut sink,
+            );
+        }
+    }
+}
+
+/// Blends a column's vertical samples into the strip as they are cut
+/// ([`crate::blend::cubic_blend`] of the pixel's horizontal value and weight with them).
+struct BlendColumn<'a> {
+    px: &'a mut [[f32; 3]],
+    horizontal_weights: &'a [f32],
+    width: usize,
+    column: usize,
+    rows: usize,
+}
+
+impl cut::SampleSink for BlendColumn<'_> {
+    fn samples(&self) -> usize {
+        self.rows
+    }
+
+    /// A flat vertical sample has weight 0, so the blend factor is 0 (the pixel keeps its
+    /// horizontal value exactly: `v_h + (v_v − v_h)·0`) unless the horizontal weight is 0
+    /// too, when it is the mean. And when the horizontal sample was flat as well
+    /// ([`cut::FLAT`]), both samples lie inside one span each around the pixel centre, so
+    /// both spans belong to the surface visible there and carry its one flat colour: the
+    /// values are equal and there is nothing to do. Only the remaining pixels are read
+    /// (most pixels of most images are flat both ways, and reading them was a fifth of a
+    /// 2048² Fig. 5 render).
+    #[inline]
+    fn flat(&mut self, start: usize, end: usize, colour: [f32; 3]) {
+        for k in start..end {
+            let at = k * self.width + self.column;
+            let wh = self.horizontal_weights[at];
+            if cut::is_flat(wh) {
+                debug_assert_eq!(self.px[at], colour, "flat both ways, different colours");
+            } else if wh == 0.0 {
+                let p = &mut self.px[at];
+                // Equal values blend to themselves exactly (v + (v − v)·s = v).
+                if *p != colour {
+                    *p = blend(*p, colour, 0.0, 0.0);
                 }
             }
+        }
+    }
+
+    #[inline]
+    fn sample(&mut self, k: usize, value: [f32; 3], weight: f32) {
+        let at = k * self.width + self.column;
+        let p = &mut self.px[at];
+        if *p != value {
+            *p = blend(*p, value, self.horizontal_weights[at], weight);
         }
     }
 }
