@@ -27,42 +27,6 @@ pub trait SampleSink {
     fn sample(&mut self, i: usize, value: [f32; 3], weight: f32);
 }
 
-/// The weight stored for a sample cut by the fast path (inside one flat span): `−0.0`,
-/// which is 0 in every comparison and sum (`−0 + w = w`, `−0 == 0`), so the blend is the
-/// same as with `+0.0`, but its bits say that the sample's value is the flat colour of the
-/// surface visible at the pixel centre.
-pub const FLAT: f32 = -0.0;
-
-/// Whether a stored weight is [`FLAT`].
-#[inline]
-pub fn is_flat(weight: f32) -> bool {
-    weight.to_bits() == FLAT.to_bits()
-}
-
-/// A sink that stores values and weights in two slices (flat samples' weights as [`FLAT`]).
-pub struct Store<'a> {
-    /// Values, one per sample.
-    pub values: &'a mut [[f32; 3]],
-    /// Edge weights, one per sample.
-    pub weights: &'a mut [f32],
-}
-
-impl SampleSink for Store<'_> {
-    fn samples(&self) -> usize {
-        self.values.len().min(self.weights.len())
-    }
-    #[inline]
-    fn flat(&mut self, start: usize, end: usize, colour: [f32; 3]) {
-        self.values[start..end].fill(colour);
-        self.weights[start..end].fill(FLAT);
-    }
-    #[inline]
-    fn sample(&mut self, i: usize, value: [f32; 3], weight: f32) {
-        self.values[i] = value;
-        self.weights[i] = weight;
-    }
-}
-
 /// Filters the samples of pixels `first_pixel ..` along one line into `sink`: sample `i` is
 /// the pixel centred at `first_pixel + i + 0.5` along the line. The spans must reach past
 /// every one of these samples.

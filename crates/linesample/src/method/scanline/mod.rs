@@ -47,9 +47,9 @@
 pub mod bands;
 pub mod cut;
 pub mod regular;
+pub mod sinks;
 pub mod spans;
 
-use crate::blend::cubic_blend;
 use crate::film::Image;
 use crate::filter::Filter;
 use crate::sample::line::Axis;
@@ -81,8 +81,11 @@ pub struct LineScratch {
 #[derive(Debug, Default)]
 struct StripScratch {
     line: LineScratch,
-    /// Horizontal edge weights of the strip, row-major.
+    /// Horizontal edge weights of the strip, row-major (written for the samples that were
+    /// not flat only).
     weights: Vec<f32>,
+    /// Per column, bit `k` set if row `k`'s horizontal sample was flat ([`sinks::Row`]).
+    flat: Vec<u64>,
 }
 
 /// For each strip, the triangles that can reach its pieces of column, binned by bands of
@@ -136,8 +139,14 @@ impl Strips<'_> {
         let n = px.len() / w;
         let y0 = s * self.strip;
         let r = self.filter.radius();
-        let StripScratch { line, weights } = scratch;
+        let StripScratch {
+            line,
+            weights,
+            flat,
+        } = scratch;
         weights.resize(n * w, 0.0);
+        flat.clear();
+        flat.resize(w, 0);
         // Rows: values straight into the image, weights into the strip's plane.
         let ctx = LineContext {
             tris: self.tris,
@@ -149,9 +158,11 @@ impl Strips<'_> {
             let j = y0 + k as u32;
             let active = self.rows.active(self.tris, j);
             sweep_line(&ctx, active, j, (lo, hi), line);
-            let mut store = cut::Store {
+            let mut store = sinks::Row {
                 values: row,
                 weights: wt,
+                flat,
+                bit: 1 << k,
             };
             cut::filter_line(
                 &ctx,
@@ -171,12 +182,13 @@ impl Strips<'_> {
         let subset = self.columns.strip(s).iter().copied();
         let bands =
             LineBands::from_indices_within(self.tris, subset, Axis::Vertical, self.width, (lo, hi));
-        for i in 0..w {
+        for (i, &flat_rows) in flat.iter().enumerate() {
             let active = bands.active(self.tris, i as u32);
             sweep_line(&ctx, active, i as u32, (lo, hi), line);
-            let mut sink = BlendColumn {
+            let mut sink = sinks::BlendColumn {
                 px,
                 horizontal_weights: weights,
+                flat_rows,
                 width: w,
                 column: i,
                 rows: n,
@@ -189,56 +201,6 @@ impl Strips<'_> {
                 y0,
                 &mut sink,
             );
-        }
-    }
-}
-
-/// Blends a column's vertical samples into the strip as they are cut
-/// ([`crate::blend::cubic_blend`] of the pixel's horizontal value and weight with them).
-struct BlendColumn<'a> {
-    px: &'a mut [[f32; 3]],
-    horizontal_weights: &'a [f32],
-    width: usize,
-    column: usize,
-    rows: usize,
-}
-
-impl cut::SampleSink for BlendColumn<'_> {
-    fn samples(&self) -> usize {
-        self.rows
-    }
-
-    /// A flat vertical sample has weight 0, so the blend factor is 0 (the pixel keeps its
-    /// horizontal value exactly: `v_h + (v_v − v_h)·0`) unless the horizontal weight is 0
-    /// too, when it is the mean. And when the horizontal sample was flat as well
-    /// ([`cut::FLAT`]), both samples lie inside one span each around the pixel centre, so
-    /// both spans belong to the surface visible there and carry its one flat colour: the
-    /// values are equal and there is nothing to do. Only the remaining pixels are read
-    /// (most pixels of most images are flat both ways, and reading them was a fifth of a
-    /// 2048² Fig. 5 render).
-    #[inline]
-    fn flat(&mut self, start: usize, end: usize, colour: [f32; 3]) {
-        for k in start..end {
-            let at = k * self.width + self.column;
-            let wh = self.horizontal_weights[at];
-            if cut::is_flat(wh) {
-                debug_assert_eq!(self.px[at], colour, "flat both ways, different colours");
-            } else if wh == 0.0 {
-                let p = &mut self.px[at];
-                // Equal values blend to themselves exactly (v + (v − v)·s = v).
-                if *p != colour {
-                    *p = blend(*p, colour, 0.0, 0.0);
-                }
-            }
-        }
-    }
-
-    #[inline]
-    fn sample(&mut self, k: usize, value: [f32; 3], weight: f32) {
-        let at = k * self.width + self.column;
-        let p = &mut self.px[at];
-        if *p != value {
-            *p = blend(*p, value, self.horizontal_weights[at], weight);
         }
     }
 }
@@ -296,7 +258,8 @@ pub fn render_line_in_strips(
     if w == 0 || h == 0 {
         return image;
     }
-    let strip = strip.max(1);
+    // At most 64 rows, one bit each in the per-column flat masks.
+    let strip = strip.clamp(1, sinks::MAX_ROWS);
     let strips = height.div_ceil(strip);
     let job = Strips {
         tris,
@@ -315,17 +278,6 @@ pub fn render_line_in_strips(
     };
     for_each_chunk(&mut image.pixels, strip as usize * w, f);
     image
-}
-/// The cubic blend of a pixel's two samples, in `f64`.
-#[inline]
-fn blend(vh: [f32; 3], vv: [f32; 3], wh: f32, wv: f32) -> [f32; 3] {
-    let c = cubic_blend(
-        DVec3::from_array(vh.map(f64::from)),
-        DVec3::from_array(vv.map(f64::from)),
-        wh as f64,
-        wv as f64,
-    );
-    [c.x as f32, c.y as f32, c.z as f32]
 }
 
 /// Runs `f(index, chunk, scratch)` over consecutive chunks of `len` items, in parallel
