@@ -11,7 +11,7 @@
 //! A sample inside one flat span skips the filter altogether (same value, bit for bit, since
 //! every filter's `T(−R) = 0` and `T(R) = 1` exactly): that is most pixels of most images.
 
-use super::spans::{LineContext, LineSpans, BACKGROUND};
+use super::spans::{LineContext, LineSpans};
 use crate::filter::Filter;
 use crate::sample::line::Axis;
 use glam::DVec3;
@@ -30,6 +30,10 @@ pub trait SampleSink {
 /// Filters the samples of pixels `first_pixel ..` along one line into `sink`: sample `i` is
 /// the pixel centred at `first_pixel + i + 0.5` along the line. The spans must reach past
 /// every one of these samples.
+///
+/// `exact(c)` computes the sample centred at `c` as the per-pixel engine does; it is called
+/// for the rare samples that contain a piece too thin to cut consistently (see the module
+/// docs).
 pub fn filter_line(
     ctx: &LineContext<'_>,
     filter: &dyn Filter,
@@ -37,12 +41,13 @@ pub fn filter_line(
     spans: &LineSpans,
     first_pixel: u32,
     sink: &mut impl SampleSink,
+    exact: &mut dyn FnMut(f64) -> (DVec3, f64),
 ) {
     // The paper's filter is called statically, so its table lookups inline (about a tenth of
     // a 2048² comb render went to the dynamic calls).
     match filter.as_gaussian() {
-        Some(g) => filter_samples(ctx, g, line, spans, first_pixel, sink),
-        None => filter_samples(ctx, filter, line, spans, first_pixel, sink),
+        Some(g) => filter_samples(ctx, g, line, spans, first_pixel, sink, exact),
+        None => filter_samples(ctx, filter, line, spans, first_pixel, sink, exact),
     }
 }
 
@@ -54,6 +59,7 @@ fn filter_samples<F: Filter + ?Sized>(
     spans: &LineSpans,
     first_pixel: u32,
     sink: &mut impl SampleSink,
+    exact: &mut dyn FnMut(f64) -> (DVec3, f64),
 ) {
     let r = filter.radius();
     let n = sink.samples();
@@ -77,7 +83,8 @@ fn filter_samples<F: Filter + ?Sized>(
                 continue;
             }
         }
-        let (value, weight) = sample(ctx, filter, line, c, r, spans, first);
+        let (value, weight) =
+            sample(ctx, filter, line, c, r, spans, first).unwrap_or_else(|| exact(c));
         let value = [value.x as f32, value.y as f32, value.z as f32];
         sink.sample(i, value, weight as f32);
         i += 1;
@@ -127,7 +134,8 @@ impl Memo {
     }
 }
 
-/// One sample centred at `c`, starting the scan of spans at `first`.
+/// One sample centred at `c`, starting the scan of spans at `first`; `None` if it contains
+/// a piece of at most one ulp (see the module docs).
 #[inline]
 fn sample<F: Filter + ?Sized>(
     ctx: &LineContext<'_>,
@@ -137,7 +145,7 @@ fn sample<F: Filter + ?Sized>(
     r: f64,
     spans: &LineSpans,
     first: usize,
-) -> (DVec3, f64) {
+) -> Option<(DVec3, f64)> {
     let (cx, cy) = match ctx.axis {
         Axis::Horizontal => (c, line),
         Axis::Vertical => (line, c),
@@ -160,9 +168,8 @@ fn sample<F: Filter + ?Sized>(
     let mut moment = |t: f64| moment_memo.get(t, |t| f.moment(t));
     // The current run of one flat colour: the table value at its start, and the colour.
     let mut run: Option<(f64, DVec3)> = None;
-    // The boundary at the end of the last non-empty piece: its weight, the piece's owner, and
-    // whether empty pieces were skipped since (see `flush` below).
-    let mut pending: Option<(f64, u32, bool, usize)> = None;
+    // The weight of the boundary at the end of the last piece, if inside the sample.
+    let mut pending: Option<f64> = None;
     let mut k = first;
     let n = spans.owner.len();
     while k < n {
@@ -174,102 +181,37 @@ fn sample<F: Filter + ?Sized>(
         let owner = spans.owner[k];
         let mid = 0.5 * (t0 + t1);
         if !(t0 < mid && mid < t1) {
-            // A span of at most one ulp in local coordinates. The per-pixel engine sees no
-            // segment for it when its ends round to the same `t` (`lo ≥ hi`), and when they do
-            // not it still drops it: its visibility takes the owner at the midpoint of each
-            // elementary interval, strictly inside a segment, and the midpoint of a one-ulp
-            // interval rounds to one of its ends. This happens at a vertex lying exactly on
-            // the line, whose two edges cross it a rounding apart.
-            if let Some(p) = pending.as_mut() {
-                p.2 = true;
+            return None;
+        }
+        if let Some(w) = pending.take() {
+            weight += w;
+        }
+        let (c0, c1) = colour(k, owner);
+        if c1 == DVec3::ZERO {
+            match run {
+                Some((_, rc)) if rc == c0 => {}
+                Some((start, rc)) => {
+                    let at = cdf(t0);
+                    value += rc * (at - start);
+                    run = Some((at, c0));
+                }
+                None => run = Some((cdf(t0), c0)),
             }
         } else {
-            // Flush the pending boundary. Without skipped spans it is this piece's left
-            // boundary. With skipped spans between two pieces of one owner, the per-pixel
-            // engine sees one piece and no boundary; between two owners it sees one boundary,
-            // classified here as it would (`merged_boundary`).
-            if let Some((wt, left, skipped, kb)) = pending.take() {
-                if !skipped {
-                    weight += wt;
-                } else if left != owner {
-                    weight += merged_boundary(ctx, line, spans, kb, k, left, owner);
-                }
+            if let Some((start, rc)) = run.take() {
+                value += rc * (cdf(t0) - start);
             }
-            let (c0, c1) = colour(k, owner);
-            if c1 == DVec3::ZERO {
-                match run {
-                    Some((_, rc)) if rc == c0 => {}
-                    Some((start, rc)) => {
-                        let at = cdf(t0);
-                        value += rc * (at - start);
-                        run = Some((at, c0));
-                    }
-                    None => run = Some((cdf(t0), c0)),
-                }
-            } else {
-                if let Some((start, rc)) = run.take() {
-                    value += rc * (cdf(t0) - start);
-                }
-                let (f0, m0) = (cdf(t0), moment(t0));
-                value += c0 * (cdf(t1) - f0) + c1 * (moment(t1) - m0);
-            }
-            // The boundary at the span's end, if it is strictly inside the sample.
-            if t1 < r && k + 1 < n {
-                pending = Some((spans.weight[k], owner, false, k));
-            }
+            let (f0, m0) = (cdf(t0), moment(t0));
+            value += c0 * (cdf(t1) - f0) + c1 * (moment(t1) - m0);
+        }
+        // The boundary at the span's end, if it is strictly inside the sample.
+        if t1 < r && k + 1 < n {
+            pending = Some(spans.weight[k]);
         }
         k += 1;
     }
     if let Some((start, rc)) = run {
         value += rc * (cdf(r) - start);
     }
-    (value, weight)
-}
-
-/// The weight of the boundary the per-pixel engine sees between the pieces of spans `kl`
-/// (owner `left`) and `kr` (owner `right`) when the spans between them are too thin to
-/// exist for it: `visibility::resolve`'s classification, with the edges taken from the
-/// boundaries next to each piece (the left triangle's edge where it ends, else the right
-/// one's where it starts, the nearer one where both, ties to the left), the colour-jump rule
-/// at the left piece's end.
-fn merged_boundary(
-    ctx: &LineContext<'_>,
-    line: f64,
-    spans: &LineSpans,
-    kl: usize,
-    kr: usize,
-    left: u32,
-    right: u32,
-) -> f64 {
-    use super::spans::Bound;
-    let x = spans.x[kl + 1];
-    let ends = match spans.bound[kl] {
-        Some(b @ Bound::Edge { tri, .. }) if tri == left => Some(b),
-        _ => None,
-    };
-    let starts = match spans.bound[kr - 1] {
-        Some(b @ Bound::Edge { tri, .. }) if tri == right => Some(b),
-        _ => None,
-    };
-    let owner = |o: u32| (o != BACKGROUND).then_some(o);
-    let depth = |o: u32| {
-        let t = &ctx.tris[o as usize];
-        match ctx.axis {
-            Axis::Horizontal => t.depth_at(x, line),
-            Axis::Vertical => t.depth_at(line, x),
-        }
-    };
-    let bound = match (ends, starts) {
-        (Some(a), Some(b)) => Some(if depth(left) <= depth(right) { a } else { b }),
-        (Some(a), None) => Some(a),
-        (None, Some(b)) => Some(b),
-        (None, None) => match (owner(left), owner(right)) {
-            (Some(a), Some(b)) => Some(Bound::Created { a, b }),
-            _ => None,
-        },
-    };
-    match bound {
-        Some(b) if ctx.colour_jumps(line, x, owner(left), owner(right)) => ctx.sin2(b),
-        _ => 0.0,
-    }
+    Some((value, weight))
 }

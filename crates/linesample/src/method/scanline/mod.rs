@@ -34,12 +34,16 @@
 //! use the same tie rules for edges, depths and boundary kinds, and the same colour-jump rule,
 //! so they make the same discrete decisions; the remaining differences are roundings of
 //! depth-crossing positions and of the summation (tested below 1e-5, the intermediate
-//! images are `f32`). The cut also reproduces two artefacts of the per-pixel engine's
-//! arithmetic: a span of at most one ulp in the pixel's local coordinate (the two edges at a
-//! vertex lying on the line) is invisible to it, so it is skipped with its boundaries.
-//! **Known residual:** with vertices snapped exactly onto pixel centres and sample ends the
-//! engines still differ, by up to ~1e-3, in about one random scene in a few hundred (the
-//! ignored test `snapped_scenes_agree` records minimal inputs); not yet explained.
+//! images are `f32`). One case is left to the per-pixel engine itself: a sample containing
+//! a piece of at most one ulp in the pixel's local coordinate (the two edges at a vertex
+//! lying on the line, or a span that ends a rounding inside the sample's end). There the
+//! per-pixel engine's visibility takes the owner at the interval's midpoint, which rounds
+//! onto an end, so the piece goes to whatever surface lies *behind* it, or the background,
+//! which the spans do not record. Such samples (vertices snapped onto pixel centres and
+//! sample ends) are computed by [`crate::method::line_pixel::LineEngine::sample`] from the
+//! line's triangles: the same image, at a cost that does not matter for how rare they are.
+//! An earlier rule (skip the piece, merge its neighbours) missed the background case and
+//! left differences of ~1e-3 in one snapped scene in a few hundred.
 //!
 //! [`regular`] is the one-sample-per-pixel renderer built the same way, the baseline that
 //! the paper's "about twice a scanline render" is measured against.
@@ -50,13 +54,16 @@ pub mod regular;
 pub mod sinks;
 pub mod spans;
 
+use crate::accel::TriangleGrid;
 use crate::film::Image;
 use crate::filter::Filter;
+use crate::method::line_pixel::LineEngine;
 use crate::sample::line::Axis;
+use crate::sample::line::LineSample;
 use crate::setup::ScreenTriangle;
 use bands::LineBands;
-use glam::DVec3;
-use spans::{clip_to_line, LineContext, LineSpans, SweepScratch};
+use glam::{DVec2, DVec3};
+use spans::{clip_to_line, LineContext, LineSeg, LineSpans, SweepScratch};
 
 /// Largest strip, in bytes of pixels and weights (16 per pixel): half the 2 MiB L2 cache of
 /// the machine in docs/benchmarks.md, leaving room for the lines' spans and the tables.
@@ -127,12 +134,40 @@ struct Strips<'a> {
     background: DVec3,
     rows: LineBands,
     columns: StripColumns,
+    /// An empty grid: the per-pixel engine of [`Self::exact_sample`] is given its triangles.
+    no_grid: TriangleGrid,
     /// Rows per strip.
     strip: u32,
     width: u32,
 }
 
 impl Strips<'_> {
+    /// The sample centred at `c` along line `j`, computed by the per-pixel engine from the
+    /// triangles on the line (`segs`): the cut's fallback for samples with a piece too thin
+    /// to cut the same way (see the module docs).
+    fn exact_sample(
+        &self,
+        ctx: &LineContext<'_>,
+        j: u32,
+        c: f64,
+        segs: &[LineSeg],
+    ) -> (DVec3, f64) {
+        let line = j as f64 + 0.5;
+        let center = match ctx.axis {
+            Axis::Horizontal => DVec2::new(c, line),
+            Axis::Vertical => DVec2::new(line, c),
+        };
+        let sample = LineSample {
+            center,
+            axis: ctx.axis,
+            radius: self.filter.radius(),
+        };
+        let candidates: Vec<u32> = segs.iter().map(|g| g.tri).collect();
+        let engine = LineEngine::new(self.tris, &self.no_grid, self.filter, self.background);
+        let result = engine.sample(&sample, &candidates, &mut Default::default());
+        (result.value, result.weight)
+    }
+
     /// Renders the strip `s`, whose pixels are `px` (row-major, full rows).
     fn render(&self, s: u32, px: &mut [[f32; 3]], scratch: &mut StripScratch) {
         let w = self.width as usize;
@@ -164,14 +199,9 @@ impl Strips<'_> {
                 flat,
                 bit: 1 << k,
             };
-            cut::filter_line(
-                &ctx,
-                self.filter,
-                j as f64 + 0.5,
-                &line.spans,
-                0,
-                &mut store,
-            );
+            let mut exact = |c| self.exact_sample(&ctx, j, c, &line.sweep.segs);
+            let (spans, line_at) = (&line.spans, j as f64 + 0.5);
+            cut::filter_line(&ctx, self.filter, line_at, spans, 0, &mut store, &mut exact);
         }
         // Columns over the strip, blended into it as they are cut.
         let ctx = LineContext {
@@ -193,14 +223,9 @@ impl Strips<'_> {
                 column: i,
                 rows: n,
             };
-            cut::filter_line(
-                &ctx,
-                self.filter,
-                i as f64 + 0.5,
-                &line.spans,
-                y0,
-                &mut sink,
-            );
+            let mut exact = |c| self.exact_sample(&ctx, i as u32, c, &line.sweep.segs);
+            let (spans, line_at) = (&line.spans, i as f64 + 0.5);
+            cut::filter_line(&ctx, self.filter, line_at, spans, y0, &mut sink, &mut exact);
         }
     }
 }
@@ -267,6 +292,7 @@ pub fn render_line_in_strips(
         background,
         rows: LineBands::new(tris, Axis::Horizontal, height),
         columns: StripColumns::new(tris, strip, strips, filter.radius() + 2.0),
+        no_grid: TriangleGrid::new(&[], 1, 1, filter.radius()),
         strip,
         width,
     };

@@ -356,10 +356,13 @@ fn envelope(segs: &[LineSeg], active: &[u32], u: f64, v: f64, pieces: &mut Vec<(
         push(pieces, u, BACKGROUND);
         return;
     };
-    // Nearest just right of u: depth, then slope, then source, then index.
+    // Nearest just right of u: depth, then slope, then source, then index. `+ 0.0` turns
+    // −0 into +0: `total_cmp` orders them, the per-pixel engine's `<` does not, and a flat
+    // triangle's slope is −0 or +0 by the sign of its plane's coefficients (a fan with a
+    // vertex on the line gave its sliver to the wrong triangle).
     let key = |s: u32, x: f64| {
         let g = &segs[s as usize];
-        (g.depth(x), g.z_slope, g.source, s)
+        (g.depth(x) + 0.0, g.z_slope + 0.0, g.source, s)
     };
     let less = |a: (f64, f64, u32, u32), b: (f64, f64, u32, u32)| {
         a.0.total_cmp(&b.0)
@@ -399,7 +402,7 @@ fn envelope(segs: &[LineSeg], active: &[u32], u: f64, v: f64, pieces: &mut Vec<(
             if x >= v {
                 continue;
             }
-            let cand = (x, g.z_slope, g.source, s);
+            let cand = (x + 0.0, g.z_slope + 0.0, g.source, s);
             if next.is_none_or(|n| less(cand, n)) {
                 next = Some(cand);
             }

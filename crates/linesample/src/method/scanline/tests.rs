@@ -266,13 +266,11 @@ proptest! {
     }
 
     /// The same with coordinates snapped to halves and quarters, so that vertices land on
-    /// pixel centres and exactly on sample ends. **Known to fail** in about one case in a few
-    /// hundred, by up to ~1e-3 (minimal inputs: a single white triangle with a vertex at
-    /// the pixel centre (0.5, 2.5), Mitchell filter, pixel (2, 2); a 9-triangle fan centred
-    /// at (5.5, 4.0) with r = 8.126675526344444, Gaussian, pixels (5, 3) and (5, 6)); not
-    /// yet explained. Run with `cargo test -p linesample -- --ignored snapped`.
+    /// pixel centres and exactly on sample ends: the samples with pieces of one ulp that the
+    /// cut hands to the per-pixel engine (the saved regressions include a single white
+    /// triangle with a vertex at the pixel centre (0.5, 2.5), Mitchell filter, pixel (2, 2),
+    /// which differed by 1e-3 before).
     #[test]
-    #[ignore = "known residual discrepancies at vertices on pixel centres / sample ends"]
     fn snapped_scenes_agree(
         tris in prop::collection::vec(triangle(20.0, 16.0, true), 1..14),
         cx in coord(4.0, 16.0, true),
@@ -307,5 +305,47 @@ fn strips_fit_the_cache_budget() {
     for width in [100, 300, 2048, 3000] {
         let rows = super::strip_rows(width) as usize;
         assert!(rows * width as usize * 16 <= super::STRIP_BYTES);
+    }
+}
+
+/// Regression: a fan whose centre lies on the column line `x = 12.5` gives that line a
+/// sliver of one triangle (two ulps) between two others of the same depth. The sweep
+/// ordered the tied triangles by `total_cmp` of their depth slopes, `−0 < +0`, and gave the
+/// sliver to the wrong one; the per-pixel engine, by source index, saw another edge and a
+/// weight 20× larger (pixel (12, 3) differed by 0.09).
+#[test]
+fn signed_zero_slopes_tie_by_source_at_a_fan_centre_on_the_line() {
+    let white = |v: [[f64; 2]; 3]| TriangleDesc::flat(v.map(|p| [p[0], p[1], 0.0]), [1.0; 3]);
+    let mut tris = fan([12.5, 4.0], 9, 8.210260774452788, false);
+    tris.push(white([
+        [0.0, 0.0],
+        [0.0, -0.7619573505190654],
+        [0.5593467845692315, 0.0],
+    ]));
+    tris.push(white([
+        [0.0, 0.0],
+        [0.0, 17.693384069967575],
+        [12.263264007955433, 0.0],
+    ]));
+    let scene = scene_of(tris, 20, 16).unwrap();
+    for f in filters() {
+        assert_agree(&scene, f, "fan centred on a column line");
+    }
+}
+
+/// Regression: a vertex on the pixel centre (0.5, 2.5) leaves the horizontal sample of pixel
+/// (2, 2) (Mitchell, radius 2) a background piece of one ulp at its start: the per-pixel
+/// engine keeps it, with the boundary after it; the cut skipped it and lost that edge's
+/// weight (1e-3). Such samples now go to the per-pixel engine.
+#[test]
+fn one_ulp_background_piece_at_a_sample_end_keeps_its_boundary() {
+    let v = [
+        [-1.5884215861833189, -0.4408832592072416, 0.0],
+        [0.5, 2.5, 0.0],
+        [13.645911181408383, 17.453389639810457, 0.0],
+    ];
+    let scene = scene_of(vec![TriangleDesc::flat(v, [1.0; 3])], 20, 16).unwrap();
+    for f in filters() {
+        assert_agree(&scene, f, "vertex on a pixel centre");
     }
 }
