@@ -49,8 +49,9 @@ pub struct BenchArgs {
     /// 4096² one and the scaling series). `--scenes list` prints the suite.
     #[arg(long, value_delimiter = ',')]
     scenes: Vec<String>,
-    /// Methods to run, comma-separated (default: line, regular; line-pixel is the per-pixel
-    /// engine, slow on the large cases).
+    /// Methods to run, comma-separated (default: line, regular). Also: line-pixel and
+    /// regular-pixel (the per-pixel engines, slow on the large cases), point:16 and point:256
+    /// (stratified supersampling), point:16:random (the random sampler) and analytic.
     #[arg(long, value_delimiter = ',')]
     methods: Vec<String>,
     /// Timed runs per measurement, after one warm-up (median reported).
@@ -261,6 +262,19 @@ pub fn methods() -> Vec<MethodSpec> {
             ),
             default: false,
         },
+        // The paper's Fig. 5 and 6 compare with "stochastic supersampling": the random
+        // sampler, beside the stratified default.
+        MethodSpec {
+            name: "point:16:random",
+            options: with(
+                Method::Point {
+                    spp: 16,
+                    sampler: linesample::sample::stratified::Sampler::Random,
+                },
+                Engine::Pixel,
+            ),
+            default: false,
+        },
         MethodSpec {
             name: "point:256",
             options: with(
@@ -281,10 +295,11 @@ pub fn methods() -> Vec<MethodSpec> {
 }
 
 /// Ratios `a / b` of median times printed when both methods ran.
-pub const RATIOS: [(&str, &str); 4] = [
+pub const RATIOS: [(&str, &str); 5] = [
     ("line", "regular"),
     ("line-pixel", "line"),
     ("point:16", "line"),
+    ("point:16:random", "line"),
     ("point:256", "line"),
 ];
 

@@ -238,6 +238,40 @@ fn fan(c: [f64; 2], n: usize, r: f64, one_colour: bool) -> Vec<TriangleDesc> {
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(96))]
 
+    /// The bins of the pieces of column are conservative: every triangle that meets a
+    /// column's piece of a strip (a non-empty clip) is listed for it, whatever the strip
+    /// height, with vertices snapped onto centres and sample ends.
+    #[test]
+    fn strip_bins_list_every_triangle_a_piece_of_column_meets(
+        tris in prop::collection::vec(triangle(40.0, 24.0, true), 1..12),
+        rows in 1..9u32,
+    ) {
+        use super::bands::LineBands;
+        use super::spans::clip_to_line;
+        use crate::sample::line::Axis;
+        let Some(scene) = scene_of(tris, 40, 24) else { return Ok(()) };
+        let r = 1.0;
+        let st = crate::setup::prepare(&scene, r);
+        let strips = scene.height.div_ceil(rows);
+        let columns = super::StripColumns::new(&st, rows, strips, r + 2.0);
+        for s in 0..strips {
+            let y0 = (s * rows) as f64;
+            let n = rows.min(scene.height - s * rows) as f64;
+            let (lo, hi) = (y0 - r - 1.0, y0 + n + r + 1.0);
+            let subset = columns.strip(s).iter().copied();
+            let bands = LineBands::from_indices_within(&st, subset, Axis::Vertical, 40, (lo, hi));
+            for i in 0..40u32 {
+                let listed: Vec<u32> = bands.active(&st, i).collect();
+                for (k, t) in st.iter().enumerate() {
+                    let k = k as u32;
+                    if clip_to_line(t, k, Axis::Vertical, i as f64 + 0.5, lo, hi).is_some() {
+                        prop_assert!(listed.contains(&k), "strip {s} column {i}: triangle {k}");
+                    }
+                }
+            }
+        }
+    }
+
     #[test]
     fn random_scenes_agree(
         tris in prop::collection::vec(triangle(20.0, 16.0, false), 1..14),
