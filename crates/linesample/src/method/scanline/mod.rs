@@ -11,19 +11,28 @@
 //!
 //! **Strips.** The image is made in strips of [`strip_rows`] rows, each finished before the
 //! next: the strip's rows (whole horizontal lines) write their values into the image and
-//! their weights into a strip-sized plane; then every column's vertical line is swept over
-//! the strip only (from `R + 1` above its first centre to `R + 1` below its last, so no sample
-//! of the strip reaches the ends of that piece of line), its samples cut and blended
-//! ([`crate::blend::cubic_blend`]) straight into the strip's pixels. The triangles a piece of
-//! column can meet come from per-strip column bands ([`StripColumns`]). A strip's pixels and
-//! weights (`rows × width × 16` bytes, at most [`STRIP_BYTES`]) stay in the L2 cache from
-//! the row pass to the blend. An earlier layout swept whole columns, 32 at a time, into a
-//! band buffer and blended it into the full-height image: the blend then read every image
-//! row once per band from memory, and at 2048² it took 30 % of the render (`perf`, see
-//! docs/benchmarks.md); the strips removed that pass.
+//! their weights into a strip-sized plane ([`sinks::Row`]); then every column's vertical
+//! line is swept over the strip only (from `R + 1` above its first centre to `R + 1` below
+//! its last, so no sample of the strip reaches the ends of that piece of line), and its
+//! samples are cut and blended ([`crate::blend::cubic_blend`]) straight into the strip's
+//! pixels ([`sinks::BlendColumn`]), which are still in the L2 cache (a strip's pixels and
+//! weights are `rows × width × 16` bytes, at most [`STRIP_BYTES`]). The triangles a piece of
+//! column can meet come from per-strip bins ([`StripColumns`], then bands of columns that
+//! keep a triangle only where it meets the band's rectangle). Samples inside one flat span
+//! are the common case and cost least: a row records them as bits, and a column's flat run
+//! over rows that were flat too reads one word ([`sinks`]).
 //!
-//! Storage is the image, per thread one strip of weights and one column of samples, and the
-//! bins (`O(triangles)` for triangles smaller than a strip): `O(width × height +
+//! Measured design decisions (Fig. 5 at 2048², one thread, docs/benchmarks.md): an earlier
+//! layout swept whole columns, 32 at a time, into a band buffer and blended it into the
+//! full-height image; that blend read every image row once per band from memory and took
+//! 30 % of the render, and the strips removed it (159 → 130 ms). Binning the pieces of
+//! column by the band's rectangle instead of the triangles' bounding boxes (a starburst
+//! wedge's box covers much of the image) saved another 5 %; skipping flat-both-ways pixels
+//! ~20 %. Strips of 64 rows were no faster than 32 at 2048², strips of 16 slower (7 %: more,
+//! shorter pieces of column).
+//!
+//! Storage is the image, per thread one strip of weights and flat bits and one line's spans,
+//! and the bins (`O(triangles)` for triangles smaller than a strip): `O(width × height +
 //! triangles)`, nothing per pixel that grows with depth complexity. Strips are independent,
 //! so they run in parallel and the output does not depend on the thread count. A span on a
 //! piece of column is the span of the whole column cut to the piece: depths along a line are
