@@ -76,15 +76,7 @@ pub fn generate(name: &str, o: &BuiltinOptions) -> Result<SceneDesc, String> {
 }
 
 fn scene(width: u32, height: u32, triangles: Vec<TriangleDesc>) -> SceneDesc {
-    SceneDesc {
-        width,
-        height,
-        background: [0.0; 3],
-        camera: None,
-        cull_backfaces: false,
-        triangles,
-        meshes: Vec::new(),
-    }
+    SceneDesc::screen(width, height, [0.0; 3], triangles)
 }
 
 fn tri(a: [f64; 2], b: [f64; 2], c: [f64; 2], color: [f64; 3]) -> TriangleDesc {

@@ -334,6 +334,24 @@ fn check_triangle(i: usize, t: &TriangleDesc) -> Result<Triangle, SceneError> {
 }
 
 impl SceneDesc {
+    /// A 2D scene: `triangles` in pixel coordinates (no camera), no culling, no meshes.
+    pub fn screen(
+        width: u32,
+        height: u32,
+        background: [f64; 3],
+        triangles: Vec<TriangleDesc>,
+    ) -> SceneDesc {
+        SceneDesc {
+            width,
+            height,
+            background,
+            camera: None,
+            cull_backfaces: false,
+            triangles,
+            meshes: Vec::new(),
+        }
+    }
+
     /// Parses scene JSON text into a description (not yet validated).
     pub fn from_json(text: &str) -> Result<SceneDesc, SceneError> {
         serde_json::from_str(text).map_err(SceneError::from)

@@ -1,7 +1,26 @@
-//! Helpers shared by the unit tests: independent numerical integrals of filters.
+//! Helpers shared by the unit tests: independent numerical integrals of filters, small
+//! scenes, thread pools.
 
 use crate::filter::{Filter, Support};
 use crate::quadrature::integrate;
+use crate::scene::{Scene, SceneDesc, TriangleDesc};
+
+/// A validated 2D scene of `triangles` on a dark purple background (distinct from black and
+/// white, so that background pixels show), `None` if it does not validate.
+pub fn scene_2d(triangles: Vec<TriangleDesc>, width: u32, height: u32) -> Option<Scene> {
+    SceneDesc::screen(width, height, [0.05, 0.0, 0.1], triangles)
+        .validate()
+        .ok()
+}
+
+/// Runs `f` on a fresh rayon pool of `threads` threads.
+pub fn on_threads<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap()
+        .install(f)
+}
 
 /// `∫∫_{x ≤ t} f(x, y)` over the support, from `evaluate` alone (not from the marginal).
 pub fn mass_left_of(f: &dyn Filter, t: f64) -> f64 {

@@ -9,8 +9,9 @@ use super::{reference, Accum, PointEngine, BAND};
 use crate::builtin::{generate, BuiltinOptions, BUILTINS};
 use crate::filter::{FilterKind, FilterSpec};
 use crate::sample::stratified::Sampler;
-use crate::scene::{Scene, SceneDesc, TriangleDesc};
+use crate::scene::{Scene, TriangleDesc};
 use crate::setup::prepare;
+use crate::testutil::scene_2d;
 use proptest::prelude::*;
 
 /// The bits of one pixel's sums, so that `-0.0`, `0.0` and NaNs are told apart.
@@ -68,20 +69,6 @@ fn assert_identical(
         }
     }
     lit
-}
-
-fn scene_of(triangles: Vec<TriangleDesc>, w: u32, h: u32) -> Option<Scene> {
-    SceneDesc {
-        width: w,
-        height: h,
-        background: [0.05, 0.0, 0.1],
-        camera: None,
-        cull_backfaces: false,
-        triangles,
-        meshes: Vec::new(),
-    }
-    .validate()
-    .ok()
 }
 
 /// A coordinate in `[lo, hi)`, plain or snapped to a multiple of `1/2ᵏ` for k in 0..=4
@@ -179,7 +166,7 @@ proptest! {
         if let Some((cx, cy, n, r)) = fan_at {
             tris.extend(fan([cx, cy], n, r));
         }
-        if let Some(scene) = scene_of(tris, w, h) {
+        if let Some(scene) = scene_2d(tris, w, h) {
             let sampler = if random { Sampler::Random } else { Sampler::Stratified };
             let j0 = j0 % h;
             let rows = rows.min(h - j0);

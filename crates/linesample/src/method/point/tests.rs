@@ -8,6 +8,7 @@ use crate::quadrature::integrate;
 use crate::render::{render, Method, RenderOptions};
 use crate::sample::stratified::Sampler;
 use crate::scene::{Scene, SceneDesc, TriangleDesc};
+use crate::testutil::on_threads;
 use crate::Image;
 
 const SIZE: u32 = 16;
@@ -66,14 +67,11 @@ fn fully_covered_and_empty_pixels_are_exact() {
     // A triangle far larger than the image: every pixel, borders included, is exactly its
     // colour (the weighted mean of equal values), for every filter and both samplers.
     let color = [0.3, 0.6, 0.9];
-    let desc = SceneDesc {
-        width: 12,
-        height: 9,
-        background: [0.0; 3],
-        camera: None,
-        cull_backfaces: false,
-        meshes: Vec::new(),
-        triangles: vec![TriangleDesc::flat(
+    let desc = SceneDesc::screen(
+        12,
+        9,
+        [0.0; 3],
+        vec![TriangleDesc::flat(
             [
                 [-50.0, -50.0, 0.0],
                 [200.0, -50.0, 0.0],
@@ -81,7 +79,7 @@ fn fully_covered_and_empty_pixels_are_exact() {
             ],
             color,
         )],
-    };
+    );
     let scene = desc.validate().unwrap();
     let expected = color.map(|c| c as f32);
     for kind in FilterKind::ALL {
@@ -227,18 +225,15 @@ fn border_pixels_converge_to_the_integral_over_the_plane() {
     // outside the image, where the halo's samples must stand in for the plane. Without the
     // halo the weights would renormalize over the image (which here drops only dark area)
     // and column 0 would read well above cdf(0.2).
-    let desc = SceneDesc {
-        width: 4,
-        height: 4,
-        background: [0.0; 3],
-        camera: None,
-        cull_backfaces: false,
-        meshes: Vec::new(),
-        triangles: vec![TriangleDesc::flat(
+    let desc = SceneDesc::screen(
+        4,
+        4,
+        [0.0; 3],
+        vec![TriangleDesc::flat(
             [[0.3, -50.0, 0.0], [80.0, 2.0, 0.0], [0.3, 50.0, 0.0]],
             [1.0; 3],
         )],
-    };
+    );
     let scene = desc.validate().unwrap();
     let f = FilterSpec::default().build().unwrap();
     let img = render(&scene, &point(4096, Sampler::Stratified, 0), None).unwrap();
@@ -267,13 +262,7 @@ fn same_output_for_any_thread_count_and_different_for_another_seed() {
             filter: FilterSpec::of(FilterKind::Mitchell),
             ..point(7, sampler, 42)
         };
-        let run = |threads| {
-            rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .build()
-                .unwrap()
-                .install(|| render(&scene, &opts, None).unwrap())
-        };
+        let run = |threads| on_threads(threads, || render(&scene, &opts, None).unwrap());
         let one = run(1);
         assert_eq!(one, run(2));
         assert_eq!(one, run(5));

@@ -75,8 +75,7 @@ impl LineBands {
         lines: u32,
         along: (f64, f64),
     ) -> Self {
-        let mut bands = Self::from_indices(tris, std::iter::empty(), axis, lines);
-        let count = bands.offsets.len() - 1;
+        let count = lines.div_ceil(BAND).max(1) as usize;
         let range = |k: u32| band_range(&tris[k as usize], axis, lines);
         let meets = |k: u32, b: u32| {
             let across = ((b * BAND) as f64 - 1.0, ((b + 1) * BAND) as f64 + 1.0);
@@ -86,8 +85,12 @@ impl LineBands {
             };
             meets_rectangle(&tris[k as usize], x, y)
         };
-        (bands.offsets, bands.items) = bin(indices, count, range, meets);
-        bands
+        let (offsets, items) = bin(indices, count, range, meets);
+        LineBands {
+            axis,
+            offsets,
+            items,
+        }
     }
 
     /// The triangles that may reach line `j`, in increasing order.

@@ -6,7 +6,8 @@
 use crate::builtin::{generate, BuiltinOptions, BUILTINS};
 use crate::filter::{FilterKind, FilterSpec};
 use crate::render::{render, Engine, Method, RenderOptions};
-use crate::scene::{Scene, SceneDesc, TriangleDesc};
+use crate::scene::{Scene, TriangleDesc};
+use crate::testutil::{on_threads, scene_2d};
 use proptest::prelude::*;
 
 /// Tolerance of line sampling between engines (see the module docs).
@@ -114,13 +115,7 @@ fn output_is_identical_for_every_thread_count() {
             method,
             ..Default::default()
         };
-        let with = |n: usize| {
-            rayon::ThreadPoolBuilder::new()
-                .num_threads(n)
-                .build()
-                .unwrap()
-                .install(|| render(&scene, &opts, None).unwrap())
-        };
+        let with = |n: usize| on_threads(n, || render(&scene, &opts, None).unwrap());
         let one = with(1);
         assert_eq!(one, with(2), "{method:?}");
         assert_eq!(one, with(3), "{method:?}");
@@ -198,20 +193,6 @@ fn triangle(w: f64, h: f64, snap: bool) -> impl Strategy<Value = TriangleDesc> {
     })
 }
 
-fn scene_of(triangles: Vec<TriangleDesc>, w: u32, h: u32) -> Option<Scene> {
-    SceneDesc {
-        width: w,
-        height: h,
-        background: [0.05, 0.0, 0.1],
-        camera: None,
-        cull_backfaces: false,
-        triangles,
-        meshes: Vec::new(),
-    }
-    .validate()
-    .ok()
-}
-
 /// A watertight fan of `n` triangles around `c`, alternately two colours or all one: shared
 /// edges inside one colour carry no weight, between colours they do, in both engines alike.
 fn fan(c: [f64; 2], n: usize, r: f64, one_colour: bool) -> Vec<TriangleDesc> {
@@ -249,7 +230,7 @@ proptest! {
         use super::bands::LineBands;
         use super::spans::clip_to_line;
         use crate::sample::line::Axis;
-        let Some(scene) = scene_of(tris, 40, 24) else { return Ok(()) };
+        let Some(scene) = scene_2d(tris, 40, 24) else { return Ok(()) };
         let r = 1.0;
         let st = crate::setup::prepare(&scene, r);
         let strips = scene.height.div_ceil(rows);
@@ -277,7 +258,7 @@ proptest! {
         tris in prop::collection::vec(triangle(20.0, 16.0, false), 1..14),
         filter in 0..4usize,
     ) {
-        if let Some(scene) = scene_of(tris, 20, 16) {
+        if let Some(scene) = scene_2d(tris, 20, 16) {
             assert_agree(&scene, filters()[filter], "random scene");
         }
     }
@@ -294,7 +275,7 @@ proptest! {
     ) {
         let mut tris = fan([cx, cy], n, r, one);
         tris.extend(extra);
-        if let Some(scene) = scene_of(tris, 20, 16) {
+        if let Some(scene) = scene_2d(tris, 20, 16) {
             assert_agree(&scene, filters()[filter], "fan");
         }
     }
@@ -313,12 +294,12 @@ proptest! {
         r in 1.0..9.0f64,
         filter in 0..4usize,
     ) {
-        if let Some(scene) = scene_of(tris.clone(), 20, 16) {
+        if let Some(scene) = scene_2d(tris.clone(), 20, 16) {
             assert_agree(&scene, filters()[filter], "snapped random scene");
         }
         let mut fan_tris = fan([cx, cy], n, r, false);
         fan_tris.extend(tris.into_iter().take(2));
-        if let Some(scene) = scene_of(fan_tris, 20, 16) {
+        if let Some(scene) = scene_2d(fan_tris, 20, 16) {
             assert_agree(&scene, filters()[filter], "snapped fan");
         }
     }
@@ -361,7 +342,7 @@ fn signed_zero_slopes_tie_by_source_at_a_fan_centre_on_the_line() {
         [0.0, 17.693384069967575],
         [12.263264007955433, 0.0],
     ]));
-    let scene = scene_of(tris, 20, 16).unwrap();
+    let scene = scene_2d(tris, 20, 16).unwrap();
     for f in filters() {
         assert_agree(&scene, f, "fan centred on a column line");
     }
@@ -378,7 +359,7 @@ fn one_ulp_background_piece_at_a_sample_end_keeps_its_boundary() {
         [0.5, 2.5, 0.0],
         [13.645911181408383, 17.453389639810457, 0.0],
     ];
-    let scene = scene_of(vec![TriangleDesc::flat(v, [1.0; 3])], 20, 16).unwrap();
+    let scene = scene_2d(vec![TriangleDesc::flat(v, [1.0; 3])], 20, 16).unwrap();
     for f in filters() {
         assert_agree(&scene, f, "vertex on a pixel centre");
     }
