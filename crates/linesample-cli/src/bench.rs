@@ -49,7 +49,8 @@ pub struct BenchArgs {
     /// 4096² one and the scaling series). `--scenes list` prints the suite.
     #[arg(long, value_delimiter = ',')]
     scenes: Vec<String>,
-    /// Methods to run, comma-separated (default: line, regular). Also: line-pixel and
+    /// Methods to run, comma-separated (default: line, regular). Also: line:corrected (ours:
+    /// edges placed at their distance from the pixel centre), line-pixel and
     /// regular-pixel (the per-pixel engines, slow on the large cases), point:16 and point:256
     /// (stratified supersampling), point:16:random (the random sampler) and analytic.
     #[arg(long, value_delimiter = ',')]
@@ -239,6 +240,14 @@ pub fn methods() -> Vec<MethodSpec> {
             options: with(Method::Regular, Engine::Scanline),
             default: true,
         },
+        // Ours: the paper's method with every image edge placed at its distance from the
+        // pixel centre (exact for straight edges); opt-in, so that the default suite stays
+        // the paper's comparison.
+        MethodSpec {
+            name: "line:corrected",
+            options: with(Method::LineCorrected, Engine::Scanline),
+            default: false,
+        },
         MethodSpec {
             name: "line-pixel",
             options: with(Method::Line, Engine::Pixel),
@@ -295,8 +304,9 @@ pub fn methods() -> Vec<MethodSpec> {
 }
 
 /// Ratios `a / b` of median times printed when both methods ran.
-pub const RATIOS: [(&str, &str); 5] = [
+pub const RATIOS: [(&str, &str); 6] = [
     ("line", "regular"),
+    ("line:corrected", "regular"),
     ("line-pixel", "line"),
     ("point:16", "line"),
     ("point:16:random", "line"),

@@ -16,11 +16,11 @@ use std::time::Instant;
 pub struct CompareArgs {
     /// A scene JSON file, or `builtin:NAME`.
     scene: String,
-    /// Methods, comma-separated: line, regular, analytic, point:N[:random].
+    /// Methods, comma-separated: line, line:corrected, regular, analytic, point:N[:random].
     #[arg(
         long,
         value_delimiter = ',',
-        default_value = "line,regular,point:16,point:256,analytic"
+        default_value = "line,line:corrected,regular,point:16,point:256,analytic"
     )]
     methods: Vec<String>,
     /// The method every other one is measured against.

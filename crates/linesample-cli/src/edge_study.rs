@@ -23,6 +23,10 @@ pub struct EdgeStudyArgs {
     /// Distance step in pixels.
     #[arg(long, default_value_t = 0.01)]
     step: f64,
+    /// The method studied: line (the paper's, its Fig. 4) or line:corrected (ours, exact
+    /// wherever the edge crosses both samples); any method name is accepted.
+    #[arg(long, default_value = "line")]
+    method: String,
     /// The reference method.
     #[arg(long, default_value = "analytic")]
     reference: String,
@@ -44,7 +48,10 @@ pub fn run(a: EdgeStudyArgs) -> Result<(), String> {
     let filter = a.filter.spec()?;
     let radius = filter.build().map_err(|e| format!("filter: {e}"))?.radius();
     let line = RenderOptions {
-        method: Method::Line,
+        method: a
+            .method
+            .parse::<Method>()
+            .map_err(|e| format!("--method: {e}"))?,
         filter,
         ..Default::default()
     };
@@ -65,16 +72,18 @@ pub fn run(a: EdgeStudyArgs) -> Result<(), String> {
         &reference,
     )
     .map_err(|e| e.to_string())?;
-    write_csv(&points, &a.output.join("edge-study.csv"))?;
+    let columns = (a.method.as_str(), a.reference.as_str());
+    write_csv(&points, columns, &a.output.join("edge-study.csv"))?;
     let summary = summarize(&a.angles, &points);
     for s in &summary {
         println!(
-            "angle {:>6}°: max |line − {}| = {:.4} at distance {:+.3}",
-            s.angle_deg, a.reference, s.max_error, s.at_distance
+            "angle {:>6}°: max |{} − {}| = {:.4} at distance {:+.3}",
+            s.angle_deg, a.method, a.reference, s.max_error, s.at_distance
         );
     }
     let json = serde_json::json!({
         "filter": filter_name(&filter),
+        "method": a.method,
         "reference": a.reference,
         "step": a.step,
         "angles": summary.iter().map(|s| serde_json::json!({
@@ -87,7 +96,7 @@ pub fn run(a: EdgeStudyArgs) -> Result<(), String> {
             .unwrap_or_default()
             .as_bytes(),
     )?;
-    let (values, errors) = plots(&a.angles, &points, &a.reference);
+    let (values, errors) = plots(&a.angles, &points, &a.method, &a.reference);
     for (plot, stem) in [(values, "edge-study"), (errors, "edge-study-error")] {
         write_bytes(
             &a.output.join(format!("{stem}.svg")),
@@ -136,14 +145,14 @@ fn summarize(angles: &[f64], points: &[EdgePoint]) -> Vec<AngleSummary> {
         .collect()
 }
 
-fn plots(angles: &[f64], points: &[EdgePoint], reference: &str) -> (Plot, Plot) {
+fn plots(angles: &[f64], points: &[EdgePoint], method: &str, reference: &str) -> (Plot, Plot) {
     let mut values = vec![];
     let mut errors = vec![];
     for (k, &angle) in angles.iter().enumerate() {
         let pts: Vec<&EdgePoint> = points.iter().filter(|p| p.angle_deg == angle).collect();
         let color = PALETTE[k % PALETTE.len()];
         values.push(Series {
-            name: format!("line {angle} deg"),
+            name: format!("{method} {angle} deg"),
             color,
             points: pts.iter().map(|p| (p.distance, p.line)).collect(),
         });
@@ -170,7 +179,7 @@ fn plots(angles: &[f64], points: &[EdgePoint], reference: &str) -> (Plot, Plot) 
             series: values,
         },
         Plot {
-            title: title(&format!("Line sampling minus {reference}")),
+            title: title(&format!("{method} minus {reference}")),
             x_label: "signed distance from edge to pixel centre (px)".into(),
             y_label: "error".into(),
             series: errors,
@@ -178,8 +187,13 @@ fn plots(angles: &[f64], points: &[EdgePoint], reference: &str) -> (Plot, Plot) 
     )
 }
 
-fn write_csv(points: &[EdgePoint], path: &Path) -> Result<(), String> {
-    let mut s = String::from("angle_deg,distance,line,analytic,error\n");
+/// Writes the points; the value columns are named after the method and the reference.
+fn write_csv(
+    points: &[EdgePoint],
+    (method, reference): (&str, &str),
+    path: &Path,
+) -> Result<(), String> {
+    let mut s = format!("angle_deg,distance,{method},{reference},error\n");
     for p in points {
         let _ = writeln!(
             s,

@@ -177,8 +177,11 @@ struct RenderArgs {
     /// Output image; the extension picks the format: .png or .exr.
     #[arg(short, long)]
     output: PathBuf,
-    /// Antialiasing method.
-    #[arg(long, default_value = "line", value_parser = ["line", "regular", "point", "analytic"])]
+    /// Antialiasing method: line (the paper's line sampling), line:corrected (line sampling
+    /// with each edge looked up at its distance from the pixel centre: exact for straight
+    /// edges at any angle; Gaussian filter only), regular (1 sample a pixel), point
+    /// (supersampling, see --spp and --sampler) or analytic (the exact filter integral).
+    #[arg(long, default_value = "line", value_parser = ["line", "line:corrected", "regular", "point", "analytic"])]
     method: String,
     /// Engine of `line` and `regular`: scanline (whole rows and columns, the fast one) or
     /// pixel (each pixel on its own, the reference); both give the same image.

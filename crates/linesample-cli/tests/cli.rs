@@ -385,6 +385,53 @@ fn point_sampling_is_seeded_and_thread_count_independent() {
 }
 
 #[test]
+fn corrected_line_sampling_is_exact_in_the_edge_study() {
+    // Distance placement filters every straight edge exactly: the Fig. 4 errors (up to 0.09
+    // for the paper's line sampling) drop below 1e-5 (f32 images, tables within 1e-11).
+    let dir = tempfile::tempdir().unwrap();
+    linesample()
+        .args(["edge-study", "--method", "line:corrected", "--angles"])
+        .args(["0,22.5,45,67.5,90,130", "--step", "0.02", "-o"])
+        .arg(dir.path())
+        .assert()
+        .success();
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["method"], "line:corrected");
+    for a in summary["angles"].as_array().unwrap() {
+        let e = a["max_error"].as_f64().unwrap();
+        assert!(e < 1e-5, "{}°: {e}", a["angle_deg"]);
+    }
+    let csv = std::fs::read_to_string(dir.path().join("edge-study.csv")).unwrap();
+    assert!(csv.starts_with("angle_deg,distance,line:corrected,analytic,error\n"));
+}
+
+#[test]
+fn corrected_line_sampling_refuses_a_separable_filter() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("c.png");
+    let bad = linesample()
+        .args(["render", "builtin:edge", "--method", "line:corrected"])
+        .args(["--filter", "box", "-o"])
+        .arg(&out)
+        .assert()
+        .failure();
+    let stderr = String::from_utf8(bad.get_output().stderr.clone()).unwrap();
+    assert!(
+        stderr.contains("line:corrected") && stderr.contains("radially symmetric"),
+        "{stderr}"
+    );
+    assert!(!out.exists(), "no output on failure");
+    linesample()
+        .args(["render", "builtin:starburst", "--method", "line:corrected"])
+        .args(["--width", "32", "--height", "32", "-q", "-o"])
+        .arg(&out)
+        .assert()
+        .success();
+    assert!(out.exists());
+}
+
+#[test]
 fn edge_study_reproduces_the_papers_errors() {
     // Issue bar: max error below 1e-6 at 0° and 90°, 0.09 ± 0.005 at 45°, 0.03 ± 0.005 at
     // 22.5° and 67.5°, with the paper's filter and the analytic method as reference.

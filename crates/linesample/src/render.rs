@@ -3,6 +3,7 @@
 use crate::accel::TriangleGrid;
 use crate::film::{to_pixel, Image};
 use crate::filter::{Filter, FilterError, FilterSpec};
+use crate::method::placement::Placement;
 use crate::method::{analytic, line_pixel, point, regular, scanline};
 use crate::sample::stratified::Sampler;
 use crate::scene::Scene;
@@ -14,6 +15,10 @@ use std::sync::Arc;
 pub enum Method {
     /// Line sampling with two perpendicular samples and the cubic blend (the paper's).
     Line,
+    /// Line sampling with every image edge looked up in the filter table at its distance from
+    /// the pixel centre ([`Placement::Distance`]): exact for every straight edge, otherwise
+    /// the paper's method. Needs a radially symmetric filter (the Gaussian).
+    LineCorrected,
     /// One point sample at each pixel centre (no antialiasing).
     Regular,
     /// Supersampling: `spp` point samples per pixel area, splatted through the filter
@@ -32,10 +37,20 @@ pub enum Method {
 pub const DEFAULT_SPP: u32 = 16;
 
 impl Method {
+    /// Where a line-sampling method places its boundaries; `None` for the other methods.
+    pub fn placement(self) -> Option<Placement> {
+        match self {
+            Method::Line => Some(Placement::AlongSample),
+            Method::LineCorrected => Some(Placement::Distance),
+            _ => None,
+        }
+    }
+
     /// The CLI name.
     pub fn name(self) -> &'static str {
         match self {
             Method::Line => "line",
+            Method::LineCorrected => "line:corrected",
             Method::Regular => "regular",
             Method::Analytic => "analytic",
             Method::Point { .. } => "point",
@@ -44,7 +59,7 @@ impl Method {
 }
 
 /// The name with parameters, as [`Method::from_str`](std::str::FromStr) reads it back:
-/// `line`, `regular`, `point:16`, `point:16:random`.
+/// `line`, `line:corrected`, `regular`, `point:16`, `point:16:random`.
 impl std::fmt::Display for Method {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
@@ -65,11 +80,12 @@ impl std::str::FromStr for Method {
     fn from_str(s: &str) -> Result<Self, String> {
         match s {
             "line" => Ok(Method::Line),
+            "line:corrected" => Ok(Method::LineCorrected),
             "regular" => Ok(Method::Regular),
             "analytic" => Ok(Method::Analytic),
             _ if s == "point" || s.starts_with("point:") => parse_point(s),
             _ => Err(format!(
-                "unknown method '{s}' (expected line, regular, analytic, point or point:SPP[:SAMPLER])"
+                "unknown method '{s}' (expected line, line:corrected, regular, analytic, point or point:SPP[:SAMPLER])"
             )),
         }
     }
@@ -185,11 +201,16 @@ pub struct Prepared {
 impl Prepared {
     /// Sets up `scene` for the filter `spec`.
     pub fn new(scene: &Scene, spec: &FilterSpec) -> Result<Prepared, RenderError> {
-        let filter = spec.build()?;
+        Ok(Prepared::with_filter(scene, spec.build()?))
+    }
+
+    /// Sets up `scene` for samples of `filter`: triangles are kept, and binned, out to its
+    /// radius (the samples' half-length).
+    pub fn with_filter(scene: &Scene, filter: Arc<dyn Filter>) -> Prepared {
         let margin = filter.radius();
         let tris = prepare(scene, margin);
         let grid = TriangleGrid::new(&tris, scene.width, scene.height, margin);
-        Ok(Prepared { tris, grid, filter })
+        Prepared { tris, grid, filter }
     }
 
     /// A per-pixel line-sampling engine over this setup.
@@ -211,19 +232,21 @@ pub fn render(
     progress: Option<&(dyn Fn(u64) + Sync)>,
 ) -> Result<Image, RenderError> {
     if options.engine == Engine::Scanline {
-        let filter = options.filter.build()?;
+        let filter = sample_filter(options)?;
         let tris = prepare(scene, filter.radius());
         let (w, h, bg) = (scene.width, scene.height, scene.background);
         match options.method {
-            Method::Line => {
+            Method::Line | Method::LineCorrected => {
+                let placement = options.method.placement().unwrap_or_default();
+                let f = filter.as_ref();
                 return Ok(scanline::render_line(
                     &tris,
-                    filter.as_ref(),
-                    w,
-                    h,
+                    f,
+                    placement,
+                    (w, h),
                     bg,
                     progress,
-                ))
+                ));
             }
             Method::Regular => {
                 return Ok(scanline::regular::render_regular(&tris, w, h, bg, progress))
@@ -232,16 +255,17 @@ pub fn render(
             Method::Point { .. } | Method::Analytic => {}
         }
     }
-    let prepared = Prepared::new(scene, &options.filter)?;
+    let prepared = Prepared::with_filter(scene, sample_filter(options)?);
     // Methods that are not computed pixel by pixel return here.
     match options.method {
         Method::Point { spp, sampler } => {
             return render_point(&prepared, scene, spp, sampler, options.seed, progress)
         }
-        Method::Line | Method::Regular | Method::Analytic => {}
+        Method::Line | Method::LineCorrected | Method::Regular | Method::Analytic => {}
     }
     let mut image = Image::new(scene.width, scene.height);
-    let engine = prepared.line_engine(scene);
+    let placement = options.method.placement().unwrap_or_default();
+    let engine = prepared.line_engine(scene).with_placement(placement);
     let exact = match options.method {
         Method::Analytic => Some(analytic::Analytic::new(&prepared, scene)?),
         _ => None,
@@ -251,7 +275,7 @@ pub fn render(
         for (i, px) in out.iter_mut().enumerate() {
             let i = i as u32;
             let c = match options.method {
-                Method::Line => engine.pixel(i, j, &mut scratch.line).value,
+                Method::Line | Method::LineCorrected => engine.pixel(i, j, &mut scratch.line).value,
                 Method::Analytic => exact
                     .as_ref()
                     .map_or(scene.background, |a| a.pixel(i, j, &mut scratch.analytic)),
@@ -268,6 +292,23 @@ pub fn render(
     };
     for_each_row(&mut image.pixels, width as usize, row);
     Ok(image)
+}
+
+/// The filter of `options`, with the longer samples of [`Placement::Distance`] where the
+/// method places boundaries so. Distance placement is exact only for a radially symmetric
+/// filter (see [`crate::method::placement`]); any other is refused, by name.
+fn sample_filter(options: &RenderOptions) -> Result<Arc<dyn Filter>, RenderError> {
+    let filter = options.filter.build()?;
+    let Some(placement) = options.method.placement() else {
+        return Ok(filter);
+    };
+    let name = filter.describe();
+    placement.sample_filter(filter).ok_or_else(|| {
+        RenderError::Method(format!(
+            "{} needs a radially symmetric filter (gaussian); {name} is separable",
+            options.method
+        ))
+    })
 }
 
 /// Per-thread buffers of every method.

@@ -123,4 +123,44 @@ mod tests {
             assert!((max - expected).abs() <= tol, "{angle}°: {max}");
         }
     }
+
+    #[test]
+    fn corrected_line_sampling_is_exact_for_every_straight_edge() {
+        // Distance placement looks an edge up at T(d), the exact value, and gives its weight
+        // to a sample that meets it wherever it matters (see `method::placement`): exact at
+        // every angle and distance, by both engines. Tolerance: the image is f32 (rounding
+        // ~6e-8) and the table is within 1e-11 of quadrature; 1e-6 leaves room for the
+        // edge's own rounding, while the paper's estimator misses by up to 0.09.
+        let filter = FilterSpec::default().build().unwrap();
+        let angles = (0..24).map(|k| k as f64 * 7.5 + 0.37).chain([45.0, 135.0]);
+        for engine in [crate::Engine::Scanline, crate::Engine::Pixel] {
+            let opts = RenderOptions {
+                method: crate::Method::LineCorrected,
+                engine,
+                ..Default::default()
+            };
+            for angle in angles.clone() {
+                for d in distances_through(1.0, 0.05) {
+                    let v = edge_value(angle, d, &opts).unwrap();
+                    let exact = filter.cdf(d);
+                    let what = format!("{engine:?} {angle}° d={d}: {v} vs {exact}");
+                    assert!((v - exact).abs() < 1e-6, "{what}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn corrected_line_sampling_refuses_a_separable_filter_by_name() {
+        let opts = RenderOptions {
+            method: crate::Method::LineCorrected,
+            filter: FilterSpec::of(crate::FilterKind::Box),
+            ..Default::default()
+        };
+        let err = edge_value(45.0, 0.1, &opts).unwrap_err().to_string();
+        assert!(
+            err.contains("radially symmetric") && err.contains("box"),
+            "{err}"
+        );
+    }
 }

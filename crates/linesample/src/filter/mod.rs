@@ -37,7 +37,9 @@ use std::sync::Arc;
 /// The shape of a filter's support.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Support {
-    /// The disk `x² + y² ≤ R²`.
+    /// The disk `x² + y² ≤ R²`, and the filter is radially symmetric (a function of
+    /// `x² + y²` only), so its integral over a half-plane depends only on the distance of the
+    /// half-plane's boundary from the centre.
     Disk,
     /// The square `[-R, R]²`.
     Square,
@@ -47,6 +49,11 @@ pub enum Support {
 pub trait Filter: Send + Sync + fmt::Debug {
     /// Half-width `R` of the support; line samples span `[-R, R]` about the pixel centre.
     fn radius(&self) -> f64;
+    /// Half-width of the filter's own support, where that differs from the sample extent
+    /// [`Filter::radius`] ([`crate::method::placement::Extended`] lengthens the samples).
+    fn footprint(&self) -> f64 {
+        self.radius()
+    }
     /// Shape of the support.
     fn support(&self) -> Support;
     /// The 2D filter at offset `(x, y)` from the pixel centre; integrates to 1.
@@ -64,6 +71,11 @@ pub trait Filter: Send + Sync + fmt::Debug {
     /// For the radially truncated Gaussian, the filter itself, so that exact methods can
     /// read its σ and R (the analytic method integrates its radial profile in closed form).
     fn as_gaussian(&self) -> Option<&Gaussian> {
+        None
+    }
+    /// For the Gaussian with the longer samples of distance placement, the filter itself, so
+    /// that the scanline cut calls its table lookups statically.
+    fn as_extended(&self) -> Option<&crate::method::placement::Extended> {
         None
     }
     /// A short name with parameters, for reports.

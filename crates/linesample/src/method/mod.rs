@@ -2,6 +2,7 @@
 
 pub mod analytic;
 pub mod line_pixel;
+pub mod placement;
 pub mod point;
 pub mod regular;
 pub mod scanline;

@@ -41,6 +41,15 @@ impl Axis {
         }
     }
 
+    /// The unit vector along the axis.
+    #[inline]
+    pub fn unit(self) -> DVec2 {
+        match self {
+            Axis::Horizontal => DVec2::X,
+            Axis::Vertical => DVec2::Y,
+        }
+    }
+
     /// The other axis.
     pub fn other(self) -> Axis {
         match self {

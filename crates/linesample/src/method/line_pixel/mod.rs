@@ -21,6 +21,7 @@
 use crate::accel::TriangleGrid;
 use crate::blend::cubic_blend;
 use crate::filter::Filter;
+use crate::method::placement::{Chain, EdgeExtent, Placement};
 use crate::sample::line::{intersect, Axis, LineSample, Segment};
 use crate::setup::ScreenTriangle;
 use crate::visibility::{self, BoundaryKind, Visible};
@@ -63,6 +64,7 @@ pub struct LineEngine<'a> {
     grid: &'a TriangleGrid,
     filter: &'a dyn Filter,
     background: DVec3,
+    placement: Placement,
 }
 
 impl<'a> LineEngine<'a> {
@@ -78,7 +80,15 @@ impl<'a> LineEngine<'a> {
             grid,
             filter,
             background,
+            placement: Placement::AlongSample,
         }
+    }
+
+    /// The same engine with boundaries placed by `placement` (the paper's by default; see
+    /// [`crate::method::placement`]). Under [`Placement::Distance`] the filter must be the
+    /// placement's [`Placement::sample_filter`].
+    pub fn with_placement(self, placement: Placement) -> Self {
+        LineEngine { placement, ..self }
     }
 
     /// The line sample of pixel `(i, j)` along `axis`.
@@ -134,45 +144,101 @@ impl<'a> LineEngine<'a> {
     }
 
     /// Filters the visible pieces and sums the edge weights.
+    ///
+    /// Each boundary between pieces is looked up in the filter table at its place
+    /// ([`crate::method::placement`]): its position along the sample, or under
+    /// [`Placement::Distance`] its distance from the pixel centre. The scanline engine's cut
+    /// ([`crate::method::scanline`]) repeats this loop number for number.
     pub fn filter_visible(&self, s: &LineSample, segs: &[Segment], vis: &Visible) -> SampleResult {
         let f = self.filter;
+        let r = s.radius;
         let mut value = DVec3::ZERO;
-        // A run of merged pieces of one constant colour: (start, colour).
+        let mut weight = 0.0;
+        // A run of merged pieces of one constant colour: (start place, colour).
         let mut run: Option<(f64, DVec3)> = None;
-        for p in &vis.pieces {
-            let (c0, c1) = self.piece_color(s, p.seg.map(|k| &segs[k]));
+        // The place of the current piece's start, and the last image edge placed.
+        let mut t0 = -r;
+        let mut chain = Chain::new(r);
+        for (k, p) in vis.pieces.iter().enumerate() {
+            let (c0, c1) = self.piece_color(s, p.seg.map(|q| &segs[q]));
+            // The piece's end: the sample's end, or the boundary with the next piece.
+            let t1 = match vis.boundaries.get(k) {
+                Some(b) => {
+                    let (sin2, jumps) = self.boundary_edge(s, segs, k, b.as_ref(), vis);
+                    let e = self.boundary_extent(s, segs, b.as_ref(), sin2, jumps);
+                    if jumps && self.placement.counts(p.t1, e.scale, f.footprint()) {
+                        weight += sin2;
+                    }
+                    self.placement.place(p.t1, &e, f.footprint(), &mut chain)
+                }
+                None => r,
+            };
             if c1 == DVec3::ZERO {
                 match run {
-                    Some((_, c)) if c == c0 => continue,
-                    Some((start, c)) => value += c * (f.cdf(p.t0) - f.cdf(start)),
-                    None => {}
+                    Some((_, c)) if c == c0 => {}
+                    Some((start, c)) => {
+                        value += c * (f.cdf(t0) - f.cdf(start));
+                        run = Some((t0, c0));
+                    }
+                    None => run = Some((t0, c0)),
                 }
-                run = Some((p.t0, c0));
             } else {
                 if let Some((start, c)) = run.take() {
-                    value += c * (f.cdf(p.t0) - f.cdf(start));
+                    value += c * (f.cdf(t0) - f.cdf(start));
                 }
-                value += c0 * (f.cdf(p.t1) - f.cdf(p.t0)) + c1 * (f.moment(p.t1) - f.moment(p.t0));
+                value += c0 * (f.cdf(t1) - f.cdf(t0)) + c1 * (f.moment(t1) - f.moment(t0));
             }
+            t0 = t1;
         }
         if let Some((start, c)) = run {
-            value += c * (f.cdf(s.radius) - f.cdf(start));
-        }
-        let mut weight = 0.0;
-        for (k, b) in vis.boundaries.iter().enumerate() {
-            let Some(b) = b else { continue };
-            let (l, r) = (&vis.pieces[k], &vis.pieces[k + 1]);
-            let colour_at = |seg: Option<usize>| {
-                let (c0, c1) = self.piece_color(s, seg.map(|q| &segs[q]));
-                c0 + c1 * b.t
-            };
-            let jump = (colour_at(l.seg) - colour_at(r.seg)).abs().max_element();
-            if jump <= COLOR_JUMP_EPS {
-                continue;
-            }
-            weight += self.boundary_sin2(s.axis, segs, b.kind);
+            value += c * (f.cdf(r) - f.cdf(start));
         }
         SampleResult { value, weight }
+    }
+
+    /// The boundary after piece `k`: `sin²θ` against the sample (0 when it has no edge) and
+    /// whether the colour jumps across it, i.e. whether it is an edge of the image.
+    fn boundary_edge(
+        &self,
+        s: &LineSample,
+        segs: &[Segment],
+        k: usize,
+        b: Option<&visibility::Boundary>,
+        vis: &Visible,
+    ) -> (f64, bool) {
+        let Some(b) = b else { return (0.0, false) };
+        let (l, r) = (&vis.pieces[k], &vis.pieces[k + 1]);
+        let colour_at = |seg: Option<usize>| {
+            let (c0, c1) = self.piece_color(s, seg.map(|q| &segs[q]));
+            c0 + c1 * b.t
+        };
+        let jump = (colour_at(l.seg) - colour_at(r.seg)).abs().max_element();
+        if jump <= COLOR_JUMP_EPS {
+            return (0.0, false);
+        }
+        (self.boundary_sin2(s.axis, segs, b.kind), true)
+    }
+
+    /// What placement needs of a boundary: the triangle edge it lies on and where that edge
+    /// crosses the sample (a created edge has no tracked extent).
+    fn boundary_extent(
+        &self,
+        s: &LineSample,
+        segs: &[Segment],
+        b: Option<&visibility::Boundary>,
+        sin2: f64,
+        jumps: bool,
+    ) -> EdgeExtent {
+        let ends = b.and_then(|b| match b.kind {
+            BoundaryKind::Edge { seg, edge } => {
+                let p = &self.tris[segs[seg].tri as usize].p;
+                Some([p[edge as usize], p[(edge as usize + 1) % 3]])
+            }
+            BoundaryKind::Created { .. } => None,
+        });
+        let crossing = s.center + s.axis.unit() * b.map_or(0.0, |b| b.t);
+        self.placement
+            .extent(sin2, jumps, ends, s.axis.unit(), crossing)
     }
 
     /// `sin²θ` between the sample axis and the boundary's direction in the image.

@@ -13,6 +13,7 @@
 
 use super::spans::{LineContext, LineSpans};
 use crate::filter::Filter;
+use crate::method::placement::Chain;
 use crate::sample::line::Axis;
 use glam::DVec3;
 
@@ -45,9 +46,12 @@ pub fn filter_line(
 ) {
     // The paper's filter is called statically, so its table lookups inline (about a tenth of
     // a 2048² comb render went to the dynamic calls).
-    match filter.as_gaussian() {
-        Some(g) => filter_samples(ctx, g, line, spans, first_pixel, sink, exact),
-        None => filter_samples(ctx, filter, line, spans, first_pixel, sink, exact),
+    if let Some(g) = filter.as_gaussian() {
+        filter_samples(ctx, g, line, spans, first_pixel, sink, exact)
+    } else if let Some(e) = filter.as_extended() {
+        filter_samples(ctx, e, line, spans, first_pixel, sink, exact)
+    } else {
+        filter_samples(ctx, filter, line, spans, first_pixel, sink, exact)
     }
 }
 
@@ -163,6 +167,10 @@ fn sample<F: Filter + ?Sized>(
     };
     let mut value = DVec3::ZERO;
     let mut weight = 0.0;
+    // The place of the current piece's start in the filter table (see
+    // `LineEngine::filter_visible`, whose loop this is).
+    let mut p0 = -r;
+    let mut chain = Chain::new(r);
     let (mut cdf_memo, mut moment_memo) = (Memo::EMPTY, Memo::EMPTY);
     let mut cdf = |t: f64| cdf_memo.get(t, |t| f.cdf(t));
     let mut moment = |t: f64| moment_memo.get(t, |t| f.moment(t));
@@ -186,28 +194,40 @@ fn sample<F: Filter + ?Sized>(
         if let Some(w) = pending.take() {
             weight += w;
         }
+        // The boundary at the span's end, if it is strictly inside the sample, and its place.
+        let inside = t1 < r && k + 1 < n;
+        let p1 = if inside {
+            ctx.placement
+                .place(t1, &spans.edges[k], f.footprint(), &mut chain)
+        } else {
+            r
+        };
         let (c0, c1) = colour(k, owner);
         if c1 == DVec3::ZERO {
             match run {
                 Some((_, rc)) if rc == c0 => {}
                 Some((start, rc)) => {
-                    let at = cdf(t0);
+                    let at = cdf(p0);
                     value += rc * (at - start);
                     run = Some((at, c0));
                 }
-                None => run = Some((cdf(t0), c0)),
+                None => run = Some((cdf(p0), c0)),
             }
         } else {
             if let Some((start, rc)) = run.take() {
-                value += rc * (cdf(t0) - start);
+                value += rc * (cdf(p0) - start);
             }
-            let (f0, m0) = (cdf(t0), moment(t0));
-            value += c0 * (cdf(t1) - f0) + c1 * (moment(t1) - m0);
+            let (f0, m0) = (cdf(p0), moment(p0));
+            value += c0 * (cdf(p1) - f0) + c1 * (moment(p1) - m0);
         }
-        // The boundary at the span's end, if it is strictly inside the sample.
-        if t1 < r && k + 1 < n {
+        if inside
+            && ctx
+                .placement
+                .counts(t1, spans.edges[k].scale, f.footprint())
+        {
             pending = Some(spans.weight[k]);
         }
+        p0 = p1;
         k += 1;
     }
     if let Some((start, rc)) = run {

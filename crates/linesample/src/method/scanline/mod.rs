@@ -67,6 +67,7 @@ use crate::accel::TriangleGrid;
 use crate::film::Image;
 use crate::filter::Filter;
 use crate::method::line_pixel::LineEngine;
+use crate::method::placement::Placement;
 use crate::sample::line::Axis;
 use crate::sample::line::LineSample;
 use crate::setup::ScreenTriangle;
@@ -141,6 +142,7 @@ struct Strips<'a> {
     tris: &'a [ScreenTriangle],
     filter: &'a dyn Filter,
     background: DVec3,
+    placement: Placement,
     rows: LineBands,
     columns: StripColumns,
     /// An empty grid: the per-pixel engine of [`Self::exact_sample`] is given its triangles.
@@ -172,7 +174,8 @@ impl Strips<'_> {
             radius: self.filter.radius(),
         };
         let candidates: Vec<u32> = segs.iter().map(|g| g.tri).collect();
-        let engine = LineEngine::new(self.tris, &self.no_grid, self.filter, self.background);
+        let engine = LineEngine::new(self.tris, &self.no_grid, self.filter, self.background)
+            .with_placement(self.placement);
         let result = engine.sample(&sample, &candidates, &mut Default::default());
         (result.value, result.weight)
     }
@@ -196,6 +199,7 @@ impl Strips<'_> {
             tris: self.tris,
             axis: Axis::Horizontal,
             background: self.background,
+            placement: self.placement,
         };
         let (lo, hi) = (-r - 1.0, self.width as f64 + r + 1.0);
         for (k, (row, wt)) in px.chunks_mut(w).zip(weights.chunks_mut(w)).enumerate() {
@@ -259,34 +263,54 @@ fn sweep_line(
 }
 
 /// Renders with line sampling by scanlines (see the module docs).
+///
+/// `placement` says where boundaries are looked up in the filter table (the paper's
+/// [`Placement::AlongSample`], or [`Placement::Distance`]; see [`crate::method::placement`]).
 pub fn render_line(
     tris: &[ScreenTriangle],
     filter: &dyn Filter,
-    width: u32,
-    height: u32,
+    placement: Placement,
+    (width, height): (u32, u32),
     background: DVec3,
     progress: Option<&(dyn Fn(u64) + Sync)>,
 ) -> Image {
-    render_line_in_strips(
+    let strip = strip_rows(width);
+    let setup = LineSetup {
         tris,
         filter,
-        (width, height),
+        placement,
         background,
-        strip_rows(width),
-        progress,
-    )
+    };
+    render_line_in_strips(&setup, (width, height), strip, progress)
+}
+
+/// The scene and the estimator of a line-sampling render.
+#[derive(Clone, Copy)]
+pub struct LineSetup<'a> {
+    /// Screen triangles.
+    pub tris: &'a [ScreenTriangle],
+    /// The filter.
+    pub filter: &'a dyn Filter,
+    /// Where boundaries are placed in the filter table.
+    pub placement: Placement,
+    /// Background colour.
+    pub background: DVec3,
 }
 
 /// [`render_line`] with strips of `strip` rows (tests vary it; the output depends on it only
 /// through the rounding of depth crossings).
 pub fn render_line_in_strips(
-    tris: &[ScreenTriangle],
-    filter: &dyn Filter,
+    setup: &LineSetup<'_>,
     (width, height): (u32, u32),
-    background: DVec3,
     strip: u32,
     progress: Option<&(dyn Fn(u64) + Sync)>,
 ) -> Image {
+    let &LineSetup {
+        tris,
+        filter,
+        placement,
+        background,
+    } = setup;
     let (w, h) = (width as usize, height as usize);
     let mut image = Image::new(width, height);
     if w == 0 || h == 0 {
@@ -299,6 +323,7 @@ pub fn render_line_in_strips(
         tris,
         filter,
         background,
+        placement,
         rows: LineBands::new(tris, Axis::Horizontal, height),
         columns: StripColumns::new(tris, strip, strips, filter.radius() + 2.0),
         no_grid: TriangleGrid::new(&[], 1, 1, filter.radius()),

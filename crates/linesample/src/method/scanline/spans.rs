@@ -22,9 +22,10 @@
 //! boundary here, so the per-pixel step only sums weights.
 
 use crate::method::line_pixel::COLOR_JUMP_EPS;
+use crate::method::placement::{EdgeExtent, Placement};
 use crate::sample::line::{line_crossing, Axis, LineCrossing};
 use crate::setup::ScreenTriangle;
-use glam::DVec3;
+use glam::{DVec2, DVec3};
 
 /// Owner value of a background span.
 pub const BACKGROUND: u32 = u32::MAX;
@@ -140,7 +141,8 @@ pub enum Bound {
 
 /// The visible spans of one line: span `k` is `[x[k], x[k + 1]]`, seen owner `owner[k]`
 /// ([`BACKGROUND`] or a triangle index); `weight[k]` is the edge weight (`sin²θ` against the
-/// line, 0 where the colour does not jump) of the boundary at `x[k + 1]`.
+/// line, 0 where the colour does not jump) of the boundary at `x[k + 1]`, and `edges[k]` what
+/// placing it in the filter table needs ([`crate::method::placement`]).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct LineSpans {
     /// Span ends, increasing, `owner.len() + 1` of them.
@@ -151,6 +153,8 @@ pub struct LineSpans {
     pub bound: Vec<Option<Bound>>,
     /// Edge weight of each boundary.
     pub weight: Vec<f64>,
+    /// What placement needs of each boundary's edge.
+    pub edges: Vec<EdgeExtent>,
     /// The constant colour of each span whose owner is the background or a flat triangle.
     pub flat: Vec<Option<DVec3>>,
 }
@@ -177,6 +181,8 @@ pub struct LineContext<'a> {
     pub axis: Axis,
     /// Background colour.
     pub background: DVec3,
+    /// Where boundaries are looked up in the filter table.
+    pub placement: Placement,
 }
 
 impl LineContext<'_> {
@@ -242,6 +248,7 @@ impl LineContext<'_> {
         out.owner.clear();
         out.bound.clear();
         out.weight.clear();
+        out.edges.clear();
         out.flat.clear();
         for &(x, s) in pieces {
             out.x.push(x);
@@ -291,16 +298,18 @@ impl LineContext<'_> {
                     _ => None,
                 },
             };
-            let weight = match bound {
+            let (weight, edge) = match bound {
                 Some(b)
                     if self.colour_jumps(line, x, seg(l).map(|s| s.tri), seg(r).map(|s| s.tri)) =>
                 {
-                    self.sin2(b)
+                    let sin2 = self.sin2(b);
+                    (sin2, self.extent(b, sin2, line, x))
                 }
-                _ => 0.0,
+                _ => (0.0, EdgeExtent::NOT_AN_EDGE),
             };
             out.bound.push(bound);
             out.weight.push(weight);
+            out.edges.push(edge);
         }
     }
 
@@ -326,6 +335,24 @@ impl LineContext<'_> {
             .abs()
             .max_element();
         jump > COLOR_JUMP_EPS
+    }
+
+    /// What placement needs of the image edge `b` crossing the line `line` at `x` (the
+    /// per-pixel engine's `boundary_extent`).
+    fn extent(&self, b: Bound, sin2: f64, line: f64, x: f64) -> EdgeExtent {
+        let ends = match b {
+            Bound::Edge { tri, edge } => {
+                let p = &self.tris[tri as usize].p;
+                Some([p[edge as usize], p[(edge as usize + 1) % 3]])
+            }
+            Bound::Created { .. } => None,
+        };
+        let crossing = match self.axis {
+            Axis::Horizontal => DVec2::new(x, line),
+            Axis::Vertical => DVec2::new(line, x),
+        };
+        self.placement
+            .extent(sin2, true, ends, self.axis.unit(), crossing)
     }
 
     /// `sin²θ` between the line and a boundary (the per-pixel engine's `boundary_sin2`).
@@ -435,6 +462,7 @@ mod tests {
             tris,
             axis: Axis::Horizontal,
             background: DVec3::ZERO,
+            placement: Placement::AlongSample,
         }
     }
 

@@ -4,7 +4,8 @@
 //! is bit-identical; and neither depends on the thread count.
 
 use crate::builtin::{generate, BuiltinOptions, BUILTINS};
-use crate::filter::{FilterKind, FilterSpec};
+use crate::filter::{FilterKind, FilterSpec, Support};
+use crate::method::placement::Placement;
 use crate::render::{render, Engine, Method, RenderOptions};
 use crate::scene::{Scene, TriangleDesc};
 use crate::testutil::{on_threads, scene_2d};
@@ -27,22 +28,39 @@ fn both(scene: &Scene, method: Method, filter: FilterSpec) -> (crate::Image, cra
 }
 
 /// The scanline line engine with strips of `rows` rows.
-fn in_strips(scene: &Scene, filter: FilterSpec, rows: u32) -> crate::Image {
-    let f = filter.build().unwrap();
+fn in_strips(scene: &Scene, filter: FilterSpec, placement: Placement, rows: u32) -> crate::Image {
+    let f = placement.sample_filter(filter.build().unwrap()).unwrap();
     let tris = crate::setup::prepare(scene, f.radius());
-    let size = (scene.width, scene.height);
-    super::render_line_in_strips(&tris, f.as_ref(), size, scene.background, rows, None)
+    let setup = super::LineSetup {
+        tris: &tris,
+        filter: f.as_ref(),
+        placement,
+        background: scene.background,
+    };
+    super::render_line_in_strips(&setup, (scene.width, scene.height), rows, None)
 }
 
-/// Asserts agreement, with the default strips and with strips of 1 and 3 rows (so that
-/// pieces of column start and end everywhere, and the last strip is short), and reports
-/// the worst pixel.
+/// The line-sampling methods `filter` supports: the paper's, and the corrected one where
+/// the filter is radially symmetric.
+fn line_methods(filter: FilterSpec) -> Vec<Method> {
+    let radial = filter.build().unwrap().support() == Support::Disk;
+    let corrected = radial.then_some(Method::LineCorrected);
+    std::iter::once(Method::Line).chain(corrected).collect()
+}
+
+/// Asserts agreement of every line method, with the default strips and with strips of 1 and
+/// 3 rows (so that pieces of column start and end everywhere, and the last strip is short),
+/// and reports the worst pixel.
 fn assert_agree(scene: &Scene, filter: FilterSpec, what: &str) {
-    let (a, b) = both(scene, Method::Line, filter);
-    assert_close(&a, &b, filter, what);
-    for rows in [1, 3] {
-        let a = in_strips(scene, filter, rows);
-        assert_close(&a, &b, filter, &format!("{what}, strips of {rows} rows"));
+    for method in line_methods(filter) {
+        let (a, b) = both(scene, method, filter);
+        let what = format!("{what}, {method}");
+        assert_close(&a, &b, filter, &what);
+        for rows in [1, 3] {
+            let placement = method.placement().unwrap();
+            let a = in_strips(scene, filter, placement, rows);
+            assert_close(&a, &b, filter, &format!("{what}, strips of {rows} rows"));
+        }
     }
     let (ra, rb) = both(scene, Method::Regular, filter);
     assert_eq!(ra, rb, "{what}: regular engines differ");
@@ -110,7 +128,7 @@ fn output_is_identical_for_every_thread_count() {
         super::strip_rows(2100) < 90,
         "the image must span several strips"
     );
-    for method in [Method::Line, Method::Regular] {
+    for method in [Method::Line, Method::LineCorrected, Method::Regular] {
         let opts = RenderOptions {
             method,
             ..Default::default()
@@ -363,4 +381,30 @@ fn one_ulp_background_piece_at_a_sample_end_keeps_its_boundary() {
     for f in filters() {
         assert_agree(&scene, f, "vertex on a pixel centre");
     }
+}
+
+/// Regression: distance placement once gave a crack of two ulps between two tiles, at a
+/// corner on the vertical sample of pixel (36, 2), the filter mass between the distances of
+/// the two tiles' near-vertical edges (3.6e-4 of the pixel), while the scanline engine saw no
+/// crack: the engines differed by 1.4e-4. A piece is now never placed wider than it is.
+#[test]
+fn a_crack_at_a_corner_on_the_sample_keeps_its_width() {
+    let o = BuiltinOptions {
+        width: Some(48),
+        height: Some(40),
+        angle: 90.0,
+        offset: 1.0,
+        count: None,
+    };
+    let scene = generate("tiles", &o).unwrap().validate().unwrap();
+    let paper = FilterSpec::default().build().unwrap();
+    let f = Placement::Distance.sample_filter(paper).unwrap();
+    let prepared = crate::render::Prepared::with_filter(&scene, f);
+    let engine = prepared
+        .line_engine(&scene)
+        .with_placement(Placement::Distance);
+    let pixel = engine.pixel(36, 2, &mut Default::default());
+    let tile = glam::DVec3::new(0.8, 0.45, 0.2);
+    let err = (pixel.vertical.value - tile).abs().max_element();
+    assert!(err < 1e-12, "{pixel:?}");
 }

@@ -1,0 +1,421 @@
+//! Where a line sample looks up its visible boundaries in the filter table.
+//!
+//! **The paper's estimator** ([`Placement::AlongSample`], Jones & Perry §2, Fig. 3) looks a
+//! boundary up at its position `t` along the sample: a visible piece `[t₀, t₁]` of colour `c`
+//! contributes `c·(T(t₁) − T(t₀))`, with `T` the summed-area table of the filter's marginal.
+//! For an edge perpendicular to the sample that is the exact filtered value, but an edge at
+//! angle `θ` to the sample crosses it at `t = d / sin θ`, where `d` is the edge's distance
+//! from the pixel centre, so the sample sees it `1 / sin θ` times too sharp. That is the
+//! paper's Fig. 4 error (0.09 at 45°, [`crate::study`]) and the Moiré it reports near 45°
+//! edges (§4.2, "effectively narrower filter").
+//!
+//! **Distance placement** ([`Placement::Distance`], ours, `line:corrected`) looks each edge
+//! boundary up at `t·sin θ` instead: the signed distance from the pixel centre to the edge's
+//! line. For a filter that is radially symmetric, the filter's integral over a half-plane
+//! depends only on the distance `d` of its boundary from the centre, and it is the marginal's
+//! `T(d)` (integrate first along the boundary: that is the marginal in the normal direction,
+//! which is the same marginal in every direction). So one straight edge, at any angle, is
+//! filtered **exactly** by either sample, and by their blend; the tests check it against the
+//! analytic method over a sweep of angles. Pieces still telescope (each boundary has one
+//! place, the sample ends `±R` stay put), so a fully covered footprint still sums to exactly
+//! its colour.
+//!
+//! Rules, each with its reason:
+//! - Only boundaries across which the colour jumps (an edge of the image) move. A shared edge
+//!   inside one surface of continuous colour is not an edge of the image, and moving it would
+//!   only shift where two colour planes split the footprint.
+//! - **Longer samples.** A sample of half-length `R` meets an edge at angle `θ` only while
+//!   `d < R·sin θ`; at 45° it would miss edges at `R/√2 < d < R`, and the value would jump
+//!   by the filter's mass beyond `R/√2` (0.044 for the paper's filter) when the edge enters
+//!   the sample. So samples are `L = R·√2` long each way ([`Extended`]): an edge with
+//!   `sin θ ≥ 1/√2` is met wherever `d < R`, and enters the sample at a place `≥ R`, where
+//!   `T` is already 0 or 1 (continuous).
+//! - **Weights** are the paper's `sin²θ`, counted while the edge passes through the filter's
+//!   disk (`|d| < R`; the longer samples also meet edges beyond it, which do not touch the
+//!   pixel). A sample that meets an edge filters it exactly, and one that does not gets no
+//!   weight from it, so one straight edge is exact whatever the blend, and the value stays
+//!   continuous as the edge enters a sample (both samples are exact at that moment). An
+//!   earlier weighting, `max(0, sin²θ − cos²θ)`, which gave each edge to one sample only,
+//!   was measured and dropped: near 45° both weights vanish and their ratio flips with
+//!   rounding, and at a 45° checker vertex, where the samples disagree, the pixel jumped by
+//!   0.92 in one frame (`temporal-study builtin:checker-45`). The cubic blend is the paper's.
+//! - **Short edges.** The distance assumes an edge that crosses the whole footprint. Where a
+//!   vertex lies inside it, the place moves back towards the paper's `t` with the fraction
+//!   `c` of the footprint's chord that the edge covers: scale `1 − (1 − sin θ)·c⁴`. Without
+//!   it a sample nearly parallel to a thin wedge that enters its tip saw half the filter
+//!   covered (the comb's teeth: one pixel read 0.50 where the paper's estimator reads 0.13,
+//!   and flicker on `comb-slide` was 3.5× the paper's). Measured, `temporal-study` flicker F
+//!   (and RMSE of Fig. 5 at 256²) for the exponent 2 / 4 / 8: `comb-slide` 0.00257 /
+//!   0.00215 / 0.00195 (paper 0.00188), `checker-45` 0.00838 / 0.00894 / 0.00944 (paper
+//!   0.01021), `starburst-rotate` 0.00623 / 0.00622 / 0.00628 (paper 0.00788), Fig. 5
+//!   0.00574 / 0.00615 / 0.00647 (paper 0.02037): 4 is the middle of that trade.
+//! - Places are kept non-decreasing along the sample (`max` with the previous place). Two
+//!   edges at different angles can otherwise swap order (a near-perpendicular edge at
+//!   `t = 0.5` and a shallow one at `t = 1` but distance 0.3), and the piece between would get
+//!   a negative weight; with the `max` it gets weight 0, and weights stay in `[0, 1]`.
+//! - A colour that varies linearly along a piece is integrated with the first moment at the
+//!   places too. This is exact for a gradient across the edge, and an approximation otherwise
+//!   (a sample cannot see a gradient along the edge's direction).
+//! - Only radially symmetric filters (support [`Disk`](crate::filter::Support::Disk): the
+//!   paper's Gaussian) are accepted: a separable filter's half-plane integral depends on the
+//!   edge's angle as well as its distance, so there is nothing exact to place the boundary at.
+//!
+//! What remains of the paper's failure cases is what one straight edge does not describe:
+//! corners and vertices inside the footprint, sub-pixel triangles.
+
+use crate::filter::{Filter, Gaussian, Support};
+use glam::DVec2;
+use std::sync::Arc;
+
+/// Where a line sample's boundaries are looked up in the filter table (see the module docs).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Placement {
+    /// At their position along the sample: the paper's estimator.
+    #[default]
+    AlongSample,
+    /// At their distance from the pixel centre: exact for every straight edge.
+    Distance,
+}
+
+/// Exponent of the edge's coverage of the footprint's chord in the effective scale (see
+/// [`Placement::place`]).
+pub const COVERAGE_POWER: i32 = 4;
+
+/// What placement needs to know of the boundary's edge: its `sin θ` against the sample and
+/// where the edge segment lies along its own line.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EdgeExtent {
+    /// `sin θ` against the sample, 1 under the paper's placement, negative where the colour
+    /// does not jump (not an edge of the image).
+    pub scale: f64,
+    /// `a·u`: the cosine between the sample's axis `a` and the edge's unit direction `u`.
+    pub along: f64,
+    /// The edge's two ends as positions along `u` from the point where it crosses the
+    /// sample, `lo ≤ hi` (infinite for a created edge, whose extent is not tracked).
+    pub lo: f64,
+    /// See [`EdgeExtent::lo`].
+    pub hi: f64,
+}
+
+impl EdgeExtent {
+    /// A boundary that is not an edge of the image.
+    pub const NOT_AN_EDGE: EdgeExtent = EdgeExtent {
+        scale: -1.0,
+        along: 0.0,
+        lo: f64::NEG_INFINITY,
+        hi: f64::INFINITY,
+    };
+
+    /// An edge of unknown extent (taken as crossing the whole footprint).
+    pub fn unbounded(scale: f64) -> Self {
+        EdgeExtent {
+            scale,
+            ..EdgeExtent::NOT_AN_EDGE
+        }
+    }
+
+    /// The edge segment `ends` crossing a sample of unit direction `axis` at `crossing`.
+    pub fn segment(scale: f64, axis: DVec2, crossing: DVec2, ends: [DVec2; 2]) -> Self {
+        let d = ends[1] - ends[0];
+        let len = d.length();
+        if len.is_nan() || len <= 0.0 {
+            return EdgeExtent::unbounded(scale);
+        }
+        let u = d / len;
+        let (a, b) = ((ends[0] - crossing).dot(u), (ends[1] - crossing).dot(u));
+        EdgeExtent {
+            scale,
+            along: axis.dot(u),
+            lo: a.min(b),
+            hi: a.max(b),
+        }
+    }
+
+    /// The fraction of the chord that the filter's disk (radius `footprint`) cuts from the
+    /// edge's line which the edge segment covers, for a boundary at `t` from the centre.
+    /// The foot of the centre on the line is at `−t·along` from the crossing point, the
+    /// chord's half-length is `√(R² − d²)` with `d = t·sin θ`. 1 where the line misses the
+    /// disk (then the place is outside it whatever the scale).
+    #[inline]
+    pub fn coverage(&self, t: f64, footprint: f64) -> f64 {
+        let d = t * self.scale;
+        let h2 = footprint * footprint - d * d;
+        let unbounded = self.lo == f64::NEG_INFINITY && self.hi == f64::INFINITY;
+        if h2.is_nan() || h2 <= 0.0 || unbounded {
+            return 1.0;
+        }
+        let h = h2.sqrt();
+        let foot = -t * self.along;
+        let covered = (foot + h).min(self.hi) - (foot - h).max(self.lo);
+        (covered / (2.0 * h)).clamp(0.0, 1.0)
+    }
+}
+
+/// The last image edge placed along a sample: its position and its place (the sample's start
+/// `(−r, −r)` before the first).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Chain {
+    t: f64,
+    place: f64,
+    start: f64,
+}
+
+impl Chain {
+    /// The chain of a sample of half-length `r`.
+    #[inline]
+    pub fn new(r: f64) -> Self {
+        Chain {
+            t: -r,
+            place: -r,
+            start: -r,
+        }
+    }
+}
+
+impl Placement {
+    /// What placement needs of a boundary whose `sin²θ` against the sample is `sin2`, across
+    /// which the colour jumps or not, on the edge segment `ends` (`None` for a created edge)
+    /// crossing the sample of unit direction `axis` at `crossing`.
+    #[inline]
+    pub fn extent(
+        self,
+        sin2: f64,
+        colour_jumps: bool,
+        ends: Option<[DVec2; 2]>,
+        axis: DVec2,
+        crossing: DVec2,
+    ) -> EdgeExtent {
+        match (self, ends) {
+            _ if !colour_jumps => EdgeExtent::NOT_AN_EDGE,
+            (Placement::AlongSample, _) => EdgeExtent::unbounded(1.0),
+            (Placement::Distance, None) => EdgeExtent::unbounded(sin2.sqrt()),
+            (Placement::Distance, Some(ends)) => {
+                EdgeExtent::segment(sin2.sqrt(), axis, crossing, ends)
+            }
+        }
+    }
+
+    /// The place of the next boundary along the sample, at `t` on the edge `e`, in a sample
+    /// whose filter has footprint radius `footprint`:
+    /// - the paper's placement: `t` itself;
+    /// - [`Placement::Distance`], an image edge: `t·s`, with the effective scale
+    ///   `s = 1 − (1 − sin θ)·c⁴` and `c` the edge's [`EdgeExtent::coverage`] of the
+    ///   footprint's chord. The distance is exact for an edge that crosses the whole
+    ///   footprint (`c = 1`); where a vertex lies inside it (the tip of a thin wedge that a
+    ///   sample nearly parallel to it enters), the infinite line the distance assumes is not
+    ///   there, and the place returns smoothly to the paper's `t`. The place is kept at least
+    ///   the last image edge's place (places never go back) and, after a first image edge,
+    ///   at most that place plus the distance travelled since it along the sample: a stretch
+    ///   of sample is never placed wider than it is, so that a crack of a few ulps between
+    ///   two edges at different angles (the seam of two tiles at a corner on the sample)
+    ///   keeps its few ulps instead of the filter mass between the two edges' distances;
+    /// - [`Placement::Distance`], not an image edge: the last image edge's place. The colour
+    ///   is continuous across it, so where it splits the footprint hardly matters, and
+    ///   placing it anywhere else would make it a floor or a cap for the image edges after it.
+    #[inline]
+    pub fn place(self, t: f64, e: &EdgeExtent, footprint: f64, chain: &mut Chain) -> f64 {
+        match self {
+            Placement::AlongSample => t,
+            Placement::Distance if e.scale < 0.0 => chain.place,
+            Placement::Distance => {
+                let c = e.coverage(t, footprint).powi(COVERAGE_POWER);
+                let s = 1.0 - (1.0 - e.scale) * c;
+                let mut p = (t * s).max(chain.place);
+                if chain.t > chain.start {
+                    p = p.min(chain.place + (t - chain.t));
+                }
+                (chain.t, chain.place) = (t, p);
+                p
+            }
+        }
+    }
+
+    /// Whether a boundary at `t` with scale `scale` counts towards its sample's weight, for
+    /// a filter of footprint radius `footprint`: always inside the paper's samples (which are
+    /// the footprint), and while the edge passes through the filter's disk under
+    /// [`Placement::Distance`].
+    #[inline]
+    pub fn counts(self, t: f64, scale: f64, footprint: f64) -> bool {
+        match self {
+            Placement::AlongSample => true,
+            Placement::Distance => (t * scale).abs() < footprint,
+        }
+    }
+
+    /// The filter line samples of this placement use: `filter` itself, or under
+    /// [`Placement::Distance`] the Gaussian `filter` with samples `√2` times longer
+    /// ([`Extended`]); `None` if `filter` is not radially symmetric (see the module docs).
+    pub fn sample_filter(self, filter: Arc<dyn Filter>) -> Option<Arc<dyn Filter>> {
+        match self {
+            Placement::AlongSample => Some(filter),
+            Placement::Distance => filter
+                .as_gaussian()
+                .map(|g| Arc::new(Extended::new(g.clone())) as Arc<dyn Filter>),
+        }
+    }
+}
+
+/// The paper's Gaussian with line samples `√2` times longer than its support: `radius()` is
+/// the sample half-length `L = R·√2`, [`Filter::footprint`] the support's `R`, and the tables
+/// are the Gaussian's own (its `T` is already 0 below `−R` and 1 above `R`, its moment
+/// constant there). Radial symmetry is what [`Placement::Distance`] needs, and the Gaussian is
+/// the only radially symmetric filter here.
+#[derive(Clone, Debug)]
+pub struct Extended {
+    inner: Gaussian,
+    extent: f64,
+}
+
+impl Extended {
+    /// `filter` with samples `√2` times longer.
+    pub fn new(filter: Gaussian) -> Self {
+        let extent = filter.radius() * std::f64::consts::SQRT_2;
+        Extended {
+            inner: filter,
+            extent,
+        }
+    }
+}
+
+impl Filter for Extended {
+    #[inline]
+    fn radius(&self) -> f64 {
+        self.extent
+    }
+    #[inline]
+    fn footprint(&self) -> f64 {
+        self.inner.radius()
+    }
+    fn support(&self) -> Support {
+        self.inner.support()
+    }
+    fn evaluate(&self, x: f64, y: f64) -> f64 {
+        self.inner.evaluate(x, y)
+    }
+    fn marginal(&self, t: f64) -> f64 {
+        self.inner.marginal(t)
+    }
+    #[inline]
+    fn cdf(&self, t: f64) -> f64 {
+        self.inner.cdf(t)
+    }
+    #[inline]
+    fn moment(&self, t: f64) -> f64 {
+        self.inner.moment(t)
+    }
+    fn as_extended(&self) -> Option<&Extended> {
+        Some(self)
+    }
+    fn describe(&self) -> String {
+        format!(
+            "{}, samples {:.3} long each way",
+            self.inner.describe(),
+            self.extent
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const R: f64 = 1.0;
+
+    /// A long edge (covering every footprint) with `sin θ = scale`.
+    fn long(scale: f64) -> EdgeExtent {
+        EdgeExtent::unbounded(scale)
+    }
+
+    #[test]
+    fn the_papers_placement_keeps_every_position() {
+        let p = Placement::AlongSample;
+        let mut chain = Chain::new(R);
+        for (t, jumps) in [(-0.75, true), (0.0, false), (0.3, true), (0.99, true)] {
+            let e = p.extent(0.5, jumps, None, DVec2::X, DVec2::ZERO);
+            assert_eq!(p.place(t, &e, R, &mut chain), t);
+        }
+    }
+
+    #[test]
+    fn distance_moves_image_edges_only() {
+        let d = Placement::Distance;
+        // A 45° edge: sin²θ = ½, the distance is t/√2.
+        let e = d.extent(0.5, true, None, DVec2::X, DVec2::ZERO);
+        let p = d.place(0.6, &e, R, &mut Chain::new(R));
+        assert!((p - 0.6 / 2f64.sqrt()).abs() < 1e-15);
+        // An edge along the sample passes through the centre: distance 0.
+        assert_eq!(d.place(0.8, &long(0.0), R, &mut Chain::new(R)), 0.0);
+        let not = d.extent(0.5, false, None, DVec2::X, DVec2::ZERO);
+        assert_eq!(not, EdgeExtent::NOT_AN_EDGE);
+    }
+
+    #[test]
+    fn boundaries_that_are_not_edges_neither_move_nor_constrain_edges() {
+        // A 45° edge at 0.2, a seam of one colour at 0.5, a 45° edge at 0.6: the second edge
+        // is at its distance, as if the seam were not there.
+        let d = Placement::Distance;
+        let mut chain = Chain::new(R);
+        let s = 0.5f64.sqrt();
+        let first = d.place(0.2, &long(s), R, &mut chain);
+        assert_eq!(d.place(0.5, &EdgeExtent::NOT_AN_EDGE, R, &mut chain), first);
+        let second = d.place(0.6, &long(s), R, &mut chain);
+        assert!((second - 0.6 * s).abs() < 1e-15, "{second}");
+    }
+
+    #[test]
+    fn places_never_go_back() {
+        // A perpendicular edge at 0.5, then a shallow one at 1.0 whose distance is 0.3.
+        let d = Placement::Distance;
+        let mut chain = Chain::new(R);
+        let first = d.place(0.5, &long(1.0), R, &mut chain);
+        assert_eq!(d.place(1.0, &long(0.3), R, &mut chain), first);
+    }
+
+    #[test]
+    fn a_stretch_is_never_placed_wider_than_it_is() {
+        // Two ulps between edges at distances 0.0237 and 0.0233 (scales 0.0237, 0.0233).
+        let d = Placement::Distance;
+        let (t0, t1) = (-1.0000000000000009, -1.0000000000000007);
+        let mut chain = Chain::new(1.5);
+        let p0 = d.place(t0, &long(0.0237), R, &mut chain);
+        let p1 = d.place(t1, &long(0.0233), R, &mut chain);
+        assert!(p1 - p0 <= t1 - t0 + 1e-17, "{p0} {p1}");
+    }
+
+    #[test]
+    fn coverage_is_the_covered_fraction_of_the_chord() {
+        // A vertical edge x = 0.6 from y = 0 down to y = 5, met by the horizontal sample
+        // through the centre (0, 0): the chord is y ∈ [−0.8, 0.8], half of it covered.
+        let (axis, crossing) = (DVec2::X, DVec2::new(0.6, 0.0));
+        let ends = [DVec2::new(0.6, 0.0), DVec2::new(0.6, 5.0)];
+        let e = EdgeExtent::segment(1.0, axis, crossing, ends);
+        assert!((e.coverage(0.6, R) - 0.5).abs() < 1e-15);
+        // Reversed, and longer both ways: all of it.
+        let e = EdgeExtent::segment(1.0, axis, crossing, [ends[1], DVec2::new(0.6, -3.0)]);
+        assert_eq!(e.coverage(0.6, R), 1.0);
+        // A 45° edge from the crossing point (0.6, 0) towards (1.6, 1): the foot of the centre
+        // is at −0.3√2 along it, the chord half-length √(1 − 0.18); covered from 0 to its end.
+        let ends = [crossing, DVec2::new(1.6, 1.0)];
+        let e = EdgeExtent::segment(0.5f64.sqrt(), axis, crossing, ends);
+        let (foot, h) = (-0.3 * 2f64.sqrt(), (1.0f64 - 0.18).sqrt());
+        let expected = (foot + h) / (2.0 * h);
+        assert!((e.coverage(0.6, R) - expected).abs() < 1e-15);
+    }
+
+    #[test]
+    fn a_short_edge_is_placed_between_the_papers_place_and_its_distance() {
+        let d = Placement::Distance;
+        let (axis, crossing) = (DVec2::X, DVec2::new(0.6, 0.0));
+        let ends = [crossing, DVec2::new(1.6, 1.0)];
+        let e = d.extent(0.5, true, Some(ends), axis, crossing);
+        let p = d.place(0.6, &e, R, &mut Chain::new(R));
+        assert!(0.6 * 0.5f64.sqrt() < p && p < 0.6, "{p}");
+    }
+
+    #[test]
+    fn edges_count_while_they_pass_through_the_filters_disk() {
+        let d = Placement::Distance;
+        assert!(d.counts(0.9, 0.8, R) && !d.counts(1.3, 0.8, R));
+        assert!(Placement::AlongSample.counts(1.3, 1.0, R));
+    }
+}
