@@ -1,10 +1,13 @@
 //! `linesample bench`: a fixed suite of scenes timed with every method.
 //!
 //! Each case is a scene at a fixed size (a built-in, or the 3D torus of [`mesh`]); each method
-//! renders it once to warm up and then `--runs` times (default 5), and the median is
-//! reported, single-threaded and with all threads (two rayon pools, never the global one).
-//! Ratios between methods are taken within one run of the bench, so machine noise affects
-//! both sides alike. Peak memory is the process's resident high-water mark (`VmHWM` in
+//! renders it once per thread count to warm up and then `--runs` rounds (default 5), each
+//! round timing one render with every thread count in turn (by default single-threaded and
+//! with all threads: two rayon pools, never the global one); the median per thread count is
+//! reported. Ratios between methods are taken within one run of the bench, so machine noise
+//! affects both sides alike; the speedup of more threads over the fewest is the median of the
+//! per-round ratios (`speedups` in the JSON), since on a shared machine a slow spell then
+//! slows both sides of each ratio instead of one thread count's whole series. Peak memory is the process's resident high-water mark (`VmHWM` in
 //! `/proc/self/status`), reset before each case through `/proc/self/clear_refs` where the
 //! kernel allows it, so it covers the scene, its setup and the render of that case.
 //!
@@ -398,10 +401,11 @@ pub fn run(a: BenchArgs) -> Result<(), String> {
         pools.push((n, pool));
     }
     println!(
-        "# linesample bench: median of {} runs after a warm-up, seconds; {cores} cores",
+        "# linesample bench: median of {} runs after a warm-up, seconds, the thread counts interleaved run by run; {cores} cores",
         a.runs
     );
     let mut rows = vec![];
+    let mut speedups = vec![];
     let mut references = vec![];
     let largest = pools.iter().max_by_key(|(n, _)| *n);
     for case in cases {
@@ -422,26 +426,97 @@ pub fn run(a: BenchArgs) -> Result<(), String> {
             }
             _ => None,
         };
-        for (n, pool) in &pools {
-            for m in &chosen {
-                let (times, image) = pool.install(|| time_runs(&scene, &m.options, a.runs))?;
-                let mut row = summarize(case, &scene, pixels, *n, m.name, times);
-                if let Some(r) = &reference {
-                    let e = metrics::rmse(&image, r)
-                        .map_err(|e| format!("{}: rmse of {}: {e}", case.name, m.name))?;
-                    row.rmse = Some(e);
-                }
-                drop(image);
-                print_row(&row);
-                rows.push(row);
+        // Every thread count is timed in each round, so that a slow spell of the (shared)
+        // machine slows all of them alike; the speedups are medians of per-round ratios.
+        let mut case_rows = vec![];
+        for m in &chosen {
+            let (times, image) = time_interleaved(&scene, &m.options, a.runs, &pools)?;
+            let rmse = match &reference {
+                Some(r) => Some(
+                    metrics::rmse(&image, r)
+                        .map_err(|e| format!("{}: rmse of {}: {e}", case.name, m.name))?,
+                ),
+                None => None,
+            };
+            drop(image);
+            speedups.extend(paired_speedups(&case.name, m.name, &pools, &times));
+            for ((n, _), t) in pools.iter().zip(times) {
+                let mut row = summarize(case, &scene, pixels, *n, m.name, t);
+                row.rmse = rmse;
+                case_rows.push(row);
             }
-            print_ratios(&rows, &case.name, *n);
         }
+        for (n, _) in &pools {
+            for row in case_rows.iter().filter(|r| r.threads == *n) {
+                print_row(row);
+            }
+            print_ratios(&case_rows, &case.name, *n);
+        }
+        for s in speedups.iter().filter(|s| s.case == case.name) {
+            println!(
+                "{:<18} {} thr over {} thr  {:<14} {:.2}x  (median of {} paired rounds)",
+                s.case, s.threads, s.base, s.method, s.median, s.rounds
+            );
+        }
+        rows.extend(case_rows);
     }
     if let Some(path) = &a.json {
-        write_json(path, &rows, &references, a.runs, cores)?;
+        write_json(path, &rows, &speedups, &references, a.runs, cores)?;
     }
     Ok(())
+}
+
+/// The speedup of one thread count over the smallest, from interleaved rounds.
+struct Speedup {
+    case: String,
+    method: &'static str,
+    base: usize,
+    threads: usize,
+    /// Median over rounds of `time(base) / time(threads)`.
+    median: f64,
+    rounds: usize,
+}
+
+/// For each pool but the one with the fewest threads, the median over rounds of the ratio of
+/// the fewest threads' time to its time, round by round.
+fn paired_speedups(
+    case: &str,
+    method: &'static str,
+    pools: &[(usize, rayon::ThreadPool)],
+    times: &[Vec<f64>],
+) -> Vec<Speedup> {
+    let Some(base) = (0..pools.len()).min_by_key(|&k| pools[k].0) else {
+        return vec![];
+    };
+    (0..pools.len())
+        .filter(|&k| pools[k].0 != pools[base].0)
+        .map(|k| {
+            let ratios: Vec<f64> = times[base]
+                .iter()
+                .zip(&times[k])
+                .map(|(b, t)| b / t)
+                .collect();
+            Speedup {
+                case: case.to_string(),
+                method,
+                base: pools[base].0,
+                threads: pools[k].0,
+                median: median(ratios),
+                rounds: times[k].len(),
+            }
+        })
+        .collect()
+}
+
+/// The median of `v` (not empty).
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
 }
 
 /// Renders the analytic reference of `case` (same filter and seed defaults as the methods).
@@ -462,25 +537,36 @@ fn reference(case: &Case, scene: &Scene, threads: usize) -> Result<(Reference, I
     Ok((r, image))
 }
 
-/// One warm-up and `runs` timed renders; returns the times and the last timed image.
-fn time_runs(
+/// One warm-up on each pool, then `runs` rounds each timing one render on every pool in
+/// turn; returns the times per pool and the last timed image (every pool's image is the
+/// same: output does not depend on the thread count).
+fn time_interleaved(
     scene: &Scene,
     options: &RenderOptions,
     runs: usize,
-) -> Result<(Vec<f64>, Image), String> {
-    let render = || linesample::render(scene, options, None).map_err(|e| e.to_string());
-    drop(render()?);
-    let mut times = Vec::with_capacity(runs);
+    pools: &[(usize, rayon::ThreadPool)],
+) -> Result<(Vec<Vec<f64>>, Image), String> {
+    let render = |pool: &rayon::ThreadPool| {
+        pool.install(|| linesample::render(scene, options, None))
+            .map_err(|e| e.to_string())
+    };
+    for (_, pool) in pools {
+        drop(render(pool)?);
+    }
+    let mut times = vec![Vec::with_capacity(runs); pools.len()];
     let mut last = None;
     for _ in 0..runs {
-        // The previous image is freed before the next render starts, as in a plain loop.
-        drop(last.take());
-        let start = Instant::now();
-        let image = render()?;
-        times.push(start.elapsed().as_secs_f64());
-        last = Some(std::hint::black_box(image));
+        for (k, (_, pool)) in pools.iter().enumerate() {
+            // The previous image is freed before the next render starts, as in a plain loop.
+            drop(last.take());
+            let start = Instant::now();
+            let image = render(pool)?;
+            times[k].push(start.elapsed().as_secs_f64());
+            last = Some(std::hint::black_box(image));
+        }
     }
-    Ok((times, last.expect("runs ≥ 1 is checked by run()")))
+    let image = last.ok_or("--runs must be at least 1 and --threads not empty")?;
+    Ok((times, image))
 }
 
 fn summarize(
@@ -492,11 +578,7 @@ fn summarize(
     mut t: Vec<f64>,
 ) -> Row {
     t.sort_by(f64::total_cmp);
-    let median = if t.len() % 2 == 1 {
-        t[t.len() / 2]
-    } else {
-        0.5 * (t[t.len() / 2 - 1] + t[t.len() / 2])
-    };
+    let median = median(t.clone());
     Row {
         case: case.name.clone(),
         triangles: scene.triangles.len(),
@@ -558,10 +640,20 @@ fn peak_mib() -> Option<f64> {
 fn write_json(
     path: &std::path::Path,
     rows: &[Row],
+    speedups: &[Speedup],
     references: &[Reference],
     runs: usize,
     cores: usize,
 ) -> Result<(), String> {
+    let speedups: Vec<serde_json::Value> = speedups
+        .iter()
+        .map(|s| {
+            serde_json::json!({
+                "case": s.case, "method": s.method, "base_threads": s.base,
+                "threads": s.threads, "median_speedup": s.median, "rounds": s.rounds,
+            })
+        })
+        .collect();
     let results: Vec<serde_json::Value> = rows
         .iter()
         .map(|r| {
@@ -587,6 +679,7 @@ fn write_json(
         "runs": runs,
         "cores": cores,
         "results": results,
+        "speedups": speedups,
         "references": references,
     });
     let text = serde_json::to_string_pretty(&doc).map_err(|e| e.to_string())?;

@@ -638,6 +638,44 @@ fn bench_reports_rmse_against_analytic() {
 }
 
 #[test]
+fn bench_interleaves_thread_counts_and_reports_paired_speedups() {
+    let (stdout, doc) = bench_json(&[
+        "--scenes",
+        "starburst-512",
+        "--runs",
+        "3",
+        "--threads",
+        "1,2",
+        "--methods",
+        "line",
+        "--no-rmse",
+    ]);
+    let results = doc["results"].as_array().unwrap();
+    let threads: Vec<u64> = results
+        .iter()
+        .map(|r| r["threads"].as_u64().unwrap())
+        .collect();
+    assert_eq!(threads, [1, 2]);
+    let speedups = doc["speedups"].as_array().unwrap();
+    assert_eq!(speedups.len(), 1, "{doc}");
+    let s = &speedups[0];
+    assert_eq!(
+        (s["method"].as_str(), s["base_threads"].as_u64()),
+        (Some("line"), Some(1))
+    );
+    assert_eq!(
+        (s["threads"].as_u64(), s["rounds"].as_u64()),
+        (Some(2), Some(3))
+    );
+    let x = s["median_speedup"].as_f64().unwrap();
+    assert!(x.is_finite() && x > 0.0, "{x}");
+    assert!(
+        stdout.contains(&format!("2 thr over 1 thr  line           {x:.2}x")),
+        "{stdout}"
+    );
+}
+
+#[test]
 fn bench_no_rmse_skips_the_reference() {
     let (stdout, doc) = bench_json(&[
         "--scenes",

@@ -184,7 +184,54 @@ fn clip_near(tri: [ClipVertex; 3], near: f64) -> Vec<ClipVertex> {
 /// Transforms, clips and sets up every triangle of the scene, dropping those entirely
 /// outside the image expanded by `margin` (the filter radius), those behind the camera,
 /// back faces when culling, and those of zero screen area.
+///
+/// The output is in source order. With the `parallel` feature, consecutive chunks of
+/// [`PREPARE_CHUNK`] source triangles are set up on the threads, a few chunks per thread at a
+/// time, and appended in order as each group finishes: the same output as one pass, and at
+/// most a few chunks' worth of memory beyond it (a parallel map collected into one vector and
+/// then concatenated held the whole scene twice: 10⁶ triangles peaked at 754 MiB instead of
+/// 607, `docs/benchmarks.md`).
 pub fn prepare(scene: &Scene, margin: f64) -> Vec<ScreenTriangle> {
+    let n = scene.triangles.len();
+    let mut out = Vec::with_capacity(n);
+    #[cfg(feature = "parallel")]
+    {
+        use rayon::prelude::*;
+        let group = PREPARE_CHUNK * 2 * rayon::current_num_threads();
+        let mut start = 0;
+        while start < n {
+            let end = (start + group).min(n);
+            let chunks: Vec<usize> = (start..end).step_by(PREPARE_CHUNK).collect();
+            let parts: Vec<Vec<ScreenTriangle>> = chunks
+                .into_par_iter()
+                .map(|s| {
+                    let mut part = Vec::new();
+                    prepare_range(scene, margin, s..(s + PREPARE_CHUNK).min(end), &mut part);
+                    part
+                })
+                .collect();
+            for part in parts {
+                out.extend(part);
+            }
+            start = end;
+        }
+    }
+    #[cfg(not(feature = "parallel"))]
+    prepare_range(scene, margin, 0..n, &mut out);
+    out
+}
+
+/// Source triangles per task of [`prepare`]: large enough that a task outweighs its
+/// scheduling, small enough that a few per thread stay a few MiB.
+pub const PREPARE_CHUNK: usize = 2048;
+
+/// [`prepare`] of the source triangles `range`, appended to `out` in order.
+fn prepare_range(
+    scene: &Scene,
+    margin: f64,
+    range: std::ops::Range<usize>,
+    out: &mut Vec<ScreenTriangle>,
+) {
     let (w, h) = (scene.width as f64, scene.height as f64);
     let visible = |t: &ScreenTriangle| {
         t.bounds[2] >= -margin
@@ -192,9 +239,8 @@ pub fn prepare(scene: &Scene, margin: f64) -> Vec<ScreenTriangle> {
             && t.bounds[3] >= -margin
             && t.bounds[1] <= h + margin
     };
-    let mut out = Vec::with_capacity(scene.triangles.len());
-    for (i, tri) in scene.triangles.iter().enumerate() {
-        let source = i as u32;
+    for (i, tri) in scene.triangles[range.clone()].iter().enumerate() {
+        let source = (range.start + i) as u32;
         match &scene.camera {
             None => {
                 if let Some(t) = ScreenTriangle::new(source, tri.v, tri.colors) {
@@ -241,7 +287,6 @@ pub fn prepare(scene: &Scene, margin: f64) -> Vec<ScreenTriangle> {
             }
         }
     }
-    out
 }
 
 /// Largest error, in colour units, of vertex colours interpolated affinely in screen space
@@ -403,6 +448,56 @@ mod tests {
             v
         });
         assert!(clip_near(behind, 0.1).is_empty());
+    }
+
+    #[test]
+    fn prepare_does_not_depend_on_the_thread_count() {
+        // Several chunks of triangles around a perspective eye: some behind it, some across
+        // the near plane (clipped to two), some with vertex colours (subdivided), some off
+        // screen, so that chunks give different numbers of screen triangles.
+        use crate::scene::{SceneDesc, TriangleDesc};
+        let mut state = 12345u64;
+        let mut next = move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let n = 3 * PREPARE_CHUNK + 17;
+        let triangles = (0..n)
+            .map(|k| {
+                let c = [next() * 8.0 - 4.0, next() * 6.0 - 3.0, next() * 12.0 - 10.0];
+                let v = [0, 1, 2].map(|_| [0, 1, 2].map(|a| c[a] + next() * 1.5 - 0.75));
+                let colors =
+                    (k % 3 == 0).then_some([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]);
+                TriangleDesc {
+                    v,
+                    color: [0.5; 3],
+                    colors,
+                }
+            })
+            .collect();
+        let desc = SceneDesc {
+            width: 64,
+            height: 48,
+            background: [0.0; 3],
+            camera: Some(CameraDesc::Perspective {
+                eye: [0.0, 0.0, 0.0],
+                target: [0.0, 0.0, -1.0],
+                up: [0.0, 1.0, 0.0],
+                fov_y_deg: 60.0,
+                near: None,
+            }),
+            cull_backfaces: false,
+            triangles,
+            meshes: Vec::new(),
+        };
+        let scene = desc.validate().unwrap();
+        let one = crate::testutil::on_threads(1, || prepare(&scene, 1.0));
+        let three = crate::testutil::on_threads(3, || prepare(&scene, 1.0));
+        assert!(one.len() > n / 4 && one.len() != n, "{} of {n}", one.len());
+        assert!(one.windows(2).all(|w| w[0].source <= w[1].source));
+        assert!(one == three, "the thread count changed the setup");
     }
 
     #[test]
