@@ -1,15 +1,16 @@
 //! `linesample bench`: a fixed suite of scenes timed with every method.
 //!
 //! Each case is a scene at a fixed size (a built-in, or the 3D torus of [`mesh`]); each method
-//! renders it once per thread count to warm up and then `--runs` rounds (default 5), each
-//! round timing one render with every thread count in turn (by default single-threaded and
-//! with all threads: two rayon pools, never the global one); the median per thread count is
-//! reported. Ratios between methods are taken within one run of the bench, so machine noise
-//! affects both sides alike; the speedup of more threads over the fewest is the median of the
-//! per-round ratios (`speedups` in the JSON), since on a shared machine a slow spell then
-//! slows both sides of each ratio instead of one thread count's whole series. Peak memory is the process's resident high-water mark (`VmHWM` in
+//! renders it once per thread count to warm up, and then the case runs `--runs` rounds
+//! (default 5), each timing one render of every method with every thread count in turn (by
+//! default single-threaded and with all threads: two rayon pools, never the global one); the
+//! median per method and thread count is reported. Ratios between methods, and the speedup of
+//! more threads over the fewest (`speedups` in the JSON), are medians of the per-round
+//! ratios: on a shared machine a slow spell then slows both sides of a ratio instead of one
+//! method's whole series. Peak memory is the process's resident high-water mark (`VmHWM` in
 //! `/proc/self/status`), reset before each case through `/proc/self/clear_refs` where the
-//! kernel allows it, so it covers the scene, its setup and the render of that case.
+//! kernel allows it, so it covers the scene, its setup and the renders of that case: with
+//! several methods it is the largest of them (run one method alone for its own figure).
 //!
 //! **RMSE against the analytic reference.** For each case marked [`Case::rmse`] (and unless
 //! `--no-rmse`), the bench first renders the case once with `Method::Analytic` on the pixel
@@ -318,6 +319,8 @@ pub const RATIOS: [(&str, &str); 6] = [
 
 /// One measurement.
 struct Row {
+    /// The timed runs, in round order.
+    times: Vec<f64>,
     case: String,
     triangles: usize,
     pixels: u64,
@@ -401,7 +404,7 @@ pub fn run(a: BenchArgs) -> Result<(), String> {
         pools.push((n, pool));
     }
     println!(
-        "# linesample bench: median of {} runs after a warm-up, seconds, the thread counts interleaved run by run; {cores} cores",
+        "# linesample bench: median of {} rounds after a warm-up, seconds; each round runs every method with every thread count; ratios are medians of per-round ratios; {cores} cores",
         a.runs
     );
     let mut rows = vec![];
@@ -426,21 +429,16 @@ pub fn run(a: BenchArgs) -> Result<(), String> {
             }
             _ => None,
         };
-        // Every thread count is timed in each round, so that a slow spell of the (shared)
-        // machine slows all of them alike; the speedups are medians of per-round ratios.
+        // Every method with every thread count is timed in each round, so that a slow spell
+        // of the (shared) machine slows all of them alike; ratios and speedups are medians of
+        // per-round ratios.
+        let (times, rmses) = time_rounds(&scene, &chosen, &pools, a.runs, reference.as_ref())
+            .map_err(|e| format!("{}: {e}", case.name))?;
+        drop(reference);
         let mut case_rows = vec![];
-        for m in &chosen {
-            let (times, image) = time_interleaved(&scene, &m.options, a.runs, &pools)?;
-            let rmse = match &reference {
-                Some(r) => Some(
-                    metrics::rmse(&image, r)
-                        .map_err(|e| format!("{}: rmse of {}: {e}", case.name, m.name))?,
-                ),
-                None => None,
-            };
-            drop(image);
-            speedups.extend(paired_speedups(&case.name, m.name, &pools, &times));
-            for ((n, _), t) in pools.iter().zip(times) {
+        for ((m, per_pool), rmse) in chosen.iter().zip(times).zip(rmses) {
+            speedups.extend(paired_speedups(&case.name, m.name, &pools, &per_pool));
+            for ((n, _), t) in pools.iter().zip(per_pool) {
                 let mut row = summarize(case, &scene, pixels, *n, m.name, t);
                 row.rmse = rmse;
                 case_rows.push(row);
@@ -537,36 +535,50 @@ fn reference(case: &Case, scene: &Scene, threads: usize) -> Result<(Reference, I
     Ok((r, image))
 }
 
-/// One warm-up on each pool, then `runs` rounds each timing one render on every pool in
-/// turn; returns the times per pool and the last timed image (every pool's image is the
-/// same: output does not depend on the thread count).
-fn time_interleaved(
+/// One warm-up of every method on every pool, then `runs` rounds, each timing one render of
+/// every method on every pool in turn (the methods' order turning by one each round). Returns the times per method and pool, in round order,
+/// and per method the RMSE of its last timed image against `reference`, if given (every
+/// pool's image is the same: output does not depend on the thread count).
+#[allow(clippy::type_complexity)]
+fn time_rounds(
     scene: &Scene,
-    options: &RenderOptions,
-    runs: usize,
+    methods: &[&MethodSpec],
     pools: &[(usize, rayon::ThreadPool)],
-) -> Result<(Vec<Vec<f64>>, Image), String> {
-    let render = |pool: &rayon::ThreadPool| {
-        pool.install(|| linesample::render(scene, options, None))
-            .map_err(|e| e.to_string())
+    runs: usize,
+    reference: Option<&Image>,
+) -> Result<(Vec<Vec<Vec<f64>>>, Vec<Option<f64>>), String> {
+    let render = |m: &MethodSpec, pool: &rayon::ThreadPool| {
+        pool.install(|| linesample::render(scene, &m.options, None))
+            .map_err(|e| format!("{}: {e}", m.name))
     };
-    for (_, pool) in pools {
-        drop(render(pool)?);
-    }
-    let mut times = vec![Vec::with_capacity(runs); pools.len()];
-    let mut last = None;
-    for _ in 0..runs {
-        for (k, (_, pool)) in pools.iter().enumerate() {
-            // The previous image is freed before the next render starts, as in a plain loop.
-            drop(last.take());
-            let start = Instant::now();
-            let image = render(pool)?;
-            times[k].push(start.elapsed().as_secs_f64());
-            last = Some(std::hint::black_box(image));
+    for m in methods {
+        for (_, pool) in pools {
+            drop(render(m, pool)?);
         }
     }
-    let image = last.ok_or("--runs must be at least 1 and --threads not empty")?;
-    Ok((times, image))
+    let mut times = vec![vec![Vec::with_capacity(runs); pools.len()]; methods.len()];
+    let mut rmses = vec![None; methods.len()];
+    for round in 0..runs {
+        // The order turns by one method a round, so that no method always follows the same
+        // one (a fast render timed right after a slow, memory-hungry one ran measurably
+        // slower: line/regular 1.88 instead of 1.56 on Fig. 5 at 2048²).
+        let order = (0..methods.len()).map(|i| (i + round) % methods.len());
+        for i in order {
+            let m = methods[i];
+            for (k, (_, pool)) in pools.iter().enumerate() {
+                // Each image is freed before the next render starts, as in a plain loop.
+                let start = Instant::now();
+                let image = std::hint::black_box(render(m, pool)?);
+                times[i][k].push(start.elapsed().as_secs_f64());
+                if let (Some(r), true) = (reference, round + 1 == runs && k + 1 == pools.len()) {
+                    let e =
+                        metrics::rmse(&image, r).map_err(|e| format!("rmse of {}: {e}", m.name))?;
+                    rmses[i] = Some(e);
+                }
+            }
+        }
+    }
+    Ok((times, rmses))
 }
 
 fn summarize(
@@ -575,11 +587,13 @@ fn summarize(
     pixels: u64,
     threads: usize,
     method: &'static str,
-    mut t: Vec<f64>,
+    times: Vec<f64>,
 ) -> Row {
+    let mut t = times.clone();
     t.sort_by(f64::total_cmp);
     let median = median(t.clone());
     Row {
+        times,
         case: case.name.clone(),
         triangles: scene.triangles.len(),
         pixels,
@@ -611,15 +625,17 @@ fn print_row(r: &Row) {
     );
 }
 
+/// Prints the [`RATIOS`] whose methods both ran: medians of the per-round ratios.
 fn print_ratios(rows: &[Row], case: &str, threads: usize) {
     let t = |m: &str| {
         rows.iter()
             .find(|r| r.case == case && r.threads == threads && r.method == m)
-            .map(|r| r.median_s)
+            .map(|r| &r.times)
     };
     for (a, b) in RATIOS {
         if let (Some(x), Some(y)) = (t(a), t(b)) {
-            println!("{:<18} {threads} thr  {a}/{b} = {:.2}", case, x / y);
+            let ratio = median(x.iter().zip(y).map(|(x, y)| x / y).collect());
+            println!("{:<18} {threads} thr  {a}/{b} = {ratio:.2}", case);
         }
     }
 }

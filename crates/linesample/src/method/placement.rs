@@ -138,14 +138,18 @@ impl EdgeExtent {
     /// disk (then the place is outside it whatever the scale).
     #[inline]
     pub fn coverage(&self, t: f64, footprint: f64) -> f64 {
+        let foot = -t * self.along;
+        // The chord lies within `foot ± R`: an edge that long covers it (most edges, and
+        // every created edge), without the square root.
+        if self.lo <= foot - footprint && self.hi >= foot + footprint {
+            return 1.0;
+        }
         let d = t * self.scale;
         let h2 = footprint * footprint - d * d;
-        let unbounded = self.lo == f64::NEG_INFINITY && self.hi == f64::INFINITY;
-        if h2.is_nan() || h2 <= 0.0 || unbounded {
+        if h2.is_nan() || h2 <= 0.0 {
             return 1.0;
         }
         let h = h2.sqrt();
-        let foot = -t * self.along;
         let covered = (foot + h).min(self.hi) - (foot - h).max(self.lo);
         (covered / (2.0 * h)).clamp(0.0, 1.0)
     }
@@ -218,8 +222,12 @@ impl Placement {
             Placement::AlongSample => t,
             Placement::Distance if e.scale < 0.0 => chain.place,
             Placement::Distance => {
-                let c = e.coverage(t, footprint).powi(COVERAGE_POWER);
-                let s = 1.0 - (1.0 - e.scale) * c;
+                let s = if e.scale == 1.0 {
+                    1.0
+                } else {
+                    let c = e.coverage(t, footprint).powi(COVERAGE_POWER);
+                    1.0 - (1.0 - e.scale) * c
+                };
                 let mut p = (t * s).max(chain.place);
                 if chain.t > chain.start {
                     p = p.min(chain.place + (t - chain.t));
