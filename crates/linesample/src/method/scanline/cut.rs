@@ -87,6 +87,23 @@ fn filter_samples<F: Filter + ?Sized>(
                 continue;
             }
         }
+        // Under distance placement a sample is flat where every boundary it meets is placed
+        // outside the filter's support (`LineSpans::flat_lo`): near an oblique edge that is
+        // most of the longer sample's reach. The run lasts while `c ≤ flat_hi`.
+        if !spans.flat_lo.is_empty() {
+            let mut k = first;
+            while k + 1 < spans.owner.len() && spans.x[k + 1] <= c {
+                k += 1;
+            }
+            if let Some(colour) = spans.flat[k] {
+                if c >= spans.flat_lo[k] && c <= spans.flat_hi[k] {
+                    let end = run_end(i, n, first_pixel, spans.flat_hi[k], 0.0);
+                    sink.flat(i, end, [colour.x as f32, colour.y as f32, colour.z as f32]);
+                    i = end;
+                    continue;
+                }
+            }
+        }
         let (value, weight) =
             sample(ctx, filter, line, c, r, spans, first).unwrap_or_else(|| exact(c));
         let value = [value.x as f32, value.y as f32, value.z as f32];

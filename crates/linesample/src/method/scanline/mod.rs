@@ -200,6 +200,8 @@ impl Strips<'_> {
             axis: Axis::Horizontal,
             background: self.background,
             placement: self.placement,
+            sample_radius: r,
+            footprint: self.filter.footprint(),
         };
         let (lo, hi) = (-r - 1.0, self.width as f64 + r + 1.0);
         for (k, (row, wt)) in px.chunks_mut(w).zip(weights.chunks_mut(w)).enumerate() {

@@ -155,6 +155,12 @@ pub struct LineSpans {
     pub weight: Vec<f64>,
     /// What placement needs of each boundary's edge.
     pub edges: Vec<EdgeExtent>,
+    /// Under [`Placement::Distance`], per span the pixel centres `[flat_lo, flat_hi]` whose
+    /// sample sees only that span inside the filter table: every boundary within the
+    /// sample is placed outside `(−R, R)` (empty under the paper's placement).
+    pub flat_lo: Vec<f64>,
+    /// See [`LineSpans::flat_lo`].
+    pub flat_hi: Vec<f64>,
     /// The constant colour of each span whose owner is the background or a flat triangle.
     pub flat: Vec<Option<DVec3>>,
 }
@@ -183,6 +189,10 @@ pub struct LineContext<'a> {
     pub background: DVec3,
     /// Where boundaries are looked up in the filter table.
     pub placement: Placement,
+    /// Half-length of the samples (the filter's [`Filter::radius`](crate::filter::Filter)).
+    pub sample_radius: f64,
+    /// Radius of the filter's support ([`Filter::footprint`](crate::filter::Filter)).
+    pub footprint: f64,
 }
 
 impl LineContext<'_> {
@@ -310,6 +320,47 @@ impl LineContext<'_> {
             out.bound.push(bound);
             out.weight.push(weight);
             out.edges.push(edge);
+        }
+        self.flat_ranges(out);
+    }
+
+    /// [`LineSpans::flat_lo`] and [`LineSpans::flat_hi`]. A boundary at `x` with `sin θ = s`
+    /// is placed at `|x − c|·s` or further out (the chord's easing only raises the scale, the
+    /// chain only moves places outwards there), so it stays outside `(−R, R)` for centres at
+    /// least `R/s` away (a relative margin of 1e-9 covers the rounding of the product), and
+    /// it cannot be met beyond the sample's half-length `L`. A boundary that is not an image
+    /// edge may sit next to a colour gradient and always counts, out to `L`. With every
+    /// boundary outside, the general path's table values are all exactly 0 or 1, so its
+    /// value is the span's colour exactly and its weight 0: the fast path is bit-identical.
+    fn flat_ranges(&self, out: &mut LineSpans) {
+        out.flat_lo.clear();
+        out.flat_hi.clear();
+        if self.placement != Placement::Distance {
+            return;
+        }
+        let (l, r) = (self.sample_radius, self.footprint);
+        let reach = |e: &EdgeExtent| {
+            if e.scale > 0.0 {
+                (r / e.scale * (1.0 + 1e-9)).min(l)
+            } else {
+                l
+            }
+        };
+        let n = out.owner.len();
+        let mut lo = f64::NEG_INFINITY;
+        for k in 0..n {
+            if k > 0 {
+                lo = lo.max(out.x[k] + reach(&out.edges[k - 1]));
+            }
+            out.flat_lo.push(lo);
+        }
+        out.flat_hi.resize(n, f64::INFINITY);
+        let mut hi = f64::INFINITY;
+        for k in (0..n).rev() {
+            if k + 1 < n {
+                hi = hi.min(out.x[k + 1] - reach(&out.edges[k]));
+            }
+            out.flat_hi[k] = hi;
         }
     }
 
@@ -463,6 +514,8 @@ mod tests {
             axis: Axis::Horizontal,
             background: DVec3::ZERO,
             placement: Placement::AlongSample,
+            sample_radius: 1.0,
+            footprint: 1.0,
         }
     }
 
