@@ -30,9 +30,9 @@
 //!   the sample. So samples are `L = R·√2` long each way ([`Extended`]): an edge with
 //!   `sin θ ≥ 1/√2` is met wherever `d < R`, and enters the sample at a place `≥ R`, where
 //!   `T` is already 0 or 1 (continuous).
-//! - **Weights** are the paper's `sin²θ`, counted while the edge passes through the filter's
-//!   disk (`|d| < R`; the longer samples also meet edges beyond it, which do not touch the
-//!   pixel). A sample that meets an edge filters it exactly, and one that does not gets no
+//! - **Weights** are the paper's `sin²θ`, counted while the edge is placed inside the
+//!   filter's support (`|place| < R`; the longer samples also meet edges beyond it, which do
+//!   not touch the pixel, and an edge placed behind a nearer one adds nothing either). A sample that meets an edge filters it exactly, and one that does not gets no
 //!   weight from it, so one straight edge is exact whatever the blend, and the value stays
 //!   continuous as the edge enters a sample (both samples are exact at that moment). An
 //!   earlier weighting, `max(0, sin²θ − cos²θ)`, which gave each edge to one sample only,
@@ -114,17 +114,19 @@ impl EdgeExtent {
         }
     }
 
-    /// The edge segment `ends` crossing a sample of unit direction `axis` at `crossing`.
-    pub fn segment(scale: f64, axis: DVec2, crossing: DVec2, ends: [DVec2; 2]) -> Self {
+    /// The edge segment `ends`, whose `sin²θ` against the sample is `sin2`, crossing a
+    /// sample of unit direction `axis` at `crossing`. `sin θ` is `|u × a|` of the edge's unit
+    /// direction `u` (one square root for both; equal to `√sin2` up to rounding).
+    pub fn segment(sin2: f64, axis: DVec2, crossing: DVec2, ends: [DVec2; 2]) -> Self {
         let d = ends[1] - ends[0];
         let len = d.length();
         if len.is_nan() || len <= 0.0 {
-            return EdgeExtent::unbounded(scale);
+            return EdgeExtent::unbounded(sin2.sqrt());
         }
         let u = d / len;
         let (a, b) = ((ends[0] - crossing).dot(u), (ends[1] - crossing).dot(u));
         EdgeExtent {
-            scale,
+            scale: u.perp_dot(axis).abs(),
             along: axis.dot(u),
             lo: a.min(b),
             hi: a.max(b),
@@ -193,9 +195,7 @@ impl Placement {
             _ if !colour_jumps => EdgeExtent::NOT_AN_EDGE,
             (Placement::AlongSample, _) => EdgeExtent::unbounded(1.0),
             (Placement::Distance, None) => EdgeExtent::unbounded(sin2.sqrt()),
-            (Placement::Distance, Some(ends)) => {
-                EdgeExtent::segment(sin2.sqrt(), axis, crossing, ends)
-            }
+            (Placement::Distance, Some(ends)) => EdgeExtent::segment(sin2, axis, crossing, ends),
         }
     }
 
@@ -238,15 +238,16 @@ impl Placement {
         }
     }
 
-    /// Whether a boundary at `t` with scale `scale` counts towards its sample's weight, for
-    /// a filter of footprint radius `footprint`: always inside the paper's samples (which are
-    /// the footprint), and while the edge passes through the filter's disk under
-    /// [`Placement::Distance`].
+    /// Whether a boundary placed at `place` counts towards its sample's weight, for a filter
+    /// of footprint radius `footprint`: always inside the paper's samples (which are the
+    /// footprint), and while it is placed inside the filter's support under
+    /// [`Placement::Distance`]. Places never go back, so once one is at `R` or beyond,
+    /// nothing after it adds value or weight (the scanline cut stops there).
     #[inline]
-    pub fn counts(self, t: f64, scale: f64, footprint: f64) -> bool {
+    pub fn counts(self, place: f64, footprint: f64) -> bool {
         match self {
             Placement::AlongSample => true,
-            Placement::Distance => (t * scale).abs() < footprint,
+            Placement::Distance => place.abs() < footprint,
         }
     }
 
@@ -397,6 +398,7 @@ mod tests {
         let (axis, crossing) = (DVec2::X, DVec2::new(0.6, 0.0));
         let ends = [DVec2::new(0.6, 0.0), DVec2::new(0.6, 5.0)];
         let e = EdgeExtent::segment(1.0, axis, crossing, ends);
+        assert_eq!(e.scale, 1.0);
         assert!((e.coverage(0.6, R) - 0.5).abs() < 1e-15);
         // Reversed, and longer both ways: all of it.
         let e = EdgeExtent::segment(1.0, axis, crossing, [ends[1], DVec2::new(0.6, -3.0)]);
@@ -404,7 +406,8 @@ mod tests {
         // A 45° edge from the crossing point (0.6, 0) towards (1.6, 1): the foot of the centre
         // is at −0.3√2 along it, the chord half-length √(1 − 0.18); covered from 0 to its end.
         let ends = [crossing, DVec2::new(1.6, 1.0)];
-        let e = EdgeExtent::segment(0.5f64.sqrt(), axis, crossing, ends);
+        let e = EdgeExtent::segment(0.5, axis, crossing, ends);
+        assert!((e.scale - 0.5f64.sqrt()).abs() < 1e-15);
         let (foot, h) = (-0.3 * 2f64.sqrt(), (1.0f64 - 0.18).sqrt());
         let expected = (foot + h) / (2.0 * h);
         assert!((e.coverage(0.6, R) - expected).abs() < 1e-15);
@@ -423,7 +426,7 @@ mod tests {
     #[test]
     fn edges_count_while_they_pass_through_the_filters_disk() {
         let d = Placement::Distance;
-        assert!(d.counts(0.9, 0.8, R) && !d.counts(1.3, 0.8, R));
-        assert!(Placement::AlongSample.counts(1.3, 1.0, R));
+        assert!(d.counts(0.72, R) && !d.counts(1.04, R) && !d.counts(-1.0, R));
+        assert!(Placement::AlongSample.counts(1.3, R));
     }
 }

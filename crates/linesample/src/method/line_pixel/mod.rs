@@ -166,10 +166,11 @@ impl<'a> LineEngine<'a> {
                 Some(b) => {
                     let (sin2, jumps) = self.boundary_edge(s, segs, k, b.as_ref(), vis);
                     let e = self.boundary_extent(s, segs, b.as_ref(), sin2, jumps);
-                    if jumps && self.placement.counts(p.t1, e.scale, f.footprint()) {
+                    let place = self.placement.place(p.t1, &e, f.footprint(), &mut chain);
+                    if jumps && self.placement.counts(place, f.footprint()) {
                         weight += sin2;
                     }
-                    self.placement.place(p.t1, &e, f.footprint(), &mut chain)
+                    place
                 }
                 None => r,
             };

@@ -13,7 +13,7 @@
 
 use super::spans::{LineContext, LineSpans};
 use crate::filter::Filter;
-use crate::method::placement::Chain;
+use crate::method::placement::{Chain, Placement};
 use crate::sample::line::Axis;
 use glam::DVec3;
 
@@ -188,6 +188,7 @@ fn sample<F: Filter + ?Sized>(
     // `LineEngine::filter_visible`, whose loop this is).
     let mut p0 = -r;
     let mut chain = Chain::new(r);
+    let (distance, footprint) = (ctx.placement == Placement::Distance, f.footprint());
     let (mut cdf_memo, mut moment_memo) = (Memo::EMPTY, Memo::EMPTY);
     let mut cdf = |t: f64| cdf_memo.get(t, |t| f.cdf(t));
     let mut moment = |t: f64| moment_memo.get(t, |t| f.moment(t));
@@ -237,15 +238,16 @@ fn sample<F: Filter + ?Sized>(
             let (f0, m0) = (cdf(p0), moment(p0));
             value += c0 * (cdf(p1) - f0) + c1 * (moment(p1) - m0);
         }
-        if inside
-            && ctx
-                .placement
-                .counts(t1, spans.edges[k].scale, f.footprint())
-        {
+        if inside && ctx.placement.counts(p1, footprint) {
             pending = Some(spans.weight[k]);
         }
         p0 = p1;
         k += 1;
+        // Places never go back: past `R` nothing adds value (every table value is 1) or
+        // weight ([`Placement::counts`]), bit for bit, so the rest of the sample is skipped.
+        if distance && p1 >= footprint {
+            break;
+        }
     }
     if let Some((start, rc)) = run {
         value += rc * (cdf(r) - start);

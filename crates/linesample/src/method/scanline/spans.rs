@@ -161,6 +161,8 @@ pub struct LineSpans {
     pub flat_lo: Vec<f64>,
     /// See [`LineSpans::flat_lo`].
     pub flat_hi: Vec<f64>,
+    /// Scratch of [`LineContext::sweep`]: each boundary's reach.
+    reach: Vec<f64>,
     /// The constant colour of each span whose owner is the background or a flat triangle.
     pub flat: Vec<Option<DVec3>>,
 }
@@ -340,17 +342,19 @@ impl LineContext<'_> {
         }
         let (l, r) = (self.sample_radius, self.footprint);
         let reach = |e: &EdgeExtent| {
-            if e.scale > 0.0 {
-                (r / e.scale * (1.0 + 1e-9)).min(l)
+            if e.scale * l > r {
+                r / e.scale * (1.0 + 1e-9)
             } else {
                 l
             }
         };
+        out.reach.clear();
+        out.reach.extend(out.edges.iter().map(reach));
         let n = out.owner.len();
         let mut lo = f64::NEG_INFINITY;
         for k in 0..n {
             if k > 0 {
-                lo = lo.max(out.x[k] + reach(&out.edges[k - 1]));
+                lo = lo.max(out.x[k] + out.reach[k - 1]);
             }
             out.flat_lo.push(lo);
         }
@@ -358,7 +362,7 @@ impl LineContext<'_> {
         let mut hi = f64::INFINITY;
         for k in (0..n).rev() {
             if k + 1 < n {
-                hi = hi.min(out.x[k + 1] - reach(&out.edges[k]));
+                hi = hi.min(out.x[k + 1] - out.reach[k]);
             }
             out.flat_hi[k] = hi;
         }
