@@ -7,7 +7,10 @@
 //! median per method and thread count is reported. Ratios between methods, and the speedup of
 //! more threads over the fewest (`speedups` in the JSON), are medians of the per-round
 //! ratios: on a shared machine a slow spell then slows both sides of a ratio instead of one
-//! method's whole series. Peak memory is the process's resident high-water mark (`VmHWM` in
+//! method's whole series. Each row also gives the median process CPU time of its renders
+//! (`cpu`, `cpu_median_s` in the JSON; all threads together), and each ratio its CPU-time
+//! ratio: on a guest whose host steals cycles, CPU time leaves the stolen time out, so on
+//! one thread it is the steadier measure of the work. Peak memory is the process's resident high-water mark (`VmHWM` in
 //! `/proc/self/status`), reset before each case through `/proc/self/clear_refs` where the
 //! kernel allows it, so it covers the scene, its setup and the renders of that case: with
 //! several methods it is the largest of them (run one method alone for its own figure).
@@ -319,6 +322,10 @@ pub const RATIOS: [(&str, &str); 6] = [
 
 /// One measurement.
 struct Row {
+    /// Process CPU time of each timed run, in round order (empty where not available).
+    cpu_times: Vec<f64>,
+    /// Their median.
+    cpu_median_s: Option<f64>,
     /// The timed runs, in round order.
     times: Vec<f64>,
     case: String,
@@ -432,15 +439,17 @@ pub fn run(a: BenchArgs) -> Result<(), String> {
         // Every method with every thread count is timed in each round, so that a slow spell
         // of the (shared) machine slows all of them alike; ratios and speedups are medians of
         // per-round ratios.
-        let (times, rmses) = time_rounds(&scene, &chosen, &pools, a.runs, reference.as_ref())
+        let (times, cpu, rmses) = time_rounds(&scene, &chosen, &pools, a.runs, reference.as_ref())
             .map_err(|e| format!("{}: {e}", case.name))?;
         drop(reference);
         let mut case_rows = vec![];
-        for ((m, per_pool), rmse) in chosen.iter().zip(times).zip(rmses) {
+        for (((m, per_pool), cpu_per_pool), rmse) in chosen.iter().zip(times).zip(cpu).zip(rmses) {
             speedups.extend(paired_speedups(&case.name, m.name, &pools, &per_pool));
-            for ((n, _), t) in pools.iter().zip(per_pool) {
+            for (((n, _), t), c) in pools.iter().zip(per_pool).zip(cpu_per_pool) {
                 let mut row = summarize(case, &scene, pixels, *n, m.name, t);
                 row.rmse = rmse;
+                row.cpu_median_s = (!c.is_empty()).then(|| median(c.clone()));
+                row.cpu_times = c;
                 case_rows.push(row);
             }
         }
@@ -536,9 +545,11 @@ fn reference(case: &Case, scene: &Scene, threads: usize) -> Result<(Reference, I
 }
 
 /// One warm-up of every method on every pool, then `runs` rounds, each timing one render of
-/// every method on every pool in turn (the methods' order turning by one each round). Returns the times per method and pool, in round order,
-/// and per method the RMSE of its last timed image against `reference`, if given (every
-/// pool's image is the same: output does not depend on the thread count).
+/// every method on every pool in turn (the methods' order turning by one each round).
+/// Returns the wall-clock and the process CPU times per method and pool, in round order (the
+/// CPU times empty where the platform gives none), and per method the RMSE of its last timed
+/// image against `reference`, if given (every pool's image is the same: output does not
+/// depend on the thread count).
 #[allow(clippy::type_complexity)]
 fn time_rounds(
     scene: &Scene,
@@ -546,7 +557,7 @@ fn time_rounds(
     pools: &[(usize, rayon::ThreadPool)],
     runs: usize,
     reference: Option<&Image>,
-) -> Result<(Vec<Vec<Vec<f64>>>, Vec<Option<f64>>), String> {
+) -> Result<(Vec<Vec<Vec<f64>>>, Vec<Vec<Vec<f64>>>, Vec<Option<f64>>), String> {
     let render = |m: &MethodSpec, pool: &rayon::ThreadPool| {
         pool.install(|| linesample::render(scene, &m.options, None))
             .map_err(|e| format!("{}: {e}", m.name))
@@ -557,6 +568,7 @@ fn time_rounds(
         }
     }
     let mut times = vec![vec![Vec::with_capacity(runs); pools.len()]; methods.len()];
+    let mut cpu = times.clone();
     let mut rmses = vec![None; methods.len()];
     for round in 0..runs {
         // The order turns by one method a round, so that no method always follows the same
@@ -567,9 +579,13 @@ fn time_rounds(
             let m = methods[i];
             for (k, (_, pool)) in pools.iter().enumerate() {
                 // Each image is freed before the next render starts, as in a plain loop.
+                let cpu_start = cpu_time::ProcessTime::try_now().ok();
                 let start = Instant::now();
                 let image = std::hint::black_box(render(m, pool)?);
                 times[i][k].push(start.elapsed().as_secs_f64());
+                if let Some(Ok(c)) = cpu_start.map(|c| c.try_elapsed()) {
+                    cpu[i][k].push(c.as_secs_f64());
+                }
                 if let (Some(r), true) = (reference, round + 1 == runs && k + 1 == pools.len()) {
                     let e =
                         metrics::rmse(&image, r).map_err(|e| format!("rmse of {}: {e}", m.name))?;
@@ -578,7 +594,7 @@ fn time_rounds(
             }
         }
     }
-    Ok((times, rmses))
+    Ok((times, cpu, rmses))
 }
 
 fn summarize(
@@ -594,6 +610,8 @@ fn summarize(
     let median = median(t.clone());
     Row {
         times,
+        cpu_times: Vec::new(),
+        cpu_median_s: None,
         case: case.name.clone(),
         triangles: scene.triangles.len(),
         pixels,
@@ -612,8 +630,11 @@ fn print_row(r: &Row) {
         .peak_mib
         .map_or("?".to_string(), |m| format!("{m:.0} MiB"));
     let rmse = r.rmse.map_or(String::new(), |e| format!("  rmse {e:.6}"));
+    let cpu = r
+        .cpu_median_s
+        .map_or(String::new(), |c| format!("  cpu {c:.4} s"));
     println!(
-        "{:<18} {:>8} tris  {} thr  {:<14} {:>9.4} s  (min {:.4}, max {:.4})  {:>7.1} Mpx/s  peak {mem}{rmse}",
+        "{:<18} {:>8} tris  {} thr  {:<14} {:>9.4} s  (min {:.4}, max {:.4})  {:>7.1} Mpx/s  peak {mem}{cpu}{rmse}",
         r.case,
         r.triangles,
         r.threads,
@@ -627,15 +648,21 @@ fn print_row(r: &Row) {
 
 /// Prints the [`RATIOS`] whose methods both ran: medians of the per-round ratios.
 fn print_ratios(rows: &[Row], case: &str, threads: usize) {
-    let t = |m: &str| {
+    let row = |m: &str| {
         rows.iter()
             .find(|r| r.case == case && r.threads == threads && r.method == m)
-            .map(|r| &r.times)
     };
+    let paired = |x: &[f64], y: &[f64]| median(x.iter().zip(y).map(|(x, y)| x / y).collect());
     for (a, b) in RATIOS {
-        if let (Some(x), Some(y)) = (t(a), t(b)) {
-            let ratio = median(x.iter().zip(y).map(|(x, y)| x / y).collect());
-            println!("{:<18} {threads} thr  {a}/{b} = {ratio:.2}", case);
+        if let (Some(x), Some(y)) = (row(a), row(b)) {
+            let ratio = paired(&x.times, &y.times);
+            let complete = |r: &Row| r.cpu_times.len() == r.times.len();
+            let cpu = if complete(x) && complete(y) {
+                format!("  (cpu time {:.2})", paired(&x.cpu_times, &y.cpu_times))
+            } else {
+                String::new()
+            };
+            println!("{:<18} {threads} thr  {a}/{b} = {ratio:.2}{cpu}", case);
         }
     }
 }
@@ -680,6 +707,7 @@ fn write_json(
                 "threads": r.threads,
                 "method": r.method,
                 "median_s": r.median_s,
+                "cpu_median_s": r.cpu_median_s,
                 "min_s": r.min_s,
                 "max_s": r.max_s,
                 "peak_mib": r.peak_mib,
