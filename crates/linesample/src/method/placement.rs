@@ -167,6 +167,19 @@ pub struct Chain {
 }
 
 impl Chain {
+    /// Records an image edge at `t` known to be placed at or before `−footprint` without
+    /// placing it: [`Placement::place`] would place it at exactly `−footprint`.
+    #[inline]
+    pub fn pass_outside(&mut self, t: f64, footprint: f64) {
+        (self.t, self.place) = (t, -footprint);
+    }
+
+    /// The place of the last image edge (the sample's start before the first).
+    #[inline]
+    pub fn place(&self) -> f64 {
+        self.place
+    }
+
     /// The chain of a sample of half-length `r`.
     #[inline]
     pub fn new(r: f64) -> Self {
@@ -212,7 +225,8 @@ impl Placement {
     ///   at most that place plus the distance travelled since it along the sample: a stretch
     ///   of sample is never placed wider than it is, so that a crack of a few ulps between
     ///   two edges at different angles (the seam of two tiles at a corner on the sample)
-    ///   keeps its few ulps instead of the filter mass between the two edges' distances;
+    ///   keeps its few ulps instead of the filter mass between the two edges' distances.
+    ///   Places before `−R` are `−R` (the table is 0 there either way);
     /// - [`Placement::Distance`], not an image edge: the last image edge's place. The colour
     ///   is continuous across it, so where it splits the footprint hardly matters, and
     ///   placing it anywhere else would make it a floor or a cap for the image edges after it.
@@ -232,6 +246,10 @@ impl Placement {
                 if chain.t > chain.start {
                     p = p.min(chain.place + (t - chain.t));
                 }
+                // Every table value before `−R` is 0: places there are all `−R`, which lets
+                // the scanline cut pass such boundaries without placing them
+                // (`Chain::pass_outside`).
+                let p = p.max(-footprint);
                 (chain.t, chain.place) = (t, p);
                 p
             }

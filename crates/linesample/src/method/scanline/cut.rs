@@ -198,6 +198,25 @@ fn sample<F: Filter + ?Sized>(
     let mut pending: Option<f64> = None;
     let mut k = first;
     let n = spans.owner.len();
+    // Under distance placement, boundaries placed at `−R` add nothing: pass them without
+    // placing them. `t·sin θ ≤ −R` is enough to know that `Placement::place` gives exactly
+    // `−R` (the chord's easing only moves a place outwards there, and the chain's place is
+    // `−R` or the sample's start); a boundary that is not an image edge takes the chain's
+    // place. The chain records each passed image edge as `place` would.
+    if distance {
+        let skip = -footprint * (1.0 + 1e-9);
+        while k + 1 < n {
+            let (t, e) = (spans.x[k + 1] - c, &spans.edges[k]);
+            if t >= r || (e.scale >= 0.0 && t * e.scale > skip) {
+                break;
+            }
+            if e.scale >= 0.0 {
+                chain.pass_outside(t, footprint);
+            }
+            k += 1;
+        }
+        p0 = chain.place();
+    }
     while k < n {
         let t0 = (spans.x[k] - c).max(-r);
         if t0 >= r {
