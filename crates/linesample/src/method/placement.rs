@@ -44,7 +44,8 @@
 //!   `c` of the footprint's chord that the edge covers: scale `1 − (1 − sin θ)·c⁴`. Without
 //!   it a sample nearly parallel to a thin wedge that enters its tip saw half the filter
 //!   covered (the comb's teeth: one pixel read 0.50 where the paper's estimator reads 0.13,
-//!   and flicker on `comb-slide` was 3.5× the paper's). Measured, `temporal-study` flicker F
+//!   and flicker on `comb-slide` was 3.5× the paper's). Measured when the exponent was
+//!   chosen (before the weights counted by place), `temporal-study` flicker F
 //!   (and RMSE of Fig. 5 at 256²) for the exponent 2 / 4 / 8: `comb-slide` 0.00257 /
 //!   0.00215 / 0.00195 (paper 0.00188), `checker-45` 0.00838 / 0.00894 / 0.00944 (paper
 //!   0.01021), `starburst-rotate` 0.00623 / 0.00622 / 0.00628 (paper 0.00788), Fig. 5
