@@ -17,7 +17,7 @@
 //! which is the same marginal in every direction). So one straight edge, at any angle, is
 //! filtered **exactly** by either sample, and by their blend; the tests check it against the
 //! analytic method over a sweep of angles. Pieces still telescope (each boundary has one
-//! place, the sample ends `±R` stay put), so a fully covered footprint still sums to exactly
+//! place, the sample's ends stay put), so a fully covered footprint still sums to exactly
 //! its colour.
 //!
 //! Rules, each with its reason:
@@ -32,8 +32,9 @@
 //!   `T` is already 0 or 1 (continuous).
 //! - **Weights** are the paper's `sin²θ`, counted while the edge is placed inside the
 //!   filter's support (`|place| < R`; the longer samples also meet edges beyond it, which do
-//!   not touch the pixel, and an edge placed behind a nearer one adds nothing either). A sample that meets an edge filters it exactly, and one that does not gets no
-//!   weight from it, so one straight edge is exact whatever the blend, and the value stays
+//!   not touch the pixel, and an edge placed behind a nearer one adds nothing either). A
+//!   sample that meets an edge filters it exactly, and one that does not gets no weight
+//!   from it, so one straight edge is exact whatever the blend, and the value stays
 //!   continuous as the edge enters a sample (both samples are exact at that moment). An
 //!   earlier weighting, `max(0, sin²θ − cos²θ)`, which gave each edge to one sample only,
 //!   was measured and dropped: near 45° both weights vanish and their ratio flips with
