@@ -9,8 +9,9 @@
 //! ratios: on a shared machine a slow spell then slows both sides of a ratio instead of one
 //! method's whole series. Each row also gives the median process CPU time of its renders
 //! (`cpu`, `cpu_median_s` in the JSON; all threads together), and each ratio its CPU-time
-//! ratio: on a guest whose host steals cycles, CPU time leaves the stolen time out, so on
-//! one thread it is the steadier measure of the work. Peak memory is the process's resident high-water mark (`VmHWM` in
+//! ratio. On one thread it has matched the wall-clock time within 1 % on the bench machine,
+//! loaded or not, so it does not take the host's contention out; on several it shows whether
+//! the threads added work. Peak memory is the process's resident high-water mark (`VmHWM` in
 //! `/proc/self/status`), reset before each case through `/proc/self/clear_refs` where the
 //! kernel allows it, so it covers the scene, its setup and the renders of that case: with
 //! several methods it is the largest of them (run one method alone for its own figure).
@@ -497,22 +498,20 @@ fn paired_speedups(
     };
     (0..pools.len())
         .filter(|&k| pools[k].0 != pools[base].0)
-        .map(|k| {
-            let ratios: Vec<f64> = times[base]
-                .iter()
-                .zip(&times[k])
-                .map(|(b, t)| b / t)
-                .collect();
-            Speedup {
-                case: case.to_string(),
-                method,
-                base: pools[base].0,
-                threads: pools[k].0,
-                median: median(ratios),
-                rounds: times[k].len(),
-            }
+        .map(|k| Speedup {
+            case: case.to_string(),
+            method,
+            base: pools[base].0,
+            threads: pools[k].0,
+            median: paired_median(&times[base], &times[k]),
+            rounds: times[k].len(),
         })
         .collect()
+}
+
+/// The median over rounds of `x[round] / y[round]`.
+fn paired_median(x: &[f64], y: &[f64]) -> f64 {
+    median(x.iter().zip(y).map(|(x, y)| x / y).collect())
 }
 
 /// The median of `v` (not empty).
@@ -605,10 +604,10 @@ fn summarize(
     method: &'static str,
     times: Vec<f64>,
 ) -> Row {
-    let mut t = times.clone();
-    t.sort_by(f64::total_cmp);
-    let median = median(t.clone());
+    let min_s = times.iter().copied().fold(f64::INFINITY, f64::min);
+    let max_s = times.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     Row {
+        median_s: median(times.clone()),
         times,
         cpu_times: Vec::new(),
         cpu_median_s: None,
@@ -617,9 +616,8 @@ fn summarize(
         pixels,
         threads,
         method,
-        median_s: median,
-        min_s: t[0],
-        max_s: t[t.len() - 1],
+        min_s,
+        max_s,
         peak_mib: peak_mib(),
         rmse: None,
     }
@@ -652,13 +650,15 @@ fn print_ratios(rows: &[Row], case: &str, threads: usize) {
         rows.iter()
             .find(|r| r.case == case && r.threads == threads && r.method == m)
     };
-    let paired = |x: &[f64], y: &[f64]| median(x.iter().zip(y).map(|(x, y)| x / y).collect());
     for (a, b) in RATIOS {
         if let (Some(x), Some(y)) = (row(a), row(b)) {
-            let ratio = paired(&x.times, &y.times);
+            let ratio = paired_median(&x.times, &y.times);
             let complete = |r: &Row| r.cpu_times.len() == r.times.len();
             let cpu = if complete(x) && complete(y) {
-                format!("  (cpu time {:.2})", paired(&x.cpu_times, &y.cpu_times))
+                format!(
+                    "  (cpu time {:.2})",
+                    paired_median(&x.cpu_times, &y.cpu_times)
+                )
             } else {
                 String::new()
             };

@@ -74,6 +74,13 @@ impl ScreenTriangle {
         self.edges.iter().all(|e| e.contains(x, y))
     }
 
+    /// The two ends of edge `k`, `p[k]` and `p[(k + 1) % 3]` (the edge of [`Self::edges`]).
+    #[inline]
+    pub fn edge_ends(&self, k: u8) -> [DVec2; 2] {
+        let k = k as usize;
+        [self.p[k], self.p[(k + 1) % 3]]
+    }
+
     /// The normal of the screen-space plane `(x, y, depth)`, `(−d_x, −d_y, 1)`. The image of
     /// the line where two such planes meet runs along the xy part of the cross product of
     /// their normals (Jones & Perry §3.1, "created edges").
@@ -239,9 +246,11 @@ fn prepare_range(
             && t.bounds[3] >= -margin
             && t.bounds[1] <= h + margin
     };
+    // The camera at the image's aspect, once for the range rather than per triangle.
+    let camera = scene.camera.map(|c| c.resized(scene.width, scene.height));
     for (i, tri) in scene.triangles[range.clone()].iter().enumerate() {
         let source = (range.start + i) as u32;
-        match &scene.camera {
+        match &camera {
             None => {
                 if let Some(t) = ScreenTriangle::new(source, tri.v, tri.colors) {
                     if visible(&t) {
@@ -250,7 +259,6 @@ fn prepare_range(
                 }
             }
             Some(cam) => {
-                let cam = cam.resized(scene.width, scene.height);
                 let verts = [0, 1, 2].map(|k| ClipVertex {
                     pos: cam.to_view(tri.v[k]),
                     color: tri.colors[k],
@@ -277,7 +285,7 @@ fn prepare_range(
                         }
                     } else {
                         let tri = idx.map(|j| poly[j]);
-                        subdivide_for_colour(&cam, source, tri, 0, &mut |t| {
+                        subdivide_for_colour(cam, source, tri, 0, &mut |t| {
                             if visible(&t) {
                                 out.push(t);
                             }

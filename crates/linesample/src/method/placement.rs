@@ -195,22 +195,25 @@ impl Chain {
 
 impl Placement {
     /// What placement needs of a boundary whose `sin²θ` against the sample is `sin2`, across
-    /// which the colour jumps or not, on the edge segment `ends` (`None` for a created edge)
-    /// crossing the sample of unit direction `axis` at `crossing`.
+    /// which the colour jumps or not, on a sample of unit direction `axis`. `edge` gives the
+    /// edge segment's ends (`None` for a created edge) and the point where it crosses the
+    /// sample; it is called only under [`Placement::Distance`], the one placement that reads
+    /// them, so the paper's estimator pays nothing for it.
     #[inline]
     pub fn extent(
         self,
         sin2: f64,
         colour_jumps: bool,
-        ends: Option<[DVec2; 2]>,
         axis: DVec2,
-        crossing: DVec2,
+        edge: impl FnOnce() -> (Option<[DVec2; 2]>, DVec2),
     ) -> EdgeExtent {
-        match (self, ends) {
+        match self {
             _ if !colour_jumps => EdgeExtent::NOT_AN_EDGE,
-            (Placement::AlongSample, _) => EdgeExtent::unbounded(1.0),
-            (Placement::Distance, None) => EdgeExtent::unbounded(sin2.sqrt()),
-            (Placement::Distance, Some(ends)) => EdgeExtent::segment(sin2, axis, crossing, ends),
+            Placement::AlongSample => EdgeExtent::unbounded(1.0),
+            Placement::Distance => match edge() {
+                (None, _) => EdgeExtent::unbounded(sin2.sqrt()),
+                (Some(ends), crossing) => EdgeExtent::segment(sin2, axis, crossing, ends),
+            },
         }
     }
 
@@ -360,7 +363,7 @@ mod tests {
         let p = Placement::AlongSample;
         let mut chain = Chain::new(R);
         for (t, jumps) in [(-0.75, true), (0.0, false), (0.3, true), (0.99, true)] {
-            let e = p.extent(0.5, jumps, None, DVec2::X, DVec2::ZERO);
+            let e = p.extent(0.5, jumps, DVec2::X, || unreachable!("not read"));
             assert_eq!(p.place(t, &e, R, &mut chain), t);
         }
     }
@@ -369,12 +372,12 @@ mod tests {
     fn distance_moves_image_edges_only() {
         let d = Placement::Distance;
         // A 45° edge: sin²θ = ½, the distance is t/√2.
-        let e = d.extent(0.5, true, None, DVec2::X, DVec2::ZERO);
+        let e = d.extent(0.5, true, DVec2::X, || (None, DVec2::ZERO));
         let p = d.place(0.6, &e, R, &mut Chain::new(R));
         assert!((p - 0.6 / 2f64.sqrt()).abs() < 1e-15);
         // An edge along the sample passes through the centre: distance 0.
         assert_eq!(d.place(0.8, &long(0.0), R, &mut Chain::new(R)), 0.0);
-        let not = d.extent(0.5, false, None, DVec2::X, DVec2::ZERO);
+        let not = d.extent(0.5, false, DVec2::X, || unreachable!("not read"));
         assert_eq!(not, EdgeExtent::NOT_AN_EDGE);
     }
 
@@ -438,7 +441,7 @@ mod tests {
         let d = Placement::Distance;
         let (axis, crossing) = (DVec2::X, DVec2::new(0.6, 0.0));
         let ends = [crossing, DVec2::new(1.6, 1.0)];
-        let e = d.extent(0.5, true, Some(ends), axis, crossing);
+        let e = d.extent(0.5, true, axis, || (Some(ends), crossing));
         let p = d.place(0.6, &e, R, &mut Chain::new(R));
         assert!(0.6 * 0.5f64.sqrt() < p && p < 0.6, "{p}");
     }

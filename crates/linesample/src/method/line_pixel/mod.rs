@@ -230,16 +230,16 @@ impl<'a> LineEngine<'a> {
         sin2: f64,
         jumps: bool,
     ) -> EdgeExtent {
-        let ends = b.and_then(|b| match b.kind {
-            BoundaryKind::Edge { seg, edge } => {
-                let p = &self.tris[segs[seg].tri as usize].p;
-                Some([p[edge as usize], p[(edge as usize + 1) % 3]])
-            }
-            BoundaryKind::Created { .. } => None,
-        });
-        let crossing = s.center + s.axis.unit() * b.map_or(0.0, |b| b.t);
-        self.placement
-            .extent(sin2, jumps, ends, s.axis.unit(), crossing)
+        self.placement.extent(sin2, jumps, s.axis.unit(), || {
+            let ends = b.and_then(|b| match b.kind {
+                BoundaryKind::Edge { seg, edge } => {
+                    Some(self.tris[segs[seg].tri as usize].edge_ends(edge))
+                }
+                BoundaryKind::Created { .. } => None,
+            });
+            let crossing = s.center + s.axis.unit() * b.map_or(0.0, |b| b.t);
+            (ends, crossing)
+        })
     }
 
     /// `sin²θ` between the sample axis and the boundary's direction in the image.

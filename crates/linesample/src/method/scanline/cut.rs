@@ -235,7 +235,7 @@ fn sample<F: Filter + ?Sized>(
         let inside = t1 < r && k + 1 < n;
         let p1 = if inside {
             ctx.placement
-                .place(t1, &spans.edges[k], f.footprint(), &mut chain)
+                .place(t1, &spans.edges[k], footprint, &mut chain)
         } else {
             r
         };

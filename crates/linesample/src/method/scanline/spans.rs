@@ -395,19 +395,17 @@ impl LineContext<'_> {
     /// What placement needs of the image edge `b` crossing the line `line` at `x` (the
     /// per-pixel engine's `boundary_extent`).
     fn extent(&self, b: Bound, sin2: f64, line: f64, x: f64) -> EdgeExtent {
-        let ends = match b {
-            Bound::Edge { tri, edge } => {
-                let p = &self.tris[tri as usize].p;
-                Some([p[edge as usize], p[(edge as usize + 1) % 3]])
-            }
-            Bound::Created { .. } => None,
-        };
-        let crossing = match self.axis {
-            Axis::Horizontal => DVec2::new(x, line),
-            Axis::Vertical => DVec2::new(line, x),
-        };
-        self.placement
-            .extent(sin2, true, ends, self.axis.unit(), crossing)
+        self.placement.extent(sin2, true, self.axis.unit(), || {
+            let ends = match b {
+                Bound::Edge { tri, edge } => Some(self.tris[tri as usize].edge_ends(edge)),
+                Bound::Created { .. } => None,
+            };
+            let crossing = match self.axis {
+                Axis::Horizontal => DVec2::new(x, line),
+                Axis::Vertical => DVec2::new(line, x),
+            };
+            (ends, crossing)
+        })
     }
 
     /// `sin²θ` between the line and a boundary (the per-pixel engine's `boundary_sin2`).
