@@ -25,6 +25,7 @@ pub mod film;
 pub mod filter;
 pub mod method;
 pub mod metrics;
+pub mod num;
 pub mod quadrature;
 pub mod render;
 pub mod sample;

@@ -66,6 +66,7 @@
 //! corners and vertices inside the footprint, sub-pixel triangles.
 
 use crate::filter::{Filter, Gaussian, Support};
+use crate::num;
 use glam::DVec2;
 use std::sync::Arc;
 
@@ -97,6 +98,10 @@ pub struct EdgeExtent {
     pub lo: f64,
     /// See [`EdgeExtent::lo`].
     pub hi: f64,
+    /// Whether the edge is known to cover the footprint's chord for every sample that can
+    /// place it ([`EdgeExtent::covering_within`]), so that placement skips
+    /// [`EdgeExtent::coverage`], which would give 1.
+    pub covers: bool,
 }
 
 impl EdgeExtent {
@@ -106,6 +111,7 @@ impl EdgeExtent {
         along: 0.0,
         lo: f64::NEG_INFINITY,
         hi: f64::INFINITY,
+        covers: true,
     };
 
     /// An edge of unknown extent (taken as crossing the whole footprint).
@@ -130,9 +136,23 @@ impl EdgeExtent {
         EdgeExtent {
             scale: u.perp_dot(axis).abs(),
             along: axis.dot(u),
-            lo: a.min(b),
-            hi: a.max(b),
+            lo: num::min(a, b),
+            hi: num::max(a, b),
+            covers: false,
         }
+    }
+
+    /// This extent, marked [`covers`](EdgeExtent::covers) if [`EdgeExtent::coverage`] is 1
+    /// wherever the boundary lies at most `reach` from a sample's centre, for a filter of
+    /// radius `footprint`. The foot of the centre is then within `reach·|along|` of the
+    /// crossing, so its chord lies within `reach·|along| + R` of it (the rounded products and
+    /// sums are monotonic, so `coverage`'s own test passes too). The scanline engine marks
+    /// each boundary once per line with the sample's half-length: most edges are long, and
+    /// their places then cost a product.
+    pub fn covering_within(mut self, reach: f64, footprint: f64) -> Self {
+        let half = reach * self.along.abs() + footprint;
+        self.covers = self.lo <= -half && self.hi >= half;
+        self
     }
 
     /// The fraction of the chord that the filter's disk (radius `footprint`) cuts from the
@@ -241,20 +261,26 @@ impl Placement {
             Placement::AlongSample => t,
             Placement::Distance if e.scale < 0.0 => chain.place,
             Placement::Distance => {
-                let s = if e.scale == 1.0 {
-                    1.0
+                // A full chord gives `sin θ` itself (`1 − (1 − s)·1` would round); so does a
+                // perpendicular edge at any coverage.
+                let s = if e.covers || e.scale == 1.0 {
+                    e.scale
                 } else {
-                    let c = e.coverage(t, footprint).powi(COVERAGE_POWER);
-                    1.0 - (1.0 - e.scale) * c
+                    let c = e.coverage(t, footprint);
+                    if c == 1.0 {
+                        e.scale
+                    } else {
+                        1.0 - (1.0 - e.scale) * c.powi(COVERAGE_POWER)
+                    }
                 };
-                let mut p = (t * s).max(chain.place);
+                let mut p = num::max(t * s, chain.place);
                 if chain.t > chain.start {
-                    p = p.min(chain.place + (t - chain.t));
+                    p = num::min(p, chain.place + (t - chain.t));
                 }
                 // Every table value before `−R` is 0: places there are all `−R`, which lets
                 // the scanline cut pass such boundaries without placing them
                 // (`Chain::pass_outside`).
-                let p = p.max(-footprint);
+                let p = num::max(p, -footprint);
                 (chain.t, chain.place) = (t, p);
                 p
             }
@@ -306,6 +332,13 @@ impl Extended {
             inner: filter,
             extent,
         }
+    }
+}
+
+impl Extended {
+    /// The Gaussian whose tables the samples use.
+    pub fn gaussian(&self) -> &Gaussian {
+        &self.inner
     }
 }
 
@@ -444,6 +477,34 @@ mod tests {
         let e = d.extent(0.5, true, axis, || (Some(ends), crossing));
         let p = d.place(0.6, &e, R, &mut Chain::new(R));
         assert!(0.6 * 0.5f64.sqrt() < p && p < 0.6, "{p}");
+    }
+
+    #[test]
+    fn an_edge_marked_covering_is_placed_as_its_coverage_would_place_it() {
+        // A 30° edge through (0.4, 0) and a sample of half-length √2 along x: marked when it
+        // is long enough for every place the sample can give it, and then placed exactly as
+        // the unmarked extent is.
+        let (axis, crossing) = (DVec2::X, DVec2::new(0.4, 0.0));
+        let u = DVec2::new(30f64.to_radians().cos(), 30f64.to_radians().sin());
+        let sin2 = u.y * u.y;
+        let reach = std::f64::consts::SQRT_2;
+        let need = reach * u.x + R; // the chord's farthest point from the crossing
+        for (len, marked) in [(need * 1.01, true), (need * 0.99, false), (0.3, false)] {
+            let ends = [crossing - u * len, crossing + u * len];
+            let plain = EdgeExtent::segment(sin2, axis, crossing, ends);
+            let e = plain.covering_within(reach, R);
+            assert_eq!(e.covers, marked, "half-length {len}");
+            for k in -20..=20 {
+                let t = reach * k as f64 / 20.0;
+                let d = Placement::Distance;
+                let (mut a, mut b) = (Chain::new(reach), Chain::new(reach));
+                assert_eq!(
+                    d.place(t, &e, R, &mut a),
+                    d.place(t, &plain, R, &mut b),
+                    "{t}"
+                );
+            }
+        }
     }
 
     #[test]

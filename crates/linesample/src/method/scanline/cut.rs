@@ -14,6 +14,7 @@
 use super::spans::{LineContext, LineSpans};
 use crate::filter::Filter;
 use crate::method::placement::{Chain, Placement};
+use crate::num;
 use crate::sample::line::Axis;
 use glam::DVec3;
 
@@ -35,6 +36,7 @@ pub trait SampleSink {
 /// `exact(c)` computes the sample centred at `c` as the per-pixel engine does; it is called
 /// for the rare samples that contain a piece too thin to cut consistently (see the module
 /// docs).
+#[inline(always)]
 pub fn filter_line(
     ctx: &LineContext<'_>,
     filter: &dyn Filter,
@@ -45,27 +47,54 @@ pub fn filter_line(
     exact: &mut dyn FnMut(f64) -> (DVec3, f64),
 ) {
     // The paper's filter is called statically, so its table lookups inline (about a tenth of
-    // a 2048² comb render went to the dynamic calls).
+    // a 2048² comb render went to the dynamic calls). The longer samples of distance
+    // placement use the same Gaussian's tables, so they take the same path with their own
+    // half-length (through `Extended`'s forwarding calls the lookups did not inline: 7 % of
+    // a 2048² starburst render's instructions).
+    let extent = Extent {
+        sample: filter.radius(),
+        footprint: filter.footprint(),
+    };
     if let Some(g) = filter.as_gaussian() {
-        filter_samples(ctx, g, line, spans, first_pixel, sink, exact)
+        filter_samples(ctx, g, extent, line, spans, first_pixel, sink, exact)
     } else if let Some(e) = filter.as_extended() {
-        filter_samples(ctx, e, line, spans, first_pixel, sink, exact)
+        filter_samples(
+            ctx,
+            e.gaussian(),
+            extent,
+            line,
+            spans,
+            first_pixel,
+            sink,
+            exact,
+        )
     } else {
-        filter_samples(ctx, filter, line, spans, first_pixel, sink, exact)
+        filter_samples(ctx, filter, extent, line, spans, first_pixel, sink, exact)
     }
 }
 
+/// A line sample's half-length and its filter's support radius (they differ under distance
+/// placement, see [`crate::method::placement::Extended`]).
+#[derive(Clone, Copy)]
+struct Extent {
+    sample: f64,
+    footprint: f64,
+}
+
 /// [`filter_line`] for one filter type.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
 fn filter_samples<F: Filter + ?Sized>(
     ctx: &LineContext<'_>,
     filter: &F,
+    extent: Extent,
     line: f64,
     spans: &LineSpans,
     first_pixel: u32,
     sink: &mut impl SampleSink,
     exact: &mut dyn FnMut(f64) -> (DVec3, f64),
 ) {
-    let r = filter.radius();
+    let r = extent.sample;
     let n = sink.samples();
     let mut first = 0; // first span that can reach the current sample
     let mut i = 0;
@@ -105,7 +134,7 @@ fn filter_samples<F: Filter + ?Sized>(
             }
         }
         let (value, weight) =
-            sample(ctx, filter, line, c, r, spans, first).unwrap_or_else(|| exact(c));
+            sample(ctx, filter, line, c, extent, spans, first).unwrap_or_else(|| exact(c));
         let value = [value.x as f32, value.y as f32, value.z as f32];
         sink.sample(i, value, weight as f32);
         i += 1;
@@ -163,10 +192,14 @@ fn sample<F: Filter + ?Sized>(
     f: &F,
     line: f64,
     c: f64,
-    r: f64,
+    extent: Extent,
     spans: &LineSpans,
     first: usize,
 ) -> Option<(DVec3, f64)> {
+    let Extent {
+        sample: r,
+        footprint,
+    } = extent;
     let (cx, cy) = match ctx.axis {
         Axis::Horizontal => (c, line),
         Axis::Vertical => (line, c),
@@ -188,7 +221,7 @@ fn sample<F: Filter + ?Sized>(
     // `LineEngine::filter_visible`, whose loop this is).
     let mut p0 = -r;
     let mut chain = Chain::new(r);
-    let (distance, footprint) = (ctx.placement == Placement::Distance, f.footprint());
+    let distance = ctx.placement == Placement::Distance;
     let (mut cdf_memo, mut moment_memo) = (Memo::EMPTY, Memo::EMPTY);
     let mut cdf = |t: f64| cdf_memo.get(t, |t| f.cdf(t));
     let mut moment = |t: f64| moment_memo.get(t, |t| f.moment(t));
@@ -218,11 +251,11 @@ fn sample<F: Filter + ?Sized>(
         p0 = chain.place();
     }
     while k < n {
-        let t0 = (spans.x[k] - c).max(-r);
+        let t0 = num::max(spans.x[k] - c, -r);
         if t0 >= r {
             break;
         }
-        let t1 = (spans.x[k + 1] - c).min(r);
+        let t1 = num::min(spans.x[k + 1] - c, r);
         let owner = spans.owner[k];
         let mid = 0.5 * (t0 + t1);
         if !(t0 < mid && mid < t1) {

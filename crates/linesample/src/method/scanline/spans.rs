@@ -278,7 +278,7 @@ impl LineContext<'_> {
             });
         }
         out.x.push(hi);
-        for w in pieces.windows(2) {
+        for (k, w) in pieces.windows(2).enumerate() {
             let ((_, l), (x, r)) = (w[0], w[1]);
             let seg = |s: u32| (s != BACKGROUND).then(|| &segs[s as usize]);
             let ends = seg(l).and_then(|a| (a.x1 == x).then_some(()).and(a.e1.map(|e| (a, e))));
@@ -311,11 +311,10 @@ impl LineContext<'_> {
                 },
             };
             let (weight, edge) = match bound {
-                Some(b)
-                    if self.colour_jumps(line, x, seg(l).map(|s| s.tri), seg(r).map(|s| s.tri)) =>
-                {
+                Some(b) if self.jumps_between(line, x, (l, r), &out.flat[k..k + 2], segs) => {
                     let sin2 = self.sin2(b);
-                    (sin2, self.extent(b, sin2, line, x))
+                    let e = self.extent(b, sin2, line, x);
+                    (sin2, e.covering_within(self.sample_radius, self.footprint))
                 }
                 _ => (0.0, EdgeExtent::NOT_AN_EDGE),
             };
@@ -390,6 +389,27 @@ impl LineContext<'_> {
             .abs()
             .max_element();
         jump > COLOR_JUMP_EPS
+    }
+
+    /// [`Self::colour_jumps`] between the pieces `l` and `r` (segment indices or
+    /// [`BACKGROUND`]) meeting at `x`, whose constant colours, if any, are `flat`. Between
+    /// two flat colours the jump is read from them: a flat plane's `at` is its base exactly
+    /// (it adds `0·(x − o)`), so the answer is the same (a fifth of the sweep's instructions
+    /// on the comb went to evaluating the two planes).
+    #[inline]
+    fn jumps_between(
+        &self,
+        line: f64,
+        x: f64,
+        (l, r): (u32, u32),
+        flat: &[Option<DVec3>],
+        segs: &[LineSeg],
+    ) -> bool {
+        if let [Some(a), Some(b)] = flat {
+            return (*a - *b).abs().max_element() > COLOR_JUMP_EPS;
+        }
+        let tri = |s: u32| (s != BACKGROUND).then(|| segs[s as usize].tri);
+        self.colour_jumps(line, x, tri(l), tri(r))
     }
 
     /// What placement needs of the image edge `b` crossing the line `line` at `x` (the
