@@ -97,6 +97,7 @@ fn filter_samples<F: Filter + ?Sized>(
     let r = extent.sample;
     let n = sink.samples();
     let mut first = 0; // first span that can reach the current sample
+    let mut centre = 0; // the span holding the current sample's centre (distance placement)
     let mut i = 0;
     while i < n {
         let c = (first_pixel as usize + i) as f64 + 0.5;
@@ -120,10 +121,14 @@ fn filter_samples<F: Filter + ?Sized>(
         // outside the filter's support (`LineSpans::flat_lo`): near an oblique edge that is
         // most of the longer sample's reach. The run lasts while `c ≤ flat_hi`.
         if !spans.flat_lo.is_empty() {
-            let mut k = first;
+            // Centres only increase, so the span holding them is found by stepping on from
+            // the last one (restarting from `first` each time, two spans back on average,
+            // mispredicted a tenth of the cut's branches).
+            let mut k = centre.max(first);
             while k + 1 < spans.owner.len() && spans.x[k + 1] <= c {
                 k += 1;
             }
+            centre = k;
             if let Some(colour) = spans.flat[k] {
                 if c >= spans.flat_lo[k] && c <= spans.flat_hi[k] {
                     let end = run_end(i, n, first_pixel, spans.flat_hi[k], 0.0);
@@ -204,10 +209,8 @@ fn sample<F: Filter + ?Sized>(
         Axis::Horizontal => (c, line),
         Axis::Vertical => (line, c),
     };
-    let colour = |k: usize, owner: u32| -> (DVec3, DVec3) {
-        if let Some(flat) = spans.flat[k] {
-            return (flat, DVec3::ZERO);
-        }
+    // A span's colour plane at the sample's centre, and its slope along the line.
+    let gradient = |owner: u32| -> (DVec3, DVec3) {
         let plane = &ctx.tris[owner as usize].color;
         let slope = match ctx.axis {
             Axis::Horizontal => plane.dx,
@@ -226,9 +229,15 @@ fn sample<F: Filter + ?Sized>(
     let mut cdf = |t: f64| cdf_memo.get(t, |t| f.cdf(t));
     let mut moment = |t: f64| moment_memo.get(t, |t| f.moment(t));
     // The current run of one flat colour: the table value at its start, and the colour.
-    let mut run: Option<(f64, DVec3)> = None;
-    // The weight of the boundary at the end of the last piece, if inside the sample.
-    let mut pending: Option<f64> = None;
+    // Black stands for "no run" (the per-pixel engine's `None`): a black run adds
+    // `0·(T₁ − T₀) = 0` whatever its start, so closing it, or extending it into a black
+    // span, adds exactly what starting afresh would, and the loop has one test of colour
+    // per span instead of a match (a third of the cut's mispredicted branches were there,
+    // `callgrind --branch-sim`).
+    let (mut run_start, mut run_colour) = (0.0, DVec3::ZERO);
+    // The weight of the boundary at the end of the last piece, if inside the sample (0 if
+    // none: adding it then changes nothing).
+    let mut pending = 0.0;
     let mut k = first;
     let n = spans.owner.len();
     // Under distance placement, boundaries placed at `−R` add nothing: pass them without
@@ -256,14 +265,11 @@ fn sample<F: Filter + ?Sized>(
             break;
         }
         let t1 = num::min(spans.x[k + 1] - c, r);
-        let owner = spans.owner[k];
         let mid = 0.5 * (t0 + t1);
         if !(t0 < mid && mid < t1) {
             return None;
         }
-        if let Some(w) = pending.take() {
-            weight += w;
-        }
+        weight += pending;
         // The boundary at the span's end, if it is strictly inside the sample, and its place.
         let inside = t1 < r && k + 1 < n;
         let p1 = if inside {
@@ -272,27 +278,29 @@ fn sample<F: Filter + ?Sized>(
         } else {
             r
         };
-        let (c0, c1) = colour(k, owner);
-        if c1 == DVec3::ZERO {
-            match run {
-                Some((_, rc)) if rc == c0 => {}
-                Some((start, rc)) => {
+        match spans.flat[k] {
+            Some(c0) => {
+                let same = (run_colour.x == c0.x) & (run_colour.y == c0.y) & (run_colour.z == c0.z);
+                if !same {
                     let at = cdf(p0);
-                    value += rc * (at - start);
-                    run = Some((at, c0));
+                    value += run_colour * (at - run_start);
+                    (run_start, run_colour) = (at, c0);
                 }
-                None => run = Some((cdf(p0), c0)),
             }
+            None => {
+                let (c0, c1) = gradient(spans.owner[k]);
+                let f0 = cdf(p0);
+                value += run_colour * (f0 - run_start);
+                run_colour = DVec3::ZERO;
+                let m0 = moment(p0);
+                value += c0 * (cdf(p1) - f0) + c1 * (moment(p1) - m0);
+            }
+        }
+        pending = if inside && ctx.placement.counts(p1, footprint) {
+            spans.weight[k]
         } else {
-            if let Some((start, rc)) = run.take() {
-                value += rc * (cdf(p0) - start);
-            }
-            let (f0, m0) = (cdf(p0), moment(p0));
-            value += c0 * (cdf(p1) - f0) + c1 * (moment(p1) - m0);
-        }
-        if inside && ctx.placement.counts(p1, footprint) {
-            pending = Some(spans.weight[k]);
-        }
+            0.0
+        };
         p0 = p1;
         k += 1;
         // Places never go back: past `R` nothing adds value (every table value is 1) or
@@ -301,8 +309,6 @@ fn sample<F: Filter + ?Sized>(
             break;
         }
     }
-    if let Some((start, rc)) = run {
-        value += rc * (cdf(r) - start);
-    }
+    value += run_colour * (cdf(r) - run_start);
     Some((value, weight))
 }
