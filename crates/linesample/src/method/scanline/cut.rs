@@ -152,11 +152,14 @@ fn filter_samples<F: Filter + ?Sized>(
 #[inline]
 fn run_end(i: usize, n: usize, first_pixel: u32, x1: f64, r: f64) -> usize {
     let inside = |p: usize| x1 - ((first_pixel as usize + p) as f64 + 0.5) >= r;
-    let estimate = (x1 - r - 0.5).floor() - first_pixel as f64 + 1.0;
+    // `⌊x1 − R + 0.5⌋ − first_pixel`: the cast truncates, which is the floor for the
+    // non-negative values that matter (it saturates below 0, and the clamp and the loops
+    // settle the rest) without a call to `floor` (no SSE4.1 in the baseline target).
+    let estimate = x1 - r + 0.5 - first_pixel as f64;
     let mut end = if estimate >= n as f64 {
         n
     } else {
-        (estimate.max(0.0) as usize).clamp(i + 1, n)
+        (estimate as usize).clamp(i + 1, n)
     };
     while end > i + 1 && !inside(end - 1) {
         end -= 1;
