@@ -72,6 +72,7 @@ use crate::sample::line::Axis;
 use crate::sample::line::LineSample;
 use crate::setup::ScreenTriangle;
 use bands::LineBands;
+use cut::SampleSink;
 use glam::{DVec2, DVec3};
 use spans::{clip_to_line, LineContext, LineSeg, LineSpans, SweepScratch};
 
@@ -191,6 +192,12 @@ impl Strips<'_> {
             weights,
             flat,
         } = scratch;
+        // A line that meets no triangle is one background span: every sample of it takes
+        // the cut's first fast path (the span runs `R + 1` past the first and last centres),
+        // so it is written as one flat run without building the span. Most pieces of column
+        // are such lines (two thirds on Fig. 5 at 2048², nineteen in twenty on Fig. 6).
+        let b = self.background;
+        let background = [b.x as f32, b.y as f32, b.z as f32];
         weights.resize(n * w, 0.0);
         flat.clear();
         flat.resize(w, 0);
@@ -207,13 +214,16 @@ impl Strips<'_> {
         for (k, (row, wt)) in px.chunks_mut(w).zip(weights.chunks_mut(w)).enumerate() {
             let j = y0 + k as u32;
             let active = self.rows.active(self.tris, j);
-            sweep_line(&ctx, active, j, (lo, hi), line);
             let mut store = sinks::Row {
                 values: row,
                 weights: wt,
                 flat,
                 bit: 1 << k,
             };
+            if !sweep_line(&ctx, active, j, (lo, hi), line) {
+                store.flat(0, w, background);
+                continue;
+            }
             let mut exact = |c| self.exact_sample(&ctx, j, c, &line.sweep.segs);
             let (spans, line_at) = (&line.spans, j as f64 + 0.5);
             cut::filter_line(&ctx, self.filter, line_at, spans, 0, &mut store, &mut exact);
@@ -229,7 +239,6 @@ impl Strips<'_> {
             LineBands::from_indices_within(self.tris, subset, Axis::Vertical, self.width, (lo, hi));
         for (i, &flat_rows) in flat.iter().enumerate() {
             let active = bands.active(self.tris, i as u32);
-            sweep_line(&ctx, active, i as u32, (lo, hi), line);
             let mut sink = sinks::BlendColumn {
                 px,
                 horizontal_weights: weights,
@@ -238,6 +247,10 @@ impl Strips<'_> {
                 column: i,
                 rows: n,
             };
+            if !sweep_line(&ctx, active, i as u32, (lo, hi), line) {
+                sink.flat(0, n, background);
+                continue;
+            }
             let mut exact = |c| self.exact_sample(&ctx, i as u32, c, &line.sweep.segs);
             let (spans, line_at) = (&line.spans, i as f64 + 0.5);
             cut::filter_line(&ctx, self.filter, line_at, spans, y0, &mut sink, &mut exact);
@@ -246,14 +259,15 @@ impl Strips<'_> {
 }
 
 /// The visible spans of line `j` (centre `j + 0.5`) over `[lo, hi]` into `s.spans`, from the
-/// triangles `active` (increasing).
+/// triangles `active` (increasing); `false`, with the spans left as they were, if no
+/// triangle meets the line (it is all background).
 fn sweep_line(
     ctx: &LineContext<'_>,
     active: impl Iterator<Item = u32>,
     j: u32,
     (lo, hi): (f64, f64),
     s: &mut LineScratch,
-) {
+) -> bool {
     let line = j as f64 + 0.5;
     s.sweep.segs.clear();
     for k in active {
@@ -261,7 +275,11 @@ fn sweep_line(
             s.sweep.segs.push(g);
         }
     }
+    if s.sweep.segs.is_empty() {
+        return false;
+    }
     ctx.sweep(line, lo, hi, &mut s.sweep, &mut s.spans);
+    true
 }
 
 /// Renders with line sampling by scanlines (see the module docs).
