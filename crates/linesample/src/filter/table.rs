@@ -46,24 +46,49 @@ pub fn middle_intervals(radius: f64, scale: f64) -> usize {
     }
 }
 
-/// `∫ g` tabulated uniformly in `t` over `[−half, half]`: per knot the value and the slope
-/// times the step, side by side so one lookup reads one or two cache lines.
+/// `∫ g` tabulated uniformly in `t` over `[−half, half]`: per interval the cubic Hermite
+/// interpolant of its two knots (values and slopes times the step) as the coefficients of
+/// `a + b·s + c·s² + d·s³`, so that a lookup reads 32 bytes and evaluates by Horner's rule
+/// (three products instead of [`hermite`]'s ten; the lookups were a tenth of a 2048² comb
+/// render). The polynomial is the same interpolant, so only the rounding differs.
 #[derive(Clone, Debug)]
 struct UniformTable {
     half: f64,
     inv_step: f64,
-    knots: Vec<[f64; 2]>,
+    cubics: Vec<[f64; 4]>,
 }
 
 impl UniformTable {
+    /// The table of the knots `(value, slope × step)`, equally spaced over `[−half, half]`.
+    fn new(half: f64, inv_step: f64, knots: &[[f64; 2]]) -> Self {
+        let cubics = knots
+            .windows(2)
+            .map(|w| {
+                let ([v0, d0], [v1, d1]) = (w[0], w[1]);
+                // h00·v0 + h10·d0 + h01·v1 + h11·d1 collected by powers of s.
+                [
+                    v0,
+                    d0,
+                    3.0 * (v1 - v0) - 2.0 * d0 - d1,
+                    2.0 * (v0 - v1) + d0 + d1,
+                ]
+            })
+            .collect();
+        UniformTable {
+            half,
+            inv_step,
+            cubics,
+        }
+    }
+
     #[inline]
     fn eval(&self, t: f64) -> f64 {
         // `t + half ≥ 0` here, so the truncation is a floor.
         let u = (t + self.half) * self.inv_step;
-        let i = (u as usize).min(self.knots.len() - 2);
+        let i = (u as usize).min(self.cubics.len() - 1);
         let s = u - i as f64;
-        let ([v0, d0], [v1, d1]) = (self.knots[i], self.knots[i + 1]);
-        hermite(v0, d0, v1, d1, s)
+        let [a, b, c, d] = self.cubics[i];
+        a + s * (b + s * (c + s * d))
     }
 }
 
@@ -106,7 +131,7 @@ impl AngleTable {
             middle: UniformTable {
                 half: 0.0,
                 inv_step: 0.0,
-                knots: Vec::new(),
+                cubics: Vec::new(),
             },
         };
         // Knot values: the angle table's value at the middle's start, then the integrals of
@@ -124,11 +149,7 @@ impl AngleTable {
             }
             knots.push([acc * scale, g(knot(i)) * scale * h]);
         }
-        table.middle = UniformTable {
-            half,
-            inv_step: 1.0 / h,
-            knots,
-        };
+        table.middle = UniformTable::new(half, 1.0 / h, &knots);
         table
     }
 
@@ -136,7 +157,11 @@ impl AngleTable {
     pub fn divided_by(mut self, d: f64) -> Self {
         self.values.iter_mut().for_each(|v| *v /= d);
         self.slopes.iter_mut().for_each(|v| *v /= d);
-        self.middle.knots.iter_mut().flatten().for_each(|v| *v /= d);
+        self.middle
+            .cubics
+            .iter_mut()
+            .flatten()
+            .for_each(|v| *v /= d);
         self
     }
 
