@@ -452,9 +452,12 @@ fn push(pieces: &mut Vec<(f64, u32)>, x: f64, owner: u32) {
 
 /// The lower envelope of the depth lines of `active` over `[u, v]` (see the module docs).
 fn envelope(segs: &[LineSeg], active: &[u32], u: f64, v: f64, pieces: &mut Vec<(f64, u32)>) {
-    let Some(&first) = active.first() else {
-        push(pieces, u, BACKGROUND);
-        return;
+    let first = match *active {
+        [] => return push(pieces, u, BACKGROUND),
+        // One surface is the envelope (most intervals of most lines: a comb's row has two
+        // per tooth, and this was a third of the sweep's calls' cost).
+        [only] => return push(pieces, u, only),
+        [first, ..] => first,
     };
     // Nearest just right of u: depth, then slope, then source, then index. `+ 0.0` turns
     // −0 into +0: `total_cmp` orders them, the per-pixel engine's `<` does not, and a flat
