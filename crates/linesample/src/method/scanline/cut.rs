@@ -243,6 +243,12 @@ fn sample<F: Filter + ?Sized>(
     let mut pending = 0.0;
     let mut k = first;
     let n = spans.owner.len();
+    // The span arrays cut to the lengths they have (`n` spans, `n + 1` ends, `n − 1`
+    // boundaries), so that the compiler sees every index below is in bounds (the checks
+    // were a twentieth of Fig. 5's instructions).
+    let (xs, flats, owners) = (&spans.x[..n + 1], &spans.flat[..n], &spans.owner[..n]);
+    let nb = n.saturating_sub(1);
+    let (edges, weights) = (&spans.edges[..nb], &spans.weight[..nb]);
     // Under distance placement, boundaries placed at `−R` add nothing: pass them without
     // placing them. `t·sin θ ≤ −R` is enough to know that `Placement::place` gives exactly
     // `−R` (the chord's easing only moves a place outwards there, and the chain's place is
@@ -251,7 +257,7 @@ fn sample<F: Filter + ?Sized>(
     if distance {
         let skip = -footprint * (1.0 + 1e-9);
         while k + 1 < n {
-            let (t, e) = (spans.x[k + 1] - c, &spans.edges[k]);
+            let (t, e) = (xs[k + 1] - c, &edges[k]);
             if t >= r || (e.scale >= 0.0 && t * e.scale > skip) {
                 break;
             }
@@ -263,11 +269,11 @@ fn sample<F: Filter + ?Sized>(
         p0 = chain.place();
     }
     while k < n {
-        let t0 = num::max(spans.x[k] - c, -r);
+        let t0 = num::max(xs[k] - c, -r);
         if t0 >= r {
             break;
         }
-        let t1 = num::min(spans.x[k + 1] - c, r);
+        let t1 = num::min(xs[k + 1] - c, r);
         let mid = 0.5 * (t0 + t1);
         if !(t0 < mid && mid < t1) {
             return None;
@@ -276,12 +282,11 @@ fn sample<F: Filter + ?Sized>(
         // The boundary at the span's end, if it is strictly inside the sample, and its place.
         let inside = t1 < r && k + 1 < n;
         let p1 = if inside {
-            ctx.placement
-                .place(t1, &spans.edges[k], footprint, &mut chain)
+            ctx.placement.place(t1, &edges[k], footprint, &mut chain)
         } else {
             r
         };
-        match spans.flat[k] {
+        match flats[k] {
             Some(c0) => {
                 let same = (run_colour.x == c0.x) & (run_colour.y == c0.y) & (run_colour.z == c0.z);
                 if !same {
@@ -291,7 +296,7 @@ fn sample<F: Filter + ?Sized>(
                 }
             }
             None => {
-                let (c0, c1) = gradient(spans.owner[k]);
+                let (c0, c1) = gradient(owners[k]);
                 let f0 = cdf(p0);
                 value += run_colour * (f0 - run_start);
                 run_colour = DVec3::ZERO;
@@ -300,7 +305,7 @@ fn sample<F: Filter + ?Sized>(
             }
         }
         pending = if inside && ctx.placement.counts(p1, footprint) {
-            spans.weight[k]
+            weights[k]
         } else {
             0.0
         };
