@@ -100,7 +100,7 @@ fn filter_samples<F: Filter + ?Sized>(
     let mut centre = 0; // the span holding the current sample's centre (distance placement)
     let mut i = 0;
     while i < n {
-        let c = (first_pixel as usize + i) as f64 + 0.5;
+        let c = pixel_centre(first_pixel, i);
         while first + 1 < spans.owner.len() && spans.x[first + 1] - c <= -r {
             first += 1;
         }
@@ -146,12 +146,19 @@ fn filter_samples<F: Filter + ?Sized>(
     }
 }
 
+/// The centre of the line's pixel `first_pixel + i`. Converted from a signed integer: the
+/// unsigned conversion takes several instructions on x86-64, and this one runs per sample.
+#[inline(always)]
+fn pixel_centre(first_pixel: u32, i: usize) -> f64 {
+    (first_pixel as i64 + i as i64) as f64 + 0.5
+}
+
 /// One past the last pixel `p` of `i..n` whose sample ends inside a span ending at `x1`
 /// (`x1 − c ≥ R` with `c = first_pixel + p + 0.5`), given that pixel `i`'s does: the estimate
 /// from `x1 − R` settled by the test itself, so the answer is the pixel-by-pixel scan's.
 #[inline]
 fn run_end(i: usize, n: usize, first_pixel: u32, x1: f64, r: f64) -> usize {
-    let inside = |p: usize| x1 - ((first_pixel as usize + p) as f64 + 0.5) >= r;
+    let inside = |p: usize| x1 - pixel_centre(first_pixel, p) >= r;
     // `⌊x1 − R + 0.5⌋ − first_pixel`: the cast truncates, which is the floor for the
     // non-negative values that matter (it saturates below 0, and the clamp and the loops
     // settle the rest) without a call to `floor` (no SSE4.1 in the baseline target).
