@@ -29,7 +29,11 @@
 //! column by the band's rectangle instead of the triangles' bounding boxes (a starburst
 //! wedge's box covers much of the image) saved another 5 %; skipping flat-both-ways pixels
 //! ~20 %. Strips of 64 rows were no faster than 32 at 2048², strips of 16 slower (7 %: more,
-//! shorter pieces of column).
+//! shorter pieces of column). Strips of 64 rows were tried again after the cut had been
+//! made leaner: 9 % fewer instructions (fewer pieces of column), no faster in interleaved
+//! runs (the 2 MiB strip fills the L2). Most pieces of column meet no triangle (two thirds
+//! on Fig. 5, nineteen in twenty on Fig. 6); they are written as one background run
+//! without building spans, which took 7–9 % of the instructions of a render.
 //!
 //! Storage is the image, per thread one strip of weights and flat bits and one line's spans,
 //! and the bins (`O(triangles)` for triangles smaller than a strip): `O(width × height +
