@@ -201,7 +201,7 @@ impl Memo {
 
 /// One sample centred at `c`, starting the scan of spans at `first`; `None` if it contains
 /// a piece of at most one ulp (see the module docs).
-#[inline]
+#[inline(always)]
 fn sample<F: Filter + ?Sized>(
     ctx: &LineContext<'_>,
     f: &F,
