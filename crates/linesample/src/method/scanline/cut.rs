@@ -96,20 +96,24 @@ fn filter_samples<F: Filter + ?Sized>(
 ) {
     let r = extent.sample;
     let n = sink.samples();
+    // The span arrays cut to their lengths, as in `sample`, so the indices below fold their
+    // bounds checks.
+    let spans_n = spans.owner.len();
+    let (xs, flats) = (&spans.x[..spans_n + 1], &spans.flat[..spans_n]);
     let mut first = 0; // first span that can reach the current sample
     let mut centre = 0; // the span holding the current sample's centre (distance placement)
     let mut i = 0;
     while i < n {
         let c = pixel_centre(first_pixel, i);
-        while first + 1 < spans.owner.len() && spans.x[first + 1] - c <= -r {
+        while first + 1 < spans_n && xs[first + 1] - c <= -r {
             first += 1;
         }
         // Fast path: samples inside one span of constant colour. The general path would give
         // `0 + colour·(T(R) − T(−R)) = colour·1`, exactly this, and no weight. The test is
         // the general path's own (`x₀ − c ≤ −R` and `x₁ − c ≥ R`), and once it holds the
         // first part holds for every later pixel, so the run ends where the second fails.
-        if let Some(colour) = spans.flat[first] {
-            let (x0, x1) = (spans.x[first], spans.x[first + 1]);
+        if let Some(colour) = flats[first] {
+            let (x0, x1) = (xs[first], xs[first + 1]);
             if x0 - c <= -r && x1 - c >= r {
                 let end = run_end(i, n, first_pixel, x1, r);
                 sink.flat(i, end, [colour.x as f32, colour.y as f32, colour.z as f32]);
@@ -125,11 +129,11 @@ fn filter_samples<F: Filter + ?Sized>(
             // the last one (restarting from `first` each time, two spans back on average,
             // mispredicted a tenth of the cut's branches).
             let mut k = centre.max(first);
-            while k + 1 < spans.owner.len() && spans.x[k + 1] <= c {
+            while k + 1 < spans_n && xs[k + 1] <= c {
                 k += 1;
             }
             centre = k;
-            if let Some(colour) = spans.flat[k] {
+            if let Some(colour) = flats[k] {
                 if c >= spans.flat_lo[k] && c <= spans.flat_hi[k] {
                     let end = run_end(i, n, first_pixel, spans.flat_hi[k], 0.0);
                     sink.flat(i, end, [colour.x as f32, colour.y as f32, colour.z as f32]);
