@@ -218,6 +218,25 @@ impl LineContext<'_> {
         events.clear();
         active.clear();
         pieces.clear();
+        // Segments that follow one another without overlapping (a comb's row, a piece of
+        // column that meets one triangle) are their own envelope: the sweep below would give
+        // these same pieces (no two segments are ever active together, and where one ends
+        // as the next starts the end is taken first), without sorting events. Over half the
+        // instructions of a 2048² comb render were in this sweep.
+        if segs.windows(2).all(|w| w[0].x1 <= w[1].x0) {
+            let mut pos = lo;
+            for (i, s) in segs.iter().enumerate() {
+                if s.x0 > pos {
+                    push(pieces, pos, BACKGROUND);
+                }
+                push(pieces, s.x0, i as u32);
+                pos = s.x1;
+            }
+            if hi > pos {
+                push(pieces, pos, BACKGROUND);
+            }
+            return self.classify(line, segs, pieces, hi, out);
+        }
         for (i, s) in segs.iter().enumerate() {
             events.push((s.x0, i as u32 | START));
             events.push((s.x1, i as u32));
@@ -555,6 +574,51 @@ mod tests {
         let mut out = LineSpans::default();
         c.sweep(line, -10.0, 30.0, &mut s, &mut out);
         out
+    }
+
+    /// The sweep's shortcut for segments that follow one another gives the spans of the full
+    /// sweep, which runs when the same segments come in the other order.
+    #[test]
+    fn segments_that_follow_one_another_give_the_spans_of_the_full_sweep() {
+        // Three apart, then two sharing the edge x = 12 (they touch on the line y = 2.5), in
+        // two colours and at two angles each, so that weights and extents differ too.
+        let tri = |src: u32, v: [[f64; 2]; 3], c: f64| {
+            flat_triangle(
+                src,
+                v.map(|p| [p[0], p[1], 1.0 + src as f64]),
+                [c, 0.5, 0.0],
+            )
+            .unwrap()
+        };
+        let tris = [
+            tri(0, [[0.0, 0.0], [3.0, 5.0], [-1.0, 5.0]], 0.1),
+            tri(1, [[4.0, 0.0], [6.5, 2.5], [4.0, 5.0]], 0.2),
+            tri(2, [[8.0, 1.0], [12.0, 0.0], [12.0, 5.0]], 0.3),
+            tri(3, [[12.0, 0.0], [15.0, 2.5], [12.0, 5.0]], 0.4),
+            tri(4, [[16.0, 0.0], [20.0, 5.0], [17.0, 5.0]], 0.3),
+        ];
+        let c = LineContext {
+            placement: Placement::Distance,
+            sample_radius: std::f64::consts::SQRT_2,
+            ..ctx(&tris)
+        };
+        let spans_of = |order: &mut dyn Iterator<Item = usize>| {
+            let mut s = SweepScratch::default();
+            for i in order {
+                let g = clip_to_line(&tris[i], i as u32, Axis::Horizontal, 2.5, -10.0, 30.0);
+                s.segs.extend(g);
+            }
+            let mut out = LineSpans::default();
+            c.sweep(2.5, -10.0, 30.0, &mut s, &mut out);
+            out
+        };
+        let forward = spans_of(&mut (0..tris.len()));
+        let backward = spans_of(&mut (0..tris.len()).rev());
+        assert_eq!(
+            forward.owner,
+            vec![BACKGROUND, 0, BACKGROUND, 1, BACKGROUND, 2, 3, BACKGROUND, 4, BACKGROUND]
+        );
+        assert_eq!(forward, backward);
     }
 
     #[test]
