@@ -232,11 +232,17 @@ pub fn render(
     progress: Option<&(dyn Fn(u64) + Sync)>,
 ) -> Result<Image, RenderError> {
     if options.engine == Engine::Scanline {
-        let filter = sample_filter(options)?;
-        let tris = prepare(scene, filter.radius());
+        // Only the scanline methods set the scene up here: point sampling and the analytic
+        // method have one engine each, below, which sets it up itself.
+        let screen = || -> Result<(Arc<dyn Filter>, Vec<ScreenTriangle>), RenderError> {
+            let filter = sample_filter(options)?;
+            let tris = prepare(scene, filter.radius());
+            Ok((filter, tris))
+        };
         let (w, h, bg) = (scene.width, scene.height, scene.background);
         match options.method {
             Method::Line | Method::LineCorrected => {
+                let (filter, tris) = screen()?;
                 let placement = options.method.placement().unwrap_or_default();
                 let f = filter.as_ref();
                 return Ok(scanline::render_line(
@@ -249,9 +255,9 @@ pub fn render(
                 ));
             }
             Method::Regular => {
-                return Ok(scanline::regular::render_regular(&tris, w, h, bg, progress))
+                let (_, tris) = screen()?;
+                return Ok(scanline::regular::render_regular(&tris, w, h, bg, progress));
             }
-            // Point sampling and the analytic method have one engine each, below.
             Method::Point { .. } | Method::Analytic => {}
         }
     }
