@@ -240,12 +240,12 @@ pub fn methods() -> Vec<MethodSpec> {
     vec![
         MethodSpec {
             name: "line",
-            options: with(Method::Line, Engine::Scanline),
+            options: with(Method::Line, Some(Engine::Scanline)),
             default: true,
         },
         MethodSpec {
             name: "regular",
-            options: with(Method::Regular, Engine::Scanline),
+            options: with(Method::Regular, Some(Engine::Scanline)),
             default: true,
         },
         // Ours: the paper's method with every image edge placed at its distance from the
@@ -253,17 +253,17 @@ pub fn methods() -> Vec<MethodSpec> {
         // the paper's comparison.
         MethodSpec {
             name: "line:corrected",
-            options: with(Method::LineCorrected, Engine::Scanline),
+            options: with(Method::LineCorrected, Some(Engine::Scanline)),
             default: false,
         },
         MethodSpec {
             name: "line-pixel",
-            options: with(Method::Line, Engine::Pixel),
+            options: with(Method::Line, Some(Engine::Pixel)),
             default: false,
         },
         MethodSpec {
             name: "regular-pixel",
-            options: with(Method::Regular, Engine::Pixel),
+            options: with(Method::Regular, Some(Engine::Pixel)),
             default: false,
         },
         // Supersampling and the exact reference: opt-in (`--methods`), since point:256 and
@@ -275,7 +275,7 @@ pub fn methods() -> Vec<MethodSpec> {
                     spp: 16,
                     sampler: linesample::sample::stratified::Sampler::Stratified,
                 },
-                Engine::Pixel,
+                Some(Engine::Bands),
             ),
             default: false,
         },
@@ -288,7 +288,7 @@ pub fn methods() -> Vec<MethodSpec> {
                     spp: 16,
                     sampler: linesample::sample::stratified::Sampler::Random,
                 },
-                Engine::Pixel,
+                Some(Engine::Bands),
             ),
             default: false,
         },
@@ -299,13 +299,13 @@ pub fn methods() -> Vec<MethodSpec> {
                     spp: 256,
                     sampler: linesample::sample::stratified::Sampler::Stratified,
                 },
-                Engine::Pixel,
+                Some(Engine::Bands),
             ),
             default: false,
         },
         MethodSpec {
             name: "analytic",
-            options: with(Method::Analytic, Engine::Pixel),
+            options: with(Method::Analytic, Some(Engine::Pixel)),
             default: false,
         },
     ]
@@ -529,7 +529,7 @@ fn median(mut v: Vec<f64>) -> f64 {
 fn reference(case: &Case, scene: &Scene, threads: usize) -> Result<(Reference, Image), String> {
     let options = RenderOptions {
         method: Method::Analytic,
-        engine: Engine::Pixel,
+        engine: Some(Engine::Pixel),
         ..Default::default()
     };
     let start = Instant::now();

@@ -327,7 +327,8 @@ pub fn figure(a: FigureArgs) -> Result<(), String> {
     let methods: Vec<Method> = ["point:256", "line", "point:16", "regular"]
         .iter()
         .map(|m| m.parse::<Method>())
-        .collect::<Result<_, _>>()?;
+        .collect::<Result<_, _>>()
+        .map_err(|e: linesample::MethodError| e.to_string())?;
     let cmp = Comparison {
         scene: &scene,
         scene_name: &format!("builtin:{name} (paper Fig. {})", a.number),

@@ -183,10 +183,12 @@ struct RenderArgs {
     /// (supersampling, see --spp and --sampler) or analytic (the exact filter integral).
     #[arg(long, default_value = "line", value_parser = ["line", "line:corrected", "regular", "point", "analytic"])]
     method: String,
-    /// Engine of `line` and `regular`: scanline (whole rows and columns, the fast one) or
-    /// pixel (each pixel on its own, the reference); both give the same image.
-    #[arg(long, default_value = "scanline", value_parser = ["scanline", "pixel"])]
-    engine: String,
+    /// Engine: scanline (whole rows and columns: the fast one, for line, line:corrected and
+    /// regular), pixel (each pixel on its own: the reference; line, line:corrected, regular
+    /// and analytic) or bands (point sampling's). Default: the fastest that runs the method.
+    /// Engines that run a method give the same image.
+    #[arg(long, value_parser = ["scanline", "pixel", "bands"])]
+    engine: Option<String>,
     /// Samples per pixel area of `point`.
     #[arg(long, default_value_t = linesample::render::DEFAULT_SPP)]
     spp: u32,
@@ -346,13 +348,18 @@ fn render(a: RenderArgs) -> Result<(), String> {
             spp: a.spp,
             sampler: a.sampler.parse()?,
         },
-        m => m.parse::<Method>()?,
+        m => m.parse::<Method>().map_err(|e| e.to_string())?,
     };
     let options = RenderOptions {
         method,
         seed: a.seed,
         filter: a.filter.spec()?,
-        engine: a.engine.parse::<Engine>()?,
+        engine: a
+            .engine
+            .as_deref()
+            .map(str::parse::<Engine>)
+            .transpose()
+            .map_err(|e| e.to_string())?,
     };
     let bar = Progress::new(scene.height as u64, a.quiet);
     let image = linesample::render(&scene, &options, Some(&|n| bar.advance(n)))

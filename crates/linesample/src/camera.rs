@@ -10,7 +10,7 @@
 //! → 1 at infinity), for an orthographic camera `depth = z_view`. Both are smaller for nearer
 //! points.
 
-use crate::scene::SceneError;
+use crate::error::SceneError;
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 

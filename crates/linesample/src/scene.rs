@@ -12,6 +12,7 @@
 //! to [`SceneDesc::validate_with`].
 
 use crate::camera::{Camera, CameraDesc};
+pub use crate::error::SceneError;
 use glam::{DMat3, DMat4, DVec3, DVec4};
 use serde::{Deserialize, Serialize};
 
@@ -235,29 +236,6 @@ impl From<serde_json::Error> for SceneError {
             message: text.split(" at line ").next().unwrap_or("").to_string(),
         }
     }
-}
-
-/// A scene that could not be read or is invalid.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-pub enum SceneError {
-    /// The text is not valid JSON for the scene format.
-    #[error("line {line}, column {column}: {message}")]
-    Json {
-        /// 1-based line.
-        line: usize,
-        /// 1-based column.
-        column: usize,
-        /// What serde_json reported.
-        message: String,
-    },
-    /// A field holds a bad value.
-    #[error("{field}: {message}")]
-    Invalid {
-        /// Path of the field, e.g. `triangles[3].v[1]`.
-        field: String,
-        /// What is wrong with it.
-        message: String,
-    },
 }
 
 fn invalid(field: impl Into<String>, message: impl Into<String>) -> SceneError {

@@ -7,7 +7,8 @@
 //! `(1.5, 1.5)`, lies at distance `d` on the lit side (`d < 0`: in the dark).
 
 use crate::builtin::{generate, BuiltinOptions};
-use crate::render::{render, RenderError, RenderOptions};
+use crate::error::RenderError;
+use crate::render::{render, RenderOptions};
 use crate::scene::Scene;
 
 /// One measured point of the edge study.
@@ -136,7 +137,7 @@ mod tests {
         for engine in [crate::Engine::Scanline, crate::Engine::Pixel] {
             let opts = RenderOptions {
                 method: crate::Method::LineCorrected,
-                engine,
+                engine: Some(engine),
                 ..Default::default()
             };
             for angle in angles.clone() {

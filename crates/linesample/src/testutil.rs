@@ -23,7 +23,7 @@ pub fn on_threads<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
 }
 
 /// `∫∫_{x ≤ t} f(x, y)` over the support, from `evaluate` alone (not from the marginal).
-pub fn mass_left_of(f: &dyn Filter, t: f64) -> f64 {
+pub fn mass_left_of(f: &Filter, t: f64) -> f64 {
     let r = f.radius();
     let t = t.clamp(-r, r);
     let inner = |x: f64| {

@@ -64,7 +64,7 @@ fn options(method: Method, filter: FilterKind, engine: Option<Engine>) -> Render
         method,
         filter: FilterSpec::of(filter),
         seed: SEED,
-        engine: engine.unwrap_or_default(),
+        engine,
     }
 }
 

@@ -2,7 +2,7 @@
 //! at R = 1 and normalized; see `shared/paper/READING.md` for why R = 1).
 
 use super::table::{middle_intervals, AngleTable};
-use super::{Filter, Support};
+use super::{Kernel, Support};
 use std::f64::consts::{PI, SQRT_2};
 
 /// `f(x, y) = exp(−r²/2σ²) / Z` for `r ≤ R`, 0 beyond, with
@@ -70,7 +70,8 @@ fn marginal(sigma: f64, radius: f64, inv_z: f64, t: f64) -> f64 {
         * inv_z
 }
 
-impl Filter for Gaussian {
+impl Kernel for Gaussian {
+    #[inline]
     fn radius(&self) -> f64 {
         self.radius
     }
@@ -99,9 +100,6 @@ impl Filter for Gaussian {
     }
     fn moment(&self, t: f64) -> f64 {
         self.moment.eval(t)
-    }
-    fn as_gaussian(&self) -> Option<&Gaussian> {
-        Some(self)
     }
     fn describe(&self) -> String {
         format!("gaussian (sigma {}, radius {})", self.sigma, self.radius)

@@ -14,7 +14,7 @@
 //! colour `c` contributes `c·(T(b) − T(a))`. `M`, the first moment, integrates a colour that
 //! varies linearly along the sample exactly: `∫_a^b (c₀ + c₁ s) m(s) ds = c₀ ΔT + c₁ ΔM`.
 //!
-//! Two families implement the interface:
+//! Two families implement the interface ([`Kernel`]); [`Filter`] is the closed set of them:
 //! - [`Gaussian`]: radially truncated at `R` and renormalized over the disk (the paper's
 //!   filter with σ = 0.5, R = 1; see `shared/paper/READING.md`). Its `T` has no closed form and
 //!   is tabulated ([`table`]).
@@ -31,7 +31,6 @@ pub use gaussian::Gaussian;
 pub use profile::PiecewisePolynomial;
 pub use separable::Separable;
 
-use std::fmt;
 use std::sync::Arc;
 
 /// The shape of a filter's support.
@@ -45,15 +44,14 @@ pub enum Support {
     Square,
 }
 
-/// An antialiasing filter: radius, evaluation, and the integrals of its marginal.
-pub trait Filter: Send + Sync + fmt::Debug {
-    /// Half-width `R` of the support; line samples span `[-R, R]` about the pixel centre.
+/// What every filter computes: radius, evaluation, and the integrals of its marginal.
+///
+/// Implemented by the two families, [`Gaussian`] and [`Separable`], and by the closed set
+/// [`Filter`] that holds one of them; engines that are generic over it call a family's
+/// lookups statically (the scanline cut does, for the Gaussian).
+pub trait Kernel {
+    /// Half-width `R` of the support.
     fn radius(&self) -> f64;
-    /// Half-width of the filter's own support, where that differs from the sample extent
-    /// [`Filter::radius`] ([`crate::method::placement::Extended`] lengthens the samples).
-    fn footprint(&self) -> f64 {
-        self.radius()
-    }
     /// Shape of the support.
     fn support(&self) -> Support;
     /// The 2D filter at offset `(x, y)` from the pixel centre; integrates to 1.
@@ -64,22 +62,123 @@ pub trait Filter: Send + Sync + fmt::Debug {
     fn cdf(&self, t: f64) -> f64;
     /// The first moment `M(t) = ∫_{-R}^{t} s·m(s) ds`: 0 for `t ≤ -R`, `M(R)` (≈ 0) beyond.
     fn moment(&self, t: f64) -> f64;
-    /// For a separable filter `f(x, y) = k(x)·k(y)`, its profile `k`.
-    fn profile(&self) -> Option<&PiecewisePolynomial> {
-        None
-    }
-    /// For the radially truncated Gaussian, the filter itself, so that exact methods can
-    /// read its σ and R (the analytic method integrates its radial profile in closed form).
-    fn as_gaussian(&self) -> Option<&Gaussian> {
-        None
-    }
-    /// For the Gaussian with the longer samples of distance placement, the filter itself, so
-    /// that the scanline cut calls its table lookups statically.
-    fn as_extended(&self) -> Option<&crate::method::placement::Extended> {
-        None
-    }
     /// A short name with parameters, for reports.
     fn describe(&self) -> String;
+}
+
+/// A built filter: the closed set of families, each with its parameters and tables (built
+/// from a [`FilterSpec`] by [`FilterSpec::build`]). Cheap to clone: the Gaussian's tables are
+/// shared.
+#[derive(Clone, Debug)]
+pub enum Filter {
+    /// The radially truncated Gaussian (the paper's filter), with its tables.
+    Gaussian(Arc<Gaussian>),
+    /// A separable piecewise-polynomial filter (`box`, `tent`, `mitchell`).
+    Separable(Separable),
+}
+
+impl Filter {
+    /// The Gaussian, for methods that need radial symmetry or its σ (the analytic method
+    /// integrates its radial profile in closed form).
+    pub fn gaussian(&self) -> Option<&Gaussian> {
+        match self {
+            Filter::Gaussian(g) => Some(g),
+            Filter::Separable(_) => None,
+        }
+    }
+
+    /// For a separable filter `f(x, y) = k(x)·k(y)`, its profile `k`.
+    pub fn profile(&self) -> Option<&PiecewisePolynomial> {
+        match self {
+            Filter::Gaussian(_) => None,
+            Filter::Separable(s) => Some(s.profile()),
+        }
+    }
+}
+
+/// The interface of [`Kernel`], callable without importing it.
+impl Filter {
+    /// Half-width `R` of the support.
+    #[inline]
+    pub fn radius(&self) -> f64 {
+        match self {
+            Filter::Gaussian(g) => g.radius(),
+            Filter::Separable(s) => s.radius(),
+        }
+    }
+    /// Shape of the support.
+    pub fn support(&self) -> Support {
+        match self {
+            Filter::Gaussian(g) => g.support(),
+            Filter::Separable(s) => s.support(),
+        }
+    }
+    /// The 2D filter at offset `(x, y)` from the pixel centre; integrates to 1.
+    #[inline]
+    pub fn evaluate(&self, x: f64, y: f64) -> f64 {
+        match self {
+            Filter::Gaussian(g) => g.evaluate(x, y),
+            Filter::Separable(s) => s.evaluate(x, y),
+        }
+    }
+    /// The marginal `m(t) = ∫ f(t, s) ds`.
+    pub fn marginal(&self, t: f64) -> f64 {
+        match self {
+            Filter::Gaussian(g) => g.marginal(t),
+            Filter::Separable(s) => s.marginal(t),
+        }
+    }
+    /// The summed-area table `T(t) = ∫_{-R}^{t} m`.
+    #[inline]
+    pub fn cdf(&self, t: f64) -> f64 {
+        match self {
+            Filter::Gaussian(g) => g.cdf(t),
+            Filter::Separable(s) => s.cdf(t),
+        }
+    }
+    /// The first moment `M(t) = ∫_{-R}^{t} s·m(s) ds`.
+    #[inline]
+    pub fn moment(&self, t: f64) -> f64 {
+        match self {
+            Filter::Gaussian(g) => g.moment(t),
+            Filter::Separable(s) => s.moment(t),
+        }
+    }
+    /// A short name with parameters, for reports.
+    pub fn describe(&self) -> String {
+        match self {
+            Filter::Gaussian(g) => g.describe(),
+            Filter::Separable(s) => s.describe(),
+        }
+    }
+}
+
+impl Kernel for Filter {
+    #[inline]
+    fn radius(&self) -> f64 {
+        Filter::radius(self)
+    }
+    fn support(&self) -> Support {
+        Filter::support(self)
+    }
+    #[inline]
+    fn evaluate(&self, x: f64, y: f64) -> f64 {
+        Filter::evaluate(self, x, y)
+    }
+    fn marginal(&self, t: f64) -> f64 {
+        Filter::marginal(self, t)
+    }
+    #[inline]
+    fn cdf(&self, t: f64) -> f64 {
+        Filter::cdf(self, t)
+    }
+    #[inline]
+    fn moment(&self, t: f64) -> f64 {
+        Filter::moment(self, t)
+    }
+    fn describe(&self) -> String {
+        Filter::describe(self)
+    }
 }
 
 /// Which filter family.
@@ -131,11 +230,7 @@ impl std::str::FromStr for FilterKind {
         FilterKind::ALL
             .into_iter()
             .find(|k| k.name() == s)
-            .ok_or_else(|| {
-                FilterError(format!(
-                    "unknown filter '{s}' (expected one of: gaussian, box, tent, mitchell)"
-                ))
-            })
+            .ok_or_else(|| FilterError::UnknownName(s.to_string()))
     }
 }
 
@@ -162,9 +257,21 @@ impl Default for FilterSpec {
 }
 
 /// An invalid filter request.
-#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
-#[error("{0}")]
-pub struct FilterError(pub String);
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum FilterError {
+    /// No filter family has this name.
+    #[error("unknown filter '{0}' (expected one of: gaussian, box, tent, mitchell)")]
+    UnknownName(String),
+    /// The radius is not in `(0, MAX_RADIUS]`.
+    #[error("filter radius must be in (0, {MAX_RADIUS}] pixels, got {0}")]
+    Radius(f64),
+    /// The Gaussian's σ is not between `0.01·R` and `100·R`.
+    #[error("gaussian sigma must be between 0.01·radius and 100·radius, got {0}")]
+    Sigma(f64),
+    /// σ was given for a family that has none.
+    #[error("--sigma applies to the gaussian filter only, not to '{0}'")]
+    SigmaNotApplicable(&'static str),
+}
 
 /// Largest accepted radius: beyond 8 px a filter blurs more than any antialiasing needs, and
 /// per-pixel work grows with R.
@@ -181,29 +288,22 @@ impl FilterSpec {
     }
 
     /// Validates the parameters and builds the filter.
-    pub fn build(&self) -> Result<Arc<dyn Filter>, FilterError> {
+    pub fn build(&self) -> Result<Filter, FilterError> {
         let radius = self.radius.unwrap_or(self.kind.default_radius());
         if !(radius.is_finite() && radius > 0.0 && radius <= MAX_RADIUS) {
-            return Err(FilterError(format!(
-                "filter radius must be in (0, {MAX_RADIUS}] pixels, got {radius}"
-            )));
+            return Err(FilterError::Radius(radius));
         }
         match self.kind {
             FilterKind::Gaussian => {
                 let sigma = self.sigma.unwrap_or(0.5);
                 if !(sigma.is_finite() && sigma >= 0.01 * radius && sigma <= 100.0 * radius) {
-                    return Err(FilterError(format!(
-                        "gaussian sigma must be between 0.01·radius and 100·radius, got {sigma}"
-                    )));
+                    return Err(FilterError::Sigma(sigma));
                 }
-                Ok(cached_gaussian(sigma, radius))
+                Ok(Filter::Gaussian(cached_gaussian(sigma, radius)))
             }
             other => {
                 if self.sigma.is_some() {
-                    return Err(FilterError(format!(
-                        "--sigma applies to the gaussian filter only, not to '{}'",
-                        other.name()
-                    )));
+                    return Err(FilterError::SigmaNotApplicable(other.name()));
                 }
                 let base = match other {
                     FilterKind::Box => PiecewisePolynomial::unit_box(),
@@ -211,7 +311,10 @@ impl FilterSpec {
                     _ => PiecewisePolynomial::mitchell(1.0 / 3.0, 1.0 / 3.0),
                 };
                 let scale = radius / other.default_radius();
-                Ok(Arc::new(Separable::new(other.name(), base.scaled(scale))))
+                Ok(Filter::Separable(Separable::new(
+                    other.name(),
+                    base.scaled(scale),
+                )))
             }
         }
     }
@@ -220,7 +323,7 @@ impl FilterSpec {
 /// Gaussian tables cost about a millisecond to build; animations and studies render many
 /// small images with the same filter, so built filters are kept (a handful of distinct
 /// parameter pairs at most in practice; the cache holds the last 8).
-fn cached_gaussian(sigma: f64, radius: f64) -> Arc<dyn Filter> {
+fn cached_gaussian(sigma: f64, radius: f64) -> Arc<Gaussian> {
     use std::sync::Mutex;
     type Entry = ((u64, u64), Arc<Gaussian>);
     static CACHE: Mutex<Vec<Entry>> = Mutex::new(Vec::new());

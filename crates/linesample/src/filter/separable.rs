@@ -1,6 +1,6 @@
 //! Separable filters `f(x, y) = k(x)·k(y)` over the square `[-R, R]²`.
 
-use super::{Filter, PiecewisePolynomial, Support};
+use super::{Kernel, PiecewisePolynomial, Support};
 
 /// A separable filter built from a normalized 1D profile. Its marginal along either axis is
 /// the profile itself, because `∫ k = 1`.
@@ -15,9 +15,14 @@ impl Separable {
     pub fn new(name: &'static str, profile: PiecewisePolynomial) -> Self {
         Separable { name, profile }
     }
+
+    /// The profile `k`.
+    pub fn profile(&self) -> &PiecewisePolynomial {
+        &self.profile
+    }
 }
 
-impl Filter for Separable {
+impl Kernel for Separable {
     fn radius(&self) -> f64 {
         self.profile.radius()
     }
@@ -35,9 +40,6 @@ impl Filter for Separable {
     }
     fn moment(&self, t: f64) -> f64 {
         self.profile.moment(t)
-    }
-    fn profile(&self) -> Option<&PiecewisePolynomial> {
-        Some(&self.profile)
     }
     fn describe(&self) -> String {
         format!("{} (radius {})", self.name, self.profile.radius())

@@ -218,7 +218,7 @@ mod tests {
             }
             .build()
             .unwrap();
-            let g = f.as_gaussian().unwrap();
+            let g = f.gaussian().unwrap();
             // Quadrature in the angle (t = R sin φ removes the end's square-root singularity).
             let in_angle = |h: fn(f64, f64) -> f64, t: f64| {
                 let d =

@@ -4,8 +4,8 @@ use super::*;
 use crate::quadrature::integrate;
 use crate::testutil::mass_left_of;
 
-fn all_filters() -> Vec<Arc<dyn Filter>> {
-    let mut v: Vec<Arc<dyn Filter>> = FilterKind::ALL
+fn all_filters() -> Vec<Filter> {
+    let mut v: Vec<Filter> = FilterKind::ALL
         .into_iter()
         .map(|k| FilterSpec::of(k).build().unwrap())
         .collect();
@@ -61,7 +61,7 @@ fn every_table_spans_exactly_zero_to_one() {
 #[test]
 fn every_filter_integrates_to_one_in_2d() {
     for f in all_filters() {
-        let total = mass_left_of(f.as_ref(), f.radius());
+        let total = mass_left_of(&f, f.radius());
         assert!((total - 1.0).abs() < 1e-9, "{}: {total}", f.describe());
     }
 }
@@ -74,7 +74,7 @@ fn marginal_table_matches_2d_integration_to_1e9() {
             let t = -r + 2.0 * r * i as f64 / 40.0 + if i % 2 == 1 { 0.013 * r } else { 0.0 };
             let t = t.min(r);
             let table = f.cdf(t);
-            let numeric = mass_left_of(f.as_ref(), t);
+            let numeric = mass_left_of(&f, t);
             assert!(
                 (table - numeric).abs() < 1e-9,
                 "{} at t={t}: table {table} vs numeric {numeric}",

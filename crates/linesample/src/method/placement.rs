@@ -27,7 +27,7 @@
 //! - **Longer samples.** A sample of half-length `R` meets an edge at angle `θ` only while
 //!   `d < R·sin θ`; at 45° it would miss edges at `R/√2 < d < R`, and the value would jump
 //!   by the filter's mass beyond `R/√2` (0.044 for the paper's filter) when the edge enters
-//!   the sample. So samples are `L = R·√2` long each way ([`Extended`]): an edge with
+//!   the sample. So samples are `L = R·√2` long each way ([`Placement::sample_half_length`]): an edge with
 //!   `sin θ ≥ 1/√2` is met wherever `d < R`, and enters the sample at a place `≥ R`, where
 //!   `T` is already 0 or 1 (continuous).
 //! - **Weights** are the paper's `sin²θ`, counted while the edge is placed inside the
@@ -65,10 +65,9 @@
 //! What remains of the paper's failure cases is what one straight edge does not describe:
 //! corners and vertices inside the footprint, sub-pixel triangles.
 
-use crate::filter::{Filter, Gaussian, Support};
+use crate::filter::{Filter, Support};
 use crate::num;
 use glam::DVec2;
-use std::sync::Arc;
 
 /// Where a line sample's boundaries are looked up in the filter table (see the module docs).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -300,83 +299,25 @@ impl Placement {
         }
     }
 
-    /// The filter line samples of this placement use: `filter` itself, or under
-    /// [`Placement::Distance`] the Gaussian `filter` with samples `√2` times longer
-    /// ([`Extended`]); `None` if `filter` is not radially symmetric (see the module docs).
-    pub fn sample_filter(self, filter: Arc<dyn Filter>) -> Option<Arc<dyn Filter>> {
+    /// The half-length of this placement's line samples for a filter of support radius
+    /// `footprint`: the footprint itself, or under [`Placement::Distance`] `√2` times longer
+    /// (see the module docs, "Longer samples").
+    #[inline]
+    pub fn sample_half_length(self, footprint: f64) -> f64 {
         match self {
-            Placement::AlongSample => Some(filter),
-            Placement::Distance => filter
-                .as_gaussian()
-                .map(|g| Arc::new(Extended::new(g.clone())) as Arc<dyn Filter>),
+            Placement::AlongSample => footprint,
+            Placement::Distance => footprint * std::f64::consts::SQRT_2,
         }
     }
-}
 
-/// The paper's Gaussian with line samples `√2` times longer than its support: `radius()` is
-/// the sample half-length `L = R·√2`, [`Filter::footprint`] the support's `R`, and the tables
-/// are the Gaussian's own (its `T` is already 0 below `−R` and 1 above `R`, its moment
-/// constant there). Radial symmetry is what [`Placement::Distance`] needs, and the Gaussian is
-/// the only radially symmetric filter here.
-#[derive(Clone, Debug)]
-pub struct Extended {
-    inner: Gaussian,
-    extent: f64,
-}
-
-impl Extended {
-    /// `filter` with samples `√2` times longer.
-    pub fn new(filter: Gaussian) -> Self {
-        let extent = filter.radius() * std::f64::consts::SQRT_2;
-        Extended {
-            inner: filter,
-            extent,
+    /// Whether this placement can use `filter`: any under [`Placement::AlongSample`], only a
+    /// radially symmetric one (support [`Support::Disk`], the Gaussian) under
+    /// [`Placement::Distance`] (see the module docs).
+    pub fn accepts(self, filter: &Filter) -> bool {
+        match self {
+            Placement::AlongSample => true,
+            Placement::Distance => filter.support() == Support::Disk,
         }
-    }
-}
-
-impl Extended {
-    /// The Gaussian whose tables the samples use.
-    pub fn gaussian(&self) -> &Gaussian {
-        &self.inner
-    }
-}
-
-impl Filter for Extended {
-    #[inline]
-    fn radius(&self) -> f64 {
-        self.extent
-    }
-    #[inline]
-    fn footprint(&self) -> f64 {
-        self.inner.radius()
-    }
-    fn support(&self) -> Support {
-        self.inner.support()
-    }
-    fn evaluate(&self, x: f64, y: f64) -> f64 {
-        self.inner.evaluate(x, y)
-    }
-    fn marginal(&self, t: f64) -> f64 {
-        self.inner.marginal(t)
-    }
-    #[inline]
-    fn cdf(&self, t: f64) -> f64 {
-        self.inner.cdf(t)
-    }
-    #[inline]
-    fn moment(&self, t: f64) -> f64 {
-        self.inner.moment(t)
-    }
-    fn as_extended(&self) -> Option<&Extended> {
-        Some(self)
-    }
-    fn describe(&self) -> String {
-        format!(
-            "{}, samples {:.3} long each way",
-            self.inner.describe(),
-            self.extent
-        )
     }
 }
 

@@ -10,7 +10,7 @@
 //! **Shared arithmetic.** The parameter where edge `k` crosses the sample is computed as
 //! `t_k = X_k − c` from the crossing `X_k` of the edge with the *whole* line through the
 //! sample ([`line_crossing`]), a quantity that depends only on the line, not on the pixel.
-//! The scanline engine ([`crate::method::scanline`]) cuts every pixel's sample out of the
+//! The scanline engine ([`crate::engine::scanline`]) cuts every pixel's sample out of the
 //! same `X_k`, so both engines see bit-identical segment ends and make the same discrete
 //! decisions (which edge bounds a segment, whether a segment reaching a vertex on the line
 //! is empty, whether a segment ends exactly at the sample's end), and the crossing is the

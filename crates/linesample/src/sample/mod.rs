@@ -2,6 +2,6 @@
 //! supersampling ([`stratified`], drawn from [`rng`]).
 
 pub mod line;
-pub mod point;
+pub mod nearest;
 pub mod rng;
 pub mod stratified;

@@ -14,10 +14,11 @@
 //!   `K = 32` (about 800 samples in the paper filter's unit disk) it is far finer than the
 //!   methods it judges, deterministic, and needs no seed.
 
+use crate::engine::for_each_chunk;
 use crate::film::{to_pixel, Image};
 use crate::filter::{FilterSpec, Support};
-use crate::render::{Prepared, RenderError};
-use crate::sample::point::shade_point;
+use crate::frame::Frame;
+use crate::sample::nearest::shade_point;
 use crate::scene::Scene;
 use glam::DVec3;
 
@@ -28,18 +29,12 @@ pub const MAX_GRID: u32 = 256;
 /// are independent, so the result does not depend on the thread count).
 fn fill(image: &mut Image, f: impl Fn(u32, u32) -> DVec3 + Sync) {
     let w = image.width as usize;
-    let row = |(j, out): (usize, &mut [[f32; 3]])| {
+    let row = |j: usize, out: &mut [[f32; 3]], _: &mut ()| {
         for (i, px) in out.iter_mut().enumerate() {
             *px = to_pixel(f(i as u32, j as u32));
         }
     };
-    #[cfg(feature = "parallel")]
-    {
-        use rayon::prelude::*;
-        image.pixels.par_chunks_mut(w).enumerate().for_each(row);
-    }
-    #[cfg(not(feature = "parallel"))]
-    image.pixels.chunks_mut(w).enumerate().for_each(row);
+    for_each_chunk(&mut image.pixels, w, row);
 }
 
 /// The `K × K` filter-weighted regular-grid supersampling of `scene` (module docs).
@@ -49,15 +44,16 @@ pub fn grid_reference(scene: &Scene, filter: &FilterSpec, k: u32) -> Result<Imag
             "grid size must be between 1 and {MAX_GRID}, got {k}"
         ));
     }
-    let prepared = Prepared::new(scene, filter).map_err(|e: RenderError| e.to_string())?;
-    let f = prepared.filter.as_ref();
+    let frame = Frame::new(scene, filter).map_err(|e| format!("filter: {e}"))?;
+    let f = frame.filter();
     let r = f.radius();
+    let grid = frame.grid(r);
     let step = 2.0 * r / k as f64;
     let offsets: Vec<f64> = (0..k).map(|a| -r + (a as f64 + 0.5) * step).collect();
     let mut image = Image::new(scene.width, scene.height);
     fill(&mut image, |i, j| {
         let (cx, cy) = (i as f64 + 0.5, j as f64 + 0.5);
-        let cands = prepared.grid.candidates(i, j);
+        let cands = grid.candidates(i, j);
         let (mut sum, mut wsum) = (DVec3::ZERO, 0.0);
         for &dy in &offsets {
             for &dx in &offsets {
@@ -66,7 +62,7 @@ pub fn grid_reference(scene: &Scene, filter: &FilterSpec, k: u32) -> Result<Imag
                     continue;
                 }
                 let c = shade_point(
-                    &prepared.tris,
+                    &frame.triangles(),
                     cands.iter().copied(),
                     cx + dx,
                     cy + dy,

@@ -33,20 +33,19 @@
 
 pub mod polygon;
 pub mod radial;
-pub mod separable;
+pub mod separable_integral;
 pub mod visible;
 
 #[cfg(test)]
 mod tests;
 
 use crate::accel::TriangleGrid;
-use crate::filter::{Filter, FilterError, Support};
-use crate::render::Prepared;
-use crate::scene::Scene;
+use crate::filter::Filter;
+use crate::method::{Estimator, Method, MethodInfo};
 use crate::setup::ScreenTriangle;
 use glam::{DVec2, DVec3};
 use radial::RadialGaussian;
-use separable::SeparableIntegral;
+use separable_integral::SeparableIntegral;
 
 /// Exact integrals of one filter over convex polygons.
 #[derive(Clone, Debug)]
@@ -57,19 +56,23 @@ pub enum FilterIntegrator {
     Separable(SeparableIntegral),
 }
 
+/// The registry entry.
+pub const INFO: MethodInfo = MethodInfo {
+    name: "analytic",
+    syntax: "analytic",
+    about: "the exact filter integral over the visible parts of the triangles (the reference)",
+    parse: |s| crate::method::exactly(s, "analytic", Method::Analytic),
+};
+
 impl FilterIntegrator {
-    /// The integrator for `filter`; an error for a filter with neither a radial Gaussian
-    /// nor a separable piecewise-polynomial form (none in this crate).
-    pub fn new(filter: &dyn Filter) -> Result<Self, FilterError> {
-        match (filter.support(), filter.as_gaussian(), filter.profile()) {
-            (Support::Disk, Some(g), _) => Ok(FilterIntegrator::Radial(RadialGaussian::new(g))),
-            (Support::Square, _, Some(p)) => {
-                Ok(FilterIntegrator::Separable(SeparableIntegral::new(p)))
+    /// The integrator for `filter`: every filter of the closed set has an exact integral
+    /// (the radial Gaussian's wedges, or Green's theorem for a separable profile).
+    pub fn new(filter: &Filter) -> Self {
+        match filter {
+            Filter::Gaussian(g) => FilterIntegrator::Radial(RadialGaussian::new(g)),
+            Filter::Separable(s) => {
+                FilterIntegrator::Separable(SeparableIntegral::new(s.profile()))
             }
-            _ => Err(FilterError(format!(
-                "the analytic method has no exact integral for filter {}",
-                filter.describe()
-            ))),
         }
     }
 
@@ -148,15 +151,19 @@ pub struct Analytic<'a> {
 }
 
 impl<'a> Analytic<'a> {
-    /// The engine for `prepared` (its filter must have an exact integral, see
-    /// [`FilterIntegrator::new`]).
-    pub fn new(prepared: &'a Prepared, scene: &Scene) -> Result<Self, FilterError> {
-        Ok(Analytic {
-            tris: &prepared.tris,
-            grid: &prepared.grid,
-            integrator: FilterIntegrator::new(prepared.filter.as_ref())?,
-            background: scene.background,
-        })
+    /// The estimator over `tris`, binned in `grid` with margin at least the filter's radius.
+    pub fn new(
+        tris: &'a [ScreenTriangle],
+        grid: &'a TriangleGrid,
+        filter: &Filter,
+        background: DVec3,
+    ) -> Self {
+        Analytic {
+            tris,
+            grid,
+            integrator: FilterIntegrator::new(filter),
+            background,
+        }
     }
 
     /// The exact value of pixel `(i, j)`.
@@ -173,14 +180,10 @@ impl<'a> Analytic<'a> {
     }
 }
 
-/// The exact value of pixel `(i, j)`. Builds the integrator on each call; to evaluate many
-/// pixels use [`Analytic`].
-pub fn pixel(
-    prepared: &Prepared,
-    scene: &Scene,
-    i: u32,
-    j: u32,
-    scratch: &mut Scratch,
-) -> Result<DVec3, FilterError> {
-    Ok(Analytic::new(prepared, scene)?.pixel(i, j, scratch))
+impl Estimator for Analytic<'_> {
+    type Scratch = Scratch;
+    #[inline]
+    fn pixel(&self, i: u32, j: u32, scratch: &mut Scratch) -> DVec3 {
+        Analytic::pixel(self, i, j, scratch)
+    }
 }

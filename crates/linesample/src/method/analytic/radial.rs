@@ -57,7 +57,7 @@ pub struct RadialGaussian {
 impl RadialGaussian {
     /// The integrator for `filter`.
     pub fn new(filter: &Gaussian) -> Self {
-        use crate::filter::Filter;
+        use crate::filter::Kernel;
         Self::from_params(filter.sigma(), filter.radius())
     }
 

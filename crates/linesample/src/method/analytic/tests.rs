@@ -12,14 +12,14 @@
 
 use super::*;
 use crate::builtin::{generate, BuiltinOptions, TILES_COLOR};
-use crate::filter::{FilterKind, FilterSpec};
+use crate::filter::{FilterKind, FilterSpec, Support};
 use crate::quadrature::gk15;
-use std::sync::Arc;
+use crate::scene::Scene;
 
 /// Filters under test: every family, default parameters, plus non-default Gaussians and a
 /// rescaled separable filter.
-fn filters() -> Vec<Arc<dyn Filter>> {
-    let mut v: Vec<Arc<dyn Filter>> = FilterKind::ALL
+fn filters() -> Vec<Filter> {
+    let mut v: Vec<Filter> = FilterKind::ALL
         .into_iter()
         .map(|k| FilterSpec::of(k).build().unwrap())
         .collect();
@@ -140,19 +140,14 @@ fn nearest(tris: &[ScreenTriangle], on: &[usize], x: f64, y: f64) -> Option<usiz
 }
 
 /// The filtered value of `tris` over `background` at `centre`, by iterated integration.
-fn reference(
-    tris: &[ScreenTriangle],
-    centre: DVec2,
-    filter: &dyn Filter,
-    background: DVec3,
-) -> DVec3 {
+fn reference(tris: &[ScreenTriangle], centre: DVec2, filter: &Filter, background: DVec3) -> DVec3 {
     reference_tol(tris, centre, filter, background, 1e-13, 1e-12)
 }
 
 fn reference_tol(
     tris: &[ScreenTriangle],
     centre: DVec2,
-    filter: &dyn Filter,
+    filter: &Filter,
     background: DVec3,
     tol_in: f64,
     tol_out: f64,
@@ -228,7 +223,7 @@ fn reference_tol(
 /// vertical knot lines, and with the lines where two depth planes cross. (Without these
 /// cuts, an unresolved kink fooled the G7/K15 error estimate by up to 5e-9.) Splitting the outer integral
 /// there leaves adaptive quadrature smooth pieces only.
-fn kink_heights(tris: &[ScreenTriangle], centre: DVec2, filter: &dyn Filter) -> Vec<f64> {
+fn kink_heights(tris: &[ScreenTriangle], centre: DVec2, filter: &Filter) -> Vec<f64> {
     let r = filter.radius();
     let mut ys: Vec<f64> = match filter.profile() {
         Some(p) => p.knots().iter().map(|k| k + centre.y).collect(),
@@ -363,7 +358,7 @@ fn analytic_matches_numerical_2d_integration_for_every_filter() {
     let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
     let mut scratch = Scratch::default();
     for f in filters() {
-        let integ = FilterIntegrator::new(f.as_ref()).unwrap();
+        let integ = FilterIntegrator::new(&f);
         let r = f.radius();
         let mut worst = [0.0f64; 5];
         for kind in 0..5 {
@@ -378,7 +373,7 @@ fn analytic_matches_numerical_2d_integration_for_every_filter() {
                     background,
                     &mut scratch,
                 );
-                let want = reference(&tris, c, f.as_ref(), background);
+                let want = reference(&tris, c, &f, background);
                 let err = (got - want).abs().max_element();
                 worst[kind] = worst[kind].max(err);
                 assert!(
@@ -410,7 +405,7 @@ fn fully_covered_pixel_is_its_colour() {
     let c = DVec2::new(10.5, 7.5);
     let mut scratch = Scratch::default();
     for f in filters() {
-        let integ = FilterIntegrator::new(f.as_ref()).unwrap();
+        let integ = FilterIntegrator::new(&f);
         let big = [
             c + DVec2::new(-40.0, -30.0),
             c + DVec2::new(45.0, -25.0),
@@ -459,7 +454,7 @@ fn straight_edge_gives_the_filter_cdf_of_the_signed_distance() {
     let c = DVec2::new(5.5, 4.5);
     let mut scratch = Scratch::default();
     for f in filters() {
-        let integ = FilterIntegrator::new(f.as_ref()).unwrap();
+        let integ = FilterIntegrator::new(&f);
         let r = f.radius();
         let (angles, tol): (Vec<f64>, f64) = match f.support() {
             Support::Disk => ((0..12).map(|k| 0.37 + k as f64 * 0.5).collect(), 1e-9),
@@ -510,12 +505,7 @@ fn watertight_tiles_are_constant_to_1e12() {
         for f in filters() {
             let tris = crate::setup::prepare(&scene, f.radius());
             let grid = TriangleGrid::new(&tris, scene.width, scene.height, f.radius());
-            let prepared = Prepared {
-                tris,
-                grid,
-                filter: f.clone(),
-            };
-            let engine = Analytic::new(&prepared, &scene).unwrap();
+            let engine = Analytic::new(&tris, &grid, &f, scene.background);
             let mut worst = 0.0f64;
             for j in 0..scene.height {
                 for i in 0..scene.width {
@@ -578,7 +568,7 @@ fn occluded_triangle_contributes_nothing() {
     );
     let mut scratch = Scratch::default();
     for f in filters() {
-        let integ = FilterIntegrator::new(f.as_ref()).unwrap();
+        let integ = FilterIntegrator::new(&f);
         for tris in [[near.clone(), far.clone()], [far.clone(), near.clone()]] {
             let v = filter_triangles(&tris, [0, 1], c, &integ, DVec3::Z, &mut scratch);
             assert!(
@@ -594,7 +584,7 @@ fn occluded_triangle_contributes_nothing() {
 /// sub-pixel offsets `0, 1/20, …, 19/20`, for the paper's filter.
 fn edge_line_vs_analytic(angle: f64) -> f64 {
     let mut worst = 0.0f64;
-    let mut ls = crate::method::line_pixel::Scratch::default();
+    let mut ls = crate::method::line::Scratch::default();
     let mut s = Scratch::default();
     for k in 0..20 {
         let o = BuiltinOptions {
@@ -605,9 +595,11 @@ fn edge_line_vs_analytic(angle: f64) -> f64 {
             ..Default::default()
         };
         let scene = generate("edge", &o).unwrap().validate().unwrap();
-        let prepared = Prepared::new(&scene, &FilterSpec::default()).unwrap();
-        let line = prepared.line_engine(&scene);
-        let exact = Analytic::new(&prepared, &scene).unwrap();
+        let frame = crate::frame::Frame::new(&scene, &FilterSpec::default()).unwrap();
+        let grid = frame.grid(frame.filter().radius());
+        let (tris, filter, bg) = (frame.triangles(), frame.filter(), frame.background());
+        let line = crate::method::line::LineEstimator::new(tris, &grid, filter, bg);
+        let exact = Analytic::new(tris, &grid, filter, bg);
         for j in 0..scene.height {
             for i in 0..scene.width {
                 let d = line.pixel(i, j, &mut ls).value - exact.pixel(i, j, &mut s);

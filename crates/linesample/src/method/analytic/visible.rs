@@ -17,7 +17,7 @@
 //!
 //! Ties: where two depth planes coincide exactly (`depth_T − depth_U ≡ 0`), the triangle
 //! with the lower `source`, then the lower list index, is in front, as in
-//! [`crate::visibility`] and [`crate::sample::point`]. On a crossing line itself ties
+//! [`crate::visibility`] and [`crate::sample::nearest`]. On a crossing line itself ties
 //! have zero area and do not matter.
 //!
 //! Cost: `O(n²)` polygon subtractions for `n` triangles touching the footprint (pairs whose

@@ -6,13 +6,13 @@
 //! [`crate::sample::line`]). A span running past the sample's end is cut there without an
 //! edge: only boundaries strictly inside `(−R, R)` add their weight, as in the per-pixel
 //! engine, whose pieces meet only inside the sample. The filtering is
-//! [`crate::method::line_pixel::LineEngine::filter_visible`]'s: runs of one flat colour are
+//! [`crate::method::line::LineEstimator::filter_visible`]'s: runs of one flat colour are
 //! merged (a fully covered footprint gives `c·1` exactly), other pieces use the first moment.
 //! A sample inside one flat span skips the filter altogether (same value, bit for bit, since
 //! every filter's `T(−R) = 0` and `T(R) = 1` exactly): that is most pixels of most images.
 
 use super::spans::{LineContext, LineSpans};
-use crate::filter::Filter;
+use crate::filter::{Filter, Kernel};
 use crate::method::placement::{Chain, Placement};
 use crate::num;
 use crate::sample::line::Axis;
@@ -39,42 +39,41 @@ pub trait SampleSink {
 #[inline(always)]
 pub fn filter_line(
     ctx: &LineContext<'_>,
-    filter: &dyn Filter,
+    filter: &Filter,
     line: f64,
     spans: &LineSpans,
     first_pixel: u32,
     sink: &mut impl SampleSink,
     exact: &mut dyn FnMut(f64) -> (DVec3, f64),
 ) {
-    // The paper's filter is called statically, so its table lookups inline (about a tenth of
-    // a 2048² comb render went to the dynamic calls). The longer samples of distance
-    // placement use the same Gaussian's tables, so they take the same path with their own
-    // half-length (through `Extended`'s forwarding calls the lookups did not inline: 7 % of
-    // a 2048² starburst render's instructions).
+    // Each family's lookups are called statically, so the Gaussian's table lookups inline
+    // (about a tenth of a 2048² comb render went to dynamic calls once). The longer samples
+    // of distance placement use the same Gaussian's tables with their own half-length (a
+    // wrapper filter that forwarded the lookups did not inline: 7 % of a 2048² starburst
+    // render's instructions).
     let extent = Extent {
-        sample: filter.radius(),
-        footprint: filter.footprint(),
+        sample: ctx.sample_radius,
+        footprint: ctx.footprint,
     };
-    if let Some(g) = filter.as_gaussian() {
-        filter_samples(ctx, g, extent, line, spans, first_pixel, sink, exact)
-    } else if let Some(e) = filter.as_extended() {
-        filter_samples(
+    match filter {
+        Filter::Gaussian(g) => filter_samples(
             ctx,
-            e.gaussian(),
+            g.as_ref(),
             extent,
             line,
             spans,
             first_pixel,
             sink,
             exact,
-        )
-    } else {
-        filter_samples(ctx, filter, extent, line, spans, first_pixel, sink, exact)
+        ),
+        Filter::Separable(f) => {
+            filter_samples(ctx, f, extent, line, spans, first_pixel, sink, exact)
+        }
     }
 }
 
 /// A line sample's half-length and its filter's support radius (they differ under distance
-/// placement, see [`crate::method::placement::Extended`]).
+/// placement, see [`crate::method::placement::Placement::sample_half_length`]).
 #[derive(Clone, Copy)]
 struct Extent {
     sample: f64,
@@ -84,7 +83,7 @@ struct Extent {
 /// [`filter_line`] for one filter type.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn filter_samples<F: Filter + ?Sized>(
+fn filter_samples<F: Kernel>(
     ctx: &LineContext<'_>,
     filter: &F,
     extent: Extent,
@@ -206,7 +205,7 @@ impl Memo {
 /// One sample centred at `c`, starting the scan of spans at `first`; `None` if it contains
 /// a piece of at most one ulp (see the module docs).
 #[inline(always)]
-fn sample<F: Filter + ?Sized>(
+fn sample<F: Kernel>(
     ctx: &LineContext<'_>,
     f: &F,
     line: f64,
@@ -235,7 +234,7 @@ fn sample<F: Filter + ?Sized>(
     let mut value = DVec3::ZERO;
     let mut weight = 0.0;
     // The place of the current piece's start in the filter table (see
-    // `LineEngine::filter_visible`, whose loop this is).
+    // `LineEstimator::filter_visible`, whose loop this is).
     let mut p0 = -r;
     let mut chain = Chain::new(r);
     let distance = ctx.placement == Placement::Distance;

@@ -2,7 +2,7 @@
 //! increasing index), only the samples its bounding box can reach are tested, and each
 //! sample keeps the nearest one in a small z-buffer.
 //!
-//! **Why this equals [`shade_point`](crate::sample::point::shade_point) bit for bit.** For
+//! **Why this equals [`shade_point`](crate::sample::nearest::shade_point) bit for bit.** For
 //! one sample, `shade_point` walks the candidate list in increasing index, skips triangles
 //! whose bounds exclude it or whose edges do not [`contain`](crate::setup::ScreenTriangle::contains)
 //! it, and replaces its best key `(depth, source)` when the new one compares smaller.

@@ -42,7 +42,8 @@
 //! piece of column is the span of the whole column cut to the piece: depths along a line are
 //! taken from the triangle's own origin, not from where it is clipped.
 //!
-//! **Agreement with the per-pixel engine** ([`crate::method::line_pixel`]). Both cut their
+//! **Agreement with the per-pixel engine** ([`crate::engine::pixel`] over
+//! [`crate::method::line`]). Both cut their
 //! samples from the same line crossings (`t = X − c`, [`crate::sample::line::line_crossing`]),
 //! use the same tie rules for edges, depths and boundary kinds, and the same colour-jump rule,
 //! so they make the same discrete decisions; the remaining differences are roundings of
@@ -53,7 +54,7 @@
 //! per-pixel engine's visibility takes the owner at the interval's midpoint, which rounds
 //! onto an end, so the piece goes to whatever surface lies *behind* it, or the background,
 //! which the spans do not record. Such samples (vertices snapped onto pixel centres and
-//! sample ends) are computed by [`crate::method::line_pixel::LineEngine::sample`] from the
+//! sample ends) are computed by [`crate::method::line::LineEstimator::sample`] from the
 //! line's triangles: the same image, at a cost that does not matter for how rare they are.
 //! An earlier rule (skip the piece, merge its neighbours) missed the background case and
 //! left differences of ~1e-3 in one snapped scene in a few hundred.
@@ -62,15 +63,16 @@
 //! the paper's "about twice a scanline render" is measured against.
 
 pub mod bands;
+pub mod centres;
 pub mod cut;
-pub mod regular;
 pub mod sinks;
 pub mod spans;
 
+use super::{for_each_chunk, Progress};
 use crate::accel::TriangleGrid;
 use crate::film::Image;
 use crate::filter::Filter;
-use crate::method::line_pixel::LineEngine;
+use crate::method::line::LineEstimator;
 use crate::method::placement::Placement;
 use crate::sample::line::Axis;
 use crate::sample::line::LineSample;
@@ -145,7 +147,9 @@ impl StripColumns {
 /// What a strip needs: the scene, the filter and the row bands.
 struct Strips<'a> {
     tris: &'a [ScreenTriangle],
-    filter: &'a dyn Filter,
+    filter: &'a Filter,
+    /// Half-length of the samples ([`Placement::sample_half_length`]).
+    half_length: f64,
     background: DVec3,
     placement: Placement,
     rows: LineBands,
@@ -176,10 +180,10 @@ impl Strips<'_> {
         let sample = LineSample {
             center,
             axis: ctx.axis,
-            radius: self.filter.radius(),
+            radius: self.half_length,
         };
         let candidates: Vec<u32> = segs.iter().map(|g| g.tri).collect();
-        let engine = LineEngine::new(self.tris, &self.no_grid, self.filter, self.background)
+        let engine = LineEstimator::new(self.tris, &self.no_grid, self.filter, self.background)
             .with_placement(self.placement);
         let result = engine.sample(&sample, &candidates, &mut Default::default());
         (result.value, result.weight)
@@ -190,7 +194,7 @@ impl Strips<'_> {
         let w = self.width as usize;
         let n = px.len() / w;
         let y0 = s * self.strip;
-        let r = self.filter.radius();
+        let r = self.half_length;
         let StripScratch {
             line,
             weights,
@@ -212,7 +216,7 @@ impl Strips<'_> {
             background: self.background,
             placement: self.placement,
             sample_radius: r,
-            footprint: self.filter.footprint(),
+            footprint: self.filter.radius(),
         };
         let (lo, hi) = (-r - 1.0, self.width as f64 + r + 1.0);
         for (k, (row, wt)) in px.chunks_mut(w).zip(weights.chunks_mut(w)).enumerate() {
@@ -292,11 +296,11 @@ fn sweep_line(
 /// [`Placement::AlongSample`], or [`Placement::Distance`]; see [`crate::method::placement`]).
 pub fn render_line(
     tris: &[ScreenTriangle],
-    filter: &dyn Filter,
+    filter: &Filter,
     placement: Placement,
     (width, height): (u32, u32),
     background: DVec3,
-    progress: Option<&(dyn Fn(u64) + Sync)>,
+    progress: Progress<'_>,
 ) -> Image {
     let strip = strip_rows(width);
     let setup = LineSetup {
@@ -314,7 +318,7 @@ pub struct LineSetup<'a> {
     /// Screen triangles.
     pub tris: &'a [ScreenTriangle],
     /// The filter.
-    pub filter: &'a dyn Filter,
+    pub filter: &'a Filter,
     /// Where boundaries are placed in the filter table.
     pub placement: Placement,
     /// Background colour.
@@ -327,7 +331,7 @@ pub fn render_line_in_strips(
     setup: &LineSetup<'_>,
     (width, height): (u32, u32),
     strip: u32,
-    progress: Option<&(dyn Fn(u64) + Sync)>,
+    progress: Progress<'_>,
 ) -> Image {
     let &LineSetup {
         tris,
@@ -343,14 +347,16 @@ pub fn render_line_in_strips(
     // At most 64 rows, one bit each in the per-column flat masks.
     let strip = strip.clamp(1, sinks::MAX_ROWS);
     let strips = height.div_ceil(strip);
+    let half_length = placement.sample_half_length(filter.radius());
     let job = Strips {
         tris,
         filter,
+        half_length,
         background,
         placement,
         rows: LineBands::new(tris, Axis::Horizontal, height),
-        columns: StripColumns::new(tris, strip, strips, filter.radius() + 2.0),
-        no_grid: TriangleGrid::new(&[], 1, 1, filter.radius()),
+        columns: StripColumns::new(tris, strip, strips, half_length + 2.0),
+        no_grid: TriangleGrid::new(&[], 1, 1, half_length),
         strip,
         width,
     };
@@ -362,31 +368,6 @@ pub fn render_line_in_strips(
     };
     for_each_chunk(&mut image.pixels, strip as usize * w, f);
     image
-}
-
-/// Runs `f(index, chunk, scratch)` over consecutive chunks of `len` items, in parallel
-/// when the `parallel` feature is on. Chunks are independent, so the result does not depend
-/// on the thread count or the scheduling.
-pub(crate) fn for_each_chunk<T: Send, S: Default + Send>(
-    items: &mut [T],
-    len: usize,
-    f: impl Fn(usize, &mut [T], &mut S) + Sync,
-) {
-    #[cfg(feature = "parallel")]
-    {
-        use rayon::prelude::*;
-        items
-            .par_chunks_mut(len)
-            .enumerate()
-            .for_each_init(S::default, |s, (j, c)| f(j, c, s));
-    }
-    #[cfg(not(feature = "parallel"))]
-    {
-        let mut s = S::default();
-        for (j, c) in items.chunks_mut(len).enumerate() {
-            f(j, c, &mut s);
-        }
-    }
 }
 
 #[cfg(test)]

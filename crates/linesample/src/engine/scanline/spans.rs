@@ -18,10 +18,10 @@
 //! **Boundaries** between visible spans are classified exactly as
 //! [`crate::visibility::resolve`] classifies them (an edge ending the left span or starting
 //! the right one, the nearer one's edge when both, a created edge where two surfaces swap);
-//! the colour-jump rule and `sin²θ` of [`crate::method::line_pixel`] are applied once per
+//! the colour-jump rule and `sin²θ` of [`crate::method::line`] are applied once per
 //! boundary here, so the per-pixel step only sums weights.
 
-use crate::method::line_pixel::COLOR_JUMP_EPS;
+use crate::method::line::COLOR_JUMP_EPS;
 use crate::method::placement::{EdgeExtent, Placement};
 use crate::sample::line::{line_crossing, Axis, LineCrossing};
 use crate::setup::ScreenTriangle;
@@ -191,9 +191,9 @@ pub struct LineContext<'a> {
     pub background: DVec3,
     /// Where boundaries are looked up in the filter table.
     pub placement: Placement,
-    /// Half-length of the samples (the filter's [`Filter::radius`](crate::filter::Filter)).
+    /// Half-length of the samples ([`Placement::sample_half_length`]).
     pub sample_radius: f64,
-    /// Radius of the filter's support ([`Filter::footprint`](crate::filter::Filter)).
+    /// Radius of the filter's support.
     pub footprint: f64,
 }
 
@@ -402,7 +402,7 @@ impl LineContext<'_> {
     }
 
     /// Whether the colour changes across a boundary at `x` (see
-    /// [`crate::method::line_pixel`]'s module docs on edge weights).
+    /// [`crate::method::line`]'s module docs on edge weights).
     pub(crate) fn colour_jumps(&self, line: f64, x: f64, l: Option<u32>, r: Option<u32>) -> bool {
         let jump = (self.colour_at(l, line, x) - self.colour_at(r, line, x))
             .abs()

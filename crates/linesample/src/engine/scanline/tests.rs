@@ -4,9 +4,11 @@
 //! is bit-identical; and neither depends on the thread count.
 
 use crate::builtin::{generate, BuiltinOptions, BUILTINS};
+use crate::engine::Engine;
 use crate::filter::{FilterKind, FilterSpec, Support};
 use crate::method::placement::Placement;
-use crate::render::{render, Engine, Method, RenderOptions};
+use crate::method::Method;
+use crate::render::{render, RenderOptions};
 use crate::scene::{Scene, TriangleDesc};
 use crate::testutil::{on_threads, scene_2d};
 use proptest::prelude::*;
@@ -22,18 +24,18 @@ fn both(scene: &Scene, method: Method, filter: FilterSpec) -> (crate::Image, cra
         ..Default::default()
     };
     (
-        render(scene, &opts(Engine::Scanline), None).unwrap(),
-        render(scene, &opts(Engine::Pixel), None).unwrap(),
+        render(scene, &opts(Some(Engine::Scanline)), None).unwrap(),
+        render(scene, &opts(Some(Engine::Pixel)), None).unwrap(),
     )
 }
 
 /// The scanline line engine with strips of `rows` rows.
 fn in_strips(scene: &Scene, filter: FilterSpec, placement: Placement, rows: u32) -> crate::Image {
-    let f = placement.sample_filter(filter.build().unwrap()).unwrap();
-    let tris = crate::setup::prepare(scene, f.radius());
+    let f = filter.build().unwrap();
+    let tris = crate::setup::prepare(scene, placement.sample_half_length(f.radius()));
     let setup = super::LineSetup {
         tris: &tris,
-        filter: f.as_ref(),
+        filter: &f,
         placement,
         background: scene.background,
     };
@@ -397,11 +399,10 @@ fn a_crack_at_a_corner_on_the_sample_keeps_its_width() {
         count: None,
     };
     let scene = generate("tiles", &o).unwrap().validate().unwrap();
-    let paper = FilterSpec::default().build().unwrap();
-    let f = Placement::Distance.sample_filter(paper).unwrap();
-    let prepared = crate::render::Prepared::with_filter(&scene, f);
-    let engine = prepared
-        .line_engine(&scene)
+    let frame = crate::frame::Frame::new(&scene, &FilterSpec::default()).unwrap();
+    let grid = frame.grid(frame.reach());
+    let (tris, filter, bg) = (frame.triangles(), frame.filter(), frame.background());
+    let engine = crate::method::line::LineEstimator::new(tris, &grid, filter, bg)
         .with_placement(Placement::Distance);
     let pixel = engine.pixel(36, 2, &mut Default::default());
     let tile = glam::DVec3::new(0.8, 0.45, 0.2);

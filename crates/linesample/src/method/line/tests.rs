@@ -5,12 +5,11 @@ use crate::accel::TriangleGrid;
 use crate::filter::{FilterKind, FilterSpec};
 use crate::setup::flat_triangle;
 use crate::testutil::mass_left_of;
-use std::sync::Arc;
 
 struct Fixture {
     tris: Vec<ScreenTriangle>,
     grid: TriangleGrid,
-    filter: Arc<dyn Filter>,
+    filter: Filter,
 }
 
 impl Fixture {
@@ -19,8 +18,8 @@ impl Fixture {
         let grid = TriangleGrid::new(&tris, 64, 64, filter.radius());
         Fixture { tris, grid, filter }
     }
-    fn engine(&self) -> LineEngine<'_> {
-        LineEngine::new(&self.tris, &self.grid, self.filter.as_ref(), DVec3::ZERO)
+    fn engine(&self) -> LineEstimator<'_> {
+        LineEstimator::new(&self.tris, &self.grid, &self.filter, DVec3::ZERO)
     }
 }
 
@@ -81,7 +80,7 @@ fn edge_parallel_to_a_sample_is_analytic_to_1e6() {
         let r = spec.build().unwrap().radius();
         for k in 0..=60 {
             let d = -1.3 * r + 2.6 * r * k as f64 / 60.0 + 0.0123;
-            let exact = mass_left_of(spec.build().unwrap().as_ref(), -d);
+            let exact = mass_left_of(&spec.build().unwrap(), -d);
             for tri in [horizontal_edge(20.5 + d), vertical_edge(20.5 + d)] {
                 let fx = Fixture::new(vec![tri], spec);
                 let v = fx.engine().pixel(20, 20, &mut Scratch::default()).value.x;
@@ -157,7 +156,7 @@ fn overlapping_triangles_give_the_hand_worked_segments() {
     // A's entering edge at −0.5 is hidden behind B.
     assert_eq!(pieces, vec![(-1.0, 0.5, Some(1)), (0.5, 1.0, Some(0))]);
     let r = e.filter_visible(&s, &segs, &vis);
-    let f = fx.filter.as_ref();
+    let f = &fx.filter;
     assert!((r.value.z - f.cdf(0.5)).abs() < 1e-15);
     assert!((r.value.x - (1.0 - f.cdf(0.5))).abs() < 1e-15);
     // B's edge (0, 0) → (3, 2.5): sin²θ to the x axis is 2.5² / (3² + 2.5²).

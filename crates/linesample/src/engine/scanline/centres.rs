@@ -11,7 +11,7 @@
 //! the pixel centre from the winning triangle.
 
 use super::bands::LineBands;
-use super::for_each_chunk;
+use crate::engine::{for_each_chunk, Progress};
 use crate::film::{to_pixel, Image};
 use crate::sample::line::{line_crossing, Axis, LineCrossing};
 use crate::setup::ScreenTriangle;
@@ -25,10 +25,9 @@ const NONE: u32 = u32::MAX;
 /// Renders one sample per pixel by scanlines.
 pub fn render_regular(
     tris: &[ScreenTriangle],
-    width: u32,
-    height: u32,
+    (width, height): (u32, u32),
     background: DVec3,
-    progress: Option<&(dyn Fn(u64) + Sync)>,
+    progress: Progress<'_>,
 ) -> Image {
     let mut image = Image::new(width, height);
     if width == 0 || height == 0 {

@@ -1,11 +1,12 @@
-//! The fast engine against the reference ([`super::reference`]): every band's sums must be
+//! The fast engine against the reference ([`super::per_sample`]): every band's sums must be
 //! bit-identical — same samples, same visibility, same floating-point additions in the same
 //! order — on random scenes (overlapping, interpenetrating, exact depth ties, shared edges,
 //! sub-pixel, vertices and edges snapped to pixel and stratum boundaries), every filter
 //! (radius 1.5 gives a two-pixel halo), both samplers, awkward sample counts and image
 //! sizes that are not multiples of the grid cell, and on every built-in scene.
 
-use super::{reference, Accum, PointEngine, BAND};
+use super::{grid_margin, per_sample, Accum, PointEngine, Supersampler, BAND};
+use crate::accel::TriangleGrid;
 use crate::builtin::{generate, BuiltinOptions, BUILTINS};
 use crate::filter::{FilterKind, FilterSpec};
 use crate::sample::stratified::Sampler;
@@ -36,16 +37,17 @@ fn assert_identical(
     let f = filter.build().unwrap();
     let tris = prepare(scene, f.radius());
     let (w, h) = (scene.width, scene.height);
-    let e = PointEngine::new(
-        &tris,
-        f.as_ref(),
-        scene.background,
-        w,
-        h,
+    let grid = TriangleGrid::new(&tris, w, h, grid_margin(f.radius()));
+    let e = PointEngine::new(&Supersampler {
+        tris: &tris,
+        grid: &grid,
+        filter: &f,
+        background: scene.background,
+        size: (w, h),
         spp,
         sampler,
         seed,
-    );
+    });
     let what = format!("{w}×{h}, {spp} {sampler:?} seed {seed}, {filter:?}");
     let mut spans: Vec<(u32, u32)> = (0..h)
         .step_by(BAND as usize)
@@ -55,7 +57,7 @@ fn assert_identical(
     let mut lit = 0;
     for (j0, rows) in spans {
         let fast = e.accumulate(j0, rows);
-        let slow = reference::accumulate(&e, j0, rows);
+        let slow = per_sample::accumulate(&e, j0, rows);
         assert_eq!(fast.len(), slow.len());
         for (k, (a, b)) in fast.iter().zip(&slow).enumerate() {
             let (i, j) = (k as u32 % w, j0 + k as u32 / w);

@@ -1,4 +1,5 @@
-//! Line sampling, per pixel: the reference engine (Jones & Perry §2–3.1).
+//! Line sampling, per pixel: the paper's estimator (Jones & Perry §2–3.1), computed one
+//! pixel at a time (the reference for the scanline engine, [`crate::engine::scanline`]).
 //!
 //! For each pixel, two line samples through its centre (horizontal and vertical) spanning
 //! the filter footprint are intersected with the nearby triangles ([`crate::sample::line`]),
@@ -20,8 +21,10 @@
 
 use crate::accel::TriangleGrid;
 use crate::blend::cubic_blend;
+use crate::error::MethodError;
 use crate::filter::Filter;
 use crate::method::placement::{Chain, EdgeExtent, Placement};
+use crate::method::{Estimator, Method, MethodInfo};
 use crate::sample::line::{intersect, Axis, LineSample, Segment};
 use crate::setup::ScreenTriangle;
 use crate::visibility::{self, BoundaryKind, Visible};
@@ -58,37 +61,86 @@ pub struct Scratch {
     vis: visibility::Scratch,
 }
 
-/// The per-pixel line-sampling engine over a set of screen triangles.
-pub struct LineEngine<'a> {
-    tris: &'a [ScreenTriangle],
-    grid: &'a TriangleGrid,
-    filter: &'a dyn Filter,
-    background: DVec3,
+/// The registry entry of `line`.
+pub const INFO: MethodInfo = MethodInfo {
+    name: "line",
+    syntax: "line",
+    about: "the paper's line sampling: two perpendicular line samples, filtered exactly in 1D, blended by edge orientation",
+    parse: |s| crate::method::exactly(s, "line", Method::Line),
+};
+
+/// The registry entry of `line:corrected`.
+pub const CORRECTED_INFO: MethodInfo = MethodInfo {
+    name: "line:corrected",
+    syntax: "line:corrected",
+    about: "line sampling with each edge looked up at its distance from the pixel centre: exact for straight edges (gaussian filter only)",
+    parse: |s| crate::method::exactly(s, "line:corrected", Method::LineCorrected),
+};
+
+/// Refuses a filter that `placement` cannot use (see [`Placement::accepts`]).
+pub fn check_filter(
+    method: Method,
     placement: Placement,
+    filter: &Filter,
+) -> Result<(), MethodError> {
+    if placement.accepts(filter) {
+        return Ok(());
+    }
+    Err(MethodError::NeedsRadialFilter {
+        method: method.to_string(),
+        filter: filter.describe(),
+    })
 }
 
-impl<'a> LineEngine<'a> {
-    /// An engine over `tris`, binned in `grid` with margin at least the filter radius.
+/// The per-pixel line-sampling estimator over a set of screen triangles.
+pub struct LineEstimator<'a> {
+    tris: &'a [ScreenTriangle],
+    grid: &'a TriangleGrid,
+    filter: &'a Filter,
+    background: DVec3,
+    placement: Placement,
+    /// Half-length of the samples ([`Placement::sample_half_length`]).
+    half_length: f64,
+    /// The filter's support radius.
+    footprint: f64,
+}
+
+impl<'a> LineEstimator<'a> {
+    /// The paper's estimator over `tris`, binned in `grid` with margin at least the samples'
+    /// half-length.
     pub fn new(
         tris: &'a [ScreenTriangle],
         grid: &'a TriangleGrid,
-        filter: &'a dyn Filter,
+        filter: &'a Filter,
         background: DVec3,
     ) -> Self {
-        LineEngine {
+        let footprint = filter.radius();
+        LineEstimator {
             tris,
             grid,
             filter,
             background,
             placement: Placement::AlongSample,
+            half_length: footprint,
+            footprint,
         }
     }
 
-    /// The same engine with boundaries placed by `placement` (the paper's by default; see
-    /// [`crate::method::placement`]). Under [`Placement::Distance`] the filter must be the
-    /// placement's [`Placement::sample_filter`].
+    /// The same estimator with boundaries placed by `placement` (the paper's by default; see
+    /// [`crate::method::placement`]), and its samples as long as the placement needs. Under
+    /// [`Placement::Distance`] the filter must be radially symmetric
+    /// ([`Placement::accepts`]).
     pub fn with_placement(self, placement: Placement) -> Self {
-        LineEngine { placement, ..self }
+        LineEstimator {
+            placement,
+            half_length: placement.sample_half_length(self.footprint),
+            ..self
+        }
+    }
+
+    /// Half-length of the samples.
+    pub fn half_length(&self) -> f64 {
+        self.half_length
     }
 
     /// The line sample of pixel `(i, j)` along `axis`.
@@ -96,7 +148,7 @@ impl<'a> LineEngine<'a> {
         LineSample {
             center: DVec2::new(i as f64 + 0.5, j as f64 + 0.5),
             axis,
-            radius: self.filter.radius(),
+            radius: self.half_length,
         }
     }
 
@@ -148,7 +200,7 @@ impl<'a> LineEngine<'a> {
     /// Each boundary between pieces is looked up in the filter table at its place
     /// ([`crate::method::placement`]): its position along the sample, or under
     /// [`Placement::Distance`] its distance from the pixel centre. The scanline engine's cut
-    /// ([`crate::method::scanline`]) repeats this loop number for number.
+    /// ([`crate::engine::scanline`]) repeats this loop number for number.
     pub fn filter_visible(&self, s: &LineSample, segs: &[Segment], vis: &Visible) -> SampleResult {
         let f = self.filter;
         let r = s.radius;
@@ -166,8 +218,8 @@ impl<'a> LineEngine<'a> {
                 Some(b) => {
                     let (sin2, jumps) = self.boundary_edge(s, segs, k, b.as_ref(), vis);
                     let e = self.boundary_extent(s, segs, b.as_ref(), sin2, jumps);
-                    let place = self.placement.place(p.t1, &e, f.footprint(), &mut chain);
-                    if jumps && self.placement.counts(place, f.footprint()) {
+                    let place = self.placement.place(p.t1, &e, self.footprint, &mut chain);
+                    if jumps && self.placement.counts(place, self.footprint) {
                         weight += sin2;
                     }
                     place
@@ -270,6 +322,14 @@ impl<'a> LineEngine<'a> {
             vertical,
             value,
         }
+    }
+}
+
+impl Estimator for LineEstimator<'_> {
+    type Scratch = Scratch;
+    #[inline]
+    fn pixel(&self, i: u32, j: u32, scratch: &mut Scratch) -> DVec3 {
+        LineEstimator::pixel(self, i, j, scratch).value
     }
 }
 

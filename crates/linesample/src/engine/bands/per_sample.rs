@@ -3,7 +3,7 @@
 //! cell, then splatted. Used by the tests only.
 
 use super::{Accum, PointEngine};
-use crate::sample::point::shade_point;
+use crate::sample::nearest::shade_point;
 use crate::sample::rng::pixel_stream;
 use crate::sample::stratified::for_each_sample;
 

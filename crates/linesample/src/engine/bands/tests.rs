@@ -4,8 +4,9 @@
 
 use crate::builtin::{generate, BuiltinOptions};
 use crate::filter::{Filter, FilterKind, FilterSpec};
+use crate::method::Method;
 use crate::quadrature::integrate;
-use crate::render::{render, Method, RenderOptions};
+use crate::render::{render, RenderOptions};
 use crate::sample::stratified::Sampler;
 use crate::scene::{Scene, SceneDesc, TriangleDesc};
 use crate::testutil::on_threads;
@@ -47,7 +48,7 @@ fn point(spp: u32, sampler: Sampler, seed: u64) -> RenderOptions {
 
 /// Mean of |point − exact| over the pixels whose footprint the edge crosses (the others are
 /// exact, see `fully_covered_and_empty_pixels_are_exact`), and their count.
-fn edge_error(img: &Image, f: &dyn Filter, angle: f64, offset: f64) -> (f64, usize) {
+fn edge_error(img: &Image, f: &Filter, angle: f64, offset: f64) -> (f64, usize) {
     let mut sum = 0.0;
     let mut count = 0;
     for j in 0..SIZE {
@@ -134,7 +135,7 @@ fn axis_aligned_edge_matches_the_cdf_row_by_row() {
 /// estimator, `e ≈ (1/N)·Σ f(xₖ)(L(xₖ) − v)` over a Poisson-like field of density `N`, so
 /// `Var e ≈ (1/N)·∫∫ f²·(L − v)²` with `v = cdf(d)`: `(1 − v)²` on the lit side, `v²` on
 /// the dark side.
-fn random_std(f: &dyn Filter, d: f64, n: u32) -> f64 {
+fn random_std(f: &Filter, d: f64, n: u32) -> f64 {
     let r = f.radius();
     let v = f.cdf(d);
     let f2 = |t: f64| {
@@ -157,13 +158,13 @@ fn random_error_matches_its_predicted_noise_and_shrinks_as_one_over_root_n() {
     let mut measured = Vec::new();
     for n in [64u32, 1024] {
         let img = render(&scene, &point(n, Sampler::Random, 5), None).unwrap();
-        let (err, count) = edge_error(&img, f.as_ref(), angle, offset);
+        let (err, count) = edge_error(&img, &f, angle, offset);
         let mut predicted = 0.0;
         for j in 0..SIZE {
             for i in 0..SIZE {
                 let d = distance(angle, offset, i, j);
                 if d.abs() < f.radius() {
-                    predicted += random_std(f.as_ref(), d, n);
+                    predicted += random_std(&f, d, n);
                 }
             }
         }
@@ -199,7 +200,7 @@ fn stratified_4096_is_within_its_noise_of_exact() {
         let scene = edge_scene(angle, offset);
         for n in [256u32, 4096] {
             let img = render(&scene, &point(n, Sampler::Stratified, 2), None).unwrap();
-            let (err, count) = edge_error(&img, f.as_ref(), angle, offset);
+            let (err, count) = edge_error(&img, &f, angle, offset);
             eprintln!(
                 "stratified {angle}° N={n}: mean |err| {err:.3e} over {count} px, bound {:.3e}",
                 bound(n as f64)

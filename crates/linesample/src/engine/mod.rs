@@ -1,0 +1,262 @@
+//! Engines: how the pixels of a frame are visited.
+//!
+//! An engine sweeps an estimator ([`crate::method`]) over a prepared frame
+//! ([`crate::frame::Frame`]) and writes the film ([`crate::film::Image`]):
+//! - [`pixel`]: each pixel on its own, from the frame's grid: any [`Estimator`] (line,
+//!   regular, analytic). The reference engine.
+//! - [`scanline`]: whole rows and columns, samples cut out of their visible spans (Jones &
+//!   Perry §3.2): line sampling (both placements) and regular sampling. The fast one.
+//! - [`bands`]: bands of rows made from the point samples of their rows and a halo, splatted
+//!   through the filter: point sampling, whose samples serve several pixels.
+//!
+//! Which engine runs which method is the closed table of [`Renderer::new`], which refuses any
+//! other pairing with a typed error before anything is computed. Every engine that runs a
+//! method gives the same image (to 1e-5, the scanline engine's tests; bit for bit for
+//! `regular`); they differ in speed. Every engine splits the image into independent chunks of
+//! rows ([`for_each_chunk`]), so the image does not depend on the thread count.
+//!
+//! [`Estimator`]: crate::method::Estimator
+
+pub mod bands;
+pub mod pixel;
+pub mod scanline;
+
+use crate::accel::TriangleGrid;
+use crate::error::MethodError;
+use crate::film::Image;
+use crate::frame::Frame;
+use crate::method::analytic::Analytic;
+use crate::method::line::{check_filter, LineEstimator};
+use crate::method::placement::Placement;
+use crate::method::point::MAX_SPP;
+use crate::method::regular::Regular;
+use crate::method::Method;
+use crate::sample::stratified::Sampler;
+use std::sync::Arc;
+
+/// A progress callback: called with the number of rows finished since its last call, from
+/// any thread.
+pub type Progress<'a> = Option<&'a (dyn Fn(u64) + Sync)>;
+
+/// An engine (see the module docs).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Engine {
+    /// Whole scanlines (rows and columns), samples cut out of their visible spans: the fast
+    /// engine of line and regular sampling (Jones & Perry §3.2).
+    Scanline,
+    /// Each pixel on its own, from the triangle grid: the reference engine.
+    Pixel,
+    /// Bands of rows, each from the point samples of its rows and halo: point sampling's.
+    Bands,
+}
+
+impl Engine {
+    /// Every engine, fastest first: a method's default engine is the first that runs it.
+    pub const ALL: [Engine; 3] = [Engine::Scanline, Engine::Bands, Engine::Pixel];
+
+    /// The CLI name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Engine::Scanline => "scanline",
+            Engine::Pixel => "pixel",
+            Engine::Bands => "bands",
+        }
+    }
+
+    /// Whether this engine runs `method`.
+    pub fn runs(self, method: Method) -> bool {
+        job(self, method).is_some()
+    }
+
+    /// The engine that runs `method` when none is asked for: the fastest that can.
+    pub fn default_for(method: Method) -> Engine {
+        Engine::ALL
+            .into_iter()
+            .find(|e| e.runs(method))
+            .unwrap_or(Engine::Pixel)
+    }
+}
+
+impl std::str::FromStr for Engine {
+    type Err = MethodError;
+    fn from_str(s: &str) -> Result<Self, MethodError> {
+        Engine::ALL
+            .into_iter()
+            .find(|e| e.name() == s)
+            .ok_or_else(|| MethodError::UnknownEngine(s.to_string()))
+    }
+}
+
+/// What an engine computes for a method: the closed table of pairings.
+#[derive(Clone, Copy, Debug)]
+enum Job {
+    /// Line sampling by scanlines.
+    ScanlineLine(Placement),
+    /// One sample at each pixel centre by scanlines.
+    ScanlineCentres,
+    /// Line sampling pixel by pixel.
+    PixelLine(Placement),
+    /// One sample at each pixel centre, pixel by pixel.
+    PixelRegular,
+    /// The exact integral, pixel by pixel.
+    PixelAnalytic,
+    /// Point samples splatted into bands.
+    Bands { spp: u32, sampler: Sampler },
+}
+
+/// The job of `engine` for `method`; `None` where the engine does not run the method.
+fn job(engine: Engine, method: Method) -> Option<Job> {
+    Some(match (engine, method) {
+        (Engine::Scanline, Method::Line | Method::LineCorrected) => {
+            Job::ScanlineLine(method.placement()?)
+        }
+        (Engine::Scanline, Method::Regular) => Job::ScanlineCentres,
+        (Engine::Pixel, Method::Line | Method::LineCorrected) => {
+            Job::PixelLine(method.placement()?)
+        }
+        (Engine::Pixel, Method::Regular) => Job::PixelRegular,
+        (Engine::Pixel, Method::Analytic) => Job::PixelAnalytic,
+        (Engine::Bands, Method::Point { spp, sampler }) => Job::Bands { spp, sampler },
+        _ => return None,
+    })
+}
+
+/// A method bound to an engine over a frame, checked: [`Renderer::new`] refuses what cannot
+/// run, [`Renderer::render`] cannot fail.
+#[derive(Debug)]
+pub struct Renderer<'f> {
+    frame: &'f Frame,
+    job: Job,
+    seed: u64,
+    /// The grid the job reads, built (or shared) at construction.
+    grid: Option<Arc<TriangleGrid>>,
+}
+
+impl<'f> Renderer<'f> {
+    /// Binds `method` to `engine` (the method's default engine, [`Engine::default_for`], when
+    /// `None`) over `frame`. `seed` seeds the stochastic methods. Refused, before any work:
+    /// an engine that does not run the method, a filter the method cannot use
+    /// (`line:corrected` needs the Gaussian), parameters out of range.
+    pub fn new(
+        frame: &'f Frame,
+        method: Method,
+        engine: Option<Engine>,
+        seed: u64,
+    ) -> Result<Self, MethodError> {
+        let engine = engine.unwrap_or_else(|| Engine::default_for(method));
+        let job = job(engine, method).ok_or_else(|| MethodError::Engine {
+            method: method.to_string(),
+            engine: engine.name(),
+            supported: supported_engines(method),
+        })?;
+        let r = frame.filter().radius();
+        let grid = match job {
+            Job::ScanlineLine(p) | Job::PixelLine(p) => {
+                check_filter(method, p, frame.filter())?;
+                matches!(job, Job::PixelLine(_)).then(|| frame.grid(p.sample_half_length(r)))
+            }
+            Job::ScanlineCentres => None,
+            Job::PixelRegular | Job::PixelAnalytic => Some(frame.grid(r)),
+            Job::Bands { spp, .. } => {
+                if !(1..=MAX_SPP).contains(&spp) {
+                    return Err(MethodError::SamplesPerPixel { spp, max: MAX_SPP });
+                }
+                Some(frame.grid(bands::grid_margin(r)))
+            }
+        };
+        Ok(Renderer {
+            frame,
+            job,
+            seed,
+            grid,
+        })
+    }
+
+    /// Renders the frame. `progress`, if given, is told of the rows finished.
+    pub fn render(&self, progress: Progress<'_>) -> Image {
+        let f = self.frame;
+        let (tris, filter, bg) = (f.triangles(), f.filter(), f.background());
+        let size = (f.width(), f.height());
+        let empty;
+        let grid = match &self.grid {
+            Some(g) => g.as_ref(),
+            None => {
+                empty = TriangleGrid::new(&[], 1, 1, 0.0);
+                &empty
+            }
+        };
+        match self.job {
+            Job::ScanlineLine(placement) => {
+                scanline::render_line(tris, filter, placement, size, bg, progress)
+            }
+            Job::ScanlineCentres => scanline::centres::render_regular(tris, size, bg, progress),
+            Job::PixelLine(placement) => {
+                let e = LineEstimator::new(tris, grid, filter, bg).with_placement(placement);
+                pixel::sweep(&e, size, progress)
+            }
+            Job::PixelRegular => {
+                let e = Regular {
+                    tris,
+                    grid,
+                    background: bg,
+                };
+                pixel::sweep(&e, size, progress)
+            }
+            Job::PixelAnalytic => {
+                pixel::sweep(&Analytic::new(tris, grid, filter, bg), size, progress)
+            }
+            Job::Bands { spp, sampler } => {
+                let e = bands::Supersampler {
+                    tris,
+                    grid,
+                    filter,
+                    background: bg,
+                    size,
+                    spp,
+                    sampler,
+                    seed: self.seed,
+                };
+                e.render(progress)
+            }
+        }
+    }
+}
+
+/// The engines that run `method`, comma-separated, for messages.
+fn supported_engines(method: Method) -> String {
+    let names: Vec<&str> = Engine::ALL
+        .into_iter()
+        .filter(|e| e.runs(method))
+        .map(Engine::name)
+        .collect();
+    names.join(", ")
+}
+
+/// Runs `f(index, chunk, scratch)` over consecutive chunks of `len` items, in parallel
+/// when the `parallel` feature is on, with one `scratch` per worker. Chunks are independent,
+/// so the result does not depend on the thread count or the scheduling. Every engine's
+/// unit of parallel work (rows, strips, bands) goes through it.
+pub(crate) fn for_each_chunk<T: Send, S: Default + Send>(
+    items: &mut [T],
+    len: usize,
+    f: impl Fn(usize, &mut [T], &mut S) + Sync,
+) {
+    #[cfg(feature = "parallel")]
+    {
+        use rayon::prelude::*;
+        items
+            .par_chunks_mut(len)
+            .enumerate()
+            .for_each_init(S::default, |s, (j, c)| f(j, c, s));
+    }
+    #[cfg(not(feature = "parallel"))]
+    {
+        let mut s = S::default();
+        for (j, c) in items.chunks_mut(len).enumerate() {
+            f(j, c, &mut s);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests;

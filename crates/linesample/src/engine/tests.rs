@@ -1,0 +1,219 @@
+//! The engine table: refusals at construction, defaults, and the frame shared by methods.
+
+use super::*;
+use crate::builtin::{generate, BuiltinOptions};
+use crate::engine::scanline::centres::render_regular;
+use crate::filter::{FilterKind, FilterSpec};
+use crate::scene::{Scene, TriangleDesc};
+use crate::setup::prepare;
+use crate::testutil::scene_2d;
+
+fn starburst() -> Scene {
+    let o = BuiltinOptions {
+        width: Some(24),
+        height: Some(20),
+        ..Default::default()
+    };
+    generate("starburst", &o).unwrap().validate().unwrap()
+}
+
+fn point(spp: u32) -> Method {
+    Method::Point {
+        spp,
+        sampler: Sampler::Stratified,
+    }
+}
+
+#[test]
+fn every_method_has_a_default_engine_that_runs_it() {
+    for m in [
+        Method::Line,
+        Method::LineCorrected,
+        Method::Regular,
+        point(16),
+        Method::Analytic,
+    ] {
+        let e = Engine::default_for(m);
+        assert!(e.runs(m), "{m} on {}", e.name());
+    }
+    assert_eq!(Engine::default_for(Method::Line), Engine::Scanline);
+    assert_eq!(Engine::default_for(Method::Analytic), Engine::Pixel);
+    assert_eq!(Engine::default_for(point(4)), Engine::Bands);
+}
+
+#[test]
+fn an_engine_that_does_not_run_a_method_is_refused_at_construction() {
+    let frame = Frame::new(&starburst(), &FilterSpec::default()).unwrap();
+    let e = Renderer::new(&frame, Method::Analytic, Some(Engine::Scanline), 0).unwrap_err();
+    assert_eq!(
+        e,
+        MethodError::Engine {
+            method: "analytic".into(),
+            engine: "scanline",
+            supported: "pixel".into()
+        }
+    );
+    assert!(Renderer::new(&frame, point(4), Some(Engine::Pixel), 0).is_err());
+    assert!(Renderer::new(&frame, Method::Line, Some(Engine::Bands), 0).is_err());
+}
+
+#[test]
+fn distance_placement_refuses_a_separable_filter_by_name() {
+    let frame = Frame::new(&starburst(), &FilterSpec::of(FilterKind::Box)).unwrap();
+    for engine in [None, Some(Engine::Pixel)] {
+        let e = Renderer::new(&frame, Method::LineCorrected, engine, 0).unwrap_err();
+        assert!(
+            matches!(&e, MethodError::NeedsRadialFilter { method, .. } if method == "line:corrected"),
+            "{e:?}"
+        );
+        assert!(e.to_string().contains("box (radius 0.5)"), "{e}");
+    }
+}
+
+#[test]
+fn point_sample_counts_out_of_range_are_refused() {
+    let frame = Frame::new(&starburst(), &FilterSpec::default()).unwrap();
+    for spp in [0, MAX_SPP + 1] {
+        let e = Renderer::new(&frame, point(spp), None, 0).unwrap_err();
+        assert_eq!(e, MethodError::SamplesPerPixel { spp, max: MAX_SPP });
+    }
+}
+
+/// A scene whose triangles lie outside the image by between `R` and `R·√2` on every side
+/// (kept by the frame for `line:corrected`, never kept before for the other methods), plus
+/// one crossing the image so that lines are not empty.
+fn scene_with_triangles_beyond_the_footprint() -> Scene {
+    let (w, h) = (21.0, 13.0);
+    let d = 1.2; // between R = 1 and R·√2 ≈ 1.414 outside
+    let c = [0.8, 0.3, 0.1];
+    let tris = vec![
+        TriangleDesc::flat(
+            [[-d - 3.0, 2.0, 0.0], [-d, 5.0, 0.0], [-d - 2.0, 9.0, 0.0]],
+            c,
+        ),
+        TriangleDesc::flat(
+            [
+                [w + d, 1.0, 0.0],
+                [w + d + 4.0, 6.0, 0.0],
+                [w + d, 11.0, 0.0],
+            ],
+            c,
+        ),
+        TriangleDesc::flat(
+            [[3.0, -d - 2.0, 0.0], [9.0, -d, 0.0], [15.0, -d - 3.0, 0.0]],
+            c,
+        ),
+        TriangleDesc::flat(
+            [
+                [4.0, h + d, 0.0],
+                [18.0, h + d, 0.0],
+                [9.0, h + d + 2.0, 0.0],
+            ],
+            c,
+        ),
+        TriangleDesc::flat(
+            [[2.3, 1.7, 0.5], [19.1, 4.2, 0.5], [7.7, 11.6, 0.5]],
+            [0.2, 0.9, 0.4],
+        ),
+    ];
+    scene_2d(tris, w as u32, h as u32).unwrap()
+}
+
+/// Regression for the frame's shared reach: the methods that look only to `R` get the
+/// triangles out to `R·√2` too, and must give the image they gave from their own setup.
+#[test]
+fn frame_reach_does_not_change_images() {
+    let scene = scene_with_triangles_beyond_the_footprint();
+    let spec = FilterSpec::default();
+    let frame = Frame::new(&scene, &spec).unwrap();
+    let filter = frame.filter();
+    let r = filter.radius();
+    let own = prepare(&scene, r);
+    assert!(
+        frame.triangles().len() > own.len(),
+        "the scene must have triangles between R and R·√2 outside"
+    );
+    let size = (scene.width, scene.height);
+    let bg = scene.background;
+    let bits =
+        |img: &Image| -> Vec<u32> { img.pixels.iter().flatten().map(|v| v.to_bits()).collect() };
+    let via = |m: Method, e: Engine| Renderer::new(&frame, m, Some(e), 3).unwrap().render(None);
+    // Scanline line sampling and regular sampling from their own setup.
+    let line = scanline::render_line(&own, filter, Placement::AlongSample, size, bg, None);
+    assert_eq!(bits(&via(Method::Line, Engine::Scanline)), bits(&line));
+    let centres = render_regular(&own, size, bg, None);
+    assert_eq!(
+        bits(&via(Method::Regular, Engine::Scanline)),
+        bits(&centres)
+    );
+    // The per-pixel estimators from their own setup and grid.
+    let grid = TriangleGrid::new(&own, size.0, size.1, r);
+    let e = LineEstimator::new(&own, &grid, filter, bg);
+    assert_eq!(
+        bits(&via(Method::Line, Engine::Pixel)),
+        bits(&pixel::sweep(&e, size, None))
+    );
+    let e = Regular {
+        tris: &own,
+        grid: &grid,
+        background: bg,
+    };
+    assert_eq!(
+        bits(&via(Method::Regular, Engine::Pixel)),
+        bits(&pixel::sweep(&e, size, None))
+    );
+    let e = Analytic::new(&own, &grid, filter, bg);
+    assert_eq!(
+        bits(&via(Method::Analytic, Engine::Pixel)),
+        bits(&pixel::sweep(&e, size, None))
+    );
+    // Point sampling from its own setup and grid.
+    let grid = TriangleGrid::new(&own, size.0, size.1, bands::grid_margin(r));
+    let own_point = bands::Supersampler {
+        tris: &own,
+        grid: &grid,
+        filter,
+        background: bg,
+        size,
+        spp: 16,
+        sampler: Sampler::Random,
+        seed: 3,
+    };
+    let m = Method::Point {
+        spp: 16,
+        sampler: Sampler::Random,
+    };
+    assert_eq!(bits(&via(m, Engine::Bands)), bits(&own_point.render(None)));
+}
+
+#[test]
+fn one_frame_renders_every_method_as_a_fresh_setup_does() {
+    let scene = starburst();
+    let spec = FilterSpec::default();
+    let frame = Frame::new(&scene, &spec).unwrap();
+    for method in [
+        Method::Line,
+        Method::LineCorrected,
+        Method::Regular,
+        point(4),
+        Method::Analytic,
+    ] {
+        let options = crate::RenderOptions {
+            method,
+            filter: spec,
+            seed: 1,
+            engine: None,
+        };
+        let shared = crate::render_frame(&frame, &options, None).unwrap();
+        let fresh = crate::render(&scene, &options, None).unwrap();
+        assert_eq!(shared.pixels, fresh.pixels, "{method}");
+    }
+    let other = crate::RenderOptions {
+        filter: FilterSpec::of(FilterKind::Tent),
+        ..Default::default()
+    };
+    assert_eq!(
+        crate::render_frame(&frame, &other, None).unwrap_err(),
+        crate::RenderError::FilterMismatch
+    );
+}

@@ -1,0 +1,126 @@
+//! A prepared frame: a scene set up once for sampling with one filter, rendered by any number
+//! of methods.
+//!
+//! Setting a scene up — projecting and clipping its triangles, building their edge
+//! equations and depth planes ([`crate::setup`]), binning them ([`crate::accel`]), building
+//! the filter's tables ([`crate::filter`]) — is the same work for every method, so a
+//! [`Frame`] does it once and the estimators and engines read it ([`crate::engine`]). A front
+//! end that renders one scene with five methods builds one frame.
+//!
+//! **Reach.** Methods look at triangles out to different distances beyond the image: every
+//! method to the filter's radius `R`, `line:corrected` to its longer samples' `R·√2`
+//! ([`Placement::sample_half_length`]). The frame keeps the triangles out to the widest reach
+//! that any method can use with its filter ([`Frame::reach`]); a method that looks less far
+//! gets the triangles beyond its own reach too, which lie outside all of its samples and
+//! change nothing (`frame_reach_does_not_change_images` in the engine tests renders a scene
+//! with triangles between `R` and `R·√2` outside the image both ways and compares the bits).
+//! Grids are built on first use, one per margin, and kept ([`Frame::grid`]).
+
+use crate::accel::TriangleGrid;
+use crate::filter::{Filter, FilterError, FilterSpec};
+use crate::method::placement::Placement;
+use crate::scene::Scene;
+use crate::setup::{prepare, ScreenTriangle};
+use glam::DVec3;
+use std::sync::{Arc, Mutex};
+
+/// A scene set up for sampling with one filter (see the module docs).
+#[derive(Debug)]
+pub struct Frame {
+    width: u32,
+    height: u32,
+    background: DVec3,
+    spec: FilterSpec,
+    filter: Filter,
+    reach: f64,
+    triangles: Vec<ScreenTriangle>,
+    /// Grids by margin (its bits), built on first use.
+    grids: Mutex<Vec<(u64, Arc<TriangleGrid>)>>,
+}
+
+impl Frame {
+    /// Sets `scene` up for the filter `spec` (validated: an invalid filter is refused here).
+    pub fn new(scene: &Scene, spec: &FilterSpec) -> Result<Frame, FilterError> {
+        let filter = spec.build()?;
+        Ok(Frame::with_filter(scene, *spec, filter))
+    }
+
+    /// Sets `scene` up for `filter`, built from `spec`.
+    fn with_filter(scene: &Scene, spec: FilterSpec, filter: Filter) -> Frame {
+        let reach = widest_reach(&filter);
+        Frame {
+            width: scene.width,
+            height: scene.height,
+            background: scene.background,
+            spec,
+            triangles: prepare(scene, reach),
+            filter,
+            reach,
+            grids: Mutex::new(Vec::new()),
+        }
+    }
+
+    /// Image width in pixels.
+    pub fn width(&self) -> u32 {
+        self.width
+    }
+
+    /// Image height in pixels.
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+
+    /// Background colour (linear RGB), where no triangle is.
+    pub fn background(&self) -> DVec3 {
+        self.background
+    }
+
+    /// The filter as it was asked for.
+    pub fn filter_spec(&self) -> &FilterSpec {
+        &self.spec
+    }
+
+    /// The filter, with its tables.
+    pub fn filter(&self) -> &Filter {
+        &self.filter
+    }
+
+    /// How far beyond the image triangles were kept, in pixels.
+    pub fn reach(&self) -> f64 {
+        self.reach
+    }
+
+    /// The screen-space triangles, in source order.
+    pub fn triangles(&self) -> &[ScreenTriangle] {
+        &self.triangles
+    }
+
+    /// The triangles binned with bounds expanded by `margin`, built on first use and shared
+    /// afterwards (the triangles themselves reach only [`Frame::reach`] beyond the image).
+    pub fn grid(&self, margin: f64) -> Arc<TriangleGrid> {
+        let key = margin.to_bits();
+        let mut grids = self.grids.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some((_, g)) = grids.iter().find(|(k, _)| *k == key) {
+            return g.clone();
+        }
+        let g = Arc::new(TriangleGrid::new(
+            &self.triangles,
+            self.width,
+            self.height,
+            margin,
+        ));
+        grids.push((key, g.clone()));
+        g
+    }
+}
+
+/// The farthest any method looks beyond the image with `filter`: the longer samples of
+/// distance placement where the filter admits it, else the filter's radius.
+fn widest_reach(filter: &Filter) -> f64 {
+    let r = filter.radius();
+    if Placement::Distance.accepts(filter) {
+        Placement::Distance.sample_half_length(r)
+    } else {
+        r
+    }
+}
