@@ -28,7 +28,7 @@ fn fill(c: &mut Criterion) {
             for (m, method) in [("line", Method::Line), ("regular", Method::Regular)] {
                 let opts = RenderOptions {
                     method,
-                    engine: Engine::Scanline,
+                    engine: Some(Engine::Scanline),
                     ..Default::default()
                 };
                 group.bench_function(id(m), |b| {
