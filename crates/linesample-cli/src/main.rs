@@ -9,11 +9,11 @@ mod report;
 mod temporal_study;
 
 use clap::{Args, Parser, Subcommand};
-use linesample::builtin::{self, BuiltinOptions};
+use linesample::builtin;
 use linesample::filter::{FilterKind, FilterSpec};
 use linesample::{Engine, Method, RenderOptions, Scene};
-use linesample_mesh::view::{self, CameraRequest, Kind};
-use linesample_mesh::FileKind;
+use linesample_mesh::source::{self, BuiltinShape, LoadOptions, Shade};
+use linesample_mesh::view::{CameraRequest, Kind};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -133,11 +133,24 @@ impl ViewArgs {
         }
     }
 
-    /// True when any option that needs world-space geometry is given.
-    fn any(&self) -> bool {
-        // `shade` is "none" from the command line and empty from `Default`; only a real
-        // shading request counts.
-        !self.request().is_empty() || self.cull || self.shade == "headlight"
+    /// The shading asked for. `shade` is "none" from the command line and empty from
+    /// `Default`; only a real shading request counts.
+    fn shade(&self) -> Shade {
+        if self.shade == "headlight" {
+            Shade::Headlight
+        } else {
+            Shade::None
+        }
+    }
+}
+
+impl BuiltinArgs {
+    fn shape(&self) -> BuiltinShape {
+        BuiltinShape {
+            angle: self.angle,
+            offset: self.offset,
+            count: self.count,
+        }
     }
 }
 
@@ -260,18 +273,8 @@ fn main() -> ExitCode {
     }
 }
 
-fn builtin_options(b: &BuiltinArgs, width: Option<u32>, height: Option<u32>) -> BuiltinOptions {
-    BuiltinOptions {
-        width,
-        height,
-        angle: b.angle,
-        offset: b.offset,
-        count: b.count,
-    }
-}
-
 fn print_scene(a: SceneArgs) -> Result<(), String> {
-    let desc = builtin::generate(&a.name, &builtin_options(&a.builtin, a.width, a.height))?;
+    let desc = builtin::generate(&a.name, &a.builtin.shape().options(a.width, a.height))?;
     desc.validate()
         .map_err(|e| format!("built-in scene '{}': {e}", a.name))?;
     println!("{}", desc.to_json());
@@ -279,7 +282,7 @@ fn print_scene(a: SceneArgs) -> Result<(), String> {
 }
 
 /// Loads `builtin:NAME`, a JSON scene or a mesh file, applying size, camera and shading
-/// options. Loader warnings go to stderr.
+/// options ([`linesample_mesh::source`]). Loader warnings go to stderr.
 pub fn load_scene(
     spec: &str,
     width: Option<u32>,
@@ -287,53 +290,15 @@ pub fn load_scene(
     shape: &BuiltinArgs,
     view: &ViewArgs,
 ) -> Result<Scene, String> {
-    if let Some(name) = spec.strip_prefix("builtin:") {
-        if view.any() {
-            return Err(format!(
-                "built-in scene '{name}' is in pixel space: camera, --shade and --cull options do not apply"
-            ));
-        }
-        let desc = builtin::generate(name, &builtin_options(shape, width, height))?;
-        return desc
-            .validate()
-            .map_err(|e| format!("built-in scene '{name}': {e}"));
-    }
-    let mut loaded =
-        linesample_mesh::load(std::path::Path::new(spec)).map_err(|e| e.to_string())?;
-    for w in &loaded.warnings {
-        eprintln!("warning: {w}");
-    }
-    let desc = &mut loaded.desc;
-    if let Some(w) = width {
-        desc.width = w;
-    }
-    if let Some(h) = height {
-        desc.height = h;
-    }
-    linesample::scene::check_image_size(desc.width, desc.height)
-        .map_err(|e| format!("--width/--height: {e}"))?;
-    let world = desc.camera.is_some() || !desc.meshes.is_empty() || loaded.kind != FileKind::Scene;
-    if !world && view.any() {
-        return Err(format!(
-            "{spec}: the scene is in pixel space (\"camera\": null): camera, --shade and --cull options need a camera scene or meshes"
-        ));
-    }
-    let mut req = view.request();
-    if world && desc.camera.is_none() && req.eye.is_none() {
-        req.fit = true; // no camera anywhere: frame the geometry
-    }
-    let aspect = desc.width as f64 / desc.height as f64;
-    let sphere = view::Sphere::around(&loaded.world_points());
-    let camera = view::resolve(loaded.desc.camera.as_ref(), &req, sphere.as_ref(), aspect)?;
-    loaded.desc.camera = camera;
-    if view.cull {
-        loaded.desc.cull_backfaces = true;
-    }
-    let mut scene = loaded.into_scene().map_err(|e| e.to_string())?;
-    if view.shade == "headlight" {
-        view::shade_headlight(&mut scene);
-    }
-    Ok(scene)
+    let options = LoadOptions {
+        width,
+        height,
+        builtin: shape.shape(),
+        view: view.request(),
+        cull: view.cull,
+        shade: view.shade(),
+    };
+    source::load_with(spec, &options, |w| eprintln!("warning: {w}")).map_err(|e| e.to_string())
 }
 
 fn render(a: RenderArgs) -> Result<(), String> {

@@ -32,6 +32,7 @@
 pub mod fuzz_support;
 pub mod gltf_file;
 pub mod obj;
+pub mod source;
 pub mod triangulate;
 pub mod view;
 
