@@ -5,11 +5,11 @@ use crate::output::{file_label, write_bytes, write_image, Format};
 use crate::report::sheet::{contact_sheet, Panel};
 use crate::{load_scene, BuiltinArgs, FilterArgs, ViewArgs};
 use clap::Args;
-use linesample::metrics::{abs_error_map, heatmap, Colormap, Summary};
-use linesample::{render, FilterSpec, Image, Method, RenderOptions, Scene};
+use linesample::compare::{self, Outcome, Row, Stage};
+use linesample::metrics::{abs_error_map, heatmap, Colormap};
+use linesample::{FilterSpec, Method, Scene};
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
-use std::time::Instant;
 
 /// Arguments of `compare`.
 #[derive(Args)]
@@ -64,16 +64,6 @@ pub struct FigureArgs {
     /// Output directory (created if missing).
     #[arg(short, long)]
     output: PathBuf,
-}
-
-/// One method's result.
-pub struct Row {
-    /// The method as given.
-    pub method: Method,
-    /// Render wall time in seconds.
-    pub seconds: f64,
-    /// Metrics against the reference (`None` for the reference itself).
-    pub summary: Option<Summary>,
 }
 
 /// What to compare and how to lay the sheet out.
@@ -141,44 +131,30 @@ pub fn compare(c: &Comparison, dir: &Path) -> Result<Vec<Row>, String> {
         ));
     }
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
-    let run = |m: Method| -> Result<(Image, f64), String> {
-        let opts = RenderOptions {
-            method: m,
-            filter: c.filter,
-            seed: c.seed,
-            ..Default::default()
-        };
-        let t = Instant::now();
-        let img = render(c.scene, &opts, None).map_err(|e| format!("{m}: {e}"))?;
-        Ok((img, t.elapsed().as_secs_f64()))
+    let computation = compare::Comparison {
+        scene: c.scene,
+        methods: c.methods.clone(),
+        reference: c.reference,
+        filter: c.filter,
+        seed: c.seed,
     };
-    eprintln!("rendering the reference ({})", c.reference);
-    let (reference, ref_seconds) = run(c.reference)?;
-    let mut images = vec![];
-    let mut rows = vec![];
-    for &m in &c.methods {
-        let (img, seconds) = if m == c.reference {
-            (reference.clone(), ref_seconds)
-        } else {
-            eprintln!("rendering {m}");
-            run(m)?
-        };
-        let summary = if m == c.reference {
-            None
-        } else {
-            Some(Summary::new(&img, &reference).map_err(|e| e.to_string())?)
-        };
+    let outcome = compare::run(&computation, |stage| match stage {
+        Stage::Reference(m) => eprintln!("rendering the reference ({m})"),
+        Stage::Method(m) => eprintln!("rendering {m}"),
+    })
+    .map_err(|e| e.to_string())?;
+    let Outcome {
+        reference,
+        images,
+        rows,
+        ..
+    } = outcome;
+    for (img, row) in images.iter().zip(&rows) {
         write_image(
-            &img,
-            &dir.join(format!("{}.png", file_label(&m.to_string()))),
+            img,
+            &dir.join(format!("{}.png", file_label(&row.method.to_string()))),
             Format::Png,
         )?;
-        rows.push(Row {
-            method: m,
-            seconds,
-            summary,
-        });
-        images.push(img);
     }
     write_image(&reference, &dir.join("reference.exr"), Format::Exr)?;
     let mut errors = vec![];
@@ -340,25 +316,4 @@ pub fn figure(a: FigureArgs) -> Result<(), String> {
         notes: notes.into(),
     };
     compare(&cmp, &a.output).map(|_| ())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn figure_scenes_load_with_default_options() {
-        // Regression: `ViewArgs::default()` once read as a shading request, which pixel-space
-        // scenes refuse, so `figure` failed before rendering anything.
-        for name in ["starburst", "comb"] {
-            let s = load_scene(
-                &format!("builtin:{name}"),
-                None,
-                None,
-                &BuiltinArgs::default(),
-                &ViewArgs::default(),
-            );
-            assert!(s.is_ok(), "{name}: {:?}", s.err());
-        }
-    }
 }

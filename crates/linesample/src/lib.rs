@@ -20,6 +20,7 @@ pub mod animation;
 pub mod blend;
 pub mod builtin;
 pub mod camera;
+pub mod compare;
 pub mod edge;
 pub mod film;
 pub mod filter;
