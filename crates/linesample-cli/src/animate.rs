@@ -23,8 +23,8 @@ use crate::output;
 use crate::FilterArgs;
 use clap::Args;
 use linesample::animation::{builtin_animation, Animation, AnimationDesc, AnimationOptions};
-use linesample::filter::FilterSpec;
-use linesample::{Method, RenderOptions};
+use linesample::temporal::study::render_options;
+use linesample::Method;
 use rayon::prelude::*;
 use std::io::{BufWriter, IsTerminal};
 use std::path::{Path, PathBuf};
@@ -112,15 +112,6 @@ impl AnimationSource {
             .validate_with(mesh_triangles)
             .map_err(|e| format!("{}: {e}", self.scene))?;
         Ok((anim, desc))
-    }
-}
-
-/// Render options for `method` and `filter`, every other option at its default.
-pub fn render_options(method: Method, filter: FilterSpec) -> RenderOptions {
-    RenderOptions {
-        method,
-        filter,
-        ..Default::default()
     }
 }
 

@@ -13,6 +13,9 @@
 //!   polyline segment a thin quad of two triangles, line-sampled);
 //! - `side-by-side.png`: an animated PNG, the reference then each method left to right.
 //!
+//! The computation (reference choice, method lists, rendering every frame) is
+//! [`linesample::temporal::study`]; this module writes the reports.
+//!
 //! **Methods by name.** `--methods` is a comma-separated list of method specs, each parsed
 //! by `Method::from_str` (so every method `render` knows plugs in: `point:16`, `analytic`
 //! once they exist). The default list names `point:16` and `point:256` too; a default entry
@@ -24,19 +27,19 @@
 //! `analytic` is not available in this build, the study falls back to `edge-exact` where it
 //! applies and to `grid:32` otherwise, and says so in its output.
 
-use crate::animate::{frame_bar, render_options, set_threads, write_apng, AnimationSource};
+use crate::animate::{frame_bar, set_threads, write_apng, AnimationSource};
 use crate::output::{file_label, write_bytes};
 use crate::report::plot::{self, Plot, Series, PALETTE};
 use crate::FilterArgs;
 use clap::Args;
 use linesample::animation::Animation;
 use linesample::filter::FilterSpec;
-use linesample::temporal::{self, reference, TemporalStats};
-use linesample::{Image, Method};
-use rayon::prelude::*;
+use linesample::temporal::study::{
+    busiest_pixel, choose_reference, parse_methods, render_all, render_options, Run,
+};
+use linesample::temporal::{self, TemporalStats};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use std::time::Instant;
 
 const DEFAULT_METHODS: &str = "line,regular,point:16,point:256";
 
@@ -69,85 +72,6 @@ pub struct StudyArgs {
     quiet: bool,
 }
 
-/// How a reference sequence is made.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Reference {
-    /// A method of `render`.
-    Method(String, Method),
-    /// [`reference::edge_exact`].
-    EdgeExact,
-    /// [`reference::grid_reference`] with K×K samples.
-    Grid(u32),
-}
-
-impl Reference {
-    fn label(&self) -> String {
-        match self {
-            Reference::Method(s, _) => s.clone(),
-            Reference::EdgeExact => "edge-exact".into(),
-            Reference::Grid(k) => format!("grid:{k}"),
-        }
-    }
-
-    fn render(&self, scene: &linesample::Scene, filter: &FilterSpec) -> Result<Image, String> {
-        match self {
-            Reference::Method(_, m) => {
-                linesample::render(scene, &render_options(*m, *filter), None)
-                    .map_err(|e| e.to_string())
-            }
-            Reference::EdgeExact => reference::edge_exact(scene, filter),
-            Reference::Grid(k) => reference::grid_reference(scene, filter, *k),
-        }
-    }
-}
-
-/// Parses a reference spec (see the module docs).
-pub fn parse_reference(s: &str) -> Result<Reference, String> {
-    let s = s.trim();
-    if s == "edge-exact" {
-        return Ok(Reference::EdgeExact);
-    }
-    if let Some(k) = s.strip_prefix("grid:") {
-        let k: u32 = k
-            .parse()
-            .map_err(|_| format!("--reference {s}: grid:K needs a whole number K"))?;
-        if k == 0 || k > reference::MAX_GRID {
-            return Err(format!(
-                "--reference {s}: K must be between 1 and {}",
-                reference::MAX_GRID
-            ));
-        }
-        return Ok(Reference::Grid(k));
-    }
-    s.parse::<Method>()
-        .map(|m| Reference::Method(s.to_string(), m))
-        .map_err(|e| format!("--reference: {e} (or edge-exact, grid:K)"))
-}
-
-/// Method specs as written, with the methods they name.
-pub type MethodList = Vec<(String, Method)>;
-
-/// Parses a comma-separated list of method specs. With `skip_unknown`, entries this build
-/// does not know are returned in the second list instead of failing.
-pub fn parse_methods(list: &str, skip_unknown: bool) -> Result<(MethodList, Vec<String>), String> {
-    let (mut known, mut skipped) = (vec![], vec![]);
-    for (i, item) in list.split(',').enumerate() {
-        let item = item.trim();
-        if item.is_empty() {
-            return Err(format!("--methods: entry {} is empty", i + 1));
-        }
-        match item.parse::<Method>() {
-            Ok(m) => known.push((item.to_string(), m)),
-            Err(_) if skip_unknown => skipped.push(item.to_string()),
-            Err(e) => return Err(format!("--methods: entry {} '{item}': {e}", i + 1)),
-        }
-    }
-    if known.is_empty() {
-        return Err("--methods: no method to run".into());
-    }
-    Ok((known, skipped))
-}
-
 /// Parses `I,J` and checks it lies in the image.
 fn parse_pixel(s: &str, w: u32, h: u32) -> Result<(u32, u32), String> {
     let bad = || format!("--pixel {s}: expected I,J (column, row) inside the {w}×{h} image");
@@ -162,76 +86,21 @@ fn parse_pixel(s: &str, w: u32, h: u32) -> Result<(u32, u32), String> {
     Ok((i, j))
 }
 
-/// One rendered sequence.
-struct Run {
-    label: String,
-    images: Vec<Image>,
-    lum: Vec<Vec<f64>>,
-    seconds: f64,
-}
-
-fn render_all(
-    anim: &Animation,
-    label: String,
-    f: impl Fn(&linesample::Scene) -> Result<Image, String> + Sync,
-    bar: &indicatif::ProgressBar,
-) -> Result<Run, String> {
-    let start = Instant::now();
-    let images = (0..anim.frames())
-        .into_par_iter()
-        .map(|t| {
-            let img = f(&anim.frame(t)).map_err(|e| format!("{label}, frame {t}: {e}"));
-            bar.inc(1);
-            img
-        })
-        .collect::<Result<Vec<_>, _>>()?;
-    let seconds = start.elapsed().as_secs_f64();
-    let lum = images.iter().map(temporal::luminance).collect();
-    Ok(Run {
-        label,
-        images,
-        lum,
-        seconds,
-    })
-}
-
-/// Picks the reference, applying the documented fallback for the default.
-fn choose_reference(
-    given: Option<&str>,
-    anim: &Animation,
-    filter: &FilterSpec,
-) -> Result<(Reference, Option<String>), String> {
-    if let Some(s) = given {
-        return Ok((parse_reference(s)?, None));
-    }
-    if let Ok(r) = parse_reference("analytic") {
-        return Ok((r, None));
-    }
-    let (r, why) = if reference::edge_exact(anim.base(), filter).is_ok() {
-        (Reference::EdgeExact, "the scene is one straight edge")
-    } else {
-        (Reference::Grid(32), "edge-exact does not apply")
-    };
-    let note = format!(
-        "the analytic method is not available in this build; reference {} ({why})",
-        r.label()
-    );
-    Ok((r, Some(note)))
-}
-
 /// Runs the `temporal-study` subcommand.
 pub fn run(a: StudyArgs) -> Result<(), String> {
     let (anim, _) = a.source.load()?;
     let filter = a.filter.spec()?;
     let (methods, skipped) = match &a.methods {
-        Some(list) => parse_methods(list, false)?,
-        None => parse_methods(DEFAULT_METHODS, true)?,
-    };
+        Some(list) => parse_methods(list, false),
+        None => parse_methods(DEFAULT_METHODS, true),
+    }
+    .map_err(|e| e.to_string())?;
     let mut notes: Vec<String> = skipped
         .iter()
         .map(|s| format!("method {s} is not available in this build; skipped"))
         .collect();
-    let (reference, note) = choose_reference(a.reference.as_deref(), &anim, &filter)?;
+    let (reference, note) =
+        choose_reference(a.reference.as_deref(), &anim, &filter).map_err(|e| e.to_string())?;
     notes.extend(note);
     if anim.frames() < 2 {
         return Err("a temporal study needs at least 2 frames (--frames)".into());
@@ -251,21 +120,24 @@ pub fn run(a: StudyArgs) -> Result<(), String> {
 
     let total = anim.frames() as u64 * (methods.len() as u64 + 1);
     let bar = frame_bar(total, a.quiet, "frames (all methods)");
+    let progress = |n: u64| bar.inc(n);
     let refrun = render_all(
         &anim,
         reference.label(),
         |s| reference.render(s, &filter),
-        &bar,
-    )?;
+        &progress,
+    )
+    .map_err(|e| e.to_string())?;
     let mut runs = vec![];
     for (label, m) in &methods {
         let opts = render_options(*m, filter);
         let run = render_all(
             &anim,
             label.clone(),
-            |s| linesample::render(s, &opts, None).map_err(|e| e.to_string()),
-            &bar,
-        )?;
+            |s| linesample::render(s, &opts, None),
+            &progress,
+        )
+        .map_err(|e| e.to_string())?;
         runs.push(run);
     }
     bar.finish_and_clear();
@@ -314,21 +186,6 @@ pub fn run(a: StudyArgs) -> Result<(), String> {
     print!("{}", ctx.table());
     println!("wrote {}", dir.display());
     Ok(())
-}
-
-/// The pixel whose reference value varies most over time (the first such in row order).
-fn busiest_pixel(lum: &[Vec<f64>], w: u32) -> (u32, u32) {
-    let p = lum[0].len();
-    let n = lum.len() as f64;
-    let mut best = (0usize, -1.0f64);
-    for k in 0..p {
-        let mean = lum.iter().map(|f| f[k]).sum::<f64>() / n;
-        let var = lum.iter().map(|f| (f[k] - mean).powi(2)).sum::<f64>();
-        if var > best.1 {
-            best = (k, var);
-        }
-    }
-    ((best.0 as u32) % w, (best.0 as u32) / w)
 }
 
 fn write_rgb_png(path: &Path, w: u32, h: u32, rgb: &[u8]) -> Result<(), String> {

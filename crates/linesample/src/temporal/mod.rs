@@ -21,6 +21,7 @@
 //! reference renderers available before an exact analytic method.
 
 pub mod reference;
+pub mod study;
 
 use crate::film::Image;
 
