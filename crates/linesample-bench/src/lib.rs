@@ -6,9 +6,78 @@
 //! visibility (later shapes are painted over earlier ones) and conflates coverage at shared
 //! edges; the built-in benchmark scenes are flat-coloured and at one depth, where that is the
 //! expected picture.
+//!
+//! The suite of the `linesample bench` command lives here too, so that any front end can run
+//! it: its cases and methods ([`suite`]), the torus scene of its mesh cases ([`torus`]), and
+//! its timing rounds and statistics ([`timing`]).
+
+pub mod suite;
+pub mod timing;
+pub mod torus;
 
 use linesample::builtin::{generate, BuiltinOptions};
-use linesample::Scene;
+use linesample::metrics::MetricError;
+use linesample::render::RenderError;
+use linesample::{Scene, SceneError};
+
+/// Why the bench suite could not run. The messages are the CLI's (`error: …`).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum BenchError {
+    /// A built-in scene could not be generated.
+    #[error("{0}")]
+    Scene(String),
+    /// A case's scene does not validate.
+    #[error("{case}: {source}")]
+    InvalidScene {
+        /// The case.
+        case: String,
+        /// What is wrong.
+        source: SceneError,
+    },
+    /// A case name or prefix that matches no case.
+    #[error("--scenes: no case named '{0}' (see --scenes list)")]
+    UnknownCase(String),
+    /// A method name the bench does not know.
+    #[error("--methods: unknown method '{name}' (expected one of: {known})")]
+    UnknownMethod {
+        /// The name given.
+        name: String,
+        /// The known names, comma-separated.
+        known: String,
+    },
+    /// A thread pool could not start.
+    #[error("cannot start {threads} threads: {message}")]
+    Threads {
+        /// Threads asked for.
+        threads: usize,
+        /// Why not.
+        message: String,
+    },
+    /// A method could not render.
+    #[error("{method}: {source}")]
+    Render {
+        /// The method's name.
+        method: String,
+        /// Why.
+        source: RenderError,
+    },
+    /// The RMSE of a method's image could not be computed.
+    #[error("rmse of {method}: {source}")]
+    Rmse {
+        /// The method's name.
+        method: String,
+        /// Why.
+        source: MetricError,
+    },
+    /// The analytic reference could not render.
+    #[error("{case}: analytic reference: {source}")]
+    Reference {
+        /// The case.
+        case: String,
+        /// Why.
+        source: RenderError,
+    },
+}
 use tiny_skia::{FillRule, Paint, PathBuilder, Pixmap, Transform};
 
 /// A built-in scene at `size × size`.

@@ -1,4 +1,4 @@
-//! The bench's large 3D mesh case: a flat-shaded torus of ≥ 10⁵ triangles seen through a
+//! The bench suite's large 3D mesh case: a flat-shaded torus of ≥ 10⁵ triangles seen through a
 //! perspective camera, built in code (deterministic, no files).
 //!
 //! Design (why this scene):

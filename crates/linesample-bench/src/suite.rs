@@ -1,0 +1,421 @@
+//! The fixed suite of the `linesample bench` command: its cases ([`suite`]), its methods
+//! ([`methods`]), the ratios it reports ([`RATIOS`]), and the selection of both by name.
+//!
+//! *Which cases get an RMSE against the analytic reference* ([`Case::rmse`]) is a per-case
+//! flag, not a formula of the triangle count: the analytic method integrates the filter
+//! exactly over every visible triangle piece in each pixel's support, so its cost follows the
+//! depth complexity and the number of pieces per pixel, which one count does not capture.
+//! The rule: a case gets a reference when its analytic render was measured at **at most
+//! 15 s** with 2 threads in a release build on the 2-core bench machine
+//! (`docs/benchmarks.md`). Measured (load average ≈ 2.7): starburst-512 0.21 s,
+//! starburst-2048 2.4 s, comb-2048 1.2 s, torus1e5-512 3.8 s, torus1e5-2048 13.3 s; random
+//! 10⁴ at 2048² 2.0 s (render command). Random 10⁵ at 512² took 32 s, so random 10⁵ and 10⁶,
+//! the 4096² case and the scaling series (built to time cost growth) are timing-only.
+//!
+//! Methods added to the library join the suite by adding an entry to [`methods`].
+
+use crate::torus;
+use crate::BenchError;
+use linesample::builtin::{self, BuiltinOptions};
+use linesample::{Engine, Method, RenderOptions, Scene};
+
+/// One case of the suite.
+#[derive(Clone, Debug)]
+pub struct Case {
+    /// Name shown and selected with `--scenes`.
+    pub name: String,
+    /// What it renders.
+    pub source: Source,
+    /// In the default selection.
+    pub default: bool,
+    /// The analytic reference is affordable: each method's RMSE against it is reported
+    /// (unless `--no-rmse`). See the module doc for the rule.
+    pub rmse: bool,
+}
+
+/// Where a case's scene comes from.
+#[derive(Clone, Debug)]
+pub enum Source {
+    /// A built-in scene and its options (size, count).
+    Builtin(&'static str, BuiltinOptions),
+    /// The torus of [`torus`] at `width × height` with `major × minor` quads.
+    Torus {
+        /// Image width.
+        width: u32,
+        /// Image height.
+        height: u32,
+        /// Segments around the axis.
+        major: u32,
+        /// Segments around the tube.
+        minor: u32,
+    },
+}
+
+impl Case {
+    /// The scene, validated.
+    pub fn scene(&self) -> Result<Scene, BenchError> {
+        let desc = match &self.source {
+            Source::Builtin(name, options) => {
+                builtin::generate(name, options).map_err(BenchError::Scene)?
+            }
+            Source::Torus {
+                width,
+                height,
+                major,
+                minor,
+            } => torus::torus(*width, *height, *major, *minor),
+        };
+        desc.validate().map_err(|source| BenchError::InvalidScene {
+            case: self.name.clone(),
+            source,
+        })
+    }
+}
+
+/// The fixed suite: the paper's Fig. 5 and Fig. 6 scenes, random thin triangles, a 3D mesh,
+/// and (not in the default selection) a 4096² case and the scaling series.
+pub fn suite() -> Vec<Case> {
+    let mut cases = vec![];
+    let sized = |w: u32, count: Option<u32>| BuiltinOptions {
+        width: Some(w),
+        height: Some(w),
+        count,
+        ..Default::default()
+    };
+    let builtin = |name: String, scene, options, default, rmse| Case {
+        name,
+        source: Source::Builtin(scene, options),
+        default,
+        rmse,
+    };
+    for size in [512, 2048] {
+        for scene in ["starburst", "comb"] {
+            let name = format!("{scene}-{size}");
+            cases.push(builtin(name, scene, sized(size, None), true, true));
+        }
+    }
+    for size in [512, 2048] {
+        for count in [1_000u32, 10_000, 100_000, 1_000_000] {
+            let name = format!("random{}-{size}", count_name(count));
+            let rmse = count <= RMSE_MAX_RANDOM;
+            cases.push(builtin(
+                name,
+                "random",
+                sized(size, Some(count)),
+                true,
+                rmse,
+            ));
+        }
+    }
+    for size in [512, 2048] {
+        cases.push(Case {
+            name: format!("torus1e5-{size}"),
+            source: Source::Torus {
+                width: size,
+                height: size,
+                major: torus::MAJOR,
+                minor: torus::MINOR,
+            },
+            default: true,
+            rmse: true,
+        });
+    }
+    let random = sized(4096, Some(1_000_000));
+    cases.push(builtin(
+        "random1e6-4096".into(),
+        "random",
+        random,
+        false,
+        false,
+    ));
+    // Scaling series (not in the default selection), each doubling one quantity: pixels
+    // (Fig. 5 at 256² … 2048²), triangles (random at 1024², 12.5k … 200k), and edge
+    // crossings per line at a fixed image and coverage pattern (the comb's tooth count).
+    // Timing only: no reference.
+    for size in [256u32, 512, 1024, 2048] {
+        let name = format!("scale-pixels-{size}");
+        cases.push(builtin(name, "starburst", sized(size, None), false, false));
+    }
+    for count in [12_500u32, 25_000, 50_000, 100_000, 200_000] {
+        let name = format!("scale-tris-{count}");
+        cases.push(builtin(
+            name,
+            "random",
+            sized(1024, Some(count)),
+            false,
+            false,
+        ));
+    }
+    for count in [128u32, 256, 512, 1024, 2023] {
+        let options = BuiltinOptions {
+            width: Some(2048),
+            height: Some(512),
+            count: Some(count),
+            ..Default::default()
+        };
+        let name = format!("scale-crossings-{count}");
+        cases.push(builtin(name, "comb", options, false, false));
+    }
+    cases
+}
+
+/// Largest random-triangle count with a reference (module doc: 10⁵ at 512² took 32 s).
+pub const RMSE_MAX_RANDOM: u32 = 10_000;
+
+/// `1e3`, `1e4`, …: a power of ten as the case names write it.
+fn count_name(n: u32) -> String {
+    format!("1e{}", (n as f64).log10().round() as u32)
+}
+
+/// The cases named by `names`, each a full name or a prefix (every case it starts), in the
+/// order given; with no names, the default selection.
+pub fn select_cases<'a>(suite: &'a [Case], names: &[String]) -> Result<Vec<&'a Case>, BenchError> {
+    if names.is_empty() {
+        return Ok(suite.iter().filter(|c| c.default).collect());
+    }
+    let mut v = vec![];
+    for s in names {
+        let hits: Vec<&Case> = suite
+            .iter()
+            .filter(|c| c.name.starts_with(s.as_str()))
+            .collect();
+        if hits.is_empty() {
+            return Err(BenchError::UnknownCase(s.clone()));
+        }
+        v.extend(hits);
+    }
+    Ok(v)
+}
+
+/// A method of the bench: a name and what it renders with.
+#[derive(Clone, Debug)]
+pub struct MethodSpec {
+    /// Name in tables and `--methods`.
+    pub name: &'static str,
+    /// Render options.
+    pub options: RenderOptions,
+    /// In the default selection.
+    pub default: bool,
+}
+
+/// Every method the bench knows. Add new methods here.
+pub fn methods() -> Vec<MethodSpec> {
+    let with = |method, engine| RenderOptions {
+        method,
+        engine,
+        ..Default::default()
+    };
+    vec![
+        MethodSpec {
+            name: "line",
+            options: with(Method::Line, Engine::Scanline),
+            default: true,
+        },
+        MethodSpec {
+            name: "regular",
+            options: with(Method::Regular, Engine::Scanline),
+            default: true,
+        },
+        // Ours: the paper's method with every image edge placed at its distance from the
+        // pixel centre (exact for straight edges); opt-in, so that the default suite stays
+        // the paper's comparison.
+        MethodSpec {
+            name: "line:corrected",
+            options: with(Method::LineCorrected, Engine::Scanline),
+            default: false,
+        },
+        MethodSpec {
+            name: "line-pixel",
+            options: with(Method::Line, Engine::Pixel),
+            default: false,
+        },
+        MethodSpec {
+            name: "regular-pixel",
+            options: with(Method::Regular, Engine::Pixel),
+            default: false,
+        },
+        // Supersampling and the exact reference: opt-in (`--methods`), since point:256 and
+        // analytic take minutes at 2048² on the large scenes.
+        MethodSpec {
+            name: "point:16",
+            options: with(
+                Method::Point {
+                    spp: 16,
+                    sampler: linesample::sample::stratified::Sampler::Stratified,
+                },
+                Engine::Pixel,
+            ),
+            default: false,
+        },
+        // The paper's Fig. 5 and 6 compare with "stochastic supersampling": the random
+        // sampler, beside the stratified default.
+        MethodSpec {
+            name: "point:16:random",
+            options: with(
+                Method::Point {
+                    spp: 16,
+                    sampler: linesample::sample::stratified::Sampler::Random,
+                },
+                Engine::Pixel,
+            ),
+            default: false,
+        },
+        MethodSpec {
+            name: "point:256",
+            options: with(
+                Method::Point {
+                    spp: 256,
+                    sampler: linesample::sample::stratified::Sampler::Stratified,
+                },
+                Engine::Pixel,
+            ),
+            default: false,
+        },
+        MethodSpec {
+            name: "analytic",
+            options: with(Method::Analytic, Engine::Pixel),
+            default: false,
+        },
+    ]
+}
+
+/// The methods named by `names` (exact names, in the order given); with no names, the
+/// default selection.
+pub fn select_methods<'a>(
+    all: &'a [MethodSpec],
+    names: &[String],
+) -> Result<Vec<&'a MethodSpec>, BenchError> {
+    if names.is_empty() {
+        return Ok(all.iter().filter(|m| m.default).collect());
+    }
+    names
+        .iter()
+        .map(|name| {
+            all.iter().find(|m| m.name == name).ok_or_else(|| {
+                let names: Vec<&str> = all.iter().map(|m| m.name).collect();
+                BenchError::UnknownMethod {
+                    name: name.clone(),
+                    known: names.join(", "),
+                }
+            })
+        })
+        .collect()
+}
+
+/// Ratios `a / b` of median times printed when both methods ran.
+pub const RATIOS: [(&str, &str); 6] = [
+    ("line", "regular"),
+    ("line:corrected", "regular"),
+    ("line-pixel", "line"),
+    ("point:16", "line"),
+    ("point:16:random", "line"),
+    ("point:256", "line"),
+];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::collections::HashSet;
+
+    #[test]
+    fn case_names_are_unique_and_power_names_read_right() {
+        let s = suite();
+        let names: HashSet<&str> = s.iter().map(|c| c.name.as_str()).collect();
+        assert_eq!(names.len(), s.len());
+        assert_eq!(count_name(1_000), "1e3");
+        assert_eq!(count_name(1_000_000), "1e6");
+        assert!(names.contains("random1e4-2048") && names.contains("torus1e5-512"));
+    }
+
+    #[test]
+    fn default_selection_and_references_follow_the_documented_rule() {
+        let s = suite();
+        let default: Vec<&str> = select_cases(&s, &[])
+            .unwrap()
+            .iter()
+            .map(|c| c.name.as_str())
+            .collect();
+        assert_eq!(default.len(), 14);
+        assert!(!default
+            .iter()
+            .any(|n| n.starts_with("scale-") || n.ends_with("4096")));
+        let rmse: HashSet<&str> = s
+            .iter()
+            .filter(|c| c.rmse)
+            .map(|c| c.name.as_str())
+            .collect();
+        for n in [
+            "starburst-2048",
+            "comb-512",
+            "random1e4-2048",
+            "torus1e5-2048",
+        ] {
+            assert!(rmse.contains(n), "{n}");
+        }
+        for n in ["random1e5-512", "random1e6-4096", "scale-pixels-256"] {
+            assert!(!rmse.contains(n), "{n}");
+        }
+    }
+
+    #[test]
+    fn cases_select_by_prefix_in_the_order_given() {
+        let s = suite();
+        let names = |sel: &[&str]| -> Vec<String> {
+            let sel: Vec<String> = sel.iter().map(|x| x.to_string()).collect();
+            select_cases(&s, &sel)
+                .unwrap()
+                .iter()
+                .map(|c| c.name.clone())
+                .collect()
+        };
+        assert_eq!(
+            names(&["comb-512", "starburst"]),
+            ["comb-512", "starburst-512", "starburst-2048"]
+        );
+        let e = select_cases(&s, &["nope".into()]).unwrap_err();
+        assert_eq!(e, BenchError::UnknownCase("nope".into()));
+        assert_eq!(
+            e.to_string(),
+            "--scenes: no case named 'nope' (see --scenes list)"
+        );
+    }
+
+    #[test]
+    fn method_names_are_unique_and_ratios_name_known_methods() {
+        let all = methods();
+        let names: HashSet<&str> = all.iter().map(|m| m.name).collect();
+        assert_eq!(names.len(), all.len());
+        for (a, b) in RATIOS {
+            assert!(names.contains(a) && names.contains(b), "{a}/{b}");
+        }
+        let default: Vec<&str> = select_methods(&all, &[])
+            .unwrap()
+            .iter()
+            .map(|m| m.name)
+            .collect();
+        assert_eq!(default, ["line", "regular"]);
+        let picked = select_methods(&all, &["analytic".into(), "line".into()]).unwrap();
+        assert_eq!(picked[0].options.method, Method::Analytic);
+        assert_eq!(picked[1].name, "line");
+        let e = select_methods(&all, &["nope".into()]).unwrap_err();
+        assert!(matches!(&e, BenchError::UnknownMethod { name, .. } if name == "nope"));
+        assert!(e
+            .to_string()
+            .starts_with("--methods: unknown method 'nope' (expected one of: line, regular, "));
+    }
+
+    #[test]
+    fn small_cases_build_their_scenes() {
+        let s = suite();
+        let case = s.iter().find(|c| c.name == "comb-512").unwrap();
+        let scene = case.scene().unwrap();
+        assert_eq!((scene.width, scene.height), (512, 512));
+        let bad = Case {
+            name: "bad".into(),
+            source: Source::Builtin("nope", BuiltinOptions::default()),
+            default: false,
+            rmse: false,
+        };
+        assert!(matches!(bad.scene(), Err(BenchError::Scene(_))));
+    }
+}
