@@ -40,6 +40,7 @@ pub mod animation;
 pub mod blend;
 pub mod builtin;
 pub mod camera;
+pub mod compare;
 pub mod edge;
 pub mod engine;
 pub mod error;
