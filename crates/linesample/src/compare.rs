@@ -10,11 +10,12 @@
 use crate::engine::Renderer;
 use crate::error::RenderError;
 use crate::film::Image;
+use crate::filter::FilterSpec;
 use crate::frame::Frame;
 use crate::method::Method;
 use crate::metrics::{MetricError, Summary};
 use crate::render::{render_frame, RenderOptions};
-use crate::{FilterSpec, Scene};
+use crate::scene::Scene;
 use std::time::Instant;
 
 /// What to compare.

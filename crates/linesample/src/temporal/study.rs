@@ -22,7 +22,7 @@ use crate::film::Image;
 use crate::filter::FilterSpec;
 use crate::method::Method;
 use crate::render::{render, RenderOptions};
-use crate::Scene;
+use crate::scene::Scene;
 use std::time::Instant;
 
 /// The `K` of the `grid:K` fallback reference.
