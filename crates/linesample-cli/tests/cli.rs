@@ -537,6 +537,47 @@ fn engine_flag_is_validated() {
 }
 
 #[test]
+fn an_engine_that_does_not_run_the_method_is_refused_before_rendering() {
+    let dir = tempfile::tempdir().unwrap();
+    for (method, named, engine, runs_on) in [
+        ("analytic", "analytic", "scanline", "pixel"),
+        ("point", "point:16", "pixel", "bands"),
+        ("line", "line", "bands", "scanline, pixel"),
+    ] {
+        let err = render_fails(
+            dir.path(),
+            &["builtin:edge", "--method", method, "--engine", engine],
+        );
+        assert!(
+            err.contains(&format!(
+                "{named} does not run on the {engine} engine (it runs on: {runs_on})"
+            )),
+            "{err}"
+        );
+    }
+    // Without --engine every method gets the fastest engine that runs it.
+    for method in ["line", "line:corrected", "regular", "point", "analytic"] {
+        let out = dir.path().join(format!("{}.png", method.replace(':', "-")));
+        linesample()
+            .args([
+                "render",
+                "builtin:edge",
+                "--width",
+                "16",
+                "--height",
+                "12",
+                "--method",
+                method,
+                "-q",
+                "-o",
+            ])
+            .arg(&out)
+            .assert()
+            .success();
+    }
+}
+
+#[test]
 fn bench_writes_json_and_rejects_unknown_cases() {
     let dir = tempfile::tempdir().unwrap();
     let json = dir.path().join("b.json");
