@@ -274,7 +274,17 @@ impl Placement {
                 };
                 let mut p = num::max(t * s, chain.place);
                 if chain.t > chain.start {
-                    p = num::min(p, chain.place + (t - chain.t));
+                    // Where the places have followed the positions so far (the last place is
+                    // its own position), the cap is the position itself, exactly: the sum
+                    // rounds, and an edge at exactly `±R` was then placed an ulp inside the
+                    // support or not by the rounding of an earlier crossing, which the two
+                    // engines compute differently (their weights differed by 1).
+                    let cap = if chain.place == chain.t {
+                        t
+                    } else {
+                        chain.place + (t - chain.t)
+                    };
+                    p = num::min(p, cap);
                 }
                 // Every table value before `−R` is 0: places there are all `−R`, which lets
                 // the scanline cut pass such boundaries without placing them
@@ -386,6 +396,22 @@ mod tests {
         let p0 = d.place(t0, &long(0.0237), R, &mut chain);
         let p1 = d.place(t1, &long(0.0233), R, &mut chain);
         assert!(p1 - p0 <= t1 - t0 + 1e-17, "{p0} {p1}");
+    }
+
+    #[test]
+    fn a_place_that_follows_the_sample_stays_exact() {
+        // A perpendicular edge at −1 puts the chain on the sample; a created edge at `t`
+        // (scale 0.98) is capped at its own position; a perpendicular edge at exactly `R`
+        // is then placed at `R`, outside the support, however the sum `t + (R − t)` rounds
+        // (here to `R − ulp`: the engines round `t` differently and disagreed on its weight).
+        let d = Placement::Distance;
+        let mut chain = Chain::new(R * std::f64::consts::SQRT_2);
+        assert_eq!(d.place(-1.0, &long(1.0), R, &mut chain), -1.0);
+        let t = -0.25389482569907706;
+        assert_eq!(d.place(t, &long(0.9847169363013591), R, &mut chain), t);
+        let p = d.place(1.0, &long(1.0), R, &mut chain);
+        assert_eq!(p, R);
+        assert!(!d.counts(p, R));
     }
 
     #[test]
