@@ -409,3 +409,43 @@ fn a_crack_at_a_corner_on_the_sample_keeps_its_width() {
     let err = (pixel.vertical.value - tile).abs().max_element();
     assert!(err < 1e-12, "{pixel:?}");
 }
+
+/// Regression: the vertical edge `x = 13.5` lies at exactly the filter radius from the centre
+/// of pixel (12, 5) (Gaussian, `line:corrected`), after a created edge on the horizontal
+/// sample whose crossing the two engines round differently (by an ulp). Its place, capped
+/// at the last place plus the distance travelled, rounded to `R` in the scanline cut and to
+/// `R − ulp` in the per-pixel engine, so only the per-pixel engine counted its weight: the
+/// engines differed by 0.02. Where the places follow the positions, the cap is now the
+/// position itself, exactly (`R`, which is outside the support, so neither counts it).
+#[test]
+fn an_edge_at_exactly_the_filter_radius_is_placed_the_same_by_both_engines() {
+    let tri = |v: [[f64; 3]; 3], c: [f64; 3]| TriangleDesc {
+        v,
+        color: c,
+        colors: Some([c; 3]),
+    };
+    let tris = vec![
+        tri(
+            [
+                [11.5, 0.6177973037935632, 0.7502446936122775],
+                [11.5, 18.30723762775209, 0.0914080865705942],
+                [16.538891090608526, 8.07611220671942, 0.6431127972901722],
+            ],
+            [1.0; 3],
+        ),
+        tri(
+            [
+                [13.5, 5.116997552503775, 0.5916337165618817],
+                [13.5, 12.034897097253271, 0.38838994557464207],
+                [0.0, 4.859097550426246, 0.742357233272777],
+            ],
+            [0.2, 0.5, 0.9],
+        ),
+    ];
+    let scene = scene_2d(tris, 20, 16).unwrap();
+    assert_agree(
+        &scene,
+        FilterSpec::of(FilterKind::Gaussian),
+        "an edge at the filter radius",
+    );
+}
