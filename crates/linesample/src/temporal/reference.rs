@@ -62,7 +62,7 @@ pub fn grid_reference(scene: &Scene, filter: &FilterSpec, k: u32) -> Result<Imag
                     continue;
                 }
                 let c = shade_point(
-                    &frame.triangles(),
+                    frame.triangles(),
                     cands.iter().copied(),
                     cx + dx,
                     cy + dy,
