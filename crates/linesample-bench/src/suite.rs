@@ -17,6 +17,8 @@
 use crate::torus;
 use crate::BenchError;
 use linesample::builtin::{self, BuiltinOptions};
+use linesample::method::METHODS;
+use linesample::sample::stratified::Sampler;
 use linesample::{Engine, Method, RenderOptions, Scene};
 
 /// One case of the suite.
@@ -198,32 +200,33 @@ pub struct MethodSpec {
     pub default: bool,
 }
 
-/// Every method the bench knows. Add new methods here.
+/// Every method the bench knows: each method of the library's registry
+/// ([`linesample::method::METHODS`]) under its own name on its default engine, then the
+/// per-pixel engines of the scanline methods and the supersampling configurations of the
+/// paper's comparisons. A newly registered method is benchmarked with no change here.
 pub fn methods() -> Vec<MethodSpec> {
     let with = |method, engine| RenderOptions {
         method,
         engine,
         ..Default::default()
     };
-    vec![
-        MethodSpec {
-            name: "line",
-            options: with(Method::Line, Some(Engine::Scanline)),
-            default: true,
-        },
-        MethodSpec {
-            name: "regular",
-            options: with(Method::Regular, Some(Engine::Scanline)),
-            default: true,
-        },
-        // Ours: the paper's method with every image edge placed at its distance from the
-        // pixel centre (exact for straight edges); opt-in, so that the default suite stays
-        // the paper's comparison.
-        MethodSpec {
-            name: "line:corrected",
-            options: with(Method::LineCorrected, Some(Engine::Scanline)),
-            default: false,
-        },
+    // The paper's comparison is the default selection; ours (line:corrected), supersampling
+    // and the exact reference are opt-in (`--methods`), since point:256 and analytic take
+    // minutes at 2048² on the large scenes.
+    let mut v: Vec<MethodSpec> = METHODS
+        .iter()
+        .filter(|m| m.name != "point")
+        .filter_map(|m| {
+            let method = (m.parse)(m.name).ok()?;
+            Some(MethodSpec {
+                name: m.name,
+                options: with(method, None),
+                default: matches!(m.name, "line" | "regular"),
+            })
+        })
+        .collect();
+    let point = |spp, sampler| Method::Point { spp, sampler };
+    v.extend([
         MethodSpec {
             name: "line-pixel",
             options: with(Method::Line, Some(Engine::Pixel)),
@@ -234,49 +237,25 @@ pub fn methods() -> Vec<MethodSpec> {
             options: with(Method::Regular, Some(Engine::Pixel)),
             default: false,
         },
-        // Supersampling and the exact reference: opt-in (`--methods`), since point:256 and
-        // analytic take minutes at 2048² on the large scenes.
         MethodSpec {
             name: "point:16",
-            options: with(
-                Method::Point {
-                    spp: 16,
-                    sampler: linesample::sample::stratified::Sampler::Stratified,
-                },
-                Some(Engine::Bands),
-            ),
+            options: with(point(16, Sampler::Stratified), None),
             default: false,
         },
         // The paper's Fig. 5 and 6 compare with "stochastic supersampling": the random
         // sampler, beside the stratified default.
         MethodSpec {
             name: "point:16:random",
-            options: with(
-                Method::Point {
-                    spp: 16,
-                    sampler: linesample::sample::stratified::Sampler::Random,
-                },
-                Some(Engine::Bands),
-            ),
+            options: with(point(16, Sampler::Random), None),
             default: false,
         },
         MethodSpec {
             name: "point:256",
-            options: with(
-                Method::Point {
-                    spp: 256,
-                    sampler: linesample::sample::stratified::Sampler::Stratified,
-                },
-                Some(Engine::Bands),
-            ),
+            options: with(point(256, Sampler::Stratified), None),
             default: false,
         },
-        MethodSpec {
-            name: "analytic",
-            options: with(Method::Analytic, Some(Engine::Pixel)),
-            default: false,
-        },
-    ]
+    ]);
+    v
 }
 
 /// The methods named by `names` (exact names, in the order given); with no names, the
@@ -399,9 +378,9 @@ mod tests {
         assert_eq!(picked[1].name, "line");
         let e = select_methods(&all, &["nope".into()]).unwrap_err();
         assert!(matches!(&e, BenchError::UnknownMethod { name, .. } if name == "nope"));
-        assert!(e
-            .to_string()
-            .starts_with("--methods: unknown method 'nope' (expected one of: line, regular, "));
+        assert!(e.to_string().starts_with(
+            "--methods: unknown method 'nope' (expected one of: line, line:corrected, regular, "
+        ));
     }
 
     #[test]

@@ -190,11 +190,9 @@ struct RenderArgs {
     /// Output image; the extension picks the format: .png or .exr.
     #[arg(short, long)]
     output: PathBuf,
-    /// Antialiasing method: line (the paper's line sampling), line:corrected (line sampling
-    /// with each edge looked up at its distance from the pixel centre: exact for straight
-    /// edges at any angle; Gaussian filter only), regular (1 sample a pixel), point
-    /// (supersampling, see --spp and --sampler) or analytic (the exact filter integral).
-    #[arg(long, default_value = "line", value_parser = ["line", "line:corrected", "regular", "point", "analytic"])]
+    /// Antialiasing method: line, line:corrected, regular, point[:SPP[:SAMPLER]] or analytic
+    /// (`--help` says what each computes).
+    #[arg(long, default_value = "line", long_help = method_help())]
     method: String,
     /// Engine: scanline (whole rows and columns: the fast one, for line, line:corrected and
     /// regular), pixel (each pixel on its own: the reference; line, line:corrected, regular
@@ -244,6 +242,16 @@ struct SceneArgs {
     height: Option<u32>,
     #[command(flatten)]
     builtin: BuiltinArgs,
+}
+
+/// The long help of `--method`, from the library's registry of methods.
+fn method_help() -> String {
+    let mut s = String::from("Antialiasing method, one of:\n");
+    for m in linesample::method::METHODS {
+        s.push_str(&format!("  {:<24} {}\n", m.syntax, m.about));
+    }
+    s.push_str("`point` alone takes its samples per pixel and pattern from --spp and --sampler.");
+    s
 }
 
 fn scene_list() -> String {
@@ -307,14 +315,14 @@ fn render(a: RenderArgs) -> Result<(), String> {
     let format = output::Format::from_path(&a.output)?;
     output::check_writable(&a.output)?;
     animate::set_threads(a.threads)?;
-    let scene = load_scene(&a.scene, a.width, a.height, &a.builtin, &a.view)?;
     let method = match a.method.as_str() {
         "point" => Method::Point {
             spp: a.spp,
             sampler: a.sampler.parse()?,
         },
-        m => m.parse::<Method>().map_err(|e| e.to_string())?,
+        m => m.parse::<Method>().map_err(|e| format!("--method: {e}"))?,
     };
+    let scene = load_scene(&a.scene, a.width, a.height, &a.builtin, &a.view)?;
     let options = RenderOptions {
         method,
         seed: a.seed,

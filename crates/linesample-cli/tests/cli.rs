@@ -555,6 +555,30 @@ fn an_engine_that_does_not_run_the_method_is_refused_before_rendering() {
             "{err}"
         );
     }
+    // Every registered method name is read, with its parameters; unknown ones are refused
+    // with the registry's list.
+    let err = render_fails(dir.path(), &["builtin:edge", "--method", "lines"]);
+    assert!(
+        err.contains("--method: unknown method 'lines' (expected line, line:corrected, regular"),
+        "{err}"
+    );
+    let out = dir.path().join("p.png");
+    linesample()
+        .args([
+            "render",
+            "builtin:edge",
+            "--width",
+            "8",
+            "--height",
+            "8",
+            "--method",
+            "point:4:random",
+            "-q",
+            "-o",
+        ])
+        .arg(&out)
+        .assert()
+        .success();
     // Without --engine every method gets the fastest engine that runs it.
     for method in ["line", "line:corrected", "regular", "point", "analytic"] {
         let out = dir.path().join(format!("{}.png", method.replace(':', "-")));
