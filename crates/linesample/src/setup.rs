@@ -7,7 +7,7 @@
 //! pixel-space scenes this is exact. Under a perspective camera depth is exact (it is affine
 //! in `1/z`, see [`crate::camera`]); vertex colours, which are a ratio of affine functions
 //! there, are made affine to within [`PERSPECTIVE_COLOUR_TOLERANCE`] by subdividing the
-//! triangle ([`subdivide_for_colour`]).
+//! triangle (`subdivide_for_colour`).
 
 use crate::camera::{Camera, Projection};
 use crate::edge::EdgeEquation;
@@ -298,7 +298,7 @@ fn prepare_range(
 }
 
 /// Largest error, in colour units, of vertex colours interpolated affinely in screen space
-/// against perspective-correct interpolation, that [`subdivide_for_colour`] leaves.
+/// against perspective-correct interpolation, that `subdivide_for_colour` leaves.
 pub const PERSPECTIVE_COLOUR_TOLERANCE: f64 = 1e-3;
 
 /// Deepest 4-way subdivision (4⁷ = 16384 pieces per triangle at most).

@@ -31,8 +31,9 @@ const LAYERS: &[&[&str]] = &[
     &["study", "compare", "temporal"],
 ];
 
-/// Files that hold only tests (declared under `#[cfg(test)]`).
-const TEST_FILES: &[&str] = &["tests.rs", "testutil.rs", "identity.rs", "per_sample.rs"];
+/// Files that hold only tests (declared under `#[cfg(test)]`), besides everything in a
+/// `tests/` folder.
+const TEST_FILES: &[&str] = &["tests.rs", "testutil.rs"];
 
 fn sources(dir: &Path, out: &mut Vec<PathBuf>) {
     for entry in std::fs::read_dir(dir).unwrap() {
@@ -135,10 +136,10 @@ fn read_crate() -> Crate {
     let mut edges = BTreeSet::new();
     for p in &files {
         let name = p.file_name().unwrap().to_string_lossy();
-        if TEST_FILES.contains(&name.as_ref()) {
+        let rel = p.strip_prefix(&src).unwrap();
+        if TEST_FILES.contains(&name.as_ref()) || rel.iter().any(|c| c == "tests") {
             continue;
         }
-        let rel = p.strip_prefix(&src).unwrap();
         let from = module_of(rel);
         let text = std::fs::read_to_string(p).unwrap();
         for path in named_paths(&code(&text), &from) {

@@ -13,7 +13,7 @@
 //! other pairing with a typed error before anything is computed. Every engine that runs a
 //! method gives the same image (to 1e-5, the scanline engine's tests; bit for bit for
 //! `regular`); they differ in speed. Every engine splits the image into independent chunks of
-//! rows ([`for_each_chunk`]), so the image does not depend on the thread count.
+//! rows (`for_each_chunk`), so the image does not depend on the thread count.
 //!
 //! [`Estimator`]: crate::method::Estimator
 

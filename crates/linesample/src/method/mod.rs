@@ -1,7 +1,7 @@
 //! Estimators: what a pixel's value is.
 //!
 //! The closed set of methods is [`Method`]; each is an estimator in its own module —
-//! [`line`] (the paper's line sampling, with [`placement`] saying where its boundaries are
+//! [`mod@line`] (the paper's line sampling, with [`placement`] saying where its boundaries are
 //! looked up; `line` and `line:corrected`), [`regular`] (one point sample at the centre),
 //! [`point`] (supersampling with the filter splat) and [`analytic`] (the exact filter
 //! integral). How the pixels of a frame are visited is an engine's business

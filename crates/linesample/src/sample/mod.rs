@@ -1,4 +1,4 @@
-//! Samples: line samples ([`mod@line`]), point samples ([`point`]), and the sample patterns of
+//! Samples: line samples ([`mod@line`]), point samples ([`nearest`]), and the sample patterns of
 //! supersampling ([`stratified`], drawn from [`rng`]).
 
 pub mod line;

@@ -33,7 +33,7 @@
 //! the paper's filter, R = 1, with 16-row bands).
 //!
 //! **Engine: runs of samples, triangle by triangle.** Shading each sample on its own (the
-//! first engine, kept as `point/reference.rs` for the tests) walks its grid cell's whole
+//! first engine, kept as `tests/per_sample.rs`) walks its grid cell's whole
 //! triangle list once per sample. Instead each source row of a band is cut into *runs* of
 //! consecutive pixels whose (clamped) position falls in one grid cell — so one candidate
 //! list serves the run, the very list each pixel had — of at most [`RUN_SAMPLES`] samples
@@ -45,7 +45,7 @@
 //! Random samples have no strata: a triangle tests every sample of each pixel its bounds
 //! reach. Finally the run is splatted sample by sample in the original order.
 //!
-//! **Bit-identical to the reference** (checked by `point/identity.rs`, a property test of
+//! **Bit-identical to the reference** (checked by `tests/identity.rs`, a property test of
 //! every sum's bits). Samples: the same `pixel_stream`/`for_each_sample` calls, positions
 //! `si + u`, `sj + v`. Visibility: per sample, the same triangles in the same (increasing)
 //! order meet the same bounds test, [`ScreenTriangle::contains`] (top-left rule) and tuple
@@ -71,10 +71,6 @@
 //! `max(RUN_SAMPLES, N)` samples × 32 bytes (positions and z-buffer): 64 KiB up to N = 2048,
 //! 32 MiB at [`MAX_SPP`](crate::method::point::MAX_SPP). Nothing grows with `N × image`.
 
-#[cfg(test)]
-mod identity;
-#[cfg(test)]
-mod per_sample;
 mod runs;
 
 use super::{for_each_chunk, Progress};

@@ -59,7 +59,7 @@
 //! An earlier rule (skip the piece, merge its neighbours) missed the background case and
 //! left differences of ~1e-3 in one snapped scene in a few hundred.
 //!
-//! [`regular`] is the one-sample-per-pixel renderer built the same way, the baseline that
+//! [`centres`] is the one-sample-per-pixel renderer built the same way, the baseline that
 //! the paper's "about twice a scanline render" is measured against.
 
 pub mod bands;

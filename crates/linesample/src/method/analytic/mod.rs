@@ -14,7 +14,7 @@
 //!    ([`radial`]): wedges about the pixel centre, each a 1D integral split where its edge
 //!    meets the support circle, the smooth remainder by adaptive Gauss–Kronrod to 1e-13,
 //!    the first moments in closed form (erf) by Green's theorem. For separable
-//!    piecewise-polynomial filters ([`separable`]): Green's theorem along the edges cut at
+//!    piecewise-polynomial filters ([`separable_integral`]): Green's theorem along the edges cut at
 //!    the profile's knots, Gauss–Legendre exact for the polynomial integrand.
 //! 3. **Colour.** A triangle's colour is affine, `c(x) = c₀ + c_x·x + c_y·y` about the pixel
 //!    centre, so `∫∫ c f = c₀∫∫f + c_x∫∫x f + c_y∫∫y f` is exact too (first moments are only

@@ -5,7 +5,8 @@
 //! (radius 1.5 gives a two-pixel halo), both samplers, awkward sample counts and image
 //! sizes that are not multiples of the grid cell, and on every built-in scene.
 
-use super::{grid_margin, per_sample, Accum, PointEngine, Supersampler, BAND};
+use super::per_sample;
+use crate::engine::bands::{grid_margin, Accum, PointEngine, Supersampler, BAND};
 use crate::accel::TriangleGrid;
 use crate::builtin::{generate, BuiltinOptions, BUILTINS};
 use crate::filter::{FilterKind, FilterSpec};

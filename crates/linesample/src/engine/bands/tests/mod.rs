@@ -1,6 +1,10 @@
 //! Point sampling against exact values: constant regions, straight edges (whose exact
 //! filtered value is the filter's `cdf` of the signed distance), convergence rates and
-//! determinism.
+//! determinism; and, in [`identity`], the engine against the per-sample engine it replaced
+//! ([`per_sample`]), bit for bit.
+
+mod identity;
+mod per_sample;
 
 use crate::builtin::{generate, BuiltinOptions};
 use crate::filter::{Filter, FilterKind, FilterSpec};

@@ -2,7 +2,7 @@
 //! bit: each sample on its own, shaded by [`shade_point`] against its source pixel's grid
 //! cell, then splatted. Used by the tests only.
 
-use super::{Accum, PointEngine};
+use crate::engine::bands::{Accum, PointEngine};
 use crate::sample::nearest::shade_point;
 use crate::sample::rng::pixel_stream;
 use crate::sample::stratified::for_each_sample;
