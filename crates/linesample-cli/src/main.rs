@@ -318,7 +318,7 @@ fn render(a: RenderArgs) -> Result<(), String> {
     let method = match a.method.as_str() {
         "point" => Method::Point {
             spp: a.spp,
-            sampler: a.sampler.parse()?,
+            sampler: a.sampler.parse().map_err(|e| format!("--sampler: {e}"))?,
         },
         m => m.parse::<Method>().map_err(|e| format!("--method: {e}"))?,
     };

@@ -53,6 +53,9 @@ pub enum MethodError {
         /// The largest accepted.
         max: u32,
     },
+    /// No point pattern has this name.
+    #[error("unknown sampler '{0}' (expected stratified or random)")]
+    UnknownSampler(String),
     /// No engine has this name.
     #[error("unknown engine '{0}' (expected scanline, pixel or bands)")]
     UnknownEngine(String),

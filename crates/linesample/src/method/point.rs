@@ -48,7 +48,7 @@ fn parse(s: &str) -> Result<Method, MethodError> {
     };
     let sampler = match parts.next() {
         None => Sampler::Stratified,
-        Some(name) => name.parse().map_err(bad)?,
+        Some(name) => name.parse().map_err(|e: MethodError| bad(e.to_string()))?,
     };
     if parts.next().is_some() {
         return Err(bad(

@@ -40,14 +40,12 @@ impl Sampler {
 }
 
 impl std::str::FromStr for Sampler {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
+    type Err = crate::error::MethodError;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
         match s {
             "stratified" => Ok(Sampler::Stratified),
             "random" => Ok(Sampler::Random),
-            _ => Err(format!(
-                "unknown sampler '{s}' (expected stratified or random)"
-            )),
+            _ => Err(crate::error::MethodError::UnknownSampler(s.to_string())),
         }
     }
 }
@@ -193,6 +191,11 @@ mod tests {
     fn parses_names() {
         assert_eq!("random".parse::<Sampler>(), Ok(Sampler::Random));
         assert_eq!("stratified".parse::<Sampler>(), Ok(Sampler::Stratified));
-        assert!("halton".parse::<Sampler>().unwrap_err().contains("halton"));
+        let e = "halton".parse::<Sampler>().unwrap_err();
+        assert_eq!(
+            e,
+            crate::error::MethodError::UnknownSampler("halton".into())
+        );
+        assert!(e.to_string().contains("'halton'"));
     }
 }

@@ -6,9 +6,9 @@
 //! sizes that are not multiples of the grid cell, and on every built-in scene.
 
 use super::per_sample;
-use crate::engine::bands::{grid_margin, Accum, PointEngine, Supersampler, BAND};
 use crate::accel::TriangleGrid;
 use crate::builtin::{generate, BuiltinOptions, BUILTINS};
+use crate::engine::bands::{grid_margin, Accum, PointEngine, Supersampler, BAND};
 use crate::filter::{FilterKind, FilterSpec};
 use crate::sample::stratified::Sampler;
 use crate::scene::{Scene, TriangleDesc};
