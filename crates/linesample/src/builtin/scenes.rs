@@ -1,95 +1,13 @@
-//! Built-in scenes: the paper's test scenes and our invariant checks, as generators of
-//! [`SceneDesc`] (so they can be printed as JSON and edited).
-//!
-//! All are pixel-space scenes (no camera), white (or one colour) on black, depth 0.
-//! Angles are in degrees, measured from +x towards +y (clockwise on screen, y down).
+//! The six built-in scenes' generators (registered in [`super::BUILTINS`]).
 
+use super::{scene, tri, BuiltinOptions};
 use crate::scene::{SceneDesc, TriangleDesc};
 use std::f64::consts::PI;
-
-/// Parameters shared by the generators; each uses those that make sense for it.
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
-pub struct BuiltinOptions {
-    /// Image width (default per scene).
-    pub width: Option<u32>,
-    /// Image height (default per scene).
-    pub height: Option<u32>,
-    /// Rotation in degrees (edge direction for `edge`; rotation for the others).
-    pub angle: f64,
-    /// Sub-pixel shift in pixels (along the edge normal for `edge`, along x for `comb`,
-    /// along (1, 1) for `checker` and `tiles`, of the centre for `starburst`).
-    pub offset: f64,
-    /// Count: spikes (`starburst`), teeth (`comb`), square size in px (`checker`), cell
-    /// size in px (`tiles`), triangles (`random`).
-    pub count: Option<u32>,
-}
-
-/// A built-in scene's name and one-line description.
-pub const BUILTINS: [(&str, &str); 6] = [
-    (
-        "edge",
-        "one straight edge through the image centre (--angle, --offset)",
-    ),
-    (
-        "starburst",
-        "thin triangles scaled and rotated about one point (paper Fig. 5)",
-    ),
-    (
-        "comb",
-        "teeth 1.01 px wide at the base and 100 px high (paper Fig. 6)",
-    ),
-    (
-        "checker",
-        "a geometric checkerboard (--angle, --offset, --count = square size)",
-    ),
-    (
-        "tiles",
-        "a watertight one-colour mesh, some edges on pixel centres (--angle, --offset)",
-    ),
-    (
-        "random",
-        "random thin triangles, deterministic (--count triangles, default 1000; --offset)",
-    ),
-];
-
-/// Generates the named scene.
-pub fn generate(name: &str, o: &BuiltinOptions) -> Result<SceneDesc, String> {
-    if !o.angle.is_finite() || !o.offset.is_finite() {
-        return Err("--angle and --offset must be finite".into());
-    }
-    let scene = match name {
-        "edge" => edge(o),
-        "starburst" => starburst(o),
-        "comb" => comb(o),
-        "checker" => checker(o),
-        "tiles" => tiles(o),
-        "random" => random(o),
-        _ => {
-            let names: Vec<&str> = BUILTINS.iter().map(|b| b.0).collect();
-            return Err(format!(
-                "unknown built-in scene '{name}' (expected one of: {})",
-                names.join(", ")
-            ));
-        }
-    };
-    Ok(scene)
-}
-
-fn scene(width: u32, height: u32, triangles: Vec<TriangleDesc>) -> SceneDesc {
-    SceneDesc::screen(width, height, [0.0; 3], triangles)
-}
-
-fn tri(a: [f64; 2], b: [f64; 2], c: [f64; 2], color: [f64; 3]) -> TriangleDesc {
-    TriangleDesc::flat(
-        [[a[0], a[1], 0.0], [b[0], b[1], 0.0], [c[0], c[1], 0.0]],
-        color,
-    )
-}
 
 /// One edge: a huge triangle whose one edge passes through the image centre shifted by
 /// `offset` along the normal `n = (−sin θ, cos θ)`; the lit side is the `+n` side. Its other
 /// edges lie 10 image sizes away.
-fn edge(o: &BuiltinOptions) -> SceneDesc {
+pub(super) fn edge(o: &BuiltinOptions) -> SceneDesc {
     let (w, h) = (o.width.unwrap_or(64), o.height.unwrap_or(64));
     let th = o.angle.to_radians();
     let (d, n) = ([th.cos(), th.sin()], [-th.sin(), th.cos()]);
@@ -108,7 +26,7 @@ fn edge(o: &BuiltinOptions) -> SceneDesc {
 
 /// Spikes from a common apex: spike `k` points at angle `angle + 360°·k/N`, has half-angle
 /// 1.2° and length `L·(0.35 + 0.65·frac(0.618034·k))`, so lengths (the "scale") vary.
-fn starburst(o: &BuiltinOptions) -> SceneDesc {
+pub(super) fn starburst(o: &BuiltinOptions) -> SceneDesc {
     let (w, h) = (o.width.unwrap_or(256), o.height.unwrap_or(256));
     let n = o.count.unwrap_or(72).max(1);
     let c = [w as f64 / 2.0 + o.offset, h as f64 / 2.0 + o.offset];
@@ -127,7 +45,7 @@ fn starburst(o: &BuiltinOptions) -> SceneDesc {
 
 /// Teeth side by side: tooth `k` has its base `[x₀ + 1.01k, x₀ + 1.01(k+1)]` on the line
 /// `y = H − 6` and its apex 100 px above the base's midpoint.
-fn comb(o: &BuiltinOptions) -> SceneDesc {
+pub(super) fn comb(o: &BuiltinOptions) -> SceneDesc {
     let (w, h) = (o.width.unwrap_or(128), o.height.unwrap_or(112));
     let pitch = 1.01;
     let n = o
@@ -161,7 +79,7 @@ fn place(p: [f64; 2], c: [f64; 2], o: &BuiltinOptions) -> [f64; 2] {
 
 /// White squares of a checkerboard of `count`-pixel squares (default 8), covering the image
 /// at any rotation about its centre.
-fn checker(o: &BuiltinOptions) -> SceneDesc {
+pub(super) fn checker(o: &BuiltinOptions) -> SceneDesc {
     let (w, h) = (o.width.unwrap_or(128), o.height.unwrap_or(128));
     let size = o.count.unwrap_or(8).max(1) as f64;
     let c = [w as f64 / 2.0, h as f64 / 2.0];
@@ -207,7 +125,7 @@ pub const TILES_COLOR: [f64; 3] = [0.8, 0.45, 0.2];
 /// to a fifth of a cell, the others stay on pixel centres, so many edges lie exactly on pixel
 /// centres. Cells split along alternating diagonals; every interior edge is shared by exactly
 /// two triangles, which reference the identical vertex coordinates.
-fn tiles(o: &BuiltinOptions) -> SceneDesc {
+pub(super) fn tiles(o: &BuiltinOptions) -> SceneDesc {
     let (w, h) = (o.width.unwrap_or(64), o.height.unwrap_or(64));
     let cell = o.count.unwrap_or(4).max(2) as f64;
     let c = [w as f64 / 2.0, h as f64 / 2.0];
@@ -252,7 +170,7 @@ fn tiles(o: &BuiltinOptions) -> SceneDesc {
 /// each), a random constant depth in `[0, 1)` and a random grey-to-colour tint. The sequence
 /// is a fixed function of the triangle index (SplitMix64), so the scene is the same on every
 /// machine; the first `n` triangles of a larger count are the scene of count `n`.
-fn random(o: &BuiltinOptions) -> SceneDesc {
+pub(super) fn random(o: &BuiltinOptions) -> SceneDesc {
     let (w, h) = (o.width.unwrap_or(256), o.height.unwrap_or(256));
     let n = o.count.unwrap_or(1000);
     let tris = (0..n as u64)
@@ -281,7 +199,7 @@ fn random(o: &BuiltinOptions) -> SceneDesc {
 
 #[cfg(test)]
 mod tests {
-    use super::*;
+    use super::super::{generate, BuiltinOptions, BUILTINS};
 
     #[test]
     fn every_builtin_validates() {

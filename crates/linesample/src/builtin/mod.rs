@@ -1,0 +1,95 @@
+//! Built-in scenes: the paper's test scenes and our invariant checks, as generators of
+//! [`SceneDesc`] (so they can be printed as JSON and edited).
+//!
+//! All are pixel-space scenes (no camera), white (or one colour) on black, depth 0.
+//! Angles are in degrees, measured from +x towards +y (clockwise on screen, y down).
+//!
+//! This module holds the registry ([`BUILTINS`], [`generate`]) and the helpers the
+//! generators share; the generators themselves are in `scenes.rs`.
+
+mod scenes;
+
+pub use scenes::TILES_COLOR;
+
+use crate::scene::{SceneDesc, TriangleDesc};
+
+/// Parameters shared by the generators; each uses those that make sense for it.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct BuiltinOptions {
+    /// Image width (default per scene).
+    pub width: Option<u32>,
+    /// Image height (default per scene).
+    pub height: Option<u32>,
+    /// Rotation in degrees (edge direction for `edge`; rotation for the others).
+    pub angle: f64,
+    /// Sub-pixel shift in pixels (along the edge normal for `edge`, along x for `comb`,
+    /// along (1, 1) for `checker` and `tiles`, of the centre for `starburst`).
+    pub offset: f64,
+    /// Count: spikes (`starburst`), teeth (`comb`), square size in px (`checker`), cell
+    /// size in px (`tiles`), triangles (`random`).
+    pub count: Option<u32>,
+}
+
+/// A built-in scene's name and one-line description.
+pub const BUILTINS: [(&str, &str); 6] = [
+    (
+        "edge",
+        "one straight edge through the image centre (--angle, --offset)",
+    ),
+    (
+        "starburst",
+        "thin triangles scaled and rotated about one point (paper Fig. 5)",
+    ),
+    (
+        "comb",
+        "teeth 1.01 px wide at the base and 100 px high (paper Fig. 6)",
+    ),
+    (
+        "checker",
+        "a geometric checkerboard (--angle, --offset, --count = square size)",
+    ),
+    (
+        "tiles",
+        "a watertight one-colour mesh, some edges on pixel centres (--angle, --offset)",
+    ),
+    (
+        "random",
+        "random thin triangles, deterministic (--count triangles, default 1000; --offset)",
+    ),
+];
+
+/// Generates the named scene.
+pub fn generate(name: &str, o: &BuiltinOptions) -> Result<SceneDesc, String> {
+    if !o.angle.is_finite() || !o.offset.is_finite() {
+        return Err("--angle and --offset must be finite".into());
+    }
+    let scene = match name {
+        "edge" => scenes::edge(o),
+        "starburst" => scenes::starburst(o),
+        "comb" => scenes::comb(o),
+        "checker" => scenes::checker(o),
+        "tiles" => scenes::tiles(o),
+        "random" => scenes::random(o),
+        _ => {
+            let names: Vec<&str> = BUILTINS.iter().map(|b| b.0).collect();
+            return Err(format!(
+                "unknown built-in scene '{name}' (expected one of: {})",
+                names.join(", ")
+            ));
+        }
+    };
+    Ok(scene)
+}
+
+/// A pixel-space scene on a black background.
+fn scene(width: u32, height: u32, triangles: Vec<TriangleDesc>) -> SceneDesc {
+    SceneDesc::screen(width, height, [0.0; 3], triangles)
+}
+
+/// A flat-coloured triangle at depth 0 from three image points.
+fn tri(a: [f64; 2], b: [f64; 2], c: [f64; 2], color: [f64; 3]) -> TriangleDesc {
+    TriangleDesc::flat(
+        [[a[0], a[1], 0.0], [b[0], b[1], 0.0], [c[0], c[1], 0.0]],
+        color,
+    )
+}
