@@ -1,14 +1,18 @@
-//! Built-in scenes: the paper's test scenes and our invariant checks, as generators of
-//! [`SceneDesc`] (so they can be printed as JSON and edited).
+//! Built-in scenes and animations: the paper's test scenes and our invariant checks, as
+//! generators of [`SceneDesc`] and [`crate::animation::AnimationDesc`] (so they can be
+//! printed as JSON and edited).
 //!
-//! All are pixel-space scenes (no camera), white (or one colour) on black, depth 0.
+//! All scenes are pixel-space scenes (no camera), white (or one colour) on black, depth 0.
 //! Angles are in degrees, measured from +x towards +y (clockwise on screen, y down).
 //!
-//! This module holds the registry ([`BUILTINS`], [`generate`]) and the helpers the
-//! generators share; the generators themselves are in `scenes.rs`.
+//! This module holds the scene registry ([`BUILTINS`], [`generate`]) and the helpers the
+//! generators share; the scene generators are in `scenes.rs`, the built-in animations
+//! ([`ANIMATIONS`], [`builtin_animation`], also at [`crate::animation`]) in `animations.rs`.
 
+mod animations;
 mod scenes;
 
+pub use animations::{builtin_animation, AnimationOptions, ANIMATIONS};
 pub use scenes::TILES_COLOR;
 
 use crate::scene::{SceneDesc, TriangleDesc};
