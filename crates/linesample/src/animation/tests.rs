@@ -1,4 +1,5 @@
 use super::*;
+use glam::DVec3;
 
 /// Two triangles; the first track moves triangle 0 only.
 const DOC: &str = r#"{
