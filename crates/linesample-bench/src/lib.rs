@@ -17,6 +17,7 @@ pub mod torus;
 
 use linesample::builtin::{generate, BuiltinOptions};
 use linesample::metrics::MetricError;
+use linesample::BuiltinError;
 use linesample::RenderError;
 use linesample::{Scene, SceneError};
 
@@ -24,8 +25,8 @@ use linesample::{Scene, SceneError};
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum BenchError {
     /// A built-in scene could not be generated.
-    #[error("{0}")]
-    Scene(String),
+    #[error(transparent)]
+    Scene(#[from] BuiltinError),
     /// A case's scene does not validate.
     #[error("{case}: {source}")]
     InvalidScene {
@@ -88,6 +89,7 @@ pub fn scene(name: &str, size: u32) -> Scene {
         ..Default::default()
     };
     generate(name, &o)
+        .map_err(|e| e.to_string())
         .and_then(|d| d.validate().map_err(|e| e.to_string()))
         .unwrap_or_else(|e| panic!("built-in scene {name}: {e}"))
 }

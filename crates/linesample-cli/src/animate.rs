@@ -68,7 +68,7 @@ impl AnimationSource {
                 step: self.step,
                 count: self.count,
             };
-            builtin_animation(name, &o)?
+            builtin_animation(name, &o).map_err(|e| e.to_string())?
         } else {
             let given = [
                 ("--width", self.width.is_some()),

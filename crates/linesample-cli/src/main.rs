@@ -276,7 +276,8 @@ fn main() -> ExitCode {
 }
 
 fn print_scene(a: SceneArgs) -> Result<(), String> {
-    let desc = builtin::generate(&a.name, &a.builtin.shape().options(a.width, a.height))?;
+    let desc = builtin::generate(&a.name, &a.builtin.shape().options(a.width, a.height))
+        .map_err(|e| e.to_string())?;
     desc.validate()
         .map_err(|e| format!("built-in scene '{}': {e}", a.name))?;
     println!("{}", desc.to_json());

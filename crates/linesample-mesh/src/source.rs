@@ -20,6 +20,7 @@
 use crate::view::{self, CameraRequest};
 use crate::{FileKind, LoadError};
 use linesample::builtin::{self, BuiltinOptions};
+use linesample::BuiltinError;
 use linesample::{Scene, SceneError};
 use std::path::Path;
 
@@ -104,8 +105,8 @@ pub enum SourceError {
     )]
     BuiltinView(String),
     /// The built-in scene could not be generated (unknown name, bad option).
-    #[error("{0}")]
-    Builtin(String),
+    #[error(transparent)]
+    Builtin(#[from] BuiltinError),
     /// The built-in scene was generated but does not validate.
     #[error("built-in scene '{name}': {source}")]
     BuiltinInvalid {
@@ -147,8 +148,7 @@ pub fn load_with(
         if options.wants_world() {
             return Err(SourceError::BuiltinView(name.to_string()));
         }
-        let desc = builtin::generate(name, &options.builtin.options(width, height))
-            .map_err(SourceError::Builtin)?;
+        let desc = builtin::generate(name, &options.builtin.options(width, height))?;
         return desc
             .validate()
             .map_err(|source| SourceError::BuiltinInvalid {

@@ -108,9 +108,10 @@ pub enum BuiltinError {
         /// The names there are, comma-separated.
         expected: String,
     },
-    /// A shaping parameter is out of range, or the generated scene is invalid.
-    #[error("{0}")]
-    Invalid(String),
+    /// A shaping parameter that must be finite is not; names the options as the CLI spells
+    /// them (`--angle and --offset`, `--step`).
+    #[error("{0} must be finite")]
+    NotFinite(&'static str),
 }
 
 /// Any error of the library, for front ends that handle them in one place; each variant

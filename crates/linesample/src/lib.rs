@@ -63,7 +63,7 @@ pub mod visibility;
 mod testutil;
 
 pub use engine::{Engine, Renderer};
-pub use error::{Error, FilterError, MethodError, RenderError, SceneError};
+pub use error::{BuiltinError, Error, FilterError, MethodError, RenderError, SceneError};
 pub use film::Image;
 pub use filter::{Filter, FilterKind, FilterSpec, Kernel};
 pub use frame::Frame;

@@ -43,6 +43,7 @@ pub fn edge_scene(angle_deg: f64, distance: f64) -> Scene {
         count: None,
     };
     generate("edge", &o)
+        .map_err(|e| e.to_string())
         .and_then(|d| d.validate().map_err(|e| e.to_string()))
         .expect("the edge scene is valid for finite parameters")
 }

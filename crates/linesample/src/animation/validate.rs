@@ -38,7 +38,7 @@ impl AnimationDesc {
                     offset: b.offset,
                     count: b.count,
                 };
-                builtin::generate(&b.name, &o).map_err(|e| invalid("scene_builtin", e))
+                builtin::generate(&b.name, &o).map_err(|e| invalid("scene_builtin", e.to_string()))
             }
             (Some(_), Some(_)) => Err(invalid(
                 "scene",

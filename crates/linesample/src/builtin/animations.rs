@@ -1,8 +1,9 @@
 //! The built-in animations ([`ANIMATIONS`]): the base scenes of [`super`] moved by one
 //! track, as [`AnimationDesc`]s (so they can be printed as JSON and edited).
 
-use super::{scene, tri};
+use super::{scene, tri, unknown};
 use crate::animation::{AnimationDesc, BuiltinSceneRef, TrackDesc, TransformKeyDesc};
+use crate::error::BuiltinError;
 use crate::scene::SceneDesc;
 
 /// A built-in animation's name and one-line description.
@@ -46,11 +47,12 @@ pub struct AnimationOptions {
     pub count: Option<u32>,
 }
 
-/// Generates the named built-in animation.
-pub fn builtin_animation(name: &str, o: &AnimationOptions) -> Result<AnimationDesc, String> {
+/// Generates the named built-in animation; errors for an unknown name or a non-finite
+/// angle or step.
+pub fn builtin_animation(name: &str, o: &AnimationOptions) -> Result<AnimationDesc, BuiltinError> {
     for (what, v) in [("--angle", o.angle), ("--step", o.step)] {
         if v.is_some_and(|v| !v.is_finite()) {
-            return Err(format!("{what} must be finite"));
+            return Err(BuiltinError::NotFinite(what));
         }
     }
     let frames = o.frames.unwrap_or(match name {
@@ -138,13 +140,7 @@ pub fn builtin_animation(name: &str, o: &AnimationOptions) -> Result<AnimationDe
             let n = [-th.sin(), th.cos()];
             desc(None, Some(b), slide(n, o.step.unwrap_or(0.01)))
         }
-        _ => {
-            let names: Vec<&str> = ANIMATIONS.iter().map(|a| a.0).collect();
-            return Err(format!(
-                "unknown built-in animation '{name}' (expected one of: {})",
-                names.join(", ")
-            ));
-        }
+        _ => return Err(unknown("animation", name, &ANIMATIONS)),
     })
 }
 
@@ -198,7 +194,17 @@ mod tests {
             }
             assert_ne!(a.frame(0), a.frame(4), "{name} does not move");
         }
-        assert!(builtin_animation("nope", &AnimationOptions::default()).is_err());
+        let e = builtin_animation("nope", &AnimationOptions::default()).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "unknown built-in animation 'nope' (expected one of: starburst-rotate, comb-slide, corner-enter, checker-45, edge-creep)"
+        );
+        let o = AnimationOptions {
+            step: Some(f64::INFINITY),
+            ..Default::default()
+        };
+        let e = builtin_animation("edge-creep", &o).unwrap_err();
+        assert_eq!(e.to_string(), "--step must be finite");
     }
 
     #[test]

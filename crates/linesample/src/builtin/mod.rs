@@ -15,6 +15,7 @@ mod scenes;
 pub use animations::{builtin_animation, AnimationOptions, ANIMATIONS};
 pub use scenes::TILES_COLOR;
 
+use crate::error::BuiltinError;
 use crate::scene::{SceneDesc, TriangleDesc};
 
 /// Parameters shared by the generators; each uses those that make sense for it.
@@ -62,10 +63,10 @@ pub const BUILTINS: [(&str, &str); 6] = [
     ),
 ];
 
-/// Generates the named scene.
-pub fn generate(name: &str, o: &BuiltinOptions) -> Result<SceneDesc, String> {
+/// Generates the named scene; errors for an unknown name or a non-finite angle or offset.
+pub fn generate(name: &str, o: &BuiltinOptions) -> Result<SceneDesc, BuiltinError> {
     if !o.angle.is_finite() || !o.offset.is_finite() {
-        return Err("--angle and --offset must be finite".into());
+        return Err(BuiltinError::NotFinite("--angle and --offset"));
     }
     let scene = match name {
         "edge" => scenes::edge(o),
@@ -74,15 +75,19 @@ pub fn generate(name: &str, o: &BuiltinOptions) -> Result<SceneDesc, String> {
         "checker" => scenes::checker(o),
         "tiles" => scenes::tiles(o),
         "random" => scenes::random(o),
-        _ => {
-            let names: Vec<&str> = BUILTINS.iter().map(|b| b.0).collect();
-            return Err(format!(
-                "unknown built-in scene '{name}' (expected one of: {})",
-                names.join(", ")
-            ));
-        }
+        _ => return Err(unknown("scene", name, &BUILTINS)),
     };
     Ok(scene)
+}
+
+/// The error for a name that is not in `registry` (a list of names and descriptions).
+fn unknown(what: &'static str, name: &str, registry: &[(&str, &str)]) -> BuiltinError {
+    let names: Vec<&str> = registry.iter().map(|b| b.0).collect();
+    BuiltinError::Unknown {
+        what,
+        name: name.to_string(),
+        expected: names.join(", "),
+    }
 }
 
 /// A pixel-space scene on a black background.

@@ -214,7 +214,17 @@ mod tests {
                 desc.validate().unwrap_or_else(|e| panic!("{name}: {e}"));
             }
         }
-        assert!(generate("nope", &BuiltinOptions::default()).is_err());
+        let e = generate("nope", &BuiltinOptions::default()).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "unknown built-in scene 'nope' (expected one of: edge, starburst, comb, checker, tiles, random)"
+        );
+        let nan = BuiltinOptions {
+            angle: f64::NAN,
+            ..Default::default()
+        };
+        let e = generate("edge", &nan).unwrap_err();
+        assert_eq!(e.to_string(), "--angle and --offset must be finite");
     }
 
     #[test]
