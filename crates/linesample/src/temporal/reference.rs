@@ -15,6 +15,7 @@
 //!   methods it judges, deterministic, and needs no seed.
 
 use crate::engine::for_each_chunk;
+use crate::error::FilterError;
 use crate::film::{to_pixel, Image};
 use crate::filter::{FilterSpec, Support};
 use crate::frame::Frame;
@@ -24,6 +25,38 @@ use glam::DVec3;
 
 /// Largest `K` of [`grid_reference`] (K² point samples per pixel).
 pub const MAX_GRID: u32 = 256;
+
+/// Why a reference image could not be rendered.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ReferenceError {
+    /// [`grid_reference`] with `K` outside `1..=MAX_GRID`.
+    #[error("grid size must be between 1 and {MAX_GRID}, got {0}")]
+    GridSize(u32),
+    /// [`grid_reference`]: the filter request is invalid (the message names the filter).
+    #[error("filter: {0}")]
+    GridFilter(FilterError),
+    /// [`edge_exact`]: the filter request is invalid (the filter's own message).
+    #[error(transparent)]
+    EdgeFilter(FilterError),
+    /// [`edge_exact`] with a filter that is not radially symmetric (described).
+    #[error("edge-exact needs a radially symmetric filter (gaussian), not {0}")]
+    NotRadial(String),
+    /// [`edge_exact`] on a scene that is not one flat-coloured pixel-space triangle.
+    #[error(
+        "edge-exact needs a pixel-space scene of one flat-coloured triangle (like builtin:edge)"
+    )]
+    NotOneTriangle,
+    /// [`edge_exact`]: a pixel's footprint meets two of the triangle's edge lines.
+    #[error(
+        "edge-exact: pixel ({i}, {j}) is within the filter radius of two edges of the triangle"
+    )]
+    TwoEdges {
+        /// Column.
+        i: u32,
+        /// Row.
+        j: u32,
+    },
+}
 
 /// Fills `image` row by row with `f(i, j)`, in parallel under the `parallel` feature (rows
 /// are independent, so the result does not depend on the thread count).
@@ -38,13 +71,11 @@ fn fill(image: &mut Image, f: impl Fn(u32, u32) -> DVec3 + Sync) {
 }
 
 /// The `K × K` filter-weighted regular-grid supersampling of `scene` (module docs).
-pub fn grid_reference(scene: &Scene, filter: &FilterSpec, k: u32) -> Result<Image, String> {
+pub fn grid_reference(scene: &Scene, filter: &FilterSpec, k: u32) -> Result<Image, ReferenceError> {
     if k == 0 || k > MAX_GRID {
-        return Err(format!(
-            "grid size must be between 1 and {MAX_GRID}, got {k}"
-        ));
+        return Err(ReferenceError::GridSize(k));
     }
-    let frame = Frame::new(scene, filter).map_err(|e| format!("filter: {e}"))?;
+    let frame = Frame::new(scene, filter).map_err(ReferenceError::GridFilter)?;
     let f = frame.filter();
     let r = f.radius();
     let grid = frame.grid(r);
@@ -85,19 +116,13 @@ pub fn grid_reference(scene: &Scene, filter: &FilterSpec, k: u32) -> Result<Imag
 /// meets at most one of the triangle's edge lines (module docs). Errors name what does not
 /// fit: a camera, several triangles, vertex colours, a non-radial filter, or a pixel near
 /// two edges.
-pub fn edge_exact(scene: &Scene, filter: &FilterSpec) -> Result<Image, String> {
-    let f = filter.build().map_err(|e| e.to_string())?;
+pub fn edge_exact(scene: &Scene, filter: &FilterSpec) -> Result<Image, ReferenceError> {
+    let f = filter.build().map_err(ReferenceError::EdgeFilter)?;
     if f.support() != Support::Disk {
-        return Err(format!(
-            "edge-exact needs a radially symmetric filter (gaussian), not {}",
-            f.describe()
-        ));
+        return Err(ReferenceError::NotRadial(f.describe()));
     }
     if scene.camera.is_some() || scene.triangles.len() != 1 || !scene.triangles[0].is_flat() {
-        return Err(
-            "edge-exact needs a pixel-space scene of one flat-coloured triangle (like builtin:edge)"
-                .into(),
-        );
+        return Err(ReferenceError::NotOneTriangle);
     }
     let t = &scene.triangles[0];
     let v = t.v;
@@ -142,9 +167,7 @@ pub fn edge_exact(scene: &Scene, filter: &FilterSpec) -> Result<Image, String> {
         }
     }
     if let Some((i, j)) = bad {
-        return Err(format!(
-            "edge-exact: pixel ({i}, {j}) is within the filter radius of two edges of the triangle"
-        ));
+        return Err(ReferenceError::TwoEdges { i, j });
     }
     fill(&mut image, |i, j| value(i, j).unwrap_or(bg));
     Ok(image)
@@ -201,22 +224,30 @@ mod tests {
     fn edge_exact_refuses_what_it_cannot_do() {
         let scene = edge(0.0, 0.0);
         let boxed = FilterSpec::of(crate::filter::FilterKind::Box);
-        assert!(edge_exact(&scene, &boxed)
-            .unwrap_err()
-            .contains("radially symmetric"));
+        assert_eq!(
+            edge_exact(&scene, &boxed).unwrap_err().to_string(),
+            "edge-exact needs a radially symmetric filter (gaussian), not box (radius 0.5)"
+        );
         let star = generate("starburst", &BuiltinOptions::default())
             .unwrap()
             .validate()
             .unwrap();
-        assert!(edge_exact(&star, &FilterSpec::default())
-            .unwrap_err()
-            .contains("one flat"));
+        assert_eq!(
+            edge_exact(&star, &FilterSpec::default()).unwrap_err(),
+            ReferenceError::NotOneTriangle
+        );
         let mut desc = generate("edge", &BuiltinOptions::default()).unwrap();
         desc.triangles[0].v = [[10.0, 10.0, 0.0], [11.0, 10.0, 0.0], [10.0, 11.0, 0.0]];
         let small = desc.validate().unwrap();
         assert!(edge_exact(&small, &FilterSpec::default())
             .unwrap_err()
-            .contains("two edges"));
-        assert!(grid_reference(&scene, &FilterSpec::default(), 0).is_err());
+            .to_string()
+            .contains("is within the filter radius of two edges"));
+        assert_eq!(
+            grid_reference(&scene, &FilterSpec::default(), 0)
+                .unwrap_err()
+                .to_string(),
+            "grid size must be between 1 and 256, got 0"
+        );
     }
 }

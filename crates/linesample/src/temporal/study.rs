@@ -15,7 +15,8 @@
 //!
 //! Error messages name the CLI's options (`--reference`, `--methods`), where they are shown.
 
-use super::{luminance, reference};
+use super::luminance;
+use super::reference::{self, ReferenceError};
 use crate::animation::Animation;
 use crate::error::RenderError;
 use crate::film::Image;
@@ -66,8 +67,8 @@ pub enum StudyError {
     Render(#[from] RenderError),
     /// A reference stand-in could not render (e.g. `edge-exact` on a scene that is not one
     /// straight edge).
-    #[error("{0}")]
-    Reference(String),
+    #[error(transparent)]
+    Reference(#[from] ReferenceError),
     /// A frame of a sequence could not render.
     #[error("{label}, frame {frame}: {message}")]
     Frame {
