@@ -4,7 +4,7 @@
 //! An animation file names a base scene (inline `scene` or a `scene_builtin` generator call),
 //! a frame count, transform *tracks* that move groups of triangles, and *camera keys*. Frame
 //! `f`'s scene ([`Animation::frame`]) is a plain validated [`Scene`], so every method of
-//! [`crate::render`] renders it unchanged.
+//! [`mod@crate::render`] renders it unchanged.
 //!
 //! Design decisions:
 //! - **Linear interpolation of the parameters**, not of matrices: a key sets any of

@@ -10,6 +10,14 @@
 //! light like every [`Image`], so that writing it as an sRGB PNG gives viridis' published
 //! colours.
 //!
+//! A second map, [`Colormap::Heat`], runs black → red → yellow → white, piecewise linear in
+//! the sRGB code values. It is the temporal study's ramp for `σ_p` maps
+//! ([`crate::temporal::heat_rgb8`]): there most pixels have no temporal error, and a black
+//! background with bright flicker reads like the white-on-black scenes it comes from, where
+//! viridis' purple floor would not. The two are different ramps by design (viridis at 0 is
+//! (68, 1, 84), the heat ramp black; at 1 (253, 231, 37) and white), so both are kept, as
+//! variants of one [`Colormap`].
+//!
 //! **Scale.** [`heatmap`] maps `value / scale`, clamped to [0, 1], to the colour map: 0 is
 //! the darkest colour and every value `≥ scale` the brightest. The caller chooses the
 //! scale and should print it beside the image (the `compare` command does).
@@ -44,6 +52,9 @@ pub enum Colormap {
     /// Viridis (see the module docs).
     #[default]
     Viridis,
+    /// Black (0), red (1/3), yellow (2/3), white (1), linear between them in sRGB code
+    /// values, so that the steps look evenly spaced (see the module docs).
+    Heat,
 }
 
 impl Colormap {
@@ -51,20 +62,34 @@ impl Colormap {
     /// to the top colour so that it stands out.
     pub fn srgb(self, t: f64) -> [f64; 3] {
         let t = if t.is_nan() { 1.0 } else { t.clamp(0.0, 1.0) };
-        let x = t * 255.0;
-        let k = VIRIDIS
-            .windows(2)
-            .position(|w| x <= w[1].0)
-            .unwrap_or(VIRIDIS.len() - 2);
-        let ((x0, c0), (x1, c1)) = (VIRIDIS[k], VIRIDIS[k + 1]);
-        let s = (x - x0) / (x1 - x0);
-        [0, 1, 2].map(|c| c0[c] + s * (c1[c] - c0[c]))
+        match self {
+            Colormap::Viridis => viridis(t),
+            Colormap::Heat => [0.0, 1.0, 2.0].map(|lo| (3.0 * t - lo).clamp(0.0, 1.0)),
+        }
+    }
+
+    /// The 8-bit sRGB code values at `t` (each component of [`Colormap::srgb`] times 255,
+    /// rounded).
+    pub fn srgb8(self, t: f64) -> [u8; 3] {
+        self.srgb(t).map(|c| (c * 255.0).round() as u8)
     }
 
     /// The linear-light colour at `t`, as stored in an [`Image`].
     pub fn linear(self, t: f64) -> [f32; 3] {
         self.srgb(t).map(|v| srgb_to_linear(v) as f32)
     }
+}
+
+/// Viridis at `t` in [0, 1], sRGB-encoded: linear between the kept entries of [`VIRIDIS`].
+fn viridis(t: f64) -> [f64; 3] {
+    let x = t * 255.0;
+    let k = VIRIDIS
+        .windows(2)
+        .position(|w| x <= w[1].0)
+        .unwrap_or(VIRIDIS.len() - 2);
+    let ((x0, c0), (x1, c1)) = (VIRIDIS[k], VIRIDIS[k + 1]);
+    let s = (x - x0) / (x1 - x0);
+    [0, 1, 2].map(|c| c0[c] + s * (c1[c] - c0[c]))
 }
 
 /// The sRGB decoding curve on a continuous value in [0, 1] (IEC 61966-2-1).
@@ -140,6 +165,18 @@ mod tests {
         // Written as sRGB, the top colour is viridis' (253, 231, 37).
         let top = m.linear(1.0).map(linear_to_srgb8);
         assert_eq!(top, [253, 231, 37]);
+    }
+
+    #[test]
+    fn heat_runs_black_red_yellow_white() {
+        let m = Colormap::Heat;
+        assert_eq!(m.srgb8(0.0), [0, 0, 0]);
+        assert_eq!(m.srgb8(1.0 / 3.0), [255, 0, 0]);
+        assert_eq!(m.srgb8(2.0 / 3.0), [255, 255, 0]);
+        assert_eq!(m.srgb8(1.0), [255, 255, 255]);
+        assert_eq!(m.srgb8(0.5), [255, 128, 0]);
+        assert_eq!(m.srgb8(-1.0), [0, 0, 0]);
+        assert_eq!(Colormap::Viridis.srgb8(0.0), [68, 1, 84]);
     }
 
     #[test]

@@ -24,6 +24,7 @@ pub mod reference;
 pub mod study;
 
 use crate::film::Image;
+use crate::metrics::Colormap;
 
 /// A metric that cannot be computed from the given sequences.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
@@ -168,10 +169,15 @@ pub fn stats(m: &[Vec<f64>], r: &[Vec<f64>]) -> Result<(TemporalStats, Vec<f64>)
     Ok((s, sd))
 }
 
-/// The heat-map ramp: `u = clamp(v / scale, 0, 1)` mapped piecewise-linearly through
-/// black (u = 0), red (1/3), yellow (2/3) and white (1), as 8-bit sRGB code values (the
-/// ramp is defined on the encoded values, so it looks evenly spaced). A non-positive or
-/// non-finite `scale` maps everything to black.
+/// The colour of a `σ_p` heat map's pixel: `u = clamp(v / scale, 0, 1)` through
+/// [`Colormap::Heat`] (black at 0, red, yellow, white at 1), as 8-bit sRGB code values.
+///
+/// This is the temporal study's use of the metrics' colour maps, not a ramp of its own: it
+/// adds only the study's conventions for missing data, where a non-positive or non-finite
+/// `scale` (a sequence with no temporal error) and a NaN value map to black, "no flicker",
+/// whereas [`Colormap::srgb`] shows NaN as its top colour and [`crate::metrics::heatmap()`]
+/// refuses such a scale. The compare command's error maps use [`Colormap::Viridis`]; the
+/// heat ramp differs from it by design (see the module docs of [`mod@crate::metrics::heatmap`]).
 pub fn heat_rgb8(v: f64, scale: f64) -> [u8; 3] {
     let u = if scale > 0.0 && scale.is_finite() {
         (v / scale).clamp(0.0, 1.0)
@@ -179,8 +185,7 @@ pub fn heat_rgb8(v: f64, scale: f64) -> [u8; 3] {
         0.0
     };
     let u = if u.is_nan() { 0.0 } else { u };
-    let ch = |lo: f64| ((3.0 * u - lo).clamp(0.0, 1.0) * 255.0).round() as u8;
-    [ch(0.0), ch(1.0), ch(2.0)]
+    Colormap::Heat.srgb8(u)
 }
 
 #[cfg(test)]
