@@ -74,13 +74,16 @@ pub fn linear_to_srgb8(v: f32) -> u8 {
 
 /// The inverse of [`linear_to_srgb8`]'s curve (before quantization).
 pub fn srgb8_to_linear(b: u8) -> f32 {
-    let s = b as f64 / 255.0;
-    let v = if s <= 0.040_45 {
+    srgb_to_linear(b as f64 / 255.0) as f32
+}
+
+/// The sRGB decoding curve (IEC 61966-2-1) on a continuous code value in [0, 1].
+pub fn srgb_to_linear(s: f64) -> f64 {
+    if s <= 0.040_45 {
         s / 12.92
     } else {
         ((s + 0.055) / 1.055).powf(2.4)
-    };
-    v as f32
+    }
 }
 
 #[cfg(test)]

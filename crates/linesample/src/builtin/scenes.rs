@@ -1,6 +1,7 @@
 //! The six built-in scenes' generators (registered in [`super::BUILTINS`]).
 
 use super::{scene, tri, BuiltinOptions};
+use crate::sample::rng::SplitMix64;
 use crate::scene::{SceneDesc, TriangleDesc};
 use std::f64::consts::PI;
 
@@ -109,12 +110,10 @@ pub(super) fn checker(o: &BuiltinOptions) -> SceneDesc {
     scene(w, h, tris)
 }
 
-/// SplitMix64, for deterministic jitter.
-fn hash(mut x: u64) -> f64 {
-    x = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    x = (x ^ (x >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    x = (x ^ (x >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    ((x ^ (x >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+/// A uniform number in `[0, 1)` as a fixed function of `x`, for deterministic jitter: the
+/// first output of a SplitMix64 stream from state `x`.
+fn hash(x: u64) -> f64 {
+    SplitMix64::new(x).next_f64()
 }
 
 /// The colour of the `tiles` scene.

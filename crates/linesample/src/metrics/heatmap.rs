@@ -23,7 +23,7 @@
 //! scale and should print it beside the image (the `compare` command does).
 
 use super::{check_same_size, MetricError};
-use crate::film::Image;
+use crate::film::{srgb_to_linear, Image};
 
 /// Viridis at indices 0, 16, …, 240, 255 of the 256-entry table (sRGB-encoded).
 const VIRIDIS: [(f64, [f64; 3]); 17] = [
@@ -90,15 +90,6 @@ fn viridis(t: f64) -> [f64; 3] {
     let ((x0, c0), (x1, c1)) = (VIRIDIS[k], VIRIDIS[k + 1]);
     let s = (x - x0) / (x1 - x0);
     [0, 1, 2].map(|c| c0[c] + s * (c1[c] - c0[c]))
-}
-
-/// The sRGB decoding curve on a continuous value in [0, 1] (IEC 61966-2-1).
-fn srgb_to_linear(s: f64) -> f64 {
-    if s <= 0.040_45 {
-        s / 12.92
-    } else {
-        ((s + 0.055) / 1.055).powf(2.4)
-    }
 }
 
 /// A heat map of `values` (row-major, `width × height`): each value divided by `scale`,
@@ -182,10 +173,7 @@ mod tests {
     #[test]
     fn perceptually_ordered_lightness_increases() {
         // Viridis is monotone in lightness: the luminance of the map increases along t.
-        let lum = |t: f64| {
-            let c = Colormap::Viridis.linear(t);
-            0.2126 * c[0] as f64 + 0.7152 * c[1] as f64 + 0.0722 * c[2] as f64
-        };
+        let lum = |t: f64| crate::metrics::ssim::luminance(Colormap::Viridis.linear(t));
         for k in 0..100 {
             assert!(
                 lum((k + 1) as f64 / 100.0) > lum(k as f64 / 100.0),

@@ -36,7 +36,7 @@ pub fn luminance(image: &Image) -> Vec<f64> {
     image
         .pixels
         .iter()
-        .map(|p| 0.2126 * p[0] as f64 + 0.7152 * p[1] as f64 + 0.0722 * p[2] as f64)
+        .map(|&p| crate::metrics::ssim::luminance(p))
         .collect()
 }
 
