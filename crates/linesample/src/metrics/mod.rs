@@ -11,7 +11,8 @@
 //! - [`flip()`] is LDR-FLIP (Andersson et al. 2020), implemented here from the paper and the
 //!   reference code's published description; it sees the images as an 8-bit display would
 //!   after sRGB encoding, i.e. clamped to [0, 1].
-//! - [`heatmap()`] turns per-pixel errors into a viridis-coloured image with an explicit scale.
+//! - [`heatmap()`] turns per-pixel errors into a coloured image with an explicit scale, through
+//!   a [`Colormap`] (viridis, or the black-red-yellow-white heat ramp of the temporal study).
 //!
 //! Each metric lives in its own file; [`Summary`] gathers them all for reports.
 
