@@ -17,7 +17,7 @@
 //! with a fixed, time-independent error has `σ_p = 0`). `σ_p` uses the population
 //! normalization `1/T` (the sequence is the whole population of frames, not a sample).
 //!
-//! [`heat_rgb8`] maps `σ_p` to a colour ramp for the heat-map images. [`reference`] holds
+//! [`heat_rgb8`] maps `σ_p` to a colour ramp for the heat-map images. [`mod@reference`] holds
 //! reference renderers available before an exact analytic method.
 
 pub mod reference;
