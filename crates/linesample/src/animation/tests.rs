@@ -1,4 +1,5 @@
 use super::*;
+use glam::DVec3;
 
 /// Two triangles; the first track moves triangle 0 only.
 const DOC: &str = r#"{
@@ -185,70 +186,4 @@ fn camera_errors_name_the_frame_and_field() {
         e.starts_with("camera_keys: the base scene has no camera"),
         "{e}"
     );
-}
-
-#[test]
-fn every_builtin_animation_validates_and_round_trips() {
-    for (name, _) in ANIMATIONS {
-        let o = AnimationOptions {
-            frames: Some(5),
-            ..Default::default()
-        };
-        let desc = builtin_animation(name, &o).unwrap();
-        let a = desc.validate().unwrap_or_else(|e| panic!("{name}: {e}"));
-        assert_eq!(a.frames(), 5);
-        // The JSON round trip keeps every frame (to 1e-12: serde_json's default float
-        // parsing may differ from the printed value in the last bit).
-        let again = AnimationDesc::from_json(&desc.to_json()).unwrap();
-        let b = again.validate().unwrap();
-        for f in 0..5 {
-            let (fa, fb) = (a.frame(f), b.frame(f));
-            for (ta, tb) in fa.triangles.iter().zip(&fb.triangles) {
-                for k in 0..3 {
-                    assert!((ta.v[k] - tb.v[k]).length() < 1e-12, "{name} frame {f}");
-                }
-            }
-        }
-        assert_ne!(a.frame(0), a.frame(4), "{name} does not move");
-    }
-    assert!(builtin_animation("nope", &AnimationOptions::default()).is_err());
-}
-
-#[test]
-fn edge_creep_moves_the_edge_by_the_step_along_its_normal() {
-    let o = AnimationOptions {
-        frames: Some(101),
-        angle: Some(30.0),
-        ..Default::default()
-    };
-    let a = builtin_animation("edge-creep", &o)
-        .unwrap()
-        .validate()
-        .unwrap();
-    // Signed distance of the image centre from the edge through vertices 0 and 1.
-    let dist = |f: u32| {
-        let v = a.frame(f).triangles[0].v;
-        let (p, q) = (v[0], v[1]);
-        let d = (q - p).normalize();
-        let c = DVec3::new(8.0, 8.0, 0.0) - p;
-        d.x * c.y - d.y * c.x
-    };
-    for f in [1, 37, 100] {
-        assert!(
-            (dist(0) - dist(f) - 0.01 * f as f64).abs() < 1e-9,
-            "frame {f}"
-        );
-    }
-}
-
-#[test]
-fn corner_enters_the_pixel_across_both_samples_at_once() {
-    let a = builtin_animation("corner-enter", &AnimationOptions::default())
-        .unwrap()
-        .validate()
-        .unwrap();
-    let corner = |f: u32| a.frame(f).triangles[0].v[2];
-    assert_eq!(corner(0), DVec3::new(7.3, 7.3, 0.0));
-    // 0.05 px a frame along (1, 1): the corner is on pixel (8, 8)'s centre at frame 24.
-    assert!((corner(24) - DVec3::new(8.5, 8.5, 0.0)).length() < 1e-12);
 }

@@ -17,13 +17,14 @@
 //! with a fixed, time-independent error has `σ_p = 0`). `σ_p` uses the population
 //! normalization `1/T` (the sequence is the whole population of frames, not a sample).
 //!
-//! [`heat_rgb8`] maps `σ_p` to a colour ramp for the heat-map images. [`reference`] holds
+//! [`heat_rgb8`] maps `σ_p` to a colour ramp for the heat-map images. [`mod@reference`] holds
 //! reference renderers available before an exact analytic method.
 
 pub mod reference;
 pub mod study;
 
 use crate::film::Image;
+use crate::metrics::Colormap;
 
 /// A metric that cannot be computed from the given sequences.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
@@ -35,7 +36,7 @@ pub fn luminance(image: &Image) -> Vec<f64> {
     image
         .pixels
         .iter()
-        .map(|p| 0.2126 * p[0] as f64 + 0.7152 * p[1] as f64 + 0.0722 * p[2] as f64)
+        .map(|&p| crate::metrics::ssim::luminance(p))
         .collect()
 }
 
@@ -168,10 +169,15 @@ pub fn stats(m: &[Vec<f64>], r: &[Vec<f64>]) -> Result<(TemporalStats, Vec<f64>)
     Ok((s, sd))
 }
 
-/// The heat-map ramp: `u = clamp(v / scale, 0, 1)` mapped piecewise-linearly through
-/// black (u = 0), red (1/3), yellow (2/3) and white (1), as 8-bit sRGB code values (the
-/// ramp is defined on the encoded values, so it looks evenly spaced). A non-positive or
-/// non-finite `scale` maps everything to black.
+/// The colour of a `σ_p` heat map's pixel: `u = clamp(v / scale, 0, 1)` through
+/// [`Colormap::Heat`] (black at 0, red, yellow, white at 1), as 8-bit sRGB code values.
+///
+/// This is the temporal study's use of the metrics' colour maps, not a ramp of its own: it
+/// adds only the study's conventions for missing data, where a non-positive or non-finite
+/// `scale` (a sequence with no temporal error) and a NaN value map to black, "no flicker",
+/// whereas [`Colormap::srgb`] shows NaN as its top colour and [`crate::metrics::heatmap()`]
+/// refuses such a scale. The compare command's error maps use [`Colormap::Viridis`]; the
+/// heat ramp differs from it by design (see the module docs of [`mod@crate::metrics::heatmap`]).
 pub fn heat_rgb8(v: f64, scale: f64) -> [u8; 3] {
     let u = if scale > 0.0 && scale.is_finite() {
         (v / scale).clamp(0.0, 1.0)
@@ -179,8 +185,7 @@ pub fn heat_rgb8(v: f64, scale: f64) -> [u8; 3] {
         0.0
     };
     let u = if u.is_nan() { 0.0 } else { u };
-    let ch = |lo: f64| ((3.0 * u - lo).clamp(0.0, 1.0) * 255.0).round() as u8;
-    [ch(0.0), ch(1.0), ch(2.0)]
+    Colormap::Heat.srgb8(u)
 }
 
 #[cfg(test)]
