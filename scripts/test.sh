@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Every test of the project: formatting, lints (warnings are errors), unit, integration and
-# CLI tests. Installs what it needs (the rustfmt and clippy components) on a fresh machine.
+# Every test of the project: formatting, lints (warnings are errors), the libraries' docs,
+# unit, integration, golden-image and CLI tests. Installs what it needs (the rustfmt and clippy components) on a fresh machine.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -22,5 +22,7 @@ echo "== cargo fmt --check"
 cargo fmt --all -- --check
 echo "== cargo clippy (-D warnings)"
 cargo clippy --workspace --all-targets --locked -- -D warnings
+echo "== cargo doc of the libraries (warnings are errors: broken links, private items)"
+RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --locked -p linesample -p linesample-mesh -p linesample-bench
 echo "== cargo test"
 cargo test --workspace --locked

@@ -27,9 +27,11 @@
 //!
 //! By concern: `format.rs` holds the file's description types ([`AnimationDesc`] and its
 //! parts), `curves.rs` the keyframe interpolation ([`Transform`] and the keyed curves),
-//! `validate.rs` the checks that turn a description into an [`Animation`]; the built-in
-//! animations live beside the built-in scenes in [`crate::builtin`] and are re-exported here.
+//! `validate.rs` the checks that turn a description into an [`Animation`], `builtin.rs` the
+//! built-in animations ([`ANIMATIONS`]: the built-in scenes of [`crate::builtin`], which is a
+//! layer below, moved by one track).
 
+mod builtin;
 mod curves;
 mod format;
 mod validate;
@@ -39,8 +41,7 @@ pub use format::{
     AnimationDesc, BuiltinSceneRef, CameraKeyDesc, TrackDesc, TransformKeyDesc, TriangleSel,
 };
 
-/// The built-in animations, defined beside the built-in scenes in [`crate::builtin`].
-pub use crate::builtin::{builtin_animation, AnimationOptions, ANIMATIONS};
+pub use builtin::{builtin_animation, AnimationOptions, ANIMATIONS};
 
 use crate::camera::Camera;
 use crate::scene::{Scene, SceneError};

@@ -1,18 +1,16 @@
-//! Built-in scenes and animations: the paper's test scenes and our invariant checks, as
-//! generators of [`SceneDesc`] and [`crate::animation::AnimationDesc`] (so they can be
-//! printed as JSON and edited).
+//! Built-in scenes: the paper's test scenes and our invariant checks, as generators of
+//! [`SceneDesc`] (so they can be printed as JSON and edited). The built-in animations, which
+//! move these scenes, are in [`crate::animation`] (`animation/builtin.rs`), a layer above.
 //!
 //! All scenes are pixel-space scenes (no camera), white (or one colour) on black, depth 0.
 //! Angles are in degrees, measured from +x towards +y (clockwise on screen, y down).
 //!
 //! This module holds the scene registry ([`BUILTINS`], [`generate`]) and the helpers the
-//! generators share; the scene generators are in `scenes.rs`, the built-in animations
-//! ([`ANIMATIONS`], [`builtin_animation`], also at [`crate::animation`]) in `animations.rs`.
+//! generators share (also used by the built-in animations); the generators are in
+//! `scenes.rs`.
 
-mod animations;
 mod scenes;
 
-pub use animations::{builtin_animation, AnimationOptions, ANIMATIONS};
 pub use scenes::TILES_COLOR;
 
 use crate::error::BuiltinError;
@@ -81,7 +79,7 @@ pub fn generate(name: &str, o: &BuiltinOptions) -> Result<SceneDesc, BuiltinErro
 }
 
 /// The error for a name that is not in `registry` (a list of names and descriptions).
-fn unknown(what: &'static str, name: &str, registry: &[(&str, &str)]) -> BuiltinError {
+pub(crate) fn unknown(what: &'static str, name: &str, registry: &[(&str, &str)]) -> BuiltinError {
     let names: Vec<&str> = registry.iter().map(|b| b.0).collect();
     BuiltinError::Unknown {
         what,
@@ -91,12 +89,12 @@ fn unknown(what: &'static str, name: &str, registry: &[(&str, &str)]) -> Builtin
 }
 
 /// A pixel-space scene on a black background.
-fn scene(width: u32, height: u32, triangles: Vec<TriangleDesc>) -> SceneDesc {
+pub(crate) fn scene(width: u32, height: u32, triangles: Vec<TriangleDesc>) -> SceneDesc {
     SceneDesc::screen(width, height, [0.0; 3], triangles)
 }
 
 /// A flat-coloured triangle at depth 0 from three image points.
-fn tri(a: [f64; 2], b: [f64; 2], c: [f64; 2], color: [f64; 3]) -> TriangleDesc {
+pub(crate) fn tri(a: [f64; 2], b: [f64; 2], c: [f64; 2], color: [f64; 3]) -> TriangleDesc {
     TriangleDesc::flat(
         [[a[0], a[1], 0.0], [b[0], b[1], 0.0], [c[0], c[1], 0.0]],
         color,

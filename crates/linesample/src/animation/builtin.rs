@@ -1,8 +1,8 @@
-//! The built-in animations ([`ANIMATIONS`]): the base scenes of [`super`] moved by one
-//! track, as [`AnimationDesc`]s (so they can be printed as JSON and edited).
+//! The built-in animations ([`ANIMATIONS`]): the built-in scenes ([`crate::builtin`]) moved
+//! by one track, as [`AnimationDesc`]s (so they can be printed as JSON and edited).
 
-use super::{scene, tri, unknown};
-use crate::animation::{AnimationDesc, BuiltinSceneRef, TrackDesc, TransformKeyDesc};
+use super::{AnimationDesc, BuiltinSceneRef, TrackDesc, TransformKeyDesc};
+use crate::builtin::{scene, tri, unknown};
 use crate::error::BuiltinError;
 use crate::scene::SceneDesc;
 
