@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Every test of the project: formatting, lints (warnings are errors), the libraries' docs,
-# unit, integration, golden-image and CLI tests. Installs what it needs (the rustfmt and clippy components) on a fresh machine.
+# unit, integration, golden-image and CLI tests. Installs what it needs (the rustfmt and
+# clippy components) on a fresh machine.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
