@@ -24,6 +24,6 @@ cargo fmt --all -- --check
 echo "== cargo clippy (-D warnings)"
 cargo clippy --workspace --all-targets --locked -- -D warnings
 echo "== cargo doc of the libraries (warnings are errors: broken links, private items)"
-RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --locked -p linesample -p linesample-mesh -p linesample-bench
+RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --locked -p linesample -p linesample-mesh -p linesample-io -p linesample-bench
 echo "== cargo test"
 cargo test --workspace --locked

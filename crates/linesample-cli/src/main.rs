@@ -313,7 +313,7 @@ pub fn load_scene(
 }
 
 fn render(a: RenderArgs) -> Result<(), String> {
-    let format = output::Format::from_path(&a.output)?;
+    let format = output::format_of(&a.output)?;
     output::check_writable(&a.output)?;
     animate::set_threads(a.threads)?;
     let method = match a.method.as_str() {

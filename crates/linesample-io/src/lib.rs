@@ -1,0 +1,250 @@
+//! Image files of linesample: PNG (8-bit, sRGB-encoded) and OpenEXR (linear f32 RGB), the
+//! two formats every front end writes, the same bytes from each.
+//!
+//! Rendering is in linear light ([`linesample::Image`]); sRGB is applied only when writing
+//! 8-bit PNG ([`linesample::Image::to_srgb8`]). Every file is written to a temporary file
+//! beside the target (named `.linesample-*`) and renamed into place, so a failed write never
+//! leaves a broken or half-written image, and an existing file is replaced only by a whole
+//! one.
+
+use linesample::Image;
+use std::io::BufWriter;
+use std::path::{Path, PathBuf};
+
+/// Why an image could not be written.
+#[derive(Debug, thiserror::Error)]
+pub enum OutputError {
+    /// The extension names no format this crate writes.
+    #[error("{}: unsupported output format (use a .png or .exr extension)", path.display())]
+    UnsupportedFormat {
+        /// The output path.
+        path: PathBuf,
+    },
+    /// The output's folder does not exist.
+    #[error("{}: directory {} does not exist", path.display(), dir.display())]
+    NoDirectory {
+        /// The output path.
+        path: PathBuf,
+        /// Its folder.
+        dir: PathBuf,
+    },
+    /// The output path is a folder.
+    #[error("{}: is a directory", path.display())]
+    IsDirectory {
+        /// The output path.
+        path: PathBuf,
+    },
+    /// Creating, encoding, writing or renaming failed.
+    #[error("cannot write {}: {message}", path.display())]
+    Write {
+        /// The output path.
+        path: PathBuf,
+        /// What the system or the encoder reported.
+        message: String,
+    },
+}
+
+/// An output format, chosen by file extension.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// 8-bit sRGB PNG.
+    Png,
+    /// 32-bit float linear OpenEXR.
+    Exr,
+}
+
+impl Format {
+    /// The format for `path`'s extension (case-insensitive `.png` or `.exr`).
+    pub fn from_path(path: &Path) -> Result<Format, OutputError> {
+        match path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase)
+            .as_deref()
+        {
+            Some("png") => Ok(Format::Png),
+            Some("exr") => Ok(Format::Exr),
+            _ => Err(OutputError::UnsupportedFormat {
+                path: path.to_path_buf(),
+            }),
+        }
+    }
+
+    /// The file extension, with its dot.
+    pub fn extension(self) -> &'static str {
+        match self {
+            Format::Png => ".png",
+            Format::Exr => ".exr",
+        }
+    }
+}
+
+fn parent_dir(path: &Path) -> &Path {
+    match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    }
+}
+
+fn write_error(path: &Path, e: &dyn std::fmt::Display) -> OutputError {
+    OutputError::Write {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    }
+}
+
+/// Fails early, before any rendering, if the output's directory does not exist or the
+/// output is a directory.
+pub fn check_writable(path: &Path) -> Result<(), OutputError> {
+    let dir = parent_dir(path);
+    if !dir.is_dir() {
+        return Err(OutputError::NoDirectory {
+            path: path.to_path_buf(),
+            dir: dir.to_path_buf(),
+        });
+    }
+    if path.is_dir() {
+        return Err(OutputError::IsDirectory {
+            path: path.to_path_buf(),
+        });
+    }
+    Ok(())
+}
+
+/// Writes `image` to `path` in `format`, atomically.
+pub fn write_image(image: &Image, path: &Path, format: Format) -> Result<(), OutputError> {
+    let tmp = tempfile::Builder::new()
+        .prefix(".linesample-")
+        .suffix(format.extension())
+        .tempfile_in(parent_dir(path))
+        .map_err(|e| write_error(path, &e))?;
+    match format {
+        Format::Png => write_png(image, tmp.as_file()).map_err(|e| write_error(path, &e))?,
+        Format::Exr => write_exr(image, tmp.path()).map_err(|e| write_error(path, &e))?,
+    }
+    finish(tmp, path)
+}
+
+/// The bytes of the PNG that [`write_image`] writes for `image` (for front ends that hand
+/// images over in memory).
+pub fn png_bytes(image: &Image) -> Result<Vec<u8>, png::EncodingError> {
+    let mut out = Vec::new();
+    encode_png(image, &mut out)?;
+    Ok(out)
+}
+
+/// Writes `bytes` to `path` atomically.
+pub fn write_bytes(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
+    write_with(path, |f| std::io::Write::write_all(f, bytes))
+}
+
+/// Writes `path` atomically through `write`, which fills a temporary file beside it.
+pub fn write_with(
+    path: &Path,
+    write: impl FnOnce(&mut std::fs::File) -> std::io::Result<()>,
+) -> Result<(), OutputError> {
+    let mut tmp = tempfile::Builder::new()
+        .prefix(".linesample-")
+        .tempfile_in(parent_dir(path))
+        .map_err(|e| write_error(path, &e))?;
+    write(tmp.as_file_mut()).map_err(|e| write_error(path, &e))?;
+    finish(tmp, path)
+}
+
+/// Gives the temporary file ordinary permissions and renames it over `path`.
+fn finish(tmp: tempfile::NamedTempFile, path: &Path) -> Result<(), OutputError> {
+    // tempfile creates 0600 files; an image is an ordinary document.
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(tmp.path(), std::fs::Permissions::from_mode(0o644))
+            .map_err(|e| write_error(path, &e))?;
+    }
+    tmp.persist(path).map_err(|e| write_error(path, &e.error))?;
+    Ok(())
+}
+
+fn write_png(image: &Image, file: &std::fs::File) -> Result<(), png::EncodingError> {
+    encode_png(image, BufWriter::new(file))
+}
+
+/// PNG, 8-bit RGB, sRGB-encoded and tagged so (rendering intent perceptual).
+fn encode_png(image: &Image, out: impl std::io::Write) -> Result<(), png::EncodingError> {
+    let mut enc = png::Encoder::new(out, image.width, image.height);
+    enc.set_color(png::ColorType::Rgb);
+    enc.set_depth(png::BitDepth::Eight);
+    enc.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
+    let mut w = enc.write_header()?;
+    w.write_image_data(&image.to_srgb8())?;
+    w.finish()
+}
+
+fn write_exr(image: &Image, path: &Path) -> Result<(), exr::error::Error> {
+    let w = image.width as usize;
+    exr::prelude::write_rgb_file(path, w, image.height as usize, |x, y| {
+        let p = image.pixels[y * w + x];
+        (p[0], p[1], p[2])
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn image() -> Image {
+        let mut img = Image::new(3, 2);
+        img.pixels = vec![
+            [0.0, 0.5, 1.0],
+            [0.25, 0.75, 0.125],
+            [1.0, 1.0, 1.0],
+            [0.0, 0.0, 0.0],
+            [0.9, 0.1, 0.2],
+            [0.3, 0.3, 0.3],
+        ];
+        img
+    }
+
+    #[test]
+    fn formats_by_extension_and_refusals_name_the_path() {
+        assert_eq!(
+            Format::from_path(Path::new("a/b.PNG")).unwrap(),
+            Format::Png
+        );
+        assert_eq!(Format::from_path(Path::new("b.exr")).unwrap(), Format::Exr);
+        let e = Format::from_path(Path::new("out.jpg")).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "out.jpg: unsupported output format (use a .png or .exr extension)"
+        );
+        let e = check_writable(Path::new("/nonexistent-dir/x.png")).unwrap_err();
+        assert!(matches!(e, OutputError::NoDirectory { .. }), "{e}");
+        let dir = tempfile::tempdir().unwrap();
+        let e = check_writable(dir.path()).unwrap_err();
+        assert!(matches!(e, OutputError::IsDirectory { .. }), "{e}");
+    }
+
+    #[test]
+    fn the_file_is_the_bytes_and_exr_keeps_the_floats() {
+        let dir = tempfile::tempdir().unwrap();
+        let png = dir.path().join("x.png");
+        write_image(&image(), &png, Format::Png).unwrap();
+        assert_eq!(std::fs::read(&png).unwrap(), png_bytes(&image()).unwrap());
+        let exr = dir.path().join("x.exr");
+        write_image(&image(), &exr, Format::Exr).unwrap();
+        let back = exr::prelude::read_first_rgba_layer_from_file(
+            &exr,
+            |size, _| vec![[0f32; 3]; size.area()],
+            |px: &mut Vec<[f32; 3]>, pos, (r, g, b, _a): (f32, f32, f32, f32)| {
+                px[pos.y() * 3 + pos.x()] = [r, g, b];
+            },
+        )
+        .unwrap();
+        assert_eq!(back.layer_data.channel_data.pixels, image().pixels);
+        // Nothing but the two images is left in the folder (no temporary files).
+        let names: Vec<String> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        assert_eq!(names.len(), 2, "{names:?}");
+    }
+}
