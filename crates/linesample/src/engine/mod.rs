@@ -126,10 +126,25 @@ fn job(engine: Engine, method: Method) -> Option<Job> {
 #[derive(Debug)]
 pub struct Renderer<'f> {
     frame: &'f Frame,
-    job: Job,
+    bound: Bound,
     seed: u64,
-    /// The grid the job reads, built (or shared) at construction.
-    grid: Option<Arc<TriangleGrid>>,
+}
+
+/// A [`Job`] with what it reads beyond the frame: the per-pixel and bands engines read the
+/// frame's triangle grid at the margin they need (built, or shared, at construction); the
+/// scanline engine bins the triangles by lines itself.
+#[derive(Debug)]
+enum Bound {
+    ScanlineLine(Placement),
+    ScanlineCentres,
+    PixelLine(Placement, Arc<TriangleGrid>),
+    PixelRegular(Arc<TriangleGrid>),
+    PixelAnalytic(Arc<TriangleGrid>),
+    Bands {
+        spp: u32,
+        sampler: Sampler,
+        grid: Arc<TriangleGrid>,
+    },
 }
 
 impl<'f> Renderer<'f> {
@@ -150,26 +165,27 @@ impl<'f> Renderer<'f> {
             supported: supported_engines(method),
         })?;
         let r = frame.filter().radius();
-        let grid = match job {
-            Job::ScanlineLine(p) | Job::PixelLine(p) => {
+        let bound = match job {
+            Job::ScanlineLine(p) => {
                 check_filter(method, p, frame.filter())?;
-                matches!(job, Job::PixelLine(_)).then(|| frame.grid(p.sample_half_length(r)))
+                Bound::ScanlineLine(p)
             }
-            Job::ScanlineCentres => None,
-            Job::PixelRegular | Job::PixelAnalytic => Some(frame.grid(r)),
-            Job::Bands { spp, .. } => {
+            Job::ScanlineCentres => Bound::ScanlineCentres,
+            Job::PixelLine(p) => {
+                check_filter(method, p, frame.filter())?;
+                Bound::PixelLine(p, frame.grid(p.sample_half_length(r)))
+            }
+            Job::PixelRegular => Bound::PixelRegular(frame.grid(r)),
+            Job::PixelAnalytic => Bound::PixelAnalytic(frame.grid(r)),
+            Job::Bands { spp, sampler } => {
                 if !(1..=MAX_SPP).contains(&spp) {
                     return Err(MethodError::SamplesPerPixel { spp, max: MAX_SPP });
                 }
-                Some(frame.grid(bands::grid_margin(r)))
+                let grid = frame.grid(bands::grid_margin(r));
+                Bound::Bands { spp, sampler, grid }
             }
         };
-        Ok(Renderer {
-            frame,
-            job,
-            seed,
-            grid,
-        })
+        Ok(Renderer { frame, bound, seed })
     }
 
     /// Renders the frame. `progress`, if given, is told of the rows finished.
@@ -177,24 +193,16 @@ impl<'f> Renderer<'f> {
         let f = self.frame;
         let (tris, filter, bg) = (f.triangles(), f.filter(), f.background());
         let size = (f.width(), f.height());
-        let empty;
-        let grid = match &self.grid {
-            Some(g) => g.as_ref(),
-            None => {
-                empty = TriangleGrid::new(&[], 1, 1, 0.0);
-                &empty
+        match &self.bound {
+            Bound::ScanlineLine(placement) => {
+                scanline::render_line(tris, filter, *placement, size, bg, progress)
             }
-        };
-        match self.job {
-            Job::ScanlineLine(placement) => {
-                scanline::render_line(tris, filter, placement, size, bg, progress)
-            }
-            Job::ScanlineCentres => scanline::centres::render_regular(tris, size, bg, progress),
-            Job::PixelLine(placement) => {
-                let e = LineEstimator::new(tris, grid, filter, bg).with_placement(placement);
+            Bound::ScanlineCentres => scanline::centres::render_regular(tris, size, bg, progress),
+            Bound::PixelLine(placement, grid) => {
+                let e = LineEstimator::new(tris, grid, filter, bg).with_placement(*placement);
                 pixel::sweep(&e, size, progress)
             }
-            Job::PixelRegular => {
+            Bound::PixelRegular(grid) => {
                 let e = Regular {
                     tris,
                     grid,
@@ -202,18 +210,18 @@ impl<'f> Renderer<'f> {
                 };
                 pixel::sweep(&e, size, progress)
             }
-            Job::PixelAnalytic => {
+            Bound::PixelAnalytic(grid) => {
                 pixel::sweep(&Analytic::new(tris, grid, filter, bg), size, progress)
             }
-            Job::Bands { spp, sampler } => {
+            Bound::Bands { spp, sampler, grid } => {
                 let e = bands::Supersampler {
                     tris,
                     grid,
                     filter,
                     background: bg,
                     size,
-                    spp,
-                    sampler,
+                    spp: *spp,
+                    sampler: *sampler,
                     seed: self.seed,
                 };
                 e.render(progress)
