@@ -22,9 +22,10 @@
 use crate::output;
 use crate::FilterArgs;
 use clap::Args;
-use linesample::animation::{builtin_animation, Animation, AnimationDesc, AnimationOptions};
+use linesample::animation::{Animation, AnimationDesc};
 use linesample::temporal::study::render_options;
 use linesample::Method;
+use linesample_mesh::source::{self, AnimationRequest};
 use rayon::prelude::*;
 use std::io::{BufWriter, IsTerminal};
 use std::path::{Path, PathBuf};
@@ -57,61 +58,21 @@ pub struct AnimationSource {
 }
 
 impl AnimationSource {
-    /// The animation description, with `--frames` applied.
-    pub fn desc(&self) -> Result<AnimationDesc, String> {
-        let mut desc = if let Some(name) = self.scene.strip_prefix("builtin:") {
-            let o = AnimationOptions {
-                frames: self.frames,
-                width: self.width,
-                height: self.height,
-                angle: self.angle,
-                step: self.step,
-                count: self.count,
-            };
-            builtin_animation(name, &o).map_err(|e| e.to_string())?
-        } else {
-            let given = [
-                ("--width", self.width.is_some()),
-                ("--height", self.height.is_some()),
-                ("--angle", self.angle.is_some()),
-                ("--step", self.step.is_some()),
-                ("--count", self.count.is_some()),
-            ];
-            if let Some((flag, _)) = given.iter().find(|g| g.1) {
-                return Err(format!(
-                    "{flag} applies to built-in animations only (edit the file's keys instead)"
-                ));
-            }
-            let text = std::fs::read_to_string(&self.scene)
-                .map_err(|e| format!("cannot read {}: {e}", self.scene))?;
-            AnimationDesc::from_json(&text).map_err(|e| format!("{}: {e}", self.scene))?
-        };
-        if let Some(n) = self.frames {
-            desc.frames = n;
+    fn request(&self) -> AnimationRequest {
+        AnimationRequest {
+            frames: self.frames,
+            width: self.width,
+            height: self.height,
+            angle: self.angle,
+            step: self.step,
+            count: self.count,
         }
-        Ok(desc)
     }
 
     /// The validated animation and its description.
     pub fn load(&self) -> Result<(Animation, AnimationDesc), String> {
-        let desc = self.desc()?;
-        // Meshes of an inline base scene load relative to the animation file.
-        let mesh_triangles = match &desc.scene {
-            Some(scene) if !scene.meshes.is_empty() => {
-                let (tris, warnings) =
-                    linesample_mesh::resolve_meshes(scene, std::path::Path::new(&self.scene))
-                        .map_err(|e| e.to_string())?;
-                for w in warnings {
-                    eprintln!("warning: {w}");
-                }
-                tris
-            }
-            _ => Vec::new(),
-        };
-        let anim = desc
-            .validate_with(mesh_triangles)
-            .map_err(|e| format!("{}: {e}", self.scene))?;
-        Ok((anim, desc))
+        source::load_animation(&self.scene, &self.request(), |w| eprintln!("warning: {w}"))
+            .map_err(|e| e.to_string())
     }
 }
 

@@ -4,7 +4,7 @@ use crate::output::write_bytes;
 use crate::report::plot::{self, Plot, Series, PALETTE};
 use crate::FilterArgs;
 use clap::Args;
-use linesample::study::{distances_through, edge_study, EdgePoint};
+use linesample::study::{distances_through, edge_study, summarize, EdgePoint};
 use linesample::{Method, RenderOptions};
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
@@ -114,35 +114,6 @@ pub fn run(a: EdgeStudyArgs) -> Result<(), String> {
 
 fn filter_name(f: &linesample::FilterSpec) -> String {
     f.build().map(|f| f.describe()).unwrap_or_default()
-}
-
-/// The largest error per angle.
-pub struct AngleSummary {
-    /// Angle in degrees.
-    pub angle_deg: f64,
-    /// `max |line − reference|`.
-    pub max_error: f64,
-    /// Where it occurs.
-    pub at_distance: f64,
-}
-
-fn summarize(angles: &[f64], points: &[EdgePoint]) -> Vec<AngleSummary> {
-    angles
-        .iter()
-        .map(|&angle_deg| {
-            let (mut max_error, mut at_distance) = (0.0, 0.0);
-            for p in points.iter().filter(|p| p.angle_deg == angle_deg) {
-                if p.error().abs() > max_error {
-                    (max_error, at_distance) = (p.error().abs(), p.distance);
-                }
-            }
-            AngleSummary {
-                angle_deg,
-                max_error,
-                at_distance,
-            }
-        })
-        .collect()
 }
 
 fn plots(angles: &[f64], points: &[EdgePoint], method: &str, reference: &str) -> (Plot, Plot) {

@@ -19,6 +19,7 @@
 
 use crate::view::{self, CameraRequest};
 use crate::{FileKind, LoadError};
+use linesample::animation::{builtin_animation, Animation, AnimationDesc, AnimationOptions};
 use linesample::builtin::{self, BuiltinOptions};
 use linesample::BuiltinError;
 use linesample::{Scene, SceneError};
@@ -191,6 +192,123 @@ pub fn load_with(
     Ok(scene)
 }
 
+/// Which animation to load, and the options of the built-in ones (each `None` keeps the
+/// file's or the built-in's own value).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct AnimationRequest {
+    /// Frame count.
+    pub frames: Option<u32>,
+    /// Image width (built-in animations only).
+    pub width: Option<u32>,
+    /// Image height (built-in animations only).
+    pub height: Option<u32>,
+    /// Angle in degrees (built-in animations only).
+    pub angle: Option<f64>,
+    /// Motion per frame (built-in animations only).
+    pub step: Option<f64>,
+    /// Spikes, teeth or square size (built-in animations only).
+    pub count: Option<u32>,
+}
+
+/// Why an animation could not be loaded.
+#[derive(Debug, thiserror::Error)]
+pub enum AnimationSourceError {
+    /// The built-in animation could not be generated.
+    #[error(transparent)]
+    Builtin(#[from] BuiltinError),
+    /// An option of the built-in animations was given for a file.
+    #[error("{0} applies to built-in animations only (edit the file's keys instead)")]
+    BuiltinOnly(&'static str),
+    /// The file could not be read.
+    #[error("cannot read {path}: {message}")]
+    Read {
+        /// The path as given.
+        path: String,
+        /// What the system reported.
+        message: String,
+    },
+    /// The file is not a valid animation (JSON line and column, or the field).
+    #[error("{path}: {source}")]
+    Invalid {
+        /// The path (or `builtin:NAME`) as given.
+        path: String,
+        /// What is wrong.
+        source: linesample::animation::AnimationError,
+    },
+    /// A mesh of the inline base scene could not be loaded.
+    #[error("{0}")]
+    Mesh(#[from] LoadError),
+}
+
+/// The description of animation `spec` (`builtin:NAME` or a JSON file), with the frame
+/// count of `request` applied.
+pub fn animation_desc(
+    spec: &str,
+    request: &AnimationRequest,
+) -> Result<AnimationDesc, AnimationSourceError> {
+    let mut desc = if let Some(name) = spec.strip_prefix("builtin:") {
+        let o = AnimationOptions {
+            frames: request.frames,
+            width: request.width,
+            height: request.height,
+            angle: request.angle,
+            step: request.step,
+            count: request.count,
+        };
+        builtin_animation(name, &o)?
+    } else {
+        let given = [
+            ("--width", request.width.is_some()),
+            ("--height", request.height.is_some()),
+            ("--angle", request.angle.is_some()),
+            ("--step", request.step.is_some()),
+            ("--count", request.count.is_some()),
+        ];
+        if let Some((flag, _)) = given.iter().find(|g| g.1) {
+            return Err(AnimationSourceError::BuiltinOnly(flag));
+        }
+        let text = std::fs::read_to_string(spec).map_err(|e| AnimationSourceError::Read {
+            path: spec.to_string(),
+            message: e.to_string(),
+        })?;
+        AnimationDesc::from_json(&text).map_err(|source| AnimationSourceError::Invalid {
+            path: spec.to_string(),
+            source,
+        })?
+    };
+    if let Some(n) = request.frames {
+        desc.frames = n;
+    }
+    Ok(desc)
+}
+
+/// The validated animation `spec` and its description; the meshes of an inline base scene
+/// load relative to the animation file, their warnings handed to `on_warning`.
+pub fn load_animation(
+    spec: &str,
+    request: &AnimationRequest,
+    mut on_warning: impl FnMut(&str),
+) -> Result<(Animation, AnimationDesc), AnimationSourceError> {
+    let desc = animation_desc(spec, request)?;
+    let mesh_triangles = match &desc.scene {
+        Some(scene) if !scene.meshes.is_empty() => {
+            let (tris, warnings) = crate::resolve_meshes(scene, Path::new(spec))?;
+            for w in &warnings {
+                on_warning(w);
+            }
+            tris
+        }
+        _ => Vec::new(),
+    };
+    let anim =
+        desc.validate_with(mesh_triangles)
+            .map_err(|source| AnimationSourceError::Invalid {
+                path: spec.to_string(),
+                source,
+            })?;
+    Ok((anim, desc))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -347,6 +465,45 @@ mod tests {
         assert!(matches!(e, SourceError::File(_)), "{e:?}");
         assert!(
             e.to_string().starts_with("/nonexistent/scene.json: "),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn animations_load_by_name_or_file_and_refuse_builtin_options_on_files() {
+        let request = AnimationRequest {
+            frames: Some(3),
+            width: Some(20),
+            height: Some(10),
+            ..Default::default()
+        };
+        let (anim, desc) = load_animation("builtin:edge-creep", &request, |_| {}).unwrap();
+        assert_eq!((desc.frames, anim.frames()), (3, 3));
+        assert_eq!(anim.frame(0).width, 20);
+        let e = load_animation("builtin:nope", &request, |_| {}).unwrap_err();
+        assert!(matches!(e, AnimationSourceError::Builtin(_)), "{e}");
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("a.json");
+        std::fs::write(&path, desc.to_json()).unwrap();
+        let spec = path.to_string_lossy();
+        let e = load_animation(&spec, &request, |_| {}).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "--width applies to built-in animations only (edit the file's keys instead)"
+        );
+        let from_file = AnimationRequest {
+            frames: Some(2),
+            ..Default::default()
+        };
+        let (anim, _) = load_animation(&spec, &from_file, |_| {}).unwrap();
+        assert_eq!(anim.frames(), 2);
+        std::fs::write(&path, "{\"frames\": 2, \"width\": 9}").unwrap();
+        let e = load_animation(&spec, &from_file, |_| {}).unwrap_err();
+        assert!(e.to_string().starts_with(&format!("{spec}: ")), "{e}");
+        let e = load_animation("/nonexistent/a.json", &from_file, |_| {}).unwrap_err();
+        assert!(
+            e.to_string()
+                .starts_with("cannot read /nonexistent/a.json: "),
             "{e}"
         );
     }

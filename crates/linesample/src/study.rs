@@ -87,6 +87,38 @@ pub fn distances_through(r: f64, step: f64) -> Vec<f64> {
     (0..=n).map(|k| -(r + 0.25) + k as f64 * step).collect()
 }
 
+/// The largest error of the edge study at one angle.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AngleSummary {
+    /// Angle in degrees.
+    pub angle_deg: f64,
+    /// `max |line − reference|`.
+    pub max_error: f64,
+    /// Where it occurs.
+    pub at_distance: f64,
+}
+
+/// The largest `|line − reference|` of `points` at each of `angles` (in that order), and the
+/// distance where it occurs (the first, in the order of `points`, on ties; 0 with no error).
+pub fn summarize(angles: &[f64], points: &[EdgePoint]) -> Vec<AngleSummary> {
+    angles
+        .iter()
+        .map(|&angle_deg| {
+            let (mut max_error, mut at_distance) = (0.0, 0.0);
+            for p in points.iter().filter(|p| p.angle_deg == angle_deg) {
+                if p.error().abs() > max_error {
+                    (max_error, at_distance) = (p.error().abs(), p.distance);
+                }
+            }
+            AngleSummary {
+                angle_deg,
+                max_error,
+                at_distance,
+            }
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -164,5 +196,27 @@ mod tests {
             err.contains("radially symmetric") && err.contains("box"),
             "{err}"
         );
+    }
+
+    #[test]
+    fn the_summary_finds_each_angles_largest_error_where_it_is() {
+        let at = |angle_deg, distance, line, reference| EdgePoint {
+            angle_deg,
+            distance,
+            line,
+            reference,
+        };
+        let points = [
+            at(0.0, -0.5, 0.2, 0.25),
+            at(0.0, 0.5, 0.9, 0.75),
+            at(45.0, 0.0, 0.5, 0.5),
+            at(0.0, 0.7, 0.7, 0.8),
+        ];
+        let s = summarize(&[45.0, 0.0, 10.0], &points);
+        assert_eq!(s.len(), 3);
+        assert_eq!((s[0].angle_deg, s[0].max_error), (45.0, 0.0));
+        assert_eq!(s[1].at_distance, 0.5);
+        assert!((s[1].max_error - 0.15).abs() < 1e-15);
+        assert_eq!((s[2].max_error, s[2].at_distance), (0.0, 0.0));
     }
 }
