@@ -17,7 +17,7 @@ pub struct EdgeStudyArgs {
         long,
         value_delimiter = ',',
         default_value = "0,22.5,45,67.5,90",
-        allow_negative_numbers = true
+        allow_hyphen_values = true
     )]
     angles: Vec<f64>,
     /// Distance step in pixels.

@@ -80,13 +80,13 @@ pub struct ViewArgs {
     #[arg(long, value_parser = ["perspective", "orthographic"])]
     camera: Option<String>,
     /// Eye position, `x,y,z` (default: the scene's; without one, framed with --fit).
-    #[arg(long, value_parser = parse_vec3, allow_negative_numbers = true)]
+    #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true)]
     eye: Option<[f64; 3]>,
     /// Point looked at, `x,y,z` (default: the scene's, else the centre of its bounds).
-    #[arg(long, value_parser = parse_vec3, allow_negative_numbers = true)]
+    #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true)]
     target: Option<[f64; 3]>,
     /// Up direction, `x,y,z` (default: the scene's, else 0,1,0).
-    #[arg(long, value_parser = parse_vec3, allow_negative_numbers = true)]
+    #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true)]
     up: Option<[f64; 3]>,
     /// Vertical field of view in degrees (perspective; default: the scene's, else 45).
     #[arg(long)]

@@ -232,6 +232,12 @@ fn mesh_files_render_directly_with_camera_options() {
     let centre = (12 * 32 + 16) * n;
     assert_eq!(&plain[centre..centre + 3], &[255, 255, 255]);
     assert_eq!(&plain[..3], &[0, 0, 0], "corner is background");
+    // Vectors that start with a minus sign are values, not flags (`--eye -3,2,4` was
+    // refused as "unexpected argument '-3'"), and give the image of `--eye=-3,2,4`.
+    let (spaced, _) = run(&["--eye", "-3,2,4", "--target", "-0.5,0,0", "--fit"]);
+    let (joined, _) = run(&["--eye=-3,2,4", "--target=-0.5,0,0", "--fit"]);
+    assert_eq!(spaced, joined);
+    assert_ne!(spaced, plain);
     // Headlight from an oblique eye: the faces differ in brightness, none is white.
     let (lit, n) = run(&["--eye", "3,-4,4", "--fit", "--shade", "headlight"]);
     let mut greys: Vec<u8> = lit.chunks(n).map(|p| p[0]).filter(|&g| g > 0).collect();
