@@ -282,7 +282,7 @@ pub fn run(a: AnimateArgs) -> Result<(), String> {
     });
     write_apng(&preview, base.width, base.height, a.fps, frames)?;
     let skipped = skipped.into_inner();
-    println!(
+    outln!(
         "{} frames in {} ({} rendered, {skipped} already there); preview {}",
         n,
         a.output.display(),
@@ -324,7 +324,7 @@ pub fn encode_mp4(apng: &Path, mp4: &Path, fps: u16) -> Result<(), String> {
         ));
     }
     std::fs::rename(&tmp, mp4).map_err(|e| format!("cannot write {}: {e}", mp4.display()))?;
-    println!("wrote {}", mp4.display());
+    outln!("wrote {}", mp4.display());
     Ok(())
 }
 

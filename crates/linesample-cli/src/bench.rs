@@ -92,7 +92,7 @@ pub fn run(a: BenchArgs) -> Result<(), String> {
             } else {
                 "  (not in the default selection)"
             };
-            println!("{}{r}{d}", c.name);
+            outln!("{}{r}{d}", c.name);
         }
         return Ok(());
     }
@@ -105,7 +105,7 @@ pub fn run(a: BenchArgs) -> Result<(), String> {
     let cores = timing::cores();
     let pools = timing::thread_pools(&a.threads, cores).map_err(|e| e.to_string())?;
     let threads: Vec<usize> = pools.iter().map(|(n, _)| *n).collect();
-    println!(
+    outln!(
         "# linesample bench: median of {} rounds after a warm-up, seconds; each round runs every method with every thread count; ratios are medians of per-round ratios; {cores} cores",
         a.runs
     );
@@ -121,9 +121,10 @@ pub fn run(a: BenchArgs) -> Result<(), String> {
                 let (r, image) = pool
                     .install(|| timing::render_reference(case, &scene, *n))
                     .map_err(|e| e.to_string())?;
-                println!(
+                outln!(
                     "{:<18} analytic reference: {:.3} s on {n} thr",
-                    case.name, r.seconds
+                    case.name,
+                    r.seconds
                 );
                 references.push(r);
                 // The peak of the timed renders, with the reference image held.
@@ -158,9 +159,14 @@ pub fn run(a: BenchArgs) -> Result<(), String> {
             print_ratios(&case_rows, &case.name, *n);
         }
         for s in speedups.iter().filter(|s| s.case == case.name) {
-            println!(
+            outln!(
                 "{:<18} {} thr over {} thr  {:<14} {:.2}x  (median of {} paired rounds)",
-                s.case, s.threads, s.base, s.method, s.median, s.rounds
+                s.case,
+                s.threads,
+                s.base,
+                s.method,
+                s.median,
+                s.rounds
             );
         }
         rows.extend(case_rows);
@@ -179,7 +185,7 @@ fn print_row(r: &Row) {
     let cpu = r
         .cpu_median_s
         .map_or(String::new(), |c| format!("  cpu {c:.4} s"));
-    println!(
+    outln!(
         "{:<18} {:>8} tris  {} thr  {:<14} {:>9.4} s  (min {:.4}, max {:.4})  {:>7.1} Mpx/s  peak {mem}{cpu}{rmse}",
         r.case,
         r.triangles,
@@ -199,7 +205,7 @@ fn print_ratios(rows: &[Row], case: &str, threads: usize) {
             let cpu = r
                 .cpu
                 .map_or(String::new(), |c| format!("  (cpu time {c:.2})"));
-            println!("{:<18} {threads} thr  {a}/{b} = {:.2}{cpu}", case, r.wall);
+            outln!("{:<18} {threads} thr  {a}/{b} = {:.2}{cpu}", case, r.wall);
         }
     }
 }

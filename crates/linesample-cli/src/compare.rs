@@ -200,7 +200,7 @@ pub fn compare(c: &Comparison, dir: &Path) -> Result<Vec<Row>, String> {
     write_bytes(&dir.join("metrics.json"), metrics_json(c, &rows).as_bytes())?;
     let md = metrics_markdown(c, &rows);
     write_bytes(&dir.join("metrics.md"), md.as_bytes())?;
-    print!("{md}");
+    out!("{md}");
     Ok(rows)
 }
 

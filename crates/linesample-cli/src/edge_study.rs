@@ -76,9 +76,13 @@ pub fn run(a: EdgeStudyArgs) -> Result<(), String> {
     write_csv(&points, columns, &a.output.join("edge-study.csv"))?;
     let summary = summarize(&a.angles, &points);
     for s in &summary {
-        println!(
+        outln!(
             "angle {:>6}°: max |{} − {}| = {:.4} at distance {:+.3}",
-            s.angle_deg, a.method, a.reference, s.max_error, s.at_distance
+            s.angle_deg,
+            a.method,
+            a.reference,
+            s.max_error,
+            s.at_distance
         );
     }
     let json = serde_json::json!({

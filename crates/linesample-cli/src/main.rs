@@ -1,5 +1,18 @@
 //! `linesample`: render triangle scenes with line sampling and the reference methods.
 
+/// `print!` to standard output through [`stdout::write`]: a closed pipe ends the program
+/// quietly, any other write error (a full disk) with one line on stderr and status 1.
+macro_rules! out {
+    ($($arg:tt)*) => { $crate::stdout::write(format_args!($($arg)*), false) };
+}
+
+/// `println!` through [`stdout::write`] (see [`out!`]).
+macro_rules! outln {
+    ($($arg:tt)*) => { $crate::stdout::write(format_args!($($arg)*), true) };
+}
+
+mod stdout;
+
 mod animate;
 mod bench;
 mod compare;
@@ -288,7 +301,7 @@ fn print_scene(a: SceneArgs) -> Result<(), String> {
         .map_err(|e| e.to_string())?;
     desc.validate()
         .map_err(|e| format!("built-in scene '{}': {e}", a.name))?;
-    println!("{}", desc.to_json());
+    outln!("{}", desc.to_json());
     Ok(())
 }
 

@@ -183,8 +183,8 @@ pub fn run(a: StudyArgs) -> Result<(), String> {
     let png = dir.join("pixel-trace.png");
     crate::output::write_image(&plot::to_image(&plot), &png, crate::output::Format::Png)?;
     write_side_by_side(&dir.join("side-by-side.png"), &refrun, &runs, a.fps)?;
-    print!("{}", ctx.table());
-    println!("wrote {}", dir.display());
+    out!("{}", ctx.table());
+    outln!("wrote {}", dir.display());
     Ok(())
 }
 

@@ -802,3 +802,47 @@ fn bench_has_the_mesh_case_and_renders_it() {
     assert_eq!(results[0]["pixels"].as_u64().unwrap(), 512 * 512);
     assert!(results[0]["median_s"].as_f64().unwrap() > 0.0);
 }
+
+/// Regression: `scene random | head -1` and `scene random > /dev/full` exited 101 with a
+/// panic. A closed pipe ends quietly; a write error is one line and a non-zero exit.
+#[cfg(unix)]
+#[test]
+fn closed_pipes_end_quietly_and_full_disks_are_one_line() {
+    use std::io::Read;
+    use std::process::{Command as Std, Stdio};
+    let bin = assert_cmd::cargo::cargo_bin("linesample");
+    let mut child = Std::new(&bin)
+        .args(["scene", "random", "--count", "20000"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = [0u8; 16];
+    child.stdout.take().unwrap().read_exact(&mut first).unwrap(); // then closed
+    let out = child.wait_with_output().unwrap();
+    assert!(first.starts_with(b"{"));
+    assert!(out.status.success(), "{:?}", out.status);
+    assert!(
+        out.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    if std::path::Path::new("/dev/full").exists() {
+        let full = std::fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .unwrap();
+        let out = Std::new(&bin)
+            .args(["scene", "random"])
+            .stdout(full)
+            .output()
+            .unwrap();
+        let err = String::from_utf8(out.stderr).unwrap();
+        assert_eq!(out.status.code(), Some(1), "{err}");
+        assert_eq!(err.lines().count(), 1, "{err}");
+        assert!(
+            err.starts_with("error: cannot write to standard output: "),
+            "{err}"
+        );
+    }
+}
