@@ -77,11 +77,9 @@ impl AnimationSource {
 }
 
 /// Sets the global thread count (before any parallel work).
+/// `0` means all cores, as in `bench --threads` (and as no `--threads` at all).
 pub fn set_threads(threads: Option<usize>) -> Result<(), String> {
-    if let Some(n) = threads {
-        if n == 0 {
-            return Err("--threads must be at least 1".into());
-        }
+    if let Some(n) = threads.filter(|&n| n > 0) {
         rayon::ThreadPoolBuilder::new()
             .num_threads(n)
             .build_global()
@@ -129,7 +127,7 @@ pub struct AnimateArgs {
     /// Re-render every frame, even those already written by an earlier run.
     #[arg(long)]
     force: bool,
-    /// Worker threads (default: all cores). The frames are identical for every count.
+    /// Worker threads; 0 or none: all cores. The frames are identical for every count.
     #[arg(long)]
     threads: Option<usize>,
     /// No progress bar.

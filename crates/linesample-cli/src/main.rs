@@ -230,7 +230,7 @@ struct RenderArgs {
     /// Override the image height.
     #[arg(long)]
     height: Option<u32>,
-    /// Worker threads (default: all cores). The image is identical for every count.
+    /// Worker threads; 0 or none: all cores. The image is identical for every count.
     #[arg(long)]
     threads: Option<usize>,
     /// No progress bar.

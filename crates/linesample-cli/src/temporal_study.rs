@@ -64,7 +64,7 @@ pub struct StudyArgs {
     /// Frames per second of side-by-side.png.
     #[arg(long, default_value_t = 12)]
     fps: u16,
-    /// Worker threads (default: all cores). Results are identical for every count.
+    /// Worker threads; 0 or none: all cores. Results are identical for every count.
     #[arg(long)]
     threads: Option<usize>,
     /// No progress bar.

@@ -382,6 +382,8 @@ fn point_sampling_is_seeded_and_thread_count_independent() {
     };
     let one = run("a.exr", &["--seed", "5", "--threads", "1"]);
     assert_eq!(one, run("b.exr", &["--seed", "5", "--threads", "3"]));
+    // 0 means all cores in every command, as in `bench --threads` (render refused it).
+    assert_eq!(one, run("z.exr", &["--seed", "5", "--threads", "0"]));
     assert_ne!(one, run("c.exr", &["--seed", "6", "--threads", "3"]));
     let err = render_fails(
         dir.path(),
