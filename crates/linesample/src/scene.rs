@@ -238,6 +238,11 @@ impl From<serde_json::Error> for SceneError {
     }
 }
 
+/// `text` without a leading UTF-8 byte-order mark (U+FEFF).
+pub fn without_bom(text: &str) -> &str {
+    text.strip_prefix('\u{feff}').unwrap_or(text)
+}
+
 fn invalid(field: impl Into<String>, message: impl Into<String>) -> SceneError {
     SceneError::Invalid {
         field: field.into(),
@@ -330,9 +335,11 @@ impl SceneDesc {
         }
     }
 
-    /// Parses scene JSON text into a description (not yet validated).
+    /// Parses scene JSON text into a description (not yet validated). A leading UTF-8
+    /// byte-order mark, which some editors write, is skipped (JSON forbids it, serde refuses
+    /// it with "expected value"); line and column numbers stay those of the text.
     pub fn from_json(text: &str) -> Result<SceneDesc, SceneError> {
-        serde_json::from_str(text).map_err(SceneError::from)
+        serde_json::from_str(without_bom(text)).map_err(SceneError::from)
     }
 
     /// Validates the description into a [`Scene`]. A scene with `meshes` is refused: the
@@ -441,6 +448,27 @@ mod tests {
         assert_eq!((s.width, s.height), (8, 4));
         assert_eq!(s.triangles[0].colors[2], DVec3::new(1.0, 0.5, 0.0));
         assert!(s.triangles[0].is_flat());
+    }
+
+    #[test]
+    fn a_byte_order_mark_is_skipped_and_positions_stay_those_of_the_text() {
+        let text = "\u{feff}{\"width\": 2, \"height\": 2, \"triangles\": []}";
+        let d = SceneDesc::from_json(text).unwrap();
+        assert_eq!((d.width, d.height), (2, 2));
+        let e = SceneDesc::from_json("\u{feff}{\n  \"width\": x}").unwrap_err();
+        assert!(matches!(e, SceneError::Json { line: 2, .. }), "{e}");
+        let a = crate::animation::AnimationDesc::from_json("\u{feff}{\"frames\": 2}");
+        assert!(
+            !matches!(
+                a,
+                Err(SceneError::Json {
+                    line: 1,
+                    column: 1,
+                    ..
+                })
+            ),
+            "{a:?}"
+        );
     }
 
     #[test]

@@ -115,7 +115,7 @@ pub struct CameraKeyDesc {
 impl AnimationDesc {
     /// Parses animation JSON text (no validation beyond the JSON shape).
     pub fn from_json(text: &str) -> Result<AnimationDesc, AnimationError> {
-        serde_json::from_str(text).map_err(AnimationError::from)
+        serde_json::from_str(crate::scene::without_bom(text)).map_err(AnimationError::from)
     }
 
     /// Pretty JSON text of this description.
