@@ -232,6 +232,16 @@ fn mesh_files_render_directly_with_camera_options() {
     let centre = (12 * 32 + 16) * n;
     assert_eq!(&plain[centre..centre + 3], &[255, 255, 255]);
     assert_eq!(&plain[..3], &[0, 0, 0], "corner is background");
+    // A field of view out of range is named as the option, not as the eye it would make
+    // infinite ("camera.eye: [NaN, NaN, inf] is not finite").
+    let elsewhere = tempfile::tempdir().unwrap();
+    for fov in ["0", "180", "-5"] {
+        let err = render_fails(elsewhere.path(), &[&obj, &format!("--fov={fov}")]);
+        assert!(
+            err.contains("--fov must be in (0, 180) degrees, got"),
+            "{err}"
+        );
+    }
     // Vectors that start with a minus sign are values, not flags (`--eye -3,2,4` was
     // refused as "unexpected argument '-3'"), and give the image of `--eye=-3,2,4`.
     let (spaced, _) = run(&["--eye", "-3,2,4", "--target", "-0.5,0,0", "--fit"]);

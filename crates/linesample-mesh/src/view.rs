@@ -140,6 +140,13 @@ pub fn resolve(
     if req.is_empty() {
         return Ok(base.cloned());
     }
+    // Checked here, before framing divides by tan(fov/2): a zero field of view would put the
+    // eye at infinity and be blamed on it ("camera.eye: [NaN, NaN, inf]").
+    if let Some(fov) = req.fov_y_deg {
+        if !(fov.is_finite() && fov > 0.0 && fov < 180.0) {
+            return Err(format!("--fov must be in (0, 180) degrees, got {fov}"));
+        }
+    }
     let default_target = sphere.map_or(DVec3::ZERO, |s| s.center);
     let (b_eye, b_target, b_up) = match base {
         Some(c) => {
