@@ -134,23 +134,45 @@ impl TriangleSink {
     }
 }
 
-/// Reads a whole file, refusing one larger than [`MAX_FILE_BYTES`] before reading it.
+/// Reads a whole file, refusing one larger than [`MAX_FILE_BYTES`]: by its size before
+/// reading, and by what it yields while reading (a device or a pipe has no size: reading
+/// `/dev/zero` whole held 20 GB after 20 s). Devices are refused outright.
 pub(crate) fn read_limited(path: &Path) -> Result<Vec<u8>, LoadError> {
-    let meta =
-        std::fs::metadata(path).map_err(|e| LoadError::new(path, format!("cannot read: {e}")))?;
+    use std::io::Read;
+    let cannot = |e: std::io::Error| LoadError::new(path, format!("cannot read: {e}"));
+    let meta = std::fs::metadata(path).map_err(cannot)?;
     if meta.is_dir() {
         return Err(LoadError::new(path, "is a directory, not a file"));
     }
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        let t = meta.file_type();
+        if t.is_char_device() || t.is_block_device() {
+            return Err(LoadError::new(path, "is a device, not a file"));
+        }
+    }
+    let too_large = |n: u64| {
+        LoadError::new(
+            path,
+            format!("{n} bytes exceeds the limit of {MAX_FILE_BYTES} bytes"),
+        )
+    };
     if meta.len() > MAX_FILE_BYTES {
+        return Err(too_large(meta.len()));
+    }
+    let file = std::fs::File::open(path).map_err(cannot)?;
+    let mut bytes = Vec::with_capacity(meta.len() as usize);
+    file.take(MAX_FILE_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(cannot)?;
+    if bytes.len() as u64 > MAX_FILE_BYTES {
         return Err(LoadError::new(
             path,
-            format!(
-                "{} bytes exceeds the limit of {MAX_FILE_BYTES} bytes",
-                meta.len()
-            ),
+            format!("more than the limit of {MAX_FILE_BYTES} bytes"),
         ));
     }
-    std::fs::read(path).map_err(|e| LoadError::new(path, format!("cannot read: {e}")))
+    Ok(bytes)
 }
 
 /// UTF-8 text, or an error naming the line of the first bad byte.

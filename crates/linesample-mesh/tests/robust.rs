@@ -313,3 +313,17 @@ fn fuzz_crash_position_accessor_out_of_range() {
     let e = err(gltf(text.as_bytes()));
     assert!(e.contains("accessor 99 does not exist"), "{e}");
 }
+
+/// Regression: `linesample render /dev/zero` read without bound (20 GB resident after 20 s):
+/// a device has no size to check first. It is refused by its type, before any read.
+#[cfg(unix)]
+#[test]
+fn devices_are_refused_before_reading() {
+    for dev in ["/dev/zero", "/dev/urandom"] {
+        if !Path::new(dev).exists() {
+            continue;
+        }
+        let e = linesample_mesh::load(Path::new(dev)).unwrap_err();
+        assert_eq!(e.to_string(), format!("{dev}: is a device, not a file"));
+    }
+}
