@@ -115,6 +115,21 @@ pub enum BuiltinError {
     /// them (`--angle and --offset`, `--step`).
     #[error("{0} must be finite")]
     NotFinite(&'static str),
+    /// A size override is out of range (checked before generating).
+    #[error("--width/--height: {0}")]
+    Size(String),
+    /// The scene would have more triangles than a scene may (checked before generating).
+    #[error(
+        "built-in scene '{name}' would have {count:.0} triangles, more than the limit of {max}"
+    )]
+    TooManyTriangles {
+        /// The built-in's name.
+        name: String,
+        /// How many it would have.
+        count: f64,
+        /// The limit, [`crate::scene::MAX_TRIANGLES`].
+        max: usize,
+    },
 }
 
 /// Any error of the library, for front ends that handle them in one place; each variant

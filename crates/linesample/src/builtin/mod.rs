@@ -14,7 +14,7 @@ mod scenes;
 pub use scenes::TILES_COLOR;
 
 use crate::error::BuiltinError;
-use crate::scene::{SceneDesc, TriangleDesc};
+use crate::scene::{check_image_size, SceneDesc, TriangleDesc, MAX_TRIANGLES};
 
 /// Parameters shared by the generators; each uses those that make sense for it.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
@@ -66,6 +66,18 @@ pub fn generate(name: &str, o: &BuiltinOptions) -> Result<SceneDesc, BuiltinErro
     if !o.angle.is_finite() || !o.offset.is_finite() {
         return Err(BuiltinError::NotFinite("--angle and --offset"));
     }
+    // Sizes and counts are checked before anything is generated (the scene's own
+    // validation comes after, and would come after the allocation).
+    check_image_size(o.width.unwrap_or(1), o.height.unwrap_or(1))
+        .map_err(|e| BuiltinError::Size(e.to_string()))?;
+    let count = scenes::triangle_count(name, o).ok_or_else(|| unknown("scene", name, &BUILTINS))?;
+    if count > MAX_TRIANGLES as f64 {
+        return Err(BuiltinError::TooManyTriangles {
+            name: name.to_string(),
+            count,
+            max: MAX_TRIANGLES,
+        });
+    }
     let scene = match name {
         "edge" => scenes::edge(o),
         "starburst" => scenes::starburst(o),
@@ -99,4 +111,55 @@ pub(crate) fn tri(a: [f64; 2], b: [f64; 2], c: [f64; 2], color: [f64; 3]) -> Tri
         [[a[0], a[1], 0.0], [b[0], b[1], 0.0], [c[0], c[1], 0.0]],
         color,
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The count checked before generating is the count generated (for the counts that can
+    /// be generated here), so the check refuses exactly the scenes over the limit.
+    #[test]
+    fn the_count_checked_first_is_the_count_generated() {
+        for (name, _) in BUILTINS {
+            for (w, h, count) in [
+                (None, None, None),
+                (Some(40), Some(30), Some(3)),
+                (Some(97), Some(13), Some(7)),
+            ] {
+                let o = BuiltinOptions {
+                    width: w,
+                    height: h,
+                    count,
+                    angle: 30.0,
+                    ..Default::default()
+                };
+                let made = generate(name, &o).unwrap().triangles.len() as f64;
+                let counted = scenes::triangle_count(name, &o).unwrap();
+                assert_eq!(counted, made, "{name} {o:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn counts_and_sizes_beyond_the_limits_are_refused_before_generating() {
+        let o = |count| BuiltinOptions {
+            count: Some(count),
+            ..Default::default()
+        };
+        let e = generate("random", &o(100_000_000)).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "built-in scene 'random' would have 100000000 triangles, more than the limit of 50000000"
+        );
+        assert!(generate("checker", &o(0)).is_ok());
+        let huge = BuiltinOptions {
+            width: Some(1 << 30),
+            ..Default::default()
+        };
+        for name in ["checker", "tiles", "edge"] {
+            let e = generate(name, &huge).unwrap_err();
+            assert!(matches!(e, BuiltinError::Size(_)), "{name}: {e}");
+        }
+    }
 }

@@ -5,11 +5,59 @@ use crate::sample::rng::SplitMix64;
 use crate::scene::{SceneDesc, TriangleDesc};
 use std::f64::consts::PI;
 
+/// Default image sizes of the scenes (width, height).
+const EDGE_SIZE: (u32, u32) = (64, 64);
+const STARBURST_SIZE: (u32, u32) = (256, 256);
+const COMB_SIZE: (u32, u32) = (128, 112);
+const CHECKER_SIZE: (u32, u32) = (128, 128);
+const TILES_SIZE: (u32, u32) = (64, 64);
+const RANDOM_SIZE: (u32, u32) = (256, 256);
+
+/// The image size of `o`, each side defaulting to `default`'s.
+fn size(o: &BuiltinOptions, default: (u32, u32)) -> (u32, u32) {
+    (o.width.unwrap_or(default.0), o.height.unwrap_or(default.1))
+}
+
+/// `√(w² + h²)`, exactly as `((w·w + h·h) as f64).sqrt()` (the squares are exact in `f64`),
+/// without the `u32` overflow of that form beyond 46341 px.
+fn diagonal(w: u32, h: u32) -> f64 {
+    let (w, h) = (w as f64, h as f64);
+    (w * w + h * h).sqrt()
+}
+
+/// How many triangles scene `name` will have with `o`, computed as its generator counts them
+/// but without generating them, so that a count far beyond the limit is refused before
+/// anything is allocated (`random --count 100000000` took 17 GB and 40 s to be refused).
+/// `None` for an unknown name.
+pub(super) fn triangle_count(name: &str, o: &BuiltinOptions) -> Option<f64> {
+    let half_diagonal = |(w, h): (u32, u32)| diagonal(w, h) / 2.0;
+    Some(match name {
+        "edge" => 1.0,
+        "starburst" => o.count.unwrap_or(72).max(1) as f64,
+        "comb" => match o.count {
+            Some(n) => n as f64,
+            None => comb_teeth(size(o, COMB_SIZE).0) as f64,
+        },
+        "checker" => {
+            let cell = o.count.unwrap_or(8).max(1) as f64;
+            let k = ((half_diagonal(size(o, CHECKER_SIZE)) + 2.0 * cell) / cell).ceil();
+            4.0 * k * k
+        }
+        "tiles" => {
+            let cell = o.count.unwrap_or(4).max(2) as f64;
+            let k = ((half_diagonal(size(o, TILES_SIZE)) + 4.0 + 2.0 * cell) / cell).ceil();
+            8.0 * k * k
+        }
+        "random" => o.count.unwrap_or(1000) as f64,
+        _ => return None,
+    })
+}
+
 /// One edge: a huge triangle whose one edge passes through the image centre shifted by
 /// `offset` along the normal `n = (−sin θ, cos θ)`; the lit side is the `+n` side. Its other
 /// edges lie 10 image sizes away.
 pub(super) fn edge(o: &BuiltinOptions) -> SceneDesc {
-    let (w, h) = (o.width.unwrap_or(64), o.height.unwrap_or(64));
+    let (w, h) = size(o, EDGE_SIZE);
     let th = o.angle.to_radians();
     let (d, n) = ([th.cos(), th.sin()], [-th.sin(), th.cos()]);
     let big = 10.0 * w.max(h) as f64;
@@ -28,7 +76,7 @@ pub(super) fn edge(o: &BuiltinOptions) -> SceneDesc {
 /// Spikes from a common apex: spike `k` points at angle `angle + 360°·k/N`, has half-angle
 /// 1.2° and length `L·(0.35 + 0.65·frac(0.618034·k))`, so lengths (the "scale") vary.
 pub(super) fn starburst(o: &BuiltinOptions) -> SceneDesc {
-    let (w, h) = (o.width.unwrap_or(256), o.height.unwrap_or(256));
+    let (w, h) = size(o, STARBURST_SIZE);
     let n = o.count.unwrap_or(72).max(1);
     let c = [w as f64 / 2.0 + o.offset, h as f64 / 2.0 + o.offset];
     let reach = 0.48 * w.min(h) as f64;
@@ -44,14 +92,18 @@ pub(super) fn starburst(o: &BuiltinOptions) -> SceneDesc {
     scene(w, h, tris)
 }
 
+/// The comb's default number of teeth for an image `w` wide: as many as fit, 2 px from
+/// each side.
+fn comb_teeth(w: u32) -> u32 {
+    ((w as f64 - 4.0) / 1.01).floor().max(1.0) as u32
+}
+
 /// Teeth side by side: tooth `k` has its base `[x₀ + 1.01k, x₀ + 1.01(k+1)]` on the line
 /// `y = H − 6` and its apex 100 px above the base's midpoint.
 pub(super) fn comb(o: &BuiltinOptions) -> SceneDesc {
-    let (w, h) = (o.width.unwrap_or(128), o.height.unwrap_or(112));
+    let (w, h) = size(o, COMB_SIZE);
     let pitch = 1.01;
-    let n = o
-        .count
-        .unwrap_or(((w as f64 - 4.0) / pitch).floor().max(1.0) as u32);
+    let n = o.count.unwrap_or(comb_teeth(w));
     let x0 = (w as f64 - n as f64 * pitch) / 2.0 + o.offset;
     let base = h as f64 - 6.0;
     let tris = (0..n)
@@ -81,10 +133,10 @@ fn place(p: [f64; 2], c: [f64; 2], o: &BuiltinOptions) -> [f64; 2] {
 /// White squares of a checkerboard of `count`-pixel squares (default 8), covering the image
 /// at any rotation about its centre.
 pub(super) fn checker(o: &BuiltinOptions) -> SceneDesc {
-    let (w, h) = (o.width.unwrap_or(128), o.height.unwrap_or(128));
+    let (w, h) = size(o, CHECKER_SIZE);
     let size = o.count.unwrap_or(8).max(1) as f64;
     let c = [w as f64 / 2.0, h as f64 / 2.0];
-    let reach = ((w * w + h * h) as f64).sqrt() / 2.0 + 2.0 * size;
+    let reach = diagonal(w, h) / 2.0 + 2.0 * size;
     let k = (reach / size).ceil() as i64;
     let mut tris = vec![];
     for iy in -k..k {
@@ -125,10 +177,10 @@ pub const TILES_COLOR: [f64; 3] = [0.8, 0.45, 0.2];
 /// centres. Cells split along alternating diagonals; every interior edge is shared by exactly
 /// two triangles, which reference the identical vertex coordinates.
 pub(super) fn tiles(o: &BuiltinOptions) -> SceneDesc {
-    let (w, h) = (o.width.unwrap_or(64), o.height.unwrap_or(64));
+    let (w, h) = size(o, TILES_SIZE);
     let cell = o.count.unwrap_or(4).max(2) as f64;
     let c = [w as f64 / 2.0, h as f64 / 2.0];
-    let reach = ((w * w + h * h) as f64).sqrt() / 2.0 + 4.0 + 2.0 * cell;
+    let reach = diagonal(w, h) / 2.0 + 4.0 + 2.0 * cell;
     let k = (reach / cell).ceil() as i64;
     let n = (2 * k + 1) as usize;
     let mut verts = Vec::with_capacity(n * n);
@@ -170,7 +222,7 @@ pub(super) fn tiles(o: &BuiltinOptions) -> SceneDesc {
 /// is a fixed function of the triangle index (SplitMix64), so the scene is the same on every
 /// machine; the first `n` triangles of a larger count are the scene of count `n`.
 pub(super) fn random(o: &BuiltinOptions) -> SceneDesc {
-    let (w, h) = (o.width.unwrap_or(256), o.height.unwrap_or(256));
+    let (w, h) = size(o, RANDOM_SIZE);
     let n = o.count.unwrap_or(1000);
     let tris = (0..n as u64)
         .map(|k| {
