@@ -277,6 +277,15 @@ fn scene_list() -> String {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    // SIGINT and SIGTERM (and SIGHUP) end the program at once, but first remove the
+    // temporary files being written, so that an interrupted write leaves neither a
+    // `.linesample-*` file nor a changed output: outputs are replaced only by a rename.
+    // Without a handler the signal killed the process mid-write and left the temporary file.
+    let _ = ctrlc::set_handler(|| {
+        linesample_io::remove_temporary_files();
+        eprintln!("interrupted");
+        std::process::exit(130);
+    });
     let result = match cli.command {
         Command::Render(a) => render(*a),
         Command::Scene(a) => print_scene(a),

@@ -858,3 +858,80 @@ fn closed_pipes_end_quietly_and_full_disks_are_one_line() {
         );
     }
 }
+
+/// Regression: SIGINT or SIGTERM during the write left the hidden temporary file (up to
+/// 210 MB at 8192²). Signals are sent before the write, as soon as the temporary file
+/// appears and a little later; every time nothing but the output is left, and the output is
+/// either the previous file, untouched, or the whole new image.
+#[cfg(unix)]
+#[test]
+fn interrupts_leave_no_temporary_file_and_the_previous_output_intact() {
+    use std::process::{Command as Std, Stdio};
+    use std::time::{Duration, Instant};
+    let bin = assert_cmd::cargo::cargo_bin("linesample");
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("big.exr");
+    let temporary = || {
+        std::fs::read_dir(dir.path())
+            .unwrap()
+            .filter_map(|e| e.ok())
+            .any(|e| e.file_name().to_string_lossy().starts_with(".linesample-"))
+    };
+    let (mut interrupted, mut writes) = (0, 0);
+    for (signal, after_temporary) in [
+        ("INT", None),
+        ("INT", Some(0)),
+        ("TERM", Some(0)),
+        ("INT", Some(30)),
+        ("TERM", Some(100)),
+    ] {
+        std::fs::write(&out, b"previous").unwrap();
+        let mut child = Std::new(&bin)
+            .args(["render", "builtin:edge", "--method", "regular", "-q"])
+            .args(["--width", "3072", "--height", "3072", "-o"])
+            .arg(&out)
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
+        let start = Instant::now();
+        match after_temporary {
+            None => std::thread::sleep(Duration::from_millis(20)),
+            Some(ms) => {
+                while !temporary() && start.elapsed() < Duration::from_secs(60) {
+                    if child.try_wait().unwrap().is_some() {
+                        break;
+                    }
+                    std::thread::sleep(Duration::from_millis(1));
+                }
+                std::thread::sleep(Duration::from_millis(ms));
+            }
+        }
+        let during_write = temporary();
+        let _ = Std::new("kill")
+            .args([format!("-{signal}"), child.id().to_string()])
+            .status();
+        let status = child.wait().unwrap();
+        writes += usize::from(during_write && !status.success());
+        assert!(
+            !temporary(),
+            "{signal} after {after_temporary:?} ms left a temporary file"
+        );
+        let bytes = std::fs::read(&out).unwrap();
+        if status.success() {
+            assert!(bytes.starts_with(b"\x76\x2f\x31\x01"), "a whole EXR");
+        } else {
+            assert_eq!(status.code(), Some(130), "{signal}: {status:?}");
+            assert_eq!(bytes, b"previous", "{signal} after {after_temporary:?} ms");
+            interrupted += 1;
+        }
+    }
+    assert!(
+        interrupted >= 3,
+        "only {interrupted} renders were interrupted"
+    );
+    eprintln!("{interrupted} interrupted, {writes} of them while writing");
+    assert!(
+        writes >= 1,
+        "no signal arrived while the temporary file was being written"
+    );
+}

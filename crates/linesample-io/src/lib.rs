@@ -5,11 +5,78 @@
 //! 8-bit PNG ([`linesample::Image::to_srgb8`]). Every file is written to a temporary file
 //! beside the target (named `.linesample-*`) and renamed into place, so a failed write never
 //! leaves a broken or half-written image, and an existing file is replaced only by a whole
-//! one.
+//! one. The temporary files being written are registered, so that a front end interrupted
+//! by a signal can remove them before it exits ([`remove_temporary_files`]).
 
 use linesample::Image;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+/// The temporary files being written now, by any thread.
+static IN_FLIGHT: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+/// Removes every temporary file being written now, and keeps new ones from being renamed
+/// into place: for a signal handler (SIGINT, SIGTERM) that exits next; after it, every write
+/// waits for that exit. The outputs that
+/// existed stay as they were: a temporary file replaces its target only by a rename, which
+/// is either done or not.
+pub fn remove_temporary_files() {
+    let mut files = IN_FLIGHT.lock().unwrap_or_else(|e| e.into_inner());
+    for p in files.drain(..) {
+        let _ = std::fs::remove_file(p);
+    }
+    // The lock is kept (leaked) so that no write can register or rename after this.
+    std::mem::forget(files);
+}
+
+/// A temporary file beside `path`, registered in [`IN_FLIGHT`] while it exists.
+struct Temporary {
+    file: Option<tempfile::NamedTempFile>,
+}
+
+impl Temporary {
+    fn new(path: &Path, suffix: &str) -> Result<Temporary, OutputError> {
+        let mut files = IN_FLIGHT.lock().unwrap_or_else(|e| e.into_inner());
+        let file = tempfile::Builder::new()
+            .prefix(".linesample-")
+            .suffix(suffix)
+            .tempfile_in(parent_dir(path))
+            .map_err(|e| write_error(path, &e))?;
+        files.push(file.path().to_path_buf());
+        Ok(Temporary { file: Some(file) })
+    }
+
+    fn file(&mut self) -> &mut tempfile::NamedTempFile {
+        self.file.as_mut().expect("present until persisted")
+    }
+
+    /// Gives the file ordinary permissions and renames it over `path`.
+    fn persist(mut self, path: &Path) -> Result<(), OutputError> {
+        let tmp = self.file.take().expect("present until persisted");
+        let mut files = IN_FLIGHT.lock().unwrap_or_else(|e| e.into_inner());
+        files.retain(|p| p != tmp.path());
+        // tempfile creates 0600 files; an image is an ordinary document.
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            std::fs::set_permissions(tmp.path(), std::fs::Permissions::from_mode(0o644))
+                .map_err(|e| write_error(path, &e))?;
+        }
+        tmp.persist(path).map_err(|e| write_error(path, &e.error))?;
+        Ok(())
+    }
+}
+
+impl Drop for Temporary {
+    fn drop(&mut self) {
+        if let Some(tmp) = self.file.take() {
+            let mut files = IN_FLIGHT.lock().unwrap_or_else(|e| e.into_inner());
+            files.retain(|p| p != tmp.path());
+            drop(tmp); // removes the file
+        }
+    }
+}
 
 /// Why an image could not be written.
 #[derive(Debug, thiserror::Error)]
@@ -113,16 +180,13 @@ pub fn check_writable(path: &Path) -> Result<(), OutputError> {
 
 /// Writes `image` to `path` in `format`, atomically.
 pub fn write_image(image: &Image, path: &Path, format: Format) -> Result<(), OutputError> {
-    let tmp = tempfile::Builder::new()
-        .prefix(".linesample-")
-        .suffix(format.extension())
-        .tempfile_in(parent_dir(path))
-        .map_err(|e| write_error(path, &e))?;
+    let mut tmp = Temporary::new(path, format.extension())?;
+    let file = tmp.file();
     match format {
-        Format::Png => write_png(image, tmp.as_file()).map_err(|e| write_error(path, &e))?,
-        Format::Exr => write_exr(image, tmp.path()).map_err(|e| write_error(path, &e))?,
+        Format::Png => write_png(image, file.as_file()).map_err(|e| write_error(path, &e))?,
+        Format::Exr => write_exr(image, file.path()).map_err(|e| write_error(path, &e))?,
     }
-    finish(tmp, path)
+    tmp.persist(path)
 }
 
 /// The bytes of the PNG that [`write_image`] writes for `image` (for front ends that hand
@@ -143,25 +207,9 @@ pub fn write_with(
     path: &Path,
     write: impl FnOnce(&mut std::fs::File) -> std::io::Result<()>,
 ) -> Result<(), OutputError> {
-    let mut tmp = tempfile::Builder::new()
-        .prefix(".linesample-")
-        .tempfile_in(parent_dir(path))
-        .map_err(|e| write_error(path, &e))?;
-    write(tmp.as_file_mut()).map_err(|e| write_error(path, &e))?;
-    finish(tmp, path)
-}
-
-/// Gives the temporary file ordinary permissions and renames it over `path`.
-fn finish(tmp: tempfile::NamedTempFile, path: &Path) -> Result<(), OutputError> {
-    // tempfile creates 0600 files; an image is an ordinary document.
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        std::fs::set_permissions(tmp.path(), std::fs::Permissions::from_mode(0o644))
-            .map_err(|e| write_error(path, &e))?;
-    }
-    tmp.persist(path).map_err(|e| write_error(path, &e.error))?;
-    Ok(())
+    let mut tmp = Temporary::new(path, "")?;
+    write(tmp.file().as_file_mut()).map_err(|e| write_error(path, &e))?;
+    tmp.persist(path)
 }
 
 fn write_png(image: &Image, file: &std::fs::File) -> Result<(), png::EncodingError> {
