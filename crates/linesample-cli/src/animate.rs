@@ -135,6 +135,38 @@ pub struct AnimateArgs {
     quiet: bool,
 }
 
+/// Whether `dir` holds a frame file of an earlier run (`frame-*.png` or `frame-*.exr`).
+fn any_frame(dir: &Path) -> Result<bool, String> {
+    Ok(!frame_files(dir)?.is_empty())
+}
+
+/// The frame files in `dir` (none if it does not exist).
+fn frame_files(dir: &Path) -> Result<Vec<PathBuf>, String> {
+    let entries = match std::fs::read_dir(dir) {
+        Ok(e) => e,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
+        Err(e) => return Err(format!("cannot read {}: {e}", dir.display())),
+    };
+    Ok(entries
+        .filter_map(|e| e.ok())
+        .map(|e| e.path())
+        .filter(|p| {
+            let name = p.file_name().map(|n| n.to_string_lossy().into_owned());
+            name.is_some_and(|n| {
+                n.starts_with("frame-") && (n.ends_with(".png") || n.ends_with(".exr"))
+            })
+        })
+        .collect())
+}
+
+/// Removes the frame files in `dir`.
+fn remove_frames(dir: &Path) -> Result<(), String> {
+    for p in frame_files(dir)? {
+        std::fs::remove_file(&p).map_err(|e| format!("cannot remove {}: {e}", p.display()))?;
+    }
+    Ok(())
+}
+
 /// The file name of frame `f` of `n`.
 pub fn frame_name(f: u32, n: u32, ext: &str) -> String {
     let digits = (n.saturating_sub(1).max(1).ilog10() as usize + 1).max(4);
@@ -225,6 +257,14 @@ pub fn run(a: AnimateArgs) -> Result<(), String> {
     let method: Method = a.method.parse().map_err(|e| format!("--method: {e}"))?;
     let options = render_options(method, a.filter.spec()?);
     set_threads(a.threads)?;
+    // Everything that can refuse the run is checked on the first frame, before the folder or
+    // its run.json is written (a refused method left a run.json that then blocked the
+    // corrected command).
+    let first = linesample::Frame::new(&anim.frame(0), &options.filter)
+        .map_err(|e| format!("filter: {e}"))?;
+    linesample::Renderer::new(&first, options.method, options.engine, options.seed)
+        .map_err(|e| format!("method: {e}"))?;
+    drop(first);
     std::fs::create_dir_all(&a.output)
         .map_err(|e| format!("cannot create {}: {e}", a.output.display()))?;
     let manifest = serde_json::json!({
@@ -236,7 +276,8 @@ pub fn run(a: AnimateArgs) -> Result<(), String> {
     });
     let manifest = serde_json::to_string_pretty(&manifest).map_err(|e| e.to_string())? + "\n";
     let run_json = a.output.join("run.json");
-    if !a.force {
+    let n = anim.frames();
+    if !a.force && any_frame(&a.output)? {
         if let Ok(old) = std::fs::read_to_string(&run_json) {
             if old != manifest {
                 return Err(format!(
@@ -247,9 +288,13 @@ pub fn run(a: AnimateArgs) -> Result<(), String> {
             }
         }
     }
+    if a.force {
+        // Re-render every frame: the frames of an earlier run go first, in either format,
+        // so that a run with another --format does not leave the old frames beside the new.
+        remove_frames(&a.output)?;
+    }
     write_bytes(&run_json, manifest.as_bytes())?;
 
-    let n = anim.frames();
     let format = if a.format == "exr" {
         output::Format::Exr
     } else {

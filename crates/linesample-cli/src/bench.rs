@@ -96,6 +96,10 @@ pub fn run(a: BenchArgs) -> Result<(), String> {
         }
         return Ok(());
     }
+    // The JSON's folder is checked before the run, not after minutes of it.
+    if let Some(path) = &a.json {
+        crate::output::check_writable(path).map_err(|e| format!("--json: {e}"))?;
+    }
     if a.runs == 0 {
         return Err("--runs must be at least 1".into());
     }

@@ -286,3 +286,46 @@ fn animation_with_a_mesh_scene_moves_the_mesh() {
         .failure();
     assert!(stderr_of(&e).contains("quad.obj"), "{}", stderr_of(&e));
 }
+
+fn names(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+/// Regressions: a refused method left a run.json that then refused the corrected command;
+/// a run.json without frames blocked a new run; `--force` with another `--format` kept the
+/// old frames beside the new ones.
+#[test]
+fn failed_or_empty_runs_do_not_block_and_force_replaces_every_frame() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("a");
+    let refused = animate(
+        &out,
+        &["--method", "line:corrected", "--filter", "mitchell"],
+    )
+    .failure();
+    assert!(stderr_of(&refused).contains("needs a radially symmetric filter"));
+    assert!(!out.exists(), "nothing is written before the run can start");
+    animate(&out, &["--method", "line:corrected"]).success();
+    // A run.json alone (a run that never wrote a frame) does not block another run.
+    let other = dir.path().join("b");
+    std::fs::create_dir_all(&other).unwrap();
+    std::fs::write(other.join("run.json"), "{\"method\": \"line\"}\n").unwrap();
+    animate(&other, &["--method", "regular"]).success();
+    // Frames of another run still block it, and --force with another format replaces them.
+    let blocked = animate(&other, &["--method", "line"]).failure();
+    assert!(stderr_of(&blocked).contains("holds frames of a different run"));
+    animate(&other, &["--method", "line", "--format", "exr", "--force"]).success();
+    let frames: Vec<String> = names(&other)
+        .into_iter()
+        .filter(|n| n.starts_with("frame-"))
+        .collect();
+    assert_eq!(
+        frames,
+        ["frame-0000.exr", "frame-0001.exr", "frame-0002.exr"]
+    );
+}

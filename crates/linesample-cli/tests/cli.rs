@@ -619,6 +619,32 @@ fn an_engine_that_does_not_run_the_method_is_refused_before_rendering() {
     }
 }
 
+/// Regression: `bench --json nodir/x.json` failed only after the whole run.
+#[test]
+fn bench_checks_the_json_folder_before_running() {
+    let dir = tempfile::tempdir().unwrap();
+    let json = dir.path().join("nodir").join("x.json");
+    let a = linesample()
+        .args([
+            "bench",
+            "--scenes",
+            "starburst-2048",
+            "--runs",
+            "50",
+            "--json",
+        ])
+        .arg(&json)
+        .assert()
+        .failure();
+    let err = String::from_utf8(a.get_output().stderr.clone()).unwrap();
+    assert!(
+        err.starts_with("error: --json: ") && err.contains("does not exist"),
+        "{err}"
+    );
+    // 50 rounds at 2048² would print rows for a minute; refused before the first.
+    assert!(a.get_output().stdout.is_empty());
+}
+
 #[test]
 fn bench_writes_json_and_rejects_unknown_cases() {
     let dir = tempfile::tempdir().unwrap();
