@@ -108,7 +108,8 @@ pub struct ViewArgs {
     #[arg(long)]
     fit: bool,
     /// Shading: `headlight` multiplies each triangle's colour by a Lambert term for a light
-    /// at the eye (flat per triangle), so uncoloured meshes show their shape.
+    /// along the view direction (flat per face: coplanar triangles shade alike), so
+    /// uncoloured meshes show their shape.
     #[arg(long, value_parser = ["none", "headlight"], default_value = "none")]
     shade: String,
     /// Drop back faces (counter-clockwise is front, as in OBJ and glTF).

@@ -9,7 +9,7 @@
 //! goes to half the distance to the sphere, so nothing in the scene is clipped.
 
 use glam::DVec3;
-use linesample::camera::{CameraDesc, Projection};
+use linesample::camera::CameraDesc;
 use linesample::Scene;
 
 /// A bounding sphere.
@@ -213,21 +213,17 @@ pub const HEADLIGHT_AMBIENT: f64 = 0.1;
 
 /// Headlight shading: every triangle's colours are multiplied by
 /// `HEADLIGHT_AMBIENT + (1 − HEADLIGHT_AMBIENT)·|n·l|`, with `n` the triangle's unit normal
-/// and `l` the unit direction from its centroid to the eye (perspective) or against the view
-/// direction (orthographic): Lambert's cosine law for a light at the eye, one factor per
-/// triangle (flat, so the facets read), two-sided because both windings render. Does
-/// nothing to a pixel-space scene.
+/// and `l = −forward`, the direction back along the view axis: Lambert's cosine law for a
+/// distant light behind the eye, one factor per triangle (flat, so the facets read),
+/// two-sided because both windings render. The light has one direction for the whole scene,
+/// so coplanar triangles get the same factor however a face is triangulated (a light at the
+/// eye, seen from each triangle's centroid, showed a cube face's diagonal: 190 against 205
+/// in red). Does nothing to a pixel-space scene.
 pub fn shade_headlight(scene: &mut Scene) {
     let Some(cam) = scene.camera else { return };
+    let l = -cam.forward;
     for t in &mut scene.triangles {
         let n = (t.v[1] - t.v[0]).cross(t.v[2] - t.v[0]).normalize_or_zero();
-        let l = match cam.projection {
-            Projection::Perspective { .. } => {
-                let centroid = (t.v[0] + t.v[1] + t.v[2]) / 3.0;
-                (cam.eye - centroid).normalize_or_zero()
-            }
-            Projection::Orthographic { .. } => -cam.forward,
-        };
         let k = HEADLIGHT_AMBIENT + (1.0 - HEADLIGHT_AMBIENT) * n.dot(l).abs();
         for c in &mut t.colors {
             *c *= k;
@@ -376,5 +372,114 @@ mod tests {
         assert_eq!(scene.triangles[0].colors[0], DVec3::ONE);
         let k = HEADLIGHT_AMBIENT + (1.0 - HEADLIGHT_AMBIENT) * 0.5;
         assert!((scene.triangles[1].colors[2] - DVec3::new(0.5, 1.0, 0.0) * k).length() < 1e-12);
+    }
+
+    /// A unit cube's six faces as quads `[a, b, c, d]` (counter-clockwise seen from outside),
+    /// each split along diagonal `ac` or `bd`.
+    fn cube(along_bd: bool, cull: bool) -> Scene {
+        let p = |x: f64, y: f64, z: f64| [x, y, z];
+        let faces = [
+            [p(0., 0., 1.), p(1., 0., 1.), p(1., 1., 1.), p(0., 1., 1.)],
+            [p(1., 0., 0.), p(0., 0., 0.), p(0., 1., 0.), p(1., 1., 0.)],
+            [p(1., 0., 1.), p(1., 0., 0.), p(1., 1., 0.), p(1., 1., 1.)],
+            [p(0., 0., 0.), p(0., 0., 1.), p(0., 1., 1.), p(0., 1., 0.)],
+            [p(0., 1., 1.), p(1., 1., 1.), p(1., 1., 0.), p(0., 1., 0.)],
+            [p(0., 0., 0.), p(1., 0., 0.), p(1., 0., 1.), p(0., 0., 1.)],
+        ];
+        let red = [1.0, 0.2, 0.1];
+        let mut triangles = vec![];
+        for [a, b, c, d] in faces {
+            let (t1, t2) = if along_bd {
+                ([a, b, d], [b, c, d])
+            } else {
+                ([a, b, c], [a, c, d])
+            };
+            triangles.push(linesample::scene::TriangleDesc::flat(t1, red));
+            triangles.push(linesample::scene::TriangleDesc::flat(t2, red));
+        }
+        SceneDesc {
+            width: 48,
+            height: 40,
+            background: [0.0; 3],
+            camera: Some(CameraDesc::Perspective {
+                eye: [2.6, 1.9, 3.1],
+                target: [0.5, 0.5, 0.5],
+                up: [0.0, 1.0, 0.0],
+                fov_y_deg: 40.0,
+                near: None,
+            }),
+            cull_backfaces: cull,
+            triangles,
+            meshes: vec![],
+        }
+        .validate()
+        .unwrap()
+    }
+
+    /// Regression: each triangle was lit from its own centroid, so a cube's flat faces
+    /// showed their diagonal (190 against 205 in red). Coplanar triangles now get one factor,
+    /// so the two triangulations shade alike and render alike. Tolerance 1e-6: the images
+    /// differ only in how the rasterizer sums a face's two pieces (rounding, ~1e-7), since a
+    /// diagonal between equal colours is not an image edge.
+    #[test]
+    fn a_cube_shades_and_renders_the_same_whichever_diagonal_splits_its_faces() {
+        let (mut a, mut b) = (cube(false, true), cube(true, true));
+        shade_headlight(&mut a);
+        shade_headlight(&mut b);
+        for f in 0..6 {
+            let ka = a.triangles[2 * f].colors;
+            assert_eq!(ka, a.triangles[2 * f + 1].colors, "face {f}");
+            assert_eq!(ka, b.triangles[2 * f].colors, "face {f}");
+            assert_eq!(ka, b.triangles[2 * f + 1].colors, "face {f}");
+        }
+        let faces: std::collections::BTreeSet<u64> = a
+            .triangles
+            .iter()
+            .map(|t| t.colors[0].x.to_bits())
+            .collect();
+        assert!(
+            faces.len() >= 3,
+            "three visible faces of different brightness"
+        );
+        for method in [linesample::Method::Line, linesample::Method::Analytic] {
+            let o = linesample::RenderOptions {
+                method,
+                ..Default::default()
+            };
+            let (ia, ib) = (
+                linesample::render(&a, &o, None).unwrap(),
+                linesample::render(&b, &o, None).unwrap(),
+            );
+            let worst = ia
+                .pixels
+                .iter()
+                .flatten()
+                .zip(ib.pixels.iter().flatten())
+                .map(|(x, y)| (x - y).abs())
+                .fold(0.0f32, f32::max);
+            assert!(worst < 1e-6, "{method}: {worst}");
+        }
+        // With the hidden faces kept, the exact method still cannot tell the diagonals
+        // apart; line sampling can (0.033 at pixels where a hidden face's triangles meet
+        // the visible ones along the cube's edges: noted in ARCHITECTURE.md's awkward spots).
+        let (mut a, mut b) = (cube(false, false), cube(true, false));
+        shade_headlight(&mut a);
+        shade_headlight(&mut b);
+        let o = linesample::RenderOptions {
+            method: linesample::Method::Analytic,
+            ..Default::default()
+        };
+        let (ia, ib) = (
+            linesample::render(&a, &o, None).unwrap(),
+            linesample::render(&b, &o, None).unwrap(),
+        );
+        let worst = ia
+            .pixels
+            .iter()
+            .flatten()
+            .zip(ib.pixels.iter().flatten())
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0f32, f32::max);
+        assert!(worst < 1e-6, "analytic with hidden faces: {worst}");
     }
 }
