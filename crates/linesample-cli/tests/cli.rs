@@ -619,6 +619,40 @@ fn an_engine_that_does_not_run_the_method_is_refused_before_rendering() {
     }
 }
 
+/// Regressions: a too-large size inside a JSON file was blamed on "--width/--height";
+/// `animate scene.json` said only "unknown field `width`".
+#[test]
+fn sizes_are_blamed_where_they_were_set_and_a_scene_is_not_an_animation() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = write(
+        dir.path(),
+        "big.json",
+        br#"{"width": 40000, "height": 4, "triangles": [{"v": [[0,0,0],[4,0,0],[0,4,0]]}]}"#,
+    );
+    let err = render_fails(dir.path(), &[&scene]);
+    assert!(
+        err.starts_with(&format!("error: {scene}: width: must be between 1 and ")),
+        "{err}"
+    );
+    let err = render_fails(dir.path(), &[&scene, "--width", "50000"]);
+    assert!(err.starts_with("error: --width/--height: width: "), "{err}");
+    linesample()
+        .args(["render", &scene, "--width", "30", "-q", "-o"])
+        .arg(dir.path().join("ok.exr"))
+        .assert()
+        .success();
+    let a = linesample()
+        .args(["animate", &scene, "-q", "-o"])
+        .arg(dir.path().join("anim"))
+        .assert()
+        .failure();
+    let err = String::from_utf8(a.get_output().stderr.clone()).unwrap();
+    assert!(
+        err.starts_with(&format!("error: {scene} is a scene, not an animation")),
+        "{err}"
+    );
+}
+
 /// Regression: `bench --json nodir/x.json` failed only after the whole run.
 #[test]
 fn bench_checks_the_json_folder_before_running() {

@@ -101,6 +101,12 @@ pub enum OutputError {
         /// The output path.
         path: PathBuf,
     },
+    /// The output exists and is read-only: it is not replaced.
+    #[error("{}: is read-only (make it writable, or remove it, to replace it)", path.display())]
+    ReadOnly {
+        /// The output path.
+        path: PathBuf,
+    },
     /// Creating, encoding, writing or renaming failed.
     #[error("cannot write {}: {message}", path.display())]
     Write {
@@ -160,9 +166,39 @@ fn write_error(path: &Path, e: &dyn std::fmt::Display) -> OutputError {
     }
 }
 
-/// Fails early, before any rendering, if the output's directory does not exist or the
-/// output is a directory.
+/// Where a write to `path` goes: `path` itself, or the file a symbolic link at `path` points
+/// to (followed to the end), so that writing through a link replaces its target, not the
+/// link.
+fn destination(path: &Path) -> PathBuf {
+    let mut p = path.to_path_buf();
+    for _ in 0..40 {
+        match std::fs::symlink_metadata(&p) {
+            Ok(m) if m.file_type().is_symlink() => match std::fs::read_link(&p) {
+                Ok(target) => p = parent_dir(&p).join(target),
+                Err(_) => break,
+            },
+            _ => break,
+        }
+    }
+    p
+}
+
+/// Refuses to replace an existing read-only file.
+fn check_not_read_only(path: &Path) -> Result<(), OutputError> {
+    match std::fs::metadata(path) {
+        Ok(m) if m.is_file() && m.permissions().readonly() => Err(OutputError::ReadOnly {
+            path: path.to_path_buf(),
+        }),
+        _ => Ok(()),
+    }
+}
+
+/// Fails early, before any rendering, if the output's directory does not exist, the output
+/// is a directory, or it is a read-only file (a symbolic link is judged by its target).
 pub fn check_writable(path: &Path) -> Result<(), OutputError> {
+    let target = destination(path);
+    check_not_read_only(&target)?;
+    let path = target.as_path();
     let dir = parent_dir(path);
     if !dir.is_dir() {
         return Err(OutputError::NoDirectory {
@@ -178,8 +214,11 @@ pub fn check_writable(path: &Path) -> Result<(), OutputError> {
     Ok(())
 }
 
-/// Writes `image` to `path` in `format`, atomically.
+/// Writes `image` to `path` in `format`, atomically. A symbolic link at `path` is written
+/// through (its target is replaced); a read-only file is refused.
 pub fn write_image(image: &Image, path: &Path, format: Format) -> Result<(), OutputError> {
+    let path = &destination(path);
+    check_not_read_only(path)?;
     let mut tmp = Temporary::new(path, format.extension())?;
     let file = tmp.file();
     match format {
@@ -197,7 +236,7 @@ pub fn png_bytes(image: &Image) -> Result<Vec<u8>, png::EncodingError> {
     Ok(out)
 }
 
-/// Writes `bytes` to `path` atomically.
+/// Writes `bytes` to `path` atomically (through a symbolic link; a read-only file refused).
 pub fn write_bytes(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
     write_with(path, |f| std::io::Write::write_all(f, bytes))
 }
@@ -207,6 +246,8 @@ pub fn write_with(
     path: &Path,
     write: impl FnOnce(&mut std::fs::File) -> std::io::Result<()>,
 ) -> Result<(), OutputError> {
+    let path = &destination(path);
+    check_not_read_only(path)?;
     let mut tmp = Temporary::new(path, "")?;
     write(tmp.file().as_file_mut()).map_err(|e| write_error(path, &e))?;
     tmp.persist(path)
@@ -294,5 +335,43 @@ mod tests {
             .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
             .collect();
         assert_eq!(names.len(), 2, "{names:?}");
+    }
+
+    /// Regressions: a read-only output was replaced silently, and a symbolic link was
+    /// replaced by a file.
+    #[cfg(unix)]
+    #[test]
+    fn read_only_outputs_are_refused_and_links_are_written_through() {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = tempfile::tempdir().unwrap();
+        let locked = dir.path().join("locked.png");
+        std::fs::write(&locked, b"keep").unwrap();
+        std::fs::set_permissions(&locked, std::fs::Permissions::from_mode(0o444)).unwrap();
+        let e = write_image(&image(), &locked, Format::Png).unwrap_err();
+        assert!(matches!(e, OutputError::ReadOnly { .. }), "{e}");
+        assert!(
+            e.to_string().ends_with(
+                "locked.png: is read-only (make it writable, or remove it, to replace it)"
+            ),
+            "{e}"
+        );
+        assert!(matches!(
+            check_writable(&locked),
+            Err(OutputError::ReadOnly { .. })
+        ));
+        assert_eq!(std::fs::read(&locked).unwrap(), b"keep");
+        let target = dir.path().join("real.png");
+        std::fs::write(&target, b"old").unwrap();
+        let link = dir.path().join("link.png");
+        std::os::unix::fs::symlink("real.png", &link).unwrap();
+        write_image(&image(), &link, Format::Png).unwrap();
+        assert!(std::fs::symlink_metadata(&link)
+            .unwrap()
+            .file_type()
+            .is_symlink());
+        assert_eq!(
+            std::fs::read(&target).unwrap(),
+            png_bytes(&image()).unwrap()
+        );
     }
 }

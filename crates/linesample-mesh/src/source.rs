@@ -122,6 +122,14 @@ pub enum SourceError {
     /// The image size (after the overrides) is invalid.
     #[error("--width/--height: {0}")]
     ImageSize(SceneError),
+    /// The file's own image size is invalid.
+    #[error("{path}: {source}")]
+    FileImageSize {
+        /// The file as given.
+        path: String,
+        /// What is wrong.
+        source: SceneError,
+    },
     /// View options were given for a pixel-space JSON scene.
     #[error("{0}: the scene is in pixel space (\"camera\": null): camera, --shade and --cull options need a camera scene or meshes")]
     PixelSpaceView(String),
@@ -168,7 +176,17 @@ pub fn load_with(
     if let Some(h) = height {
         desc.height = h;
     }
-    linesample::scene::check_image_size(desc.width, desc.height).map_err(SourceError::ImageSize)?;
+    // A bad size is blamed on the options when they set it, else on the file.
+    linesample::scene::check_image_size(desc.width, desc.height).map_err(|e| {
+        if width.is_some() || height.is_some() {
+            SourceError::ImageSize(e)
+        } else {
+            SourceError::FileImageSize {
+                path: spec.to_string(),
+                source: e,
+            }
+        }
+    })?;
     let world = desc.camera.is_some() || !desc.meshes.is_empty() || loaded.kind != FileKind::Scene;
     if !world && options.wants_world() {
         return Err(SourceError::PixelSpaceView(spec.to_string()));
@@ -235,6 +253,9 @@ pub enum AnimationSourceError {
         /// What is wrong.
         source: linesample::animation::AnimationError,
     },
+    /// The file is a scene, not an animation.
+    #[error("{0} is a scene, not an animation (an animation names its base scene in `scene` or `scene_builtin` and moves it with `tracks`; see docs/animation-format.md); render a scene with `linesample render`")]
+    SceneNotAnimation(String),
     /// A mesh of the inline base scene could not be loaded.
     #[error("{0}")]
     Mesh(#[from] LoadError),
@@ -271,9 +292,17 @@ pub fn animation_desc(
             path: spec.to_string(),
             message: e.to_string(),
         })?;
-        AnimationDesc::from_json(&text).map_err(|source| AnimationSourceError::Invalid {
-            path: spec.to_string(),
-            source,
+        AnimationDesc::from_json(&text).map_err(|source| {
+            // A scene file given for an animation fails on its first scene field; say what
+            // it is rather than only "unknown field `width`".
+            if linesample::SceneDesc::from_json(&text).is_ok() {
+                AnimationSourceError::SceneNotAnimation(spec.to_string())
+            } else {
+                AnimationSourceError::Invalid {
+                    path: spec.to_string(),
+                    source,
+                }
+            }
         })?
     };
     if let Some(n) = request.frames {
