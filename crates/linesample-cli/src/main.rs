@@ -73,12 +73,13 @@ enum Command {
 /// Options that shape a built-in scene.
 #[derive(Args, Clone, Default)]
 pub struct BuiltinArgs {
-    /// Rotation or edge direction in degrees, from +x towards +y (clockwise on screen).
-    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
-    angle: f64,
-    /// Sub-pixel shift in pixels (see `linesample scene --help`).
-    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
-    offset: f64,
+    /// Rotation or edge direction in degrees, from +x towards +y (clockwise on screen);
+    /// default 0.
+    #[arg(long, allow_negative_numbers = true)]
+    angle: Option<f64>,
+    /// Sub-pixel shift in pixels (see `linesample scene --help`); default 0.
+    #[arg(long, allow_negative_numbers = true)]
+    offset: Option<f64>,
     /// Spikes (starburst), teeth (comb), square size (checker), cell size (tiles) or
     /// triangles (random).
     #[arg(long)]
@@ -161,9 +162,42 @@ impl ViewArgs {
 impl BuiltinArgs {
     fn shape(&self) -> BuiltinShape {
         BuiltinShape {
-            angle: self.angle,
-            offset: self.offset,
+            angle: self.angle.unwrap_or(0.0),
+            offset: self.offset.unwrap_or(0.0),
             count: self.count,
+        }
+    }
+
+    /// Says once on stderr which of the given options do nothing to `spec`: all of them for
+    /// a file, those the built-in does not read for a built-in.
+    fn note_unused(&self, spec: &str) {
+        let given = [
+            ("--angle", self.angle.is_some()),
+            ("--offset", self.offset.is_some()),
+            ("--count", self.count.is_some()),
+        ];
+        let reads = match spec.strip_prefix("builtin:").map(builtin::shaping) {
+            Some(Some(s)) => [s.angle, s.offset, s.count],
+            Some(None) => return, // an unknown name is an error of its own
+            None => [false; 3],
+        };
+        let unused: Vec<&str> = given
+            .iter()
+            .zip(reads)
+            .filter(|((_, g), r)| *g && !r)
+            .map(|((name, _), _)| *name)
+            .collect();
+        if !unused.is_empty() {
+            let one = unused.len() == 1;
+            let what = if spec.starts_with("builtin:") {
+                format!("{} not shape {spec}", if one { "does" } else { "do" })
+            } else {
+                format!(
+                    "{} built-in scenes only",
+                    if one { "shapes" } else { "shape" }
+                )
+            };
+            eprintln!("note: {} {what}; ignored", unused.join(", "));
         }
     }
 }
@@ -214,15 +248,15 @@ struct RenderArgs {
     /// Engines that run a method give the same image.
     #[arg(long, value_parser = ["scanline", "pixel", "bands"])]
     engine: Option<String>,
-    /// Samples per pixel area of `point`.
-    #[arg(long, default_value_t = linesample::render::DEFAULT_SPP)]
-    spp: u32,
-    /// Sample pattern of `point`: stratified (jittered grid) or random.
-    #[arg(long, default_value = "stratified", value_parser = ["stratified", "random"])]
-    sampler: String,
-    /// Seed of `point`'s samples; the image is identical for a given seed.
-    #[arg(long, default_value_t = 0)]
-    seed: u64,
+    /// Samples per pixel area of `--method point` (default 16).
+    #[arg(long)]
+    spp: Option<u32>,
+    /// Sample pattern of `--method point`: stratified (jittered grid, the default) or random.
+    #[arg(long, value_parser = ["stratified", "random"])]
+    sampler: Option<String>,
+    /// Seed of point sampling's samples (default 0); the image is identical for a given seed.
+    #[arg(long)]
+    seed: Option<u64>,
     #[command(flatten)]
     filter: FilterArgs,
     /// Override the image width.
@@ -307,6 +341,7 @@ fn main() -> ExitCode {
 }
 
 fn print_scene(a: SceneArgs) -> Result<(), String> {
+    a.builtin.note_unused(&format!("builtin:{}", a.name));
     let desc = builtin::generate(&a.name, &a.builtin.shape().options(a.width, a.height))
         .map_err(|e| e.to_string())?;
     desc.validate()
@@ -324,6 +359,7 @@ pub fn load_scene(
     shape: &BuiltinArgs,
     view: &ViewArgs,
 ) -> Result<Scene, String> {
+    shape.note_unused(spec);
     let options = LoadOptions {
         width,
         height,
@@ -335,21 +371,55 @@ pub fn load_scene(
     source::load_with(spec, &options, |w| eprintln!("warning: {w}")).map_err(|e| e.to_string())
 }
 
+/// Says once on stderr which sampling options do nothing to `method`.
+fn note_unused_sampling(a: &RenderArgs, method: Method) {
+    let pattern = [
+        ("--spp", a.spp.is_some()),
+        ("--sampler", a.sampler.is_some()),
+    ];
+    let mut unused: Vec<&str> = pattern
+        .iter()
+        .filter(|(_, given)| *given && a.method != "point")
+        .map(|(name, _)| *name)
+        .collect();
+    if a.seed.is_some() && !method.is_stochastic() {
+        unused.push("--seed");
+    }
+    if !unused.is_empty() {
+        let why = if method.is_stochastic() {
+            format!("{method} names its own samples")
+        } else {
+            format!("{method} takes no samples at random")
+        };
+        let verb = if unused.len() == 1 { "does" } else { "do" };
+        eprintln!(
+            "note: {} {verb} nothing here ({why}); ignored",
+            unused.join(", ")
+        );
+    }
+}
+
 fn render(a: RenderArgs) -> Result<(), String> {
     let format = output::format_of(&a.output)?;
     output::check_writable(&a.output)?;
     animate::set_threads(a.threads)?;
     let method = match a.method.as_str() {
         "point" => Method::Point {
-            spp: a.spp,
-            sampler: a.sampler.parse().map_err(|e| format!("--sampler: {e}"))?,
+            spp: a.spp.unwrap_or(linesample::render::DEFAULT_SPP),
+            sampler: a
+                .sampler
+                .as_deref()
+                .unwrap_or("stratified")
+                .parse()
+                .map_err(|e| format!("--sampler: {e}"))?,
         },
         m => m.parse::<Method>().map_err(|e| format!("--method: {e}"))?,
     };
+    note_unused_sampling(&a, method);
     let scene = load_scene(&a.scene, a.width, a.height, &a.builtin, &a.view)?;
     let options = RenderOptions {
         method,
-        seed: a.seed,
+        seed: a.seed.unwrap_or(0),
         filter: a.filter.spec()?,
         engine: a
             .engine

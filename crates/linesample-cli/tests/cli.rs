@@ -653,6 +653,68 @@ fn sizes_are_blamed_where_they_were_set_and_a_scene_is_not_an_animation() {
     );
 }
 
+/// Regression: options that do nothing were taken silently (`render builtin:comb --angle
+/// 30`, `--spp` with line). Each says so once on stderr; the render goes on.
+#[test]
+fn options_that_do_nothing_say_so_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = write(
+        dir.path(),
+        "s.json",
+        br#"{"width": 4, "height": 4, "triangles": [{"v": [[0,0,0],[4,0,0],[0,4,0]]}]}"#,
+    );
+    let out = dir.path().join("o.png");
+    let note = |args: &[&str]| {
+        let a = linesample()
+            .arg("render")
+            .args(args)
+            .args(["--width", "8", "--height", "8", "-q", "-o"])
+            .arg(&out)
+            .assert()
+            .success();
+        String::from_utf8(a.get_output().stderr.clone()).unwrap()
+    };
+    for (args, said) in [
+        (
+            &["builtin:comb", "--angle", "30"][..],
+            "note: --angle does not shape builtin:comb; ignored\n",
+        ),
+        (
+            &["builtin:edge", "--count", "3", "--offset", "0.2"][..],
+            "note: --count does not shape builtin:edge; ignored\n",
+        ),
+        (
+            &[scene.as_str(), "--angle", "3", "--count", "2"][..],
+            "note: --angle, --count shape built-in scenes only; ignored\n",
+        ),
+        (
+            &["builtin:edge", "--spp", "4", "--seed", "2"][..],
+            "note: --spp, --seed do nothing here (line takes no samples at random); ignored\n",
+        ),
+        (
+            &["builtin:edge", "--method", "point:4", "--sampler", "random"][..],
+            "note: --sampler does nothing here (point:4 names its own samples); ignored\n",
+        ),
+    ] {
+        assert_eq!(note(args), said, "{args:?}");
+    }
+    // Options that do something say nothing.
+    for args in [
+        &["builtin:starburst", "--angle", "30", "--count", "9"][..],
+        &[
+            "builtin:edge",
+            "--method",
+            "point",
+            "--spp",
+            "4",
+            "--seed",
+            "3",
+        ][..],
+    ] {
+        assert_eq!(note(args), "", "{args:?}");
+    }
+}
+
 /// Regression: `bench --json nodir/x.json` failed only after the whole run.
 #[test]
 fn bench_checks_the_json_folder_before_running() {

@@ -90,6 +90,33 @@ pub fn generate(name: &str, o: &BuiltinOptions) -> Result<SceneDesc, BuiltinErro
     Ok(scene)
 }
 
+/// Which shaping options a built-in scene reads (the others do nothing to it).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shaping {
+    /// It reads [`BuiltinOptions::angle`].
+    pub angle: bool,
+    /// It reads [`BuiltinOptions::offset`].
+    pub offset: bool,
+    /// It reads [`BuiltinOptions::count`].
+    pub count: bool,
+}
+
+/// The shaping options scene `name` reads; `None` for an unknown name. (Tested against the
+/// generators: an option listed here changes the scene, one not listed does not.)
+pub fn shaping(name: &str) -> Option<Shaping> {
+    let s = |angle, offset, count| Shaping {
+        angle,
+        offset,
+        count,
+    };
+    Some(match name {
+        "edge" => s(true, true, false),
+        "starburst" | "checker" | "tiles" => s(true, true, true),
+        "comb" | "random" => s(false, true, true),
+        _ => return None,
+    })
+}
+
 /// The error for a name that is not in `registry` (a list of names and descriptions).
 pub(crate) fn unknown(what: &'static str, name: &str, registry: &[(&str, &str)]) -> BuiltinError {
     let names: Vec<&str> = registry.iter().map(|b| b.0).collect();
@@ -161,5 +188,35 @@ mod tests {
             let e = generate(name, &huge).unwrap_err();
             assert!(matches!(e, BuiltinError::Size(_)), "{name}: {e}");
         }
+    }
+
+    #[test]
+    fn the_shaping_table_says_which_options_change_each_scene() {
+        let base = BuiltinOptions {
+            width: Some(40),
+            height: Some(30),
+            ..Default::default()
+        };
+        for (name, _) in BUILTINS {
+            let sh = shaping(name).unwrap();
+            let scene = |o: &BuiltinOptions| generate(name, o).unwrap().to_json();
+            let plain = scene(&base);
+            let angle = BuiltinOptions {
+                angle: 17.0,
+                ..base
+            };
+            let offset = BuiltinOptions {
+                offset: 0.3,
+                ..base
+            };
+            let count = BuiltinOptions {
+                count: Some(5),
+                ..base
+            };
+            assert_eq!(scene(&angle) != plain, sh.angle, "{name} angle");
+            assert_eq!(scene(&offset) != plain, sh.offset, "{name} offset");
+            assert_eq!(scene(&count) != plain, sh.count, "{name} count");
+        }
+        assert_eq!(shaping("nope"), None);
     }
 }
