@@ -118,6 +118,47 @@ pub struct ViewArgs {
     cull: bool,
 }
 
+/// A byte count: an integer with an optional binary suffix K, M, G or T (`8G` = 8 GiB).
+fn parse_bytes(s: &str) -> Result<u64, String> {
+    let t = s.trim();
+    let (digits, shift) = match t.char_indices().last() {
+        Some((i, c)) if c.is_ascii_alphabetic() => {
+            let shift = match c.to_ascii_uppercase() {
+                'K' => 10,
+                'M' => 20,
+                'G' => 30,
+                'T' => 40,
+                _ => return Err(format!("'{s}': the suffix must be K, M, G or T")),
+            };
+            (&t[..i], shift)
+        }
+        _ => (t, 0),
+    };
+    let n: u64 = digits
+        .parse()
+        .map_err(|_| format!("'{s}' is not a size (an integer, optionally with K, M, G or T)"))?;
+    n.checked_mul(1 << shift)
+        .ok_or_else(|| format!("'{s}' is too large"))
+}
+
+/// Refuses a render of `scene` whose estimated memory exceeds `budget` bytes, naming the
+/// estimate and its parts.
+fn check_memory(scene: &Scene, budget: u64) -> Result<(), String> {
+    let e = linesample::frame::MemoryEstimate::of(scene);
+    if e.total() <= budget {
+        return Ok(());
+    }
+    let mib = |b: u64| b as f64 / (1u64 << 20) as f64;
+    Err(format!(
+        "the render would need about {:.0} MiB (image {:.0}, triangles {:.0}, grid {:.0}), more than --max-memory {:.0} MiB",
+        mib(e.total()),
+        mib(e.image),
+        mib(e.triangles),
+        mib(e.grid),
+        mib(budget)
+    ))
+}
+
 fn parse_vec3(s: &str) -> Result<[f64; 3], String> {
     let v: Vec<f64> = s
         .split(',')
@@ -265,6 +306,10 @@ struct RenderArgs {
     /// Override the image height.
     #[arg(long)]
     height: Option<u32>,
+    /// Memory the render may use, estimated before it starts (image, screen triangles, grid),
+    /// e.g. 512M, 8G, or bytes; a larger render is refused with the estimate.
+    #[arg(long, default_value = "8G", value_parser = parse_bytes)]
+    max_memory: u64,
     /// Worker threads; 0 or none: all cores. The image is identical for every count.
     #[arg(long)]
     threads: Option<usize>,
@@ -417,6 +462,7 @@ fn render(a: RenderArgs) -> Result<(), String> {
     };
     note_unused_sampling(&a, method);
     let scene = load_scene(&a.scene, a.width, a.height, &a.builtin, &a.view)?;
+    check_memory(&scene, a.max_memory)?;
     let options = RenderOptions {
         method,
         seed: a.seed.unwrap_or(0),

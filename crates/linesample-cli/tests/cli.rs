@@ -715,6 +715,38 @@ fn options_that_do_nothing_say_so_once() {
     }
 }
 
+/// A render beyond the memory budget is refused before it starts, with the estimate; the
+/// budget is `--max-memory`.
+#[test]
+fn renders_beyond_the_memory_budget_are_refused_up_front() {
+    let dir = tempfile::tempdir().unwrap();
+    let big = ["builtin:edge", "--width", "32768", "--height", "8192"];
+    let err = render_fails(dir.path(), &[&big[..], &["--max-memory", "1G"]].concat());
+    assert_eq!(
+        err.trim_end(),
+        "error: the render would need about 3856 MiB (image 3840, triangles 0, grid 16), more than --max-memory 1024 MiB"
+    );
+    let bad = linesample()
+        .args(["render", "builtin:edge", "--max-memory", "12Q", "-o"])
+        .arg(dir.path().join("x.png"))
+        .assert()
+        .failure();
+    let err = String::from_utf8(bad.get_output().stderr.clone()).unwrap();
+    assert!(err.contains("the suffix must be K, M, G or T"), "{err}");
+    linesample()
+        .args([
+            "render",
+            "builtin:random",
+            "--max-memory",
+            "64M",
+            "-q",
+            "-o",
+        ])
+        .arg(dir.path().join("ok.exr"))
+        .assert()
+        .success();
+}
+
 /// Regression: `bench --json nodir/x.json` failed only after the whole run.
 #[test]
 fn bench_checks_the_json_folder_before_running() {

@@ -114,6 +114,40 @@ impl Frame {
     }
 }
 
+/// What a render of a scene will hold in memory at the most, estimated before anything is
+/// set up, so that a front end can refuse a render beyond its budget up front.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MemoryEstimate {
+    /// The film (linear RGB `f32`) and an 8-bit copy for PNG output.
+    pub image: u64,
+    /// The screen triangles: one per source triangle (clipping and perspective colour
+    /// subdivision can make more; most scenes make fewer, outside the view).
+    pub triangles: u64,
+    /// The triangle grid: its cell offsets and, per triangle, four cells (a triangle of a
+    /// few pixels meets one to four 8-pixel cells).
+    pub grid: u64,
+}
+
+impl MemoryEstimate {
+    /// The estimate for rendering `scene` (the per-thread buffers of every engine are
+    /// `O(width)` and not counted).
+    pub fn of(scene: &Scene) -> MemoryEstimate {
+        let pixels = scene.width as u64 * scene.height as u64;
+        let n = scene.triangles.len() as u64;
+        let cells = (scene.width as u64).div_ceil(8) * (scene.height as u64).div_ceil(8);
+        MemoryEstimate {
+            image: pixels * (12 + 3),
+            triangles: n * std::mem::size_of::<ScreenTriangle>() as u64,
+            grid: (cells + 1) * 4 + n * 4 * 4,
+        }
+    }
+
+    /// The sum.
+    pub fn total(&self) -> u64 {
+        self.image + self.triangles + self.grid
+    }
+}
+
 /// The farthest any method looks beyond the image with `filter`: the longer samples of
 /// distance placement where the filter admits it, else the filter's radius.
 fn widest_reach(filter: &Filter) -> f64 {
