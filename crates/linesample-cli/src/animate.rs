@@ -22,10 +22,11 @@
 use crate::output;
 use crate::FilterArgs;
 use clap::Args;
+use linesample::animation::AnimationOptions;
 use linesample::animation::{Animation, AnimationDesc};
 use linesample::temporal::study::render_options;
 use linesample::Method;
-use linesample_mesh::source::{self, AnimationRequest};
+use linesample_mesh::source;
 use rayon::prelude::*;
 use std::io::{BufWriter, IsTerminal};
 use std::path::{Path, PathBuf};
@@ -58,8 +59,8 @@ pub struct AnimationSource {
 }
 
 impl AnimationSource {
-    fn request(&self) -> AnimationRequest {
-        AnimationRequest {
+    fn request(&self) -> AnimationOptions {
+        AnimationOptions {
             frames: self.frames,
             width: self.width,
             height: self.height,

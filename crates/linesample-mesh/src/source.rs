@@ -210,24 +210,6 @@ pub fn load_with(
     Ok(scene)
 }
 
-/// Which animation to load, and the options of the built-in ones (each `None` keeps the
-/// file's or the built-in's own value).
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct AnimationRequest {
-    /// Frame count.
-    pub frames: Option<u32>,
-    /// Image width (built-in animations only).
-    pub width: Option<u32>,
-    /// Image height (built-in animations only).
-    pub height: Option<u32>,
-    /// Angle in degrees (built-in animations only).
-    pub angle: Option<f64>,
-    /// Motion per frame (built-in animations only).
-    pub step: Option<f64>,
-    /// Spikes, teeth or square size (built-in animations only).
-    pub count: Option<u32>,
-}
-
 /// Why an animation could not be loaded.
 #[derive(Debug, thiserror::Error)]
 pub enum AnimationSourceError {
@@ -261,22 +243,15 @@ pub enum AnimationSourceError {
     Mesh(#[from] LoadError),
 }
 
-/// The description of animation `spec` (`builtin:NAME` or a JSON file), with the frame
-/// count of `request` applied.
+/// The description of animation `spec` (`builtin:NAME` or a JSON file). Of `request`, the
+/// frame count applies to both; the other options shape built-in animations only and are
+/// refused for a file.
 pub fn animation_desc(
     spec: &str,
-    request: &AnimationRequest,
+    request: &AnimationOptions,
 ) -> Result<AnimationDesc, AnimationSourceError> {
     let mut desc = if let Some(name) = spec.strip_prefix("builtin:") {
-        let o = AnimationOptions {
-            frames: request.frames,
-            width: request.width,
-            height: request.height,
-            angle: request.angle,
-            step: request.step,
-            count: request.count,
-        };
-        builtin_animation(name, &o)?
+        builtin_animation(name, request)?
     } else {
         let given = [
             ("--width", request.width.is_some()),
@@ -315,7 +290,7 @@ pub fn animation_desc(
 /// load relative to the animation file, their warnings handed to `on_warning`.
 pub fn load_animation(
     spec: &str,
-    request: &AnimationRequest,
+    request: &AnimationOptions,
     mut on_warning: impl FnMut(&str),
 ) -> Result<(Animation, AnimationDesc), AnimationSourceError> {
     let desc = animation_desc(spec, request)?;
@@ -500,7 +475,7 @@ mod tests {
 
     #[test]
     fn animations_load_by_name_or_file_and_refuse_builtin_options_on_files() {
-        let request = AnimationRequest {
+        let request = AnimationOptions {
             frames: Some(3),
             width: Some(20),
             height: Some(10),
@@ -520,7 +495,7 @@ mod tests {
             e.to_string(),
             "--width applies to built-in animations only (edit the file's keys instead)"
         );
-        let from_file = AnimationRequest {
+        let from_file = AnimationOptions {
             frames: Some(2),
             ..Default::default()
         };

@@ -442,21 +442,7 @@ mod tests {
             "three visible faces of different brightness"
         );
         for method in [linesample::Method::Line, linesample::Method::Analytic] {
-            let o = linesample::RenderOptions {
-                method,
-                ..Default::default()
-            };
-            let (ia, ib) = (
-                linesample::render(&a, &o, None).unwrap(),
-                linesample::render(&b, &o, None).unwrap(),
-            );
-            let worst = ia
-                .pixels
-                .iter()
-                .flatten()
-                .zip(ib.pixels.iter().flatten())
-                .map(|(x, y)| (x - y).abs())
-                .fold(0.0f32, f32::max);
+            let worst = largest_difference(&a, &b, method);
             assert!(worst < 1e-6, "{method}: {worst}");
         }
         // With the hidden faces kept, the exact method still cannot tell the diagonals
@@ -465,21 +451,25 @@ mod tests {
         let (mut a, mut b) = (cube(false, false), cube(true, false));
         shade_headlight(&mut a);
         shade_headlight(&mut b);
+        let worst = largest_difference(&a, &b, linesample::Method::Analytic);
+        assert!(worst < 1e-6, "analytic with hidden faces: {worst}");
+    }
+
+    /// The largest channel difference between the renders of `a` and `b` by `method`.
+    fn largest_difference(a: &Scene, b: &Scene, method: linesample::Method) -> f32 {
         let o = linesample::RenderOptions {
-            method: linesample::Method::Analytic,
+            method,
             ..Default::default()
         };
         let (ia, ib) = (
-            linesample::render(&a, &o, None).unwrap(),
-            linesample::render(&b, &o, None).unwrap(),
+            linesample::render(a, &o, None).unwrap(),
+            linesample::render(b, &o, None).unwrap(),
         );
-        let worst = ia
-            .pixels
+        ia.pixels
             .iter()
             .flatten()
             .zip(ib.pixels.iter().flatten())
             .map(|(x, y)| (x - y).abs())
-            .fold(0.0f32, f32::max);
-        assert!(worst < 1e-6, "analytic with hidden faces: {worst}");
+            .fold(0.0f32, f32::max)
     }
 }

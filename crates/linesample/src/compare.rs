@@ -14,7 +14,7 @@ use crate::filter::FilterSpec;
 use crate::frame::Frame;
 use crate::method::Method;
 use crate::metrics::{MetricError, Summary};
-use crate::render::{render_frame, RenderOptions};
+use crate::render::RenderOptions;
 use crate::scene::Scene;
 use std::time::Instant;
 
@@ -98,29 +98,35 @@ pub enum CompareError {
 /// Renders the reference and every method, timing each, and summarizes each method against
 /// the reference. `progress` is called before each render.
 pub fn run(c: &Comparison, mut progress: impl FnMut(Stage)) -> Result<Outcome, CompareError> {
-    // The scene is set up once for every method, and every method is checked against the
-    // frame before the first render, so a method that cannot run fails before any work.
-    let fail = |method: Method| move |e: RenderError| CompareError::Render { method, source: e };
-    let frame = Frame::new(c.scene, &c.filter).map_err(|e| fail(c.reference)(e.into()))?;
-    for &m in std::iter::once(&c.reference).chain(&c.methods) {
+    // The scene is set up once for every method, and every method is bound to its engine
+    // before the first render, so a method that cannot run fails before any work.
+    let fail = |method: Method, e: RenderError| CompareError::Render { method, source: e };
+    let frame = Frame::new(c.scene, &c.filter).map_err(|e| fail(c.reference, e.into()))?;
+    let bind = |m: Method| {
         let o = c.options(m);
-        Renderer::new(&frame, m, o.engine, o.seed).map_err(|e| fail(m)(e.into()))?;
-    }
-    let timed = |m: Method| -> Result<(Image, f64), CompareError> {
+        Renderer::new(&frame, m, o.engine, o.seed).map_err(|e| fail(m, e.into()))
+    };
+    let reference_renderer = bind(c.reference)?;
+    let renderers = c
+        .methods
+        .iter()
+        .map(|&m| bind(m))
+        .collect::<Result<Vec<_>, _>>()?;
+    let timed = |r: &Renderer| -> (Image, f64) {
         let t = Instant::now();
-        let img = render_frame(&frame, &c.options(m), None).map_err(fail(m))?;
-        Ok((img, t.elapsed().as_secs_f64()))
+        let img = r.render(None);
+        (img, t.elapsed().as_secs_f64())
     };
     progress(Stage::Reference(c.reference));
-    let (reference, reference_seconds) = timed(c.reference)?;
+    let (reference, reference_seconds) = timed(&reference_renderer);
     let mut images = Vec::with_capacity(c.methods.len());
     let mut rows = Vec::with_capacity(c.methods.len());
-    for &m in &c.methods {
+    for (&m, renderer) in c.methods.iter().zip(&renderers) {
         let (img, seconds, summary) = if m == c.reference {
             (reference.clone(), reference_seconds, None)
         } else {
             progress(Stage::Method(m));
-            let (img, seconds) = timed(m)?;
+            let (img, seconds) = timed(renderer);
             let summary = Summary::new(&img, &reference)?;
             (img, seconds, Some(summary))
         };

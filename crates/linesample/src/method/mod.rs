@@ -96,14 +96,13 @@ impl Method {
 
     /// The registry entry of this method.
     pub fn info(self) -> &'static MethodInfo {
-        let i = match self {
-            Method::Line => 0,
-            Method::LineCorrected => 1,
-            Method::Regular => 2,
-            Method::Point { .. } => 3,
-            Method::Analytic => 4,
-        };
-        &METHODS[i]
+        match self {
+            Method::Line => &line::INFO,
+            Method::LineCorrected => &line::CORRECTED_INFO,
+            Method::Regular => &regular::INFO,
+            Method::Point { .. } => &point::INFO,
+            Method::Analytic => &analytic::INFO,
+        }
     }
 
     /// Whether the image depends on the seed.

@@ -59,7 +59,7 @@ fn parse(s: &str) -> Result<Method, MethodError> {
 }
 
 /// `spp` if it is in `1..=MAX_SPP`.
-pub fn check_spp(spp: Option<u32>) -> Result<u32, String> {
+fn check_spp(spp: Option<u32>) -> Result<u32, String> {
     spp.filter(|n| (1..=MAX_SPP).contains(n))
         .ok_or_else(|| format!("samples per pixel must be an integer in 1..={MAX_SPP}"))
 }
