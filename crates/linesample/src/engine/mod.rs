@@ -36,6 +36,11 @@ use std::sync::Arc;
 
 /// A progress callback: called with the number of rows finished since its last call, from
 /// any thread.
+///
+/// A callback cancels the render by panicking (with [`std::panic::resume_unwind`] to skip
+/// the panic hook's message): the engines then start no further chunk of rows (the chunks
+/// already running finish), and the panic reaches the caller of the render, which catches it
+/// with [`std::panic::catch_unwind`]. The Python front end cancels on Ctrl-C this way.
 pub type Progress<'a> = Option<&'a (dyn Fn(u64) + Sync)>;
 
 /// An engine (see the module docs).
@@ -243,7 +248,8 @@ fn supported_engines(method: Method) -> String {
 /// Runs `f(index, chunk, scratch)` over consecutive chunks of `len` items, in parallel
 /// when the `parallel` feature is on, with one `scratch` per worker. Chunks are independent,
 /// so the result does not depend on the thread count or the scheduling. Every engine's
-/// unit of parallel work (rows, strips, bands) goes through it.
+/// unit of parallel work (rows, strips, bands) goes through it. After a panic in `f` (a
+/// progress callback cancelling, see [`Progress`]) no further chunk is started.
 pub(crate) fn for_each_chunk<T: Send, S: Default + Send>(
     items: &mut [T],
     len: usize,
@@ -255,6 +261,7 @@ pub(crate) fn for_each_chunk<T: Send, S: Default + Send>(
         items
             .par_chunks_mut(len)
             .enumerate()
+            .panic_fuse()
             .for_each_init(S::default, |s, (j, c)| f(j, c, s));
     }
     #[cfg(not(feature = "parallel"))]

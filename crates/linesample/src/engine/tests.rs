@@ -217,3 +217,44 @@ fn one_frame_renders_every_method_as_a_fresh_setup_does() {
         crate::RenderError::FilterMismatch
     );
 }
+
+/// A progress callback that panics cancels the render: once it has panicked, no further
+/// chunk of rows is started, so only the chunks already running call it (at most one per
+/// thread), out of the image's 8 strips (scanline), 32 bands or 512 rows (pixel). Without
+/// the fuse every chunk would still run and call it.
+#[test]
+fn a_panicking_progress_callback_stops_the_render() {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let o = BuiltinOptions {
+        width: Some(96),
+        height: Some(512),
+        ..Default::default()
+    };
+    let desc = generate("starburst", &o).unwrap();
+    let scene = desc.validate().unwrap();
+    let frame = Frame::new(&scene, &FilterSpec::default()).unwrap();
+    for method in [Method::Line, Method::Regular, point(4), Method::Analytic] {
+        for engine in Engine::ALL.into_iter().filter(|e| e.runs(method)) {
+            let renderer = Renderer::new(&frame, method, Some(engine), 0).unwrap();
+            let calls = AtomicUsize::new(0);
+            let cancel = |_: u64| {
+                calls.fetch_add(1, Ordering::SeqCst);
+                std::panic::resume_unwind(Box::new("cancelled"));
+            };
+            let threads = 2;
+            let result = crate::testutil::on_threads(threads, || {
+                std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                    renderer.render(Some(&cancel))
+                }))
+            });
+            let payload = result.expect_err("the render must end in the callback's panic");
+            assert_eq!(payload.downcast_ref::<&str>(), Some(&"cancelled"));
+            let n = calls.load(Ordering::SeqCst);
+            assert!(
+                (1..=threads).contains(&n),
+                "{method} on {}: {n} progress calls after cancelling",
+                engine.name()
+            );
+        }
+    }
+}
