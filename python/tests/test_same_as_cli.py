@@ -1,0 +1,179 @@
+"""Images from Python equal the CLI's, bit for bit: several scenes (built-ins, a JSON
+camera scene, an OBJ mesh under several views), every method, both samplers, other filters
+and engines. The CLI writes 32-bit float EXR (the rendered values exactly); Python renders
+to arrays, compared with np.array_equal on the float32 bits. Also save() writes the same
+file bytes as the CLI for EXR and PNG."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+import linesample as ls
+
+METHODS = [
+    ("line", {}),
+    ("line:corrected", {}),
+    ("regular", {}),
+    ("point", {}),
+    ("point", {"spp": 9, "sampler": "random", "seed": 7}),
+    ("point:4:random", {}),
+    ("analytic", {}),
+]
+
+OBJ_CUBE = """v -1 -1 -1
+v 1 -1 -1
+v 1 1 -1
+v -1 1 -1
+v -1 -1 1
+v 1 -1 1
+v 1 1 1
+v -1 1 1
+f 1 3 2
+f 1 4 3
+f 5 6 7
+f 5 7 8
+f 1 2 6
+f 1 6 5
+f 4 8 7
+f 4 7 3
+f 1 5 8
+f 1 8 4
+f 2 3 7
+f 2 7 6
+"""
+
+CAMERA_SCENE = {
+    "width": 40,
+    "height": 30,
+    "background": [0.1, 0.2, 0.3],
+    "camera": {"type": "perspective", "eye": [0.3, 0.4, 4], "target": [0, 0, 0],
+               "up": [0, 1, 0], "fov_y_deg": 40},
+    "triangles": [
+        {"v": [[-1, -1, 0], [1, -1, 0], [0, 1, 0]], "color": [1, 0.5, 0.25]},
+        {"v": [[-1.5, 0, -1], [1.5, 0.2, -1], [0, -1.5, 0.5]],
+         "colors": [[0, 1, 0], [0, 0, 1], [1, 1, 1]]},
+    ],
+}
+
+
+def bits(a):
+    return np.ascontiguousarray(a, dtype=np.float32).view(np.uint32)
+
+
+def cli_args(method, opts):
+    args = ["--method", method]
+    for k in ("spp", "sampler", "seed"):
+        if k in opts:
+            args += [f"--{k}", opts[k]]
+    return args
+
+
+def sources(tmp_path):
+    """(CLI source args, the same scene from Python)."""
+    obj = tmp_path / "cube.obj"
+    obj.write_text(OBJ_CUBE)
+    js = tmp_path / "camera.json"
+    js.write_text(json.dumps(CAMERA_SCENE))
+    return [
+        (["builtin:starburst", "--width", 40, "--height", 32], ls.builtin("starburst", 40, 32)),
+        (["builtin:comb", "--width", 36, "--height", 24, "--offset", 0.3],
+         ls.builtin("comb", 36, 24, offset=0.3)),
+        (["builtin:random", "--width", 32, "--height", 32, "--count", 40],
+         ls.builtin("random", 32, 32, count=40)),
+        ([js], ls.load(js)),
+        ([obj, "--width", 40, "--height", 32, "--eye", "2,1.5,3", "--fit", "--shade",
+          "headlight"],
+         ls.load(obj, 40, 32, eye=(2, 1.5, 3), fit=True, shade="headlight")),
+        ([obj, "--width", 32, "--height", 32, "--cull", "--camera", "orthographic"],
+         ls.load(obj, 32, 32, cull=True, camera="orthographic")),
+    ]
+
+
+def test_every_method_on_every_scene_equals_the_cli(tmp_path, run_cli):
+    compared = 0
+    for k, (args, scene) in enumerate(sources(tmp_path)):
+        frame = ls.prepare(scene)
+        for method, opts in METHODS:
+            out = tmp_path / f"s{k}_{method.replace(':', '-')}_{len(opts)}.exr"
+            run_cli("render", *args, *cli_args(method, opts), "-o", out, "--quiet")
+            expected = ls.read_exr(out)
+            got = frame.render(method, **opts)
+            assert got.shape == expected.shape
+            assert np.array_equal(bits(got), bits(expected)), (
+                f"{args[0]} {method} {opts}: largest difference "
+                f"{np.abs(got - expected).max()}"
+            )
+            # render() is prepare() + Frame.render(): the same bits.
+            assert np.array_equal(bits(ls.render(scene, method, **opts)), bits(got))
+            compared += 1
+    assert compared == 6 * len(METHODS)
+
+
+@pytest.mark.parametrize(
+    "filter_args, filter_kw, method, engine",
+    [
+        (["--filter", "box"], {"filter": "box"}, "line", None),
+        (["--filter", "tent"], {"filter": "tent"}, "analytic", None),
+        (["--filter", "mitchell"], {"filter": "mitchell"}, "point", None),
+        (["--sigma", 0.4, "--radius", 1.2], {"sigma": 0.4, "radius": 1.2}, "line", "pixel"),
+        ([], {}, "line:corrected", "pixel"),
+        ([], {}, "regular", "pixel"),
+    ],
+)
+def test_filters_and_engines_equal_the_cli(tmp_path, run_cli, filter_args, filter_kw, method,
+                                           engine):
+    out = tmp_path / "x.exr"
+    eng = ["--engine", engine] if engine else []
+    run_cli("render", "builtin:checker", "--width", 40, "--height", 32, "--method", method,
+            *filter_args, *eng, "-o", out)
+    got = ls.render(ls.builtin("checker", 40, 32), method, engine=engine, **filter_kw)
+    assert np.array_equal(bits(got), bits(ls.read_exr(out)))
+
+
+@pytest.mark.parametrize("ext", ["exr", "png"])
+def test_save_writes_the_cli_s_bytes(tmp_path, run_cli, ext):
+    cli_out = tmp_path / f"cli.{ext}"
+    py_out = tmp_path / f"py.{ext}"
+    run_cli("render", "builtin:starburst", "--width", 48, "--height", 40, "-o", cli_out)
+    image = ls.render(ls.builtin("starburst", 48, 40))
+    ls.save(py_out, image)
+    assert py_out.read_bytes() == cli_out.read_bytes()
+    if ext == "png":
+        assert ls.png_bytes(image) == cli_out.read_bytes()
+
+
+def test_scene_json_text_loads_as_the_cli_loads_the_file(tmp_path, run_cli):
+    """`linesample scene` prints a built-in's JSON; Scene.from_json of that text is the scene
+    the CLI renders from the file (the same image, bit for bit), and load() of the file is
+    the same scene. (The printed JSON is not the generator's exact floats, so it is not
+    compared with builtin() itself.)"""
+    text = run_cli("scene", "tiles", "--width", 30, "--height", 20, "--count", 7).stdout
+    path = tmp_path / "tiles.json"
+    path.write_text(text)
+    scene = ls.Scene.from_json(text)
+    assert scene == ls.load(path)
+    out = tmp_path / "tiles.exr"
+    run_cli("render", path, "-o", out)
+    assert np.array_equal(bits(ls.render(scene)), bits(ls.read_exr(out)))
+    # to_json() of a pixel-space scene parses back to the same scene
+    assert ls.Scene.from_json(scene.to_json()) == scene
+
+
+def test_the_image_is_the_same_at_every_thread_count():
+    scene = ls.builtin("starburst", 64, 64)
+    for method in ["line", "point:4:random", "analytic", "regular"]:
+        images = [ls.render(scene, method, threads=t) for t in (1, 2, 3, None)]
+        for im in images[1:]:
+            assert np.array_equal(bits(im), bits(images[0])), method
+
+
+def test_the_array_is_handed_over_without_a_copy():
+    """The array's memory is the renderer's buffer: numpy does not own it (its base is the
+    Rust allocation's holder), it is writeable, float32, C order, (H, W, 3)."""
+    im = ls.render(ls.builtin("edge", 20, 10))
+    assert im.shape == (10, 20, 3) and im.dtype == np.float32
+    assert im.flags["C_CONTIGUOUS"] and im.flags["WRITEABLE"]
+    assert not im.flags["OWNDATA"] and im.base is not None
