@@ -965,6 +965,8 @@ fn distances_through<'py>(
 struct Animation {
     inner: Arc<CoreAnimation>,
     json: String,
+    /// Whether the base scene loads mesh files (then the JSON alone does not rebuild it).
+    meshes: bool,
 }
 
 /// Loads `builtin:NAME` or an animation file, as `linesample animate` does.
@@ -996,10 +998,12 @@ fn load_animation(
             }
             e => scene_error(py, e),
         })?;
+    let meshes = desc.scene.as_ref().is_some_and(|s| !s.meshes.is_empty());
     Ok((
         Animation {
             inner: Arc::new(anim),
             json: desc.to_json(),
+            meshes,
         },
         warnings,
     ))
@@ -1040,6 +1044,42 @@ impl Animation {
     /// The animation's description as JSON.
     fn to_json(&self) -> String {
         self.json.clone()
+    }
+
+    /// The animation from its JSON description (no mesh files).
+    #[staticmethod]
+    fn from_json(py: Python<'_>, text: &str) -> PyResult<Animation> {
+        let desc = linesample::animation::AnimationDesc::from_json(text)
+            .map_err(|e| scene_error(py, e))?;
+        let meshes = desc.scene.as_ref().is_some_and(|s| !s.meshes.is_empty());
+        let anim = desc.validate().map_err(|e| scene_error(py, e))?;
+        Ok(Animation {
+            inner: Arc::new(anim),
+            json: text.to_string(),
+            meshes,
+        })
+    }
+
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        if self.meshes {
+            return Err(error(
+                py,
+                "ArgumentError",
+                "an animation whose base scene loads mesh files cannot be pickled (load it \
+                 on each worker instead)",
+            ));
+        }
+        let from_json = py.get_type::<Animation>().getattr("from_json")?;
+        (from_json, (self.json.clone(),))
+            .into_pyobject(py)
+            .map(|t| t.into_any())
+    }
+
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        match other.cast::<Animation>() {
+            Ok(o) => *self.inner == *o.get().inner,
+            Err(_) => false,
+        }
     }
 
     fn __repr__(&self) -> String {
