@@ -195,17 +195,51 @@ impl<'f> Renderer<'f> {
 
     /// Renders the frame. `progress`, if given, is told of the rows finished.
     pub fn render(&self, progress: Progress<'_>) -> Image {
+        self.render_rows(0..self.frame.height(), progress)
+    }
+
+    /// The rows of the engine's unit of work (its chunks: a strip, a band or one row). A
+    /// window of rows that starts at a multiple of it renders as those rows of the whole
+    /// image do ([`Renderer::render_rows`]).
+    pub fn chunk_rows(&self) -> u32 {
+        match &self.bound {
+            Bound::ScanlineLine(_) => scanline::strip_rows(self.frame.width()),
+            Bound::Bands { .. } => bands::BAND,
+            _ => 1,
+        }
+    }
+
+    /// Renders the rows `rows` of the frame only: an image `width × rows.len()` whose values
+    /// are bit for bit those rows of [`Renderer::render`]'s image (the engine computes the
+    /// same chunks, and chunks are independent), for tiling one image over several machines.
+    ///
+    /// # Panics
+    ///
+    /// If `rows` is empty, ends past the image, or does not start and end on a multiple of
+    /// [`Renderer::chunk_rows`] (the end may be the image's last row).
+    pub fn render_rows(&self, rows: std::ops::Range<u32>, progress: Progress<'_>) -> Image {
         let f = self.frame;
         let (tris, filter, bg) = (f.triangles(), f.filter(), f.background());
         let size = (f.width(), f.height());
+        let c = self.chunk_rows();
+        assert!(
+            rows.start < rows.end
+                && rows.end <= size.1
+                && rows.start % c == 0
+                && (rows.end % c == 0 || rows.end == size.1),
+            "render_rows: rows {rows:?} of {} are not whole chunks of {c} rows",
+            size.1
+        );
         match &self.bound {
             Bound::ScanlineLine(placement) => {
-                scanline::render_line(tris, filter, *placement, size, bg, progress)
+                scanline::render_line_rows(tris, filter, *placement, size, rows, bg, progress)
             }
-            Bound::ScanlineCentres => scanline::centres::render_regular(tris, size, bg, progress),
+            Bound::ScanlineCentres => {
+                scanline::centres::render_regular_rows(tris, size, rows, bg, progress)
+            }
             Bound::PixelLine(placement, grid) => {
                 let e = LineEstimator::new(tris, grid, filter, bg).with_placement(*placement);
-                pixel::sweep(&e, size, progress)
+                pixel::sweep_rows(&e, size, rows, progress)
             }
             Bound::PixelRegular(grid) => {
                 let e = Regular {
@@ -213,10 +247,10 @@ impl<'f> Renderer<'f> {
                     grid,
                     background: bg,
                 };
-                pixel::sweep(&e, size, progress)
+                pixel::sweep_rows(&e, size, rows, progress)
             }
             Bound::PixelAnalytic(grid) => {
-                pixel::sweep(&Analytic::new(tris, grid, filter, bg), size, progress)
+                pixel::sweep_rows(&Analytic::new(tris, grid, filter, bg), size, rows, progress)
             }
             Bound::Bands { spp, sampler, grid } => {
                 let e = bands::Supersampler {
@@ -229,7 +263,7 @@ impl<'f> Renderer<'f> {
                     sampler: *sampler,
                     seed: self.seed,
                 };
-                e.render(progress)
+                e.render_rows(rows, progress)
             }
         }
     }
@@ -255,6 +289,18 @@ pub(crate) fn for_each_chunk<T: Send, S: Default + Send>(
     len: usize,
     f: impl Fn(usize, &mut [T], &mut S) + Sync,
 ) {
+    for_each_chunk_from(items, len, 0, f)
+}
+
+/// [`for_each_chunk`] over a window of an image's chunks: `items` holds the chunks
+/// `first, first + 1, …`, and `f` is called with each chunk's index in the whole image (so a
+/// window's chunks are computed exactly as in a whole render).
+pub(crate) fn for_each_chunk_from<T: Send, S: Default + Send>(
+    items: &mut [T],
+    len: usize,
+    first: usize,
+    f: impl Fn(usize, &mut [T], &mut S) + Sync,
+) {
     #[cfg(feature = "parallel")]
     {
         use rayon::prelude::*;
@@ -262,13 +308,13 @@ pub(crate) fn for_each_chunk<T: Send, S: Default + Send>(
             .par_chunks_mut(len)
             .enumerate()
             .panic_fuse()
-            .for_each_init(S::default, |s, (j, c)| f(j, c, s));
+            .for_each_init(S::default, |s, (j, c)| f(first + j, c, s));
     }
     #[cfg(not(feature = "parallel"))]
     {
         let mut s = S::default();
         for (j, c) in items.chunks_mut(len).enumerate() {
-            f(j, c, &mut s);
+            f(first + j, c, &mut s);
         }
     }
 }

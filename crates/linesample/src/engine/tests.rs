@@ -258,3 +258,64 @@ fn a_panicking_progress_callback_stops_the_render() {
         }
     }
 }
+
+/// Windows of whole chunks of rows, rendered apart and stacked, are the whole render bit for
+/// bit, for every method on every engine that runs it (the image is 100 rows, not a multiple
+/// of the strips' or bands' rows, so the last window is a short chunk).
+#[test]
+fn windows_of_rows_stack_into_the_whole_image() {
+    let o = BuiltinOptions {
+        width: Some(72),
+        height: Some(100),
+        ..Default::default()
+    };
+    let scene = generate("starburst", &o).unwrap().validate().unwrap();
+    let frame = Frame::new(&scene, &FilterSpec::default()).unwrap();
+    for method in [
+        Method::Line,
+        Method::LineCorrected,
+        Method::Regular,
+        point(4),
+        Method::Analytic,
+    ] {
+        for engine in Engine::ALL.into_iter().filter(|e| e.runs(method)) {
+            let r = Renderer::new(&frame, method, Some(engine), 5).unwrap();
+            let whole = r.render(None);
+            let c = r.chunk_rows();
+            for per in [1, 2, 3] {
+                let step = c * per;
+                let mut stacked = Vec::new();
+                let mut j = 0;
+                while j < 100 {
+                    let end = (j + step).min(100);
+                    let part = r.render_rows(j..end, None);
+                    assert_eq!((part.width, part.height), (72, end - j));
+                    stacked.extend(part.pixels);
+                    j = end;
+                }
+                assert!(
+                    stacked
+                        .iter()
+                        .zip(&whole.pixels)
+                        .all(|(a, b)| a.map(f32::to_bits) == b.map(f32::to_bits)),
+                    "{method} on {} in windows of {step} rows",
+                    engine.name()
+                );
+            }
+        }
+    }
+}
+
+#[test]
+#[should_panic(expected = "not whole chunks")]
+fn a_window_that_splits_a_chunk_is_refused() {
+    let o = BuiltinOptions {
+        width: Some(16),
+        height: Some(40),
+        ..Default::default()
+    };
+    let scene = generate("edge", &o).unwrap().validate().unwrap();
+    let frame = Frame::new(&scene, &FilterSpec::default()).unwrap();
+    let r = Renderer::new(&frame, point(4), None, 0).unwrap();
+    r.render_rows(3..20, None);
+}

@@ -73,7 +73,7 @@
 
 mod runs;
 
-use super::{for_each_chunk, Progress};
+use super::{for_each_chunk_from, Progress};
 use crate::accel::{TriangleGrid, CELL};
 use crate::film::{to_pixel, Image};
 use crate::filter::Filter;
@@ -123,7 +123,13 @@ pub struct Supersampler<'a> {
 impl Supersampler<'_> {
     /// Renders the whole image. `progress`, if given, is told of the rows finished.
     pub fn render(&self, progress: Progress<'_>) -> Image {
-        PointEngine::new(self).render(progress)
+        self.render_rows(0..self.size.1, progress)
+    }
+
+    /// Renders the rows `rows` only (starting on a band of [`BAND`] rows, ending on one or
+    /// at the last row): a `width × rows.len()` image.
+    pub fn render_rows(&self, rows: std::ops::Range<u32>, progress: Progress<'_>) -> Image {
+        PointEngine::new(self).render(rows, progress)
     }
 }
 
@@ -173,9 +179,9 @@ impl<'a> PointEngine<'a> {
     }
 
     /// Renders the whole image in bands of [`BAND`] rows.
-    fn render(&self, progress: Progress<'_>) -> Image {
-        let mut image = Image::new(self.width, self.height);
-        if self.width == 0 || self.height == 0 {
+    fn render(&self, rows: std::ops::Range<u32>, progress: Progress<'_>) -> Image {
+        let mut image = Image::new(self.width, rows.len() as u32);
+        if self.width == 0 || rows.is_empty() {
             return image;
         }
         let band_len = (BAND * self.width) as usize;
@@ -186,7 +192,8 @@ impl<'a> PointEngine<'a> {
                 p((out.len() / self.width as usize) as u64);
             }
         };
-        for_each_chunk(&mut image.pixels, band_len, work);
+        let first = (rows.start / BAND) as usize;
+        for_each_chunk_from(&mut image.pixels, band_len, first, work);
         image
     }
 

@@ -11,7 +11,7 @@
 //! the pixel centre from the winning triangle.
 
 use super::bands::LineBands;
-use crate::engine::{for_each_chunk, Progress};
+use crate::engine::{for_each_chunk_from, Progress};
 use crate::film::{to_pixel, Image};
 use crate::sample::line::{line_crossing, Axis, LineCrossing};
 use crate::setup::ScreenTriangle;
@@ -29,8 +29,19 @@ pub fn render_regular(
     background: DVec3,
     progress: Progress<'_>,
 ) -> Image {
-    let mut image = Image::new(width, height);
-    if width == 0 || height == 0 {
+    render_regular_rows(tris, (width, height), 0..height, background, progress)
+}
+
+/// [`render_regular`] of the rows `rows` only: a `width × rows.len()` image.
+pub fn render_regular_rows(
+    tris: &[ScreenTriangle],
+    (width, height): (u32, u32),
+    rows: std::ops::Range<u32>,
+    background: DVec3,
+    progress: Progress<'_>,
+) -> Image {
+    let mut image = Image::new(width, rows.len() as u32);
+    if width == 0 || rows.is_empty() {
         return image;
     }
     let bands = LineBands::new(tris, Axis::Horizontal, height);
@@ -40,7 +51,7 @@ pub fn render_regular(
             p(1);
         }
     };
-    for_each_chunk(&mut image.pixels, width as usize, row);
+    for_each_chunk_from(&mut image.pixels, width as usize, rows.start as usize, row);
     image
 }
 

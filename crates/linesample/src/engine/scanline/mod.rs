@@ -68,7 +68,7 @@ pub mod cut;
 pub mod sinks;
 pub mod spans;
 
-use super::{for_each_chunk, Progress};
+use super::{for_each_chunk_from, Progress};
 use crate::accel::TriangleGrid;
 use crate::film::Image;
 use crate::filter::Filter;
@@ -302,6 +302,28 @@ pub fn render_line(
     background: DVec3,
     progress: Progress<'_>,
 ) -> Image {
+    render_line_rows(
+        tris,
+        filter,
+        placement,
+        (width, height),
+        0..height,
+        background,
+        progress,
+    )
+}
+
+/// [`render_line`] of the rows `rows` only (starting and ending on strips of
+/// [`strip_rows`], or at the last row): a `width × rows.len()` image.
+pub fn render_line_rows(
+    tris: &[ScreenTriangle],
+    filter: &Filter,
+    placement: Placement,
+    (width, height): (u32, u32),
+    rows: std::ops::Range<u32>,
+    background: DVec3,
+    progress: Progress<'_>,
+) -> Image {
     let strip = strip_rows(width);
     let setup = LineSetup {
         tris,
@@ -309,7 +331,7 @@ pub fn render_line(
         placement,
         background,
     };
-    render_line_in_strips(&setup, (width, height), strip, progress)
+    render_strips(&setup, (width, height), strip, rows, progress)
 }
 
 /// The scene and the estimator of a line-sampling render.
@@ -333,15 +355,27 @@ pub fn render_line_in_strips(
     strip: u32,
     progress: Progress<'_>,
 ) -> Image {
+    render_strips(setup, (width, height), strip, 0..height, progress)
+}
+
+/// [`render_line_in_strips`] of the rows `rows` only, which start on a strip (a multiple of
+/// `strip`) and end on one or at the last row.
+fn render_strips(
+    setup: &LineSetup<'_>,
+    (width, height): (u32, u32),
+    strip: u32,
+    rows: std::ops::Range<u32>,
+    progress: Progress<'_>,
+) -> Image {
     let &LineSetup {
         tris,
         filter,
         placement,
         background,
     } = setup;
-    let (w, h) = (width as usize, height as usize);
-    let mut image = Image::new(width, height);
-    if w == 0 || h == 0 {
+    let w = width as usize;
+    let mut image = Image::new(width, rows.len() as u32);
+    if w == 0 || rows.is_empty() {
         return image;
     }
     // At most 64 rows, one bit each in the per-column flat masks.
@@ -366,7 +400,8 @@ pub fn render_line_in_strips(
             p((px.len() / w) as u64);
         }
     };
-    for_each_chunk(&mut image.pixels, strip as usize * w, f);
+    let first = (rows.start / strip) as usize;
+    for_each_chunk_from(&mut image.pixels, strip as usize * w, first, f);
     image
 }
 
