@@ -305,6 +305,32 @@ class Frame:
             _int("threads", threads, maximum=4096, none=True),
         )
 
+    def chunk_rows(self, method="line", *, spp=None, sampler=None, engine=None):
+        """The rows of ``method``'s unit of work on its engine (a strip, a band or one row):
+        :meth:`render_rows` windows start and end on multiples of it."""
+        return self._native.chunk_rows(
+            _str("method", method, error=MethodError),
+            _int("spp", spp, minimum=0, maximum=2**32 - 1, error=MethodError, none=True),
+            _str("sampler", sampler, error=MethodError, none=True),
+            _str("engine", engine, error=MethodError, none=True),
+        )
+
+    def render_rows(self, start, stop, method="line", *, spp=None, sampler=None, seed=0,
+                    engine=None, threads=None):
+        """Renders the rows ``start:stop`` only, (stop − start, width, 3): bit for bit those
+        rows of :meth:`render`'s image. ``start`` and ``stop`` are multiples of
+        :meth:`chunk_rows` (``stop`` may be the height)."""
+        return self._native.render_rows(
+            _int("start", start, maximum=2**32 - 1),
+            _int("stop", stop, maximum=2**32 - 1),
+            _str("method", method, error=MethodError),
+            _int("spp", spp, minimum=0, maximum=2**32 - 1, error=MethodError, none=True),
+            _str("sampler", sampler, error=MethodError, none=True),
+            _int("seed", seed),
+            _str("engine", engine, error=MethodError, none=True),
+            _int("threads", threads, maximum=4096, none=True),
+        )
+
     def __repr__(self):
         return repr(self._native)
 

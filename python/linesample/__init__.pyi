@@ -81,6 +81,26 @@ class Frame:
         engine: Optional[_EngineName] = ...,
         threads: Optional[int] = ...,
     ) -> _Image: ...
+    def chunk_rows(
+        self,
+        method: str = ...,
+        *,
+        spp: Optional[int] = ...,
+        sampler: Optional[Literal["stratified", "random"]] = ...,
+        engine: Optional[_EngineName] = ...,
+    ) -> int: ...
+    def render_rows(
+        self,
+        start: int,
+        stop: int,
+        method: str = ...,
+        *,
+        spp: Optional[int] = ...,
+        sampler: Optional[Literal["stratified", "random"]] = ...,
+        seed: int = ...,
+        engine: Optional[_EngineName] = ...,
+        threads: Optional[int] = ...,
+    ) -> _Image: ...
 
 class Animation:
     """An animation: a base scene moved frame by frame."""

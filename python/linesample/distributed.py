@@ -1,5 +1,11 @@
 """Rendering on a Dask cluster (``pip install linesample[dask]``).
 
+:func:`render_tiles` cuts one image into tiles, bands of whole rows, renders them on the
+workers and assembles them: the image equals a single render bit for bit (each tile is made
+of the engine's own chunks of rows, computed from the whole prepared frame, so the filter's
+margin beyond the tile is always there). Each worker gets the scene once and prepares its
+frame once.
+
 :func:`render_frames` spreads an animation's frames over the workers of a
 ``dask.distributed`` cluster, returning the images or writing numbered files as
 ``linesample animate`` does (resumable: frames already written are skipped).
@@ -25,7 +31,7 @@ import numpy as np
 import linesample as _ls
 from .errors import ArgumentError
 
-__all__ = ["render_frames", "frame_name"]
+__all__ = ["render_frames", "render_tiles", "frame_name"]
 
 _RENDER_OPTIONS = {"method", "filter", "sigma", "radius", "spp", "sampler", "seed", "engine",
                    "threads"}
@@ -114,3 +120,69 @@ def render_frames(animation, frames=None, client=None, out_dir=None, *, format="
     for k, image in zip(todo, results):
         images[k] = np.asarray(image)
     return images
+
+
+_FRAMES = {}  # per worker process: (id(scene), filter options) -> (scene, Frame), the latest few
+
+_FILTER_OPTIONS = ("filter", "sigma", "radius")
+
+
+def _frame(scene, options):
+    key = (id(scene), tuple(options.get(k) for k in _FILTER_OPTIONS))
+    hit = _FRAMES.get(key)
+    if hit is None or hit[0] is not scene:
+        if len(_FRAMES) >= 4:
+            _FRAMES.pop(next(iter(_FRAMES)))
+        frame = _ls.prepare(scene, options.get("filter", "gaussian"),
+                            sigma=options.get("sigma"), radius=options.get("radius"))
+        hit = _FRAMES[key] = (scene, frame)
+    return hit[1]
+
+
+def _render_tile(scene, start, stop, options):
+    frame = _frame(scene, options)
+    rest = {k: v for k, v in options.items() if k not in _FILTER_OPTIONS}
+    method = rest.pop("method", "line")
+    return start, frame.render_rows(start, stop, method, **rest)
+
+
+def render_tiles(scene, tile=1024, client=None, **render_options):
+    """Renders ``scene`` (a :class:`linesample.Scene`) on a Dask cluster in tiles and
+    assembles them into one float32 (height, width, 3) array, equal bit for bit to
+    ``linesample.render(scene, **render_options)``.
+
+    Tiles are bands of whole rows, ``tile`` rows high, rounded down to the engine's unit of
+    work (:meth:`linesample.Frame.chunk_rows`: 1 row, a 16-row band or a strip of up to 64
+    rows; at least one unit). The scene is scattered to every worker once; each worker
+    prepares its frame once and renders its tiles from it.
+    """
+    if not isinstance(scene, _ls.Scene):
+        raise ArgumentError(f"scene: expected a linesample.Scene, got {type(scene).__name__}")
+    tile = _ls._int("tile", tile, minimum=1, maximum=2**32 - 1)
+    _check_options(render_options)
+    probe = _ls.prepare(_ls.builtin("edge", scene.width, 1),
+                        render_options.get("filter", "gaussian"),
+                        sigma=render_options.get("sigma"), radius=render_options.get("radius"))
+    chunk = probe.chunk_rows(render_options.get("method", "line"),
+                             spp=render_options.get("spp"),
+                             sampler=render_options.get("sampler"),
+                             engine=render_options.get("engine"))
+    rows = max(chunk, tile // chunk * chunk)
+    h = scene.height
+    bands = [(j, min(j + rows, h)) for j in range(0, h, rows)]
+    client = _client(client)
+    [remote] = client.scatter([scene], broadcast=True, hash=False)
+    run = uuid.uuid4().hex[:8]
+    futures = [
+        client.submit(_render_tile, remote, a, b, render_options,
+                      key=f"linesample-tile-{run}-{a}", retries=2)
+        for a, b in bands
+    ]
+    from distributed import as_completed
+
+    image = np.empty((h, scene.width, 3), dtype=np.float32)
+    for future in as_completed(futures):
+        start, part = future.result()
+        image[start:start + part.shape[0]] = part
+        future.release()
+    return image

@@ -6,7 +6,7 @@ from typing import Any, Iterable, List, Literal, Optional, Union
 import numpy as np
 import numpy.typing as npt
 
-from . import Animation
+from . import Animation, Scene
 
 def frame_name(i: int, n: int, ext: str) -> str: ...
 def render_frames(
@@ -18,3 +18,9 @@ def render_frames(
     format: Literal["exr", "png"] = ...,
     **render_options: Any,
 ) -> List[Any]: ...
+def render_tiles(
+    scene: Scene,
+    tile: int = ...,
+    client: Any = ...,
+    **render_options: Any,
+) -> npt.NDArray[np.float32]: ...

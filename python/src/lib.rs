@@ -714,6 +714,62 @@ impl Frame {
         Ok(to_numpy(py, image))
     }
 
+    /// The rows of `method`'s unit of work on its engine: `render_rows` windows start and
+    /// end on multiples of it (or at the last row).
+    #[pyo3(signature = (method="line", spp=None, sampler=None, engine=None))]
+    fn chunk_rows(
+        &self,
+        py: Python<'_>,
+        method: &str,
+        spp: Option<u32>,
+        sampler: Option<&str>,
+        engine: Option<&str>,
+    ) -> PyResult<u32> {
+        let method = method_of(py, method, spp, sampler)?;
+        let engine = engine_of(py, engine)?;
+        linesample::Renderer::new(&self.inner, method, engine, 0)
+            .map(|r| r.chunk_rows())
+            .map_err(|e| render_error(py, e.into()))
+    }
+
+    /// Renders the rows `start..stop` only: those rows of `render`'s image, bit for bit.
+    #[pyo3(signature = (start, stop, method="line", spp=None, sampler=None, seed=0, engine=None, threads=None))]
+    fn render_rows<'py>(
+        &self,
+        py: Python<'py>,
+        start: u32,
+        stop: u32,
+        method: &str,
+        spp: Option<u32>,
+        sampler: Option<&str>,
+        seed: u64,
+        engine: Option<&str>,
+        threads: Option<usize>,
+    ) -> PyResult<Bound<'py, PyArray3<f32>>> {
+        let method = method_of(py, method, spp, sampler)?;
+        let engine = engine_of(py, engine)?;
+        let frame = self.inner.clone();
+        let r = linesample::Renderer::new(&frame, method, engine, seed)
+            .map_err(|e| render_error(py, e.into()))?;
+        let (c, h) = (r.chunk_rows(), frame.height());
+        if !(start < stop && stop <= h && start % c == 0 && (stop % c == 0 || stop == h)) {
+            return Err(error(
+                py,
+                "ArgumentError",
+                format!(
+                    "rows {start}..{stop}: must be whole chunks of {c} rows within the image's {h}"
+                ),
+            ));
+        }
+        drop(r);
+        let image = run_released(py, threads, move |p| {
+            linesample::Renderer::new(&frame, method, engine, seed)
+                .map(|r| r.render_rows(start..stop, p))
+        })?
+        .map_err(|e| render_error(py, e.into()))?;
+        Ok(to_numpy(py, image))
+    }
+
     /// The scene this frame was prepared from.
     #[getter]
     fn scene(&self, py: Python<'_>) -> Py<Scene> {

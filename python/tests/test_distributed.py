@@ -140,3 +140,52 @@ def test_a_killed_worker_loses_and_duplicates_no_frame(client, tmp_path):
         assert np.array_equal(bits(ls.read_exr(out / names[i])),
                               bits(ls.render(anim.frame(i), "analytic")))
     client.wait_for_workers(2, timeout=60)
+
+
+@pytest.mark.parametrize("opts", [
+    {"method": "line"},
+    {"method": "line:corrected", "sigma": 0.4},
+    {"method": "regular"},
+    {"method": "point:4:random", "seed": 11},
+    {"method": "point", "filter": "mitchell"},
+    {"method": "analytic", "filter": "box"},
+    {"method": "line", "engine": "pixel"},
+])
+def test_tiles_assemble_into_the_single_render(client, opts):
+    scene = ls.builtin("starburst", 72, 150)
+    image = lsd.render_tiles(scene, tile=20, client=client, **opts)
+    assert np.array_equal(bits(image), bits(ls.render(scene, **opts)))
+
+
+def test_tiles_are_whole_chunks_and_the_scene_is_sent_once(client, monkeypatch):
+    scattered = []
+    real = client.scatter
+
+    def spy(data, **kw):
+        futures = real(data, **kw)
+        scattered.append((data, kw, futures))
+        return futures
+
+    monkeypatch.setattr(client, "scatter", spy)
+    scene = ls.builtin("comb", 96, 150)
+    with distributed.get_task_stream(client) as ts:
+        image = lsd.render_tiles(scene, tile=20, client=client, method="point")
+    assert np.array_equal(bits(image), bits(ls.render(scene, "point")))
+    # point sampling's unit is a band of 16 rows: tiles of 16 rows, 10 of them (the last 6).
+    tiles = [t for t in ts.data if str(t["key"]).startswith("linesample-tile-")]
+    assert len(tiles) == 10
+    assert [s for t in tiles for s in t["startstops"] if s["action"] == "transfer"] == []
+    assert len(scattered) == 1
+    data, kw, futures = scattered[0]
+    assert data == [scene] and kw.get("broadcast") is True
+    workers = set(client.scheduler_info()["workers"])
+    assert set(client.who_has(futures)[futures[0].key]) == workers
+
+
+def test_a_window_that_splits_a_chunk_is_an_argument_error():
+    frame = ls.prepare(ls.builtin("edge", 16, 40))
+    assert frame.chunk_rows("point") == 16
+    with pytest.raises(ls.ArgumentError, match="whole chunks of 16 rows"):
+        frame.render_rows(3, 20, "point")
+    part = frame.render_rows(16, 40, "point")
+    assert np.array_equal(bits(part), bits(frame.render("point")[16:40]))
