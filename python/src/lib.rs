@@ -1149,6 +1149,45 @@ impl Animation {
     }
 }
 
+/// Seconds the Rust library takes to render `scene` with `method`, timed inside Rust (GIL
+/// released, no Python in between; the image is freed after the clock stops): with
+/// `prepared`, `linesample::render_frame` on a frame prepared beforehand (untimed), else
+/// `linesample::render` (frame and render). For the call-overhead benchmark
+/// (`python/bench/gil.py`).
+#[pyfunction]
+#[pyo3(signature = (scene, method="line", prepared=false, threads=None))]
+fn rust_render_seconds(
+    py: Python<'_>,
+    scene: &Scene,
+    method: &str,
+    prepared: bool,
+    threads: Option<usize>,
+) -> PyResult<f64> {
+    let options = RenderOptions {
+        method: method_of(py, method, None, None)?,
+        ..RenderOptions::default()
+    };
+    let s = scene.inner.clone();
+    let (elapsed, result) = run_released(py, threads, move |_| {
+        let frame = match prepared {
+            true => match CoreFrame::new(&s, &options.filter) {
+                Ok(f) => Some(f),
+                Err(e) => return (0.0, Err(e.into())),
+            },
+            false => None,
+        };
+        let t = std::time::Instant::now();
+        let r = match &frame {
+            Some(f) => linesample::render_frame(f, &options, None),
+            None => linesample::render(&s, &options, None),
+        };
+        let elapsed = t.elapsed().as_secs_f64();
+        (elapsed, r.map(drop))
+    })?;
+    result.map_err(|e| render_error(py, e))?;
+    Ok(elapsed)
+}
+
 /// The `linesample._native` module.
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -1170,6 +1209,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(edge_study, m)?)?;
     m.add_function(wrap_pyfunction!(distances_through, m)?)?;
     m.add_function(wrap_pyfunction!(load_animation, m)?)?;
+    m.add_function(wrap_pyfunction!(rust_render_seconds, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }
