@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The Python package's tests: makes a virtual environment under target/ (git-ignored),
 # installs maturin, numpy, pytest and dask[distributed] from the package index, builds and
-# installs ./python with its dask extra (release, once; cargo reuses it on the next run),
-# builds the CLI the tests compare against, and runs the pytest suite (python/tests).
+# installs ./python with its dask extra (release, the only release build; cargo reuses it on
+# the next run), and runs the pytest suite (python/tests) against the CLI.
 # Needs python3 (3.9 or later, with venv) and a Rust toolchain. Called by scripts/test.sh.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -18,8 +18,11 @@ export PATH="$PWD/$VENV/bin:$PATH" # maturin, the build backend, from the enviro
 echo "== python: pip install maturin numpy pytest dask[distributed]"
 "$PY" -m pip install --quiet --disable-pip-version-check --upgrade pip
 "$PY" -m pip install --quiet --disable-pip-version-check "maturin>=1.5,<2" numpy pytest "dask[distributed]"
-echo "== python: cargo build --release -p linesample-cli (the CLI the tests compare against)"
-cargo build --release --locked -p linesample-cli
+# The CLI the tests compare against: the binary `cargo test --workspace` builds (test profile,
+# opt-level 2; the same images bit for bit as a release build, which the tests would catch
+# otherwise), so that after scripts/test.sh's cargo test this is no work at all.
+echo "== python: cargo build --workspace --bins --profile test (the CLI the tests compare against)"
+cargo build --locked --workspace --bins --profile test
 echo "== python: pip install ./python[dask] (maturin, release)"
 start=$(date +%s)
 # The dependencies of the package and its dask extra came with the line above; this builds
@@ -28,4 +31,4 @@ start=$(date +%s)
   --force-reinstall --no-deps "./python[dask]"
 echo "   built and installed in $(( $(date +%s) - start )) s"
 echo "== python: pytest python/tests"
-LINESAMPLE_CLI="$PWD/target/release/linesample" "$PY" -m pytest -q python/tests "$@"
+LINESAMPLE_CLI="$PWD/target/debug/linesample" "$PY" -m pytest -q python/tests "$@"
