@@ -27,5 +27,4 @@ echo "== cargo doc of the libraries (warnings are errors: broken links, private 
 RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --locked -p linesample -p linesample-mesh -p linesample-io -p linesample-bench
 echo "== cargo test"
 cargo test --workspace --locked
-echo "== python package (scripts/test-python.sh)"
-bash scripts/test-python.sh
+bash scripts/test-python.sh # the Python package (python/): its own venv, build and pytest
