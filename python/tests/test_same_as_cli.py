@@ -1,5 +1,5 @@
 """Images from Python equal the CLI's, bit for bit: several scenes (built-ins, a JSON
-camera scene, an OBJ mesh under several views), every method, both samplers, other filters
+camera scene, an OBJ mesh under several views, a glTF and a GLB file), every method, both samplers, other filters
 and engines. The CLI writes 32-bit float EXR (the rendered values exactly); Python renders
 to arrays, compared with np.array_equal on the float32 bits. Also save() writes the same
 file bytes as the CLI for EXR and PNG."""
@@ -12,6 +12,9 @@ import numpy as np
 import pytest
 
 import linesample as ls
+from conftest import REPO
+
+GLTF = REPO / "fuzz" / "corpus" / "fuzz_gltf"
 
 METHODS = [
     ("line", {}),
@@ -89,6 +92,10 @@ def sources(tmp_path):
          ls.load(obj, 40, 32, eye=(2, 1.5, 3), fit=True, shade="headlight")),
         ([obj, "--width", 32, "--height", 32, "--cull", "--camera", "orthographic"],
          ls.load(obj, 32, 32, cull=True, camera="orthographic")),
+        ([GLTF / "embedded.gltf", "--width", 32, "--height", 24, "--shade", "headlight"],
+         ls.load(GLTF / "embedded.gltf", 32, 24, shade="headlight")),
+        ([GLTF / "binary.glb", "--width", 30, "--height", 30, "--fov", 30],
+         ls.load(GLTF / "binary.glb", 30, 30, fov=30)),
     ]
 
 
@@ -109,7 +116,7 @@ def test_every_method_on_every_scene_equals_the_cli(tmp_path, run_cli):
             # render() is prepare() + Frame.render(): the same bits.
             assert np.array_equal(bits(ls.render(scene, method, **opts)), bits(got))
             compared += 1
-    assert compared == 6 * len(METHODS)
+    assert compared == 8 * len(METHODS)
 
 
 @pytest.mark.parametrize(
