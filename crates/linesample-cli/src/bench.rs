@@ -66,8 +66,8 @@ pub struct BenchArgs {
     /// Timed runs per measurement, after one warm-up (median reported).
     #[arg(long, default_value_t = 5)]
     runs: usize,
-    /// Thread counts to measure, comma-separated; 0 means all cores (default: 1,0).
-    #[arg(long, value_delimiter = ',', default_values_t = [1usize, 0])]
+    /// Thread counts to measure, comma-separated; 0 means all cores.
+    #[arg(long, value_delimiter = ',', default_value = "1,0")]
     threads: Vec<usize>,
     /// Also write the results as JSON to this file.
     #[arg(long)]

@@ -77,11 +77,12 @@ pub struct BuiltinArgs {
     /// default 0.
     #[arg(long, allow_negative_numbers = true)]
     angle: Option<f64>,
-    /// Sub-pixel shift in pixels (see `linesample scene --help`); default 0.
+    /// Sub-pixel shift in pixels: of the edge along its normal (edge), along x (comb), along
+    /// (1, 1) (starburst, checker, tiles, random); default 0.
     #[arg(long, allow_negative_numbers = true)]
     offset: Option<f64>,
-    /// Spikes (starburst), teeth (comb), square size (checker), cell size (tiles) or
-    /// triangles (random).
+    /// Spikes (starburst), teeth (comb), square size in pixels (checker), cell size in pixels
+    /// (tiles) or triangles (random); at least 1 (tiles: 2).
     #[arg(long)]
     count: Option<u32>,
 }

@@ -1089,3 +1089,59 @@ fn interrupts_leave_no_temporary_file_and_the_previous_output_intact() {
         "no signal arrived while the temporary file was being written"
     );
 }
+
+/// `--count 0` means one thing on every built-in that reads a count: a one-line refusal
+/// naming what the count is and its minimum (`comb` and `random` failed with "no
+/// triangles", the others raised it silently to 1 or 2).
+#[test]
+fn count_zero_is_refused_alike_by_every_builtin_that_reads_it() {
+    let dir = tempfile::tempdir().unwrap();
+    for (scene, meaning, min) in [
+        ("starburst", "spikes", 1),
+        ("comb", "teeth", 1),
+        ("checker", "the square size in pixels", 1),
+        ("tiles", "the cell size in pixels", 2),
+        ("random", "triangles", 1),
+    ] {
+        let below = (min - 1).to_string();
+        let e = render_fails(
+            dir.path(),
+            &[&format!("builtin:{scene}"), "--count", &below, "-q"],
+        );
+        assert_eq!(
+            e.trim_end(),
+            format!(
+                "error: built-in scene '{scene}': --count is {meaning} and must be at least {min} (got {below})"
+            )
+        );
+    }
+}
+
+/// Help texts that misled: `scene --help` sent `--offset` readers to `scene --help`;
+/// `bench --help` printed the default of `--threads` twice; `compare --help` left out mesh
+/// files, which compare renders.
+#[test]
+fn help_texts_say_what_they_mean_once() {
+    let help = |cmd: &str| {
+        let out = linesample().args([cmd, "--help"]).assert().success();
+        String::from_utf8(out.get_output().stdout.clone()).unwrap()
+    };
+    let scene = help("scene");
+    assert!(!scene.contains("see `linesample scene --help`"), "{scene}");
+    assert!(scene.contains("along (1, 1)"), "{scene}");
+    let bench = help("bench");
+    let threads = bench
+        .lines()
+        .find(|l| l.trim_start().starts_with("--threads"))
+        .unwrap();
+    assert_eq!(threads.matches("default").count(), 1, "{threads}");
+    assert!(help("compare").contains("a mesh file (.obj, .gltf, .glb)"));
+}
+
+/// `--count` help names the minimum the scenes enforce.
+#[test]
+fn count_help_names_its_minimum() {
+    let out = linesample().args(["render", "--help"]).assert().success();
+    let text = String::from_utf8(out.get_output().stdout.clone()).unwrap();
+    assert!(text.contains("at least 1 (tiles: 2)"), "{text}");
+}

@@ -118,6 +118,21 @@ pub enum BuiltinError {
     /// A size override is out of range (checked before generating).
     #[error("--width/--height: {0}")]
     Size(String),
+    /// A count below the scene's minimum (every built-in that reads `count` refuses one the
+    /// same way).
+    #[error(
+        "built-in scene '{name}': --count is {meaning} and must be at least {min} (got {count})"
+    )]
+    Count {
+        /// The built-in's name.
+        name: String,
+        /// What the count means for this scene ("spikes", "the cell size in pixels").
+        meaning: &'static str,
+        /// The smallest count it takes.
+        min: u32,
+        /// The count asked for.
+        count: u32,
+    },
     /// The scene would have more triangles than a scene may (checked before generating).
     #[error(
         "built-in scene '{name}' would have {count:.0} triangles, more than the limit of {max}"

@@ -27,9 +27,12 @@ pub const MAX_TRIANGLES: usize = 50_000_000;
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SceneDesc {
-    /// Image width in pixels.
+    /// Image width in pixels (a whole number; `8.0` reads as 8, as JSON Schema's `integer`
+    /// does).
+    #[serde(deserialize_with = "whole_pixels")]
     pub width: u32,
-    /// Image height in pixels.
+    /// Image height in pixels (a whole number, as `width`).
+    #[serde(deserialize_with = "whole_pixels")]
     pub height: u32,
     /// Linear RGB colour where no triangle is visible (default black).
     #[serde(default)]
@@ -47,6 +50,36 @@ pub struct SceneDesc {
     /// Mesh files (OBJ, glTF, GLB) placed in the world; they need a camera.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub meshes: Vec<MeshDesc>,
+}
+
+/// Reads an image side: any JSON number with no fractional part that fits a `u32`. JSON
+/// Schema counts `8.0` as an `integer` (draft 2020-12, §6.1.1 of its validation vocabulary:
+/// "a number with a zero fractional part"), so the schema in `docs/` accepts it and the
+/// parser must too; `8.5`, `-1` and `"8"` are refused with the value named. The range
+/// `1..=MAX_SIDE` is checked by validation, which names the field.
+fn whole_pixels<'de, D: serde::Deserializer<'de>>(d: D) -> Result<u32, D::Error> {
+    struct Whole;
+    impl serde::de::Visitor<'_> for Whole {
+        type Value = u32;
+        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+            f.write_str("a whole number of pixels")
+        }
+        fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<u32, E> {
+            u32::try_from(v)
+                .map_err(|_| E::invalid_value(serde::de::Unexpected::Unsigned(v), &self))
+        }
+        fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<u32, E> {
+            u32::try_from(v).map_err(|_| E::invalid_value(serde::de::Unexpected::Signed(v), &self))
+        }
+        fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<u32, E> {
+            if v.fract() == 0.0 && (0.0..=u32::MAX as f64).contains(&v) {
+                Ok(v as u32)
+            } else {
+                Err(E::invalid_value(serde::de::Unexpected::Float(v), &self))
+            }
+        }
+    }
+    d.deserialize_any(Whole)
 }
 
 /// A mesh file placed in a scene.

@@ -70,6 +70,16 @@ pub fn generate(name: &str, o: &BuiltinOptions) -> Result<SceneDesc, BuiltinErro
     // validation comes after, and would come after the allocation).
     check_image_size(o.width.unwrap_or(1), o.height.unwrap_or(1))
         .map_err(|e| BuiltinError::Size(e.to_string()))?;
+    if let (Some(count), Some((meaning, min))) = (o.count, scenes::count_meaning(name)) {
+        if count < min {
+            return Err(BuiltinError::Count {
+                name: name.to_string(),
+                meaning,
+                min,
+                count,
+            });
+        }
+    }
     let count = scenes::triangle_count(name, o).ok_or_else(|| unknown("scene", name, &BUILTINS))?;
     if count > MAX_TRIANGLES as f64 {
         return Err(BuiltinError::TooManyTriangles {
@@ -179,7 +189,6 @@ mod tests {
             e.to_string(),
             "built-in scene 'random' would have 100000000 triangles, more than the limit of 50000000"
         );
-        assert!(generate("checker", &o(0)).is_ok());
         let huge = BuiltinOptions {
             width: Some(1 << 30),
             ..Default::default()
@@ -187,6 +196,39 @@ mod tests {
         for name in ["checker", "tiles", "edge"] {
             let e = generate(name, &huge).unwrap_err();
             assert!(matches!(e, BuiltinError::Size(_)), "{name}: {e}");
+        }
+    }
+
+    /// `--count 0` means the same on every built-in that reads a count: refused, naming the
+    /// scene, what the count is and its minimum (it emptied `comb` and `random` and was raised
+    /// silently elsewhere); the minimum itself is a scene with triangles.
+    #[test]
+    fn a_count_below_the_minimum_is_refused_alike_by_every_builtin() {
+        for (name, _) in BUILTINS {
+            let o = |count| BuiltinOptions {
+                width: Some(40),
+                height: Some(30),
+                count: Some(count),
+                ..Default::default()
+            };
+            let Some((meaning, min)) = scenes::count_meaning(name) else {
+                assert!(!shaping(name).unwrap().count, "{name} reads a count");
+                assert!(generate(name, &o(0)).is_ok(), "{name}");
+                continue;
+            };
+            assert!(shaping(name).unwrap().count, "{name}");
+            let e = generate(name, &o(min - 1)).unwrap_err();
+            assert_eq!(
+                e.to_string(),
+                format!(
+                    "built-in scene '{name}': --count is {meaning} and must be at least {min} (got {})",
+                    min - 1
+                )
+            );
+            assert!(
+                !generate(name, &o(min)).unwrap().triangles.is_empty(),
+                "{name}"
+            );
         }
     }
 

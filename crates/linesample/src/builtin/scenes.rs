@@ -25,6 +25,23 @@ fn diagonal(w: u32, h: u32) -> f64 {
     (w * w + h * h).sqrt()
 }
 
+/// What `count` means for scene `name` and the smallest value it may take: every built-in
+/// refuses a count below its minimum the same way (`--count 0` emptied `comb` and `random`,
+/// and was silently raised to 1 or 2 on the others). `tiles` needs cells of 2 px or more:
+/// its jitter moves odd vertices by up to a fifth of a cell, and smaller cells would put
+/// every vertex within a fraction of a pixel of its neighbours. `None` for a scene that
+/// reads no count or an unknown name.
+pub(super) fn count_meaning(name: &str) -> Option<(&'static str, u32)> {
+    Some(match name {
+        "starburst" => ("spikes", 1),
+        "comb" => ("teeth", 1),
+        "checker" => ("the square size in pixels", 1),
+        "tiles" => ("the cell size in pixels", 2),
+        "random" => ("triangles", 1),
+        _ => return None,
+    })
+}
+
 /// How many triangles scene `name` will have with `o`, computed as its generator counts them
 /// but without generating them, so that a count far beyond the limit is refused before
 /// anything is allocated (`random --count 100000000` took 17 GB and 40 s to be refused).
@@ -33,18 +50,18 @@ pub(super) fn triangle_count(name: &str, o: &BuiltinOptions) -> Option<f64> {
     let half_diagonal = |(w, h): (u32, u32)| diagonal(w, h) / 2.0;
     Some(match name {
         "edge" => 1.0,
-        "starburst" => o.count.unwrap_or(72).max(1) as f64,
+        "starburst" => o.count.unwrap_or(72) as f64,
         "comb" => match o.count {
             Some(n) => n as f64,
             None => comb_teeth(size(o, COMB_SIZE).0) as f64,
         },
         "checker" => {
-            let cell = o.count.unwrap_or(8).max(1) as f64;
+            let cell = o.count.unwrap_or(8) as f64;
             let k = ((half_diagonal(size(o, CHECKER_SIZE)) + 2.0 * cell) / cell).ceil();
             4.0 * k * k
         }
         "tiles" => {
-            let cell = o.count.unwrap_or(4).max(2) as f64;
+            let cell = o.count.unwrap_or(4) as f64;
             let k = ((half_diagonal(size(o, TILES_SIZE)) + 4.0 + 2.0 * cell) / cell).ceil();
             8.0 * k * k
         }
@@ -77,7 +94,7 @@ pub(super) fn edge(o: &BuiltinOptions) -> SceneDesc {
 /// 1.2° and length `L·(0.35 + 0.65·frac(0.618034·k))`, so lengths (the "scale") vary.
 pub(super) fn starburst(o: &BuiltinOptions) -> SceneDesc {
     let (w, h) = size(o, STARBURST_SIZE);
-    let n = o.count.unwrap_or(72).max(1);
+    let n = o.count.unwrap_or(72);
     let c = [w as f64 / 2.0 + o.offset, h as f64 / 2.0 + o.offset];
     let reach = 0.48 * w.min(h) as f64;
     let half = 1.2f64.to_radians();
@@ -134,7 +151,7 @@ fn place(p: [f64; 2], c: [f64; 2], o: &BuiltinOptions) -> [f64; 2] {
 /// at any rotation about its centre.
 pub(super) fn checker(o: &BuiltinOptions) -> SceneDesc {
     let (w, h) = size(o, CHECKER_SIZE);
-    let size = o.count.unwrap_or(8).max(1) as f64;
+    let size = o.count.unwrap_or(8) as f64;
     let c = [w as f64 / 2.0, h as f64 / 2.0];
     let reach = diagonal(w, h) / 2.0 + 2.0 * size;
     let k = (reach / size).ceil() as i64;
@@ -178,7 +195,7 @@ pub const TILES_COLOR: [f64; 3] = [0.8, 0.45, 0.2];
 /// two triangles, which reference the identical vertex coordinates.
 pub(super) fn tiles(o: &BuiltinOptions) -> SceneDesc {
     let (w, h) = size(o, TILES_SIZE);
-    let cell = o.count.unwrap_or(4).max(2) as f64;
+    let cell = o.count.unwrap_or(4) as f64;
     let c = [w as f64 / 2.0, h as f64 / 2.0];
     let reach = diagonal(w, h) / 2.0 + 4.0 + 2.0 * cell;
     let k = (reach / cell).ceil() as i64;
