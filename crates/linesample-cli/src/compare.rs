@@ -3,7 +3,7 @@
 
 use crate::output::{file_label, write_bytes, write_image, Format};
 use crate::report::sheet::{contact_sheet, Panel};
-use crate::{load_scene, BuiltinArgs, FilterArgs, ViewArgs};
+use crate::{load_scene, BuiltinArgs, FilterArgs, SizeArgs, ViewArgs};
 use clap::Args;
 use linesample::compare::{self, Outcome, Row, Stage};
 use linesample::metrics::{abs_error_map, heatmap, Colormap};
@@ -38,12 +38,8 @@ pub struct CompareArgs {
     columns: Option<u32>,
     #[command(flatten)]
     filter: FilterArgs,
-    /// Override the image width.
-    #[arg(long)]
-    width: Option<u32>,
-    /// Override the image height.
-    #[arg(long)]
-    height: Option<u32>,
+    #[command(flatten)]
+    size: SizeArgs,
     #[command(flatten)]
     builtin: BuiltinArgs,
     #[command(flatten)]
@@ -104,7 +100,7 @@ fn parse_methods(list: &[String]) -> Result<Vec<Method>, String> {
 
 /// Runs `compare`.
 pub fn run(a: CompareArgs) -> Result<(), String> {
-    let scene = load_scene(&a.scene, a.width, a.height, &a.builtin, &a.view)?;
+    let scene = load_scene(&a.scene, &a.size, &a.builtin, &a.view)?;
     let methods = parse_methods(&a.methods)?;
     let cmp = Comparison {
         scene: &scene,
@@ -296,8 +292,7 @@ pub fn figure(a: FigureArgs) -> Result<(), String> {
     };
     let scene = load_scene(
         &format!("builtin:{name}"),
-        None,
-        None,
+        &SizeArgs::default(),
         &BuiltinArgs::default(),
         &ViewArgs::default(),
     )?;

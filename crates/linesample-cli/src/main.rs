@@ -87,6 +87,25 @@ pub struct BuiltinArgs {
     count: Option<u32>,
 }
 
+/// The image size of a scene that is loaded (render, compare).
+#[derive(Args, Clone, Default)]
+pub struct SizeArgs {
+    /// Image width in pixels. A built-in is generated at this size; a JSON scene in pixel
+    /// space keeps its vertices where they are, so a smaller width crops it and a larger
+    /// one shows more of the plane (to enlarge the picture, use --scale); under a camera the
+    /// view keeps its vertical extent.
+    #[arg(long)]
+    width: Option<u32>,
+    /// Image height in pixels (as --width).
+    #[arg(long)]
+    height: Option<u32>,
+    /// Resize the image by this factor, content and all, after --width/--height: pixel-space
+    /// vertices follow the frame (--scale 2 renders a scene at twice its resolution), a
+    /// camera keeps its view. Sides are rounded to whole pixels.
+    #[arg(long)]
+    scale: Option<f64>,
+}
+
 /// Camera and shading options for world-space scenes (JSON with a camera or meshes, and
 /// mesh files).
 #[derive(Args, Clone, Default)]
@@ -301,12 +320,8 @@ struct RenderArgs {
     seed: Option<u64>,
     #[command(flatten)]
     filter: FilterArgs,
-    /// Override the image width.
-    #[arg(long)]
-    width: Option<u32>,
-    /// Override the image height.
-    #[arg(long)]
-    height: Option<u32>,
+    #[command(flatten)]
+    size: SizeArgs,
     /// Memory the render may use, estimated before it starts (image, screen triangles, grid),
     /// e.g. 512M, 8G, or bytes; a larger render is refused with the estimate.
     #[arg(long, default_value = "8G", value_parser = parse_bytes)]
@@ -400,15 +415,15 @@ fn print_scene(a: SceneArgs) -> Result<(), String> {
 /// options ([`linesample_mesh::source`]). Loader warnings go to stderr.
 pub fn load_scene(
     spec: &str,
-    width: Option<u32>,
-    height: Option<u32>,
+    size: &SizeArgs,
     shape: &BuiltinArgs,
     view: &ViewArgs,
 ) -> Result<Scene, String> {
     shape.note_unused(spec);
     let options = LoadOptions {
-        width,
-        height,
+        width: size.width,
+        height: size.height,
+        scale: size.scale,
         builtin: shape.shape(),
         view: view.request(),
         cull: view.cull,
@@ -462,7 +477,7 @@ fn render(a: RenderArgs) -> Result<(), String> {
         m => m.parse::<Method>().map_err(|e| format!("--method: {e}"))?,
     };
     note_unused_sampling(&a, method);
-    let scene = load_scene(&a.scene, a.width, a.height, &a.builtin, &a.view)?;
+    let scene = load_scene(&a.scene, &a.size, &a.builtin, &a.view)?;
     check_memory(&scene, a.max_memory)?;
     let options = RenderOptions {
         method,

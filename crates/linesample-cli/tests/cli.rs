@@ -1145,3 +1145,63 @@ fn count_help_names_its_minimum() {
     let text = String::from_utf8(out.get_output().stdout.clone()).unwrap();
     assert!(text.contains("at least 1 (tiles: 2)"), "{text}");
 }
+
+/// `--width` on a JSON scene in pixel space crops (the vertices stay put); `--scale` resizes
+/// the picture with its frame: `--scale 2` gives the same image as the scene written at
+/// twice the size, byte for byte.
+#[test]
+fn scale_enlarges_a_pixel_space_scene_where_width_crops_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = |w: u32, h: u32, k: f64| {
+        format!(
+            r#"{{"width": {w}, "height": {h}, "triangles": [
+                {{"v": [[{a},{b},0],[{c},{d},0],[{e},{f},0]], "color": [1, 0.5, 0.25]}}]}}"#,
+            a = 1.3 * k,
+            b = 0.7 * k,
+            c = 7.2 * k,
+            d = 2.1 * k,
+            e = 2.4 * k,
+            f = 5.9 * k
+        )
+    };
+    let small = write(dir.path(), "small.json", scene(8, 6, 1.0).as_bytes());
+    let big = write(dir.path(), "big.json", scene(16, 12, 2.0).as_bytes());
+    let render = |args: &[&str], out: &str| {
+        let out = dir.path().join(out);
+        linesample()
+            .arg("render")
+            .args(args)
+            .arg("-o")
+            .arg(&out)
+            .arg("-q")
+            .assert()
+            .success();
+        let (px, samples) = read_png(&out);
+        assert_eq!(samples, 3);
+        let decoder = png::Decoder::new(std::fs::File::open(&out).unwrap());
+        let width = decoder.read_info().unwrap().info().width as usize;
+        (px, width)
+    };
+    let scaled = render(&[&small, "--scale", "2"], "scaled.png");
+    let written = render(&[&big], "written.png");
+    assert_eq!(scaled.1, 16);
+    assert_eq!(scaled, written);
+    let cropped = render(&[&small, "--width", "4"], "cropped.png");
+    let whole = render(&[&small], "whole.png");
+    assert_eq!((cropped.1, whole.1), (4, 8));
+    // The crop shows the left half: the triangle's part there, not the whole triangle
+    // squeezed (a squeezed one would cover more of the 4 columns).
+    let lit = |(px, w): &(Vec<u8>, usize), cols: usize| {
+        px.chunks(w * 3)
+            .flat_map(|row| row[..cols * 3].iter().step_by(3))
+            .filter(|&&r| r > 0)
+            .count()
+    };
+    assert_eq!(lit(&cropped, 4), lit(&whole, 4));
+    let fails = tempfile::tempdir().unwrap();
+    let e = render_fails(fails.path(), &[&small, "--scale", "0", "-q"]);
+    assert!(
+        e.starts_with("error: --scale: must be a finite number above 0"),
+        "{e}"
+    );
+}

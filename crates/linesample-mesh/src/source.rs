@@ -6,7 +6,8 @@
 //! - A built-in scene is in pixel space: its shape options ([`BuiltinShape`]) and the size
 //!   apply; any view option ([`LoadOptions::wants_world`]) is an error.
 //! - A file's size is overridden by [`LoadOptions::width`] / [`LoadOptions::height`] and then
-//!   checked ([`linesample::scene::check_image_size`]).
+//!   checked ([`linesample::scene::check_image_size`]); pixel-space vertices stay in place (a
+//!   crop or a wider view). [`LoadOptions::scale`] then resizes any source, content and all.
 //! - A JSON scene without a camera and without meshes is in pixel space: view options are an
 //!   error. Any other file is in world space; with no camera in the file and no eye asked for,
 //!   the view is framed to the geometry ([`view::resolve`]).
@@ -70,6 +71,10 @@ pub struct LoadOptions {
     pub width: Option<u32>,
     /// Image height override.
     pub height: Option<u32>,
+    /// Resize the image by this factor, content and all, after the size overrides
+    /// ([`linesample::SceneDesc::scale`]): a pixel-space scene's vertices follow the frame, a
+    /// camera keeps its view. The overrides instead keep pixel-space vertices in place.
+    pub scale: Option<f64>,
     /// Shape of a built-in scene (ignored for files).
     pub builtin: BuiltinShape,
     /// Camera choices (world-space sources only).
@@ -136,6 +141,9 @@ pub enum SourceError {
     /// The camera request could not be resolved.
     #[error("{0}")]
     Camera(String),
+    /// The scale factor is invalid or makes the image too large.
+    #[error("--{0}")]
+    Scale(SceneError),
 }
 
 /// Loads `spec` (`builtin:NAME` or a file path) with `options` applied; see the module docs.
@@ -157,7 +165,10 @@ pub fn load_with(
         if options.wants_world() {
             return Err(SourceError::BuiltinView(name.to_string()));
         }
-        let desc = builtin::generate(name, &options.builtin.options(width, height))?;
+        let mut desc = builtin::generate(name, &options.builtin.options(width, height))?;
+        if let Some(factor) = options.scale {
+            desc.scale(factor).map_err(SourceError::Scale)?;
+        }
         return desc
             .validate()
             .map_err(|source| SourceError::BuiltinInvalid {
@@ -187,6 +198,9 @@ pub fn load_with(
             }
         }
     })?;
+    if let Some(factor) = options.scale {
+        desc.scale(factor).map_err(SourceError::Scale)?;
+    }
     let world = desc.camera.is_some() || !desc.meshes.is_empty() || loaded.kind != FileKind::Scene;
     if !world && options.wants_world() {
         return Err(SourceError::PixelSpaceView(spec.to_string()));

@@ -441,6 +441,46 @@ impl SceneDesc {
         })
     }
 
+    /// Resizes the image by `factor` (`--scale`), content and all: the size becomes
+    /// `round(width·factor) × round(height·factor)` (at least 1), and pixel-space vertices
+    /// (no camera, no meshes) are scaled about the image origin by the ratio of the new to
+    /// the old side, x and y apart, so the picture fills the new frame exactly as it filled
+    /// the old (the ratios differ from `factor` only by the rounding). Depths are kept. A
+    /// camera keeps its view: only the image grows. Setting `width` or `height` instead
+    /// keeps pixel-space vertices where they are (a crop or a wider view).
+    ///
+    /// The new size is checked against the limits before anything changes.
+    pub fn scale(&mut self, factor: f64) -> Result<(), SceneError> {
+        if !(factor.is_finite() && factor > 0.0) {
+            return Err(invalid(
+                "scale",
+                format!("must be a finite number above 0, got {factor}"),
+            ));
+        }
+        let side = |v: u32| (v as f64 * factor).round().max(1.0);
+        let (w, h) = (side(self.width), side(self.height));
+        if w > MAX_SIDE as f64 || h > MAX_SIDE as f64 {
+            return Err(invalid(
+                "scale",
+                format!(
+                    "{factor} makes the image {w}×{h}, beyond the limit of {MAX_SIDE} per side"
+                ),
+            ));
+        }
+        check_image_size(w as u32, h as u32).map_err(|e| invalid("scale", e.to_string()))?;
+        if self.camera.is_none() && self.meshes.is_empty() {
+            let (sx, sy) = (w / self.width as f64, h / self.height as f64);
+            for t in &mut self.triangles {
+                for v in &mut t.v {
+                    v[0] *= sx;
+                    v[1] *= sy;
+                }
+            }
+        }
+        (self.width, self.height) = (w as u32, h as u32);
+        Ok(())
+    }
+
     /// Pretty JSON text of this description.
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(self).expect("a scene description always serializes")
@@ -473,6 +513,43 @@ mod tests {
 
     fn err(text: &str) -> String {
         Scene::from_json(text).unwrap_err().to_string()
+    }
+
+    #[test]
+    fn scaling_resizes_the_frame_with_its_pixel_space_content() {
+        let mut d = SceneDesc::from_json(GOOD).unwrap();
+        d.scale(2.5).unwrap();
+        assert_eq!((d.width, d.height), (20, 10));
+        assert_eq!(
+            d.triangles[0].v,
+            [[0.0; 3], [20.0, 0.0, 0.0], [0.0, 10.0, 0.0]]
+        );
+        // Rounding: 8·0.3 = 2.4 → 2 and 4·0.3 = 1.2 → 1; the vertices follow the frame.
+        let mut d = SceneDesc::from_json(GOOD).unwrap();
+        d.scale(0.3).unwrap();
+        assert_eq!((d.width, d.height), (2, 1));
+        assert_eq!(d.triangles[0].v[1], [2.0, 0.0, 0.0]);
+        assert_eq!(d.triangles[0].v[2], [0.0, 1.0, 0.0]);
+        for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            let e = SceneDesc::from_json(GOOD).unwrap().scale(bad).unwrap_err();
+            assert!(e
+                .to_string()
+                .starts_with("scale: must be a finite number above 0"));
+        }
+        let e = SceneDesc::from_json(GOOD).unwrap().scale(1e9).unwrap_err();
+        assert!(e.to_string().contains("beyond the limit of 32768"), "{e}");
+    }
+
+    #[test]
+    fn scaling_a_camera_scene_keeps_its_view() {
+        let text = r#"{"width": 8, "height": 4, "camera": {"type": "perspective",
+            "eye": [0, 0, 5], "target": [0, 0, 0], "up": [0, 1, 0], "fov_y_deg": 40},
+            "triangles": [{"v": [[0, 0, 0], [1, 0, 0], [0, 1, 0]]}]}"#;
+        let mut d = SceneDesc::from_json(text).unwrap();
+        let before = d.clone();
+        d.scale(2.0).unwrap();
+        assert_eq!((d.width, d.height), (16, 8));
+        assert_eq!((d.triangles, d.camera), (before.triangles, before.camera));
     }
 
     #[test]
