@@ -158,6 +158,69 @@ mod tests {
         }
     }
 
+    /// The paper's estimator is continuous in the edge's distance except where the edge
+    /// leaves the end of one sample while the other still crosses it: at `d = ±R·cos θ` the
+    /// vertical sample (half-length R) stops meeting an edge at angle θ > 45°, at `±R·sin θ`
+    /// the horizontal one for θ < 45°. There its weight (`cos²θ` or `sin²θ`, §3.3) drops to
+    /// 0 while its value is already the full side (0 or 1), so the blend steps by
+    /// `|v_full − v_h|·f(w)`, `f` the smoothstep and `w` the leaving sample's share. This is
+    /// the 67.5° step of `edge-study` (0.8334 → 0.8297 between the study's 0.01 px points;
+    /// 0.0101 in full at d = 0.3827).
+    ///
+    /// Checked on a 1e-3 px grid at 22 angles: every step above 3e-3 is within one grid step
+    /// of a predicted place (a continuous curve moves at most ~1.2e-3 per step: the marginal's
+    /// slope is below 1/(σ√2π) ≈ 0.8 per px, the blend's below that), every predicted place
+    /// off 45° steps, and across it (±1e-9 px) the step equals the closed form to 1e-6 (f32
+    /// output, 6e-8, and the slope over 2e-9 px, far below) and is a real step (above 1e-4;
+    /// 4e-4 at 7.9°, where the leaving share sin²θ is small).
+    #[test]
+    fn line_sampling_steps_only_where_an_edge_leaves_one_sample() {
+        let opts = RenderOptions::default();
+        let r = 1.0; // the Gaussian's radius: the samples' half-length
+        let v = |angle, d| edge_value(angle, d, &opts).unwrap();
+        let h = 1e-3;
+        let angles = (1..12).map(|k| k as f64 * 7.5 + 0.4).chain([22.5, 67.5]);
+        for angle in angles {
+            let (sin, cos) = angle.to_radians().sin_cos();
+            let (exit, share) = if angle > 45.0 {
+                (r * cos, cos * cos) // the vertical sample leaves; its weight is cos²θ
+            } else {
+                (r * sin, sin * sin)
+            };
+            let predicted = [-exit, exit];
+            let ds: Vec<f64> = (0..=2500).map(|k| -1.25 + k as f64 * h).collect();
+            let vals: Vec<f64> = ds.iter().map(|&d| v(angle, d)).collect();
+            for (k, w) in vals.windows(2).enumerate() {
+                if (w[1] - w[0]).abs() > 3e-3 {
+                    let at = ds[k] + h / 2.0;
+                    assert!(
+                        predicted.iter().any(|p| (p - at).abs() <= h),
+                        "{angle}°: a step of {} at d = {at}, predicted only at ±{exit}",
+                        w[1] - w[0]
+                    );
+                }
+            }
+            if (angle - 45.0).abs() < 1.0 {
+                continue;
+            }
+            for p in predicted {
+                let (inside, outside) = if p > 0.0 {
+                    (p - 1e-9, p + 1e-9)
+                } else {
+                    (p + 1e-9, p - 1e-9)
+                };
+                let v_h = v(angle, outside); // the leaving sample has weight 0: v_h alone
+                let full = if p > 0.0 { 1.0 } else { 0.0 };
+                let expected = v_h + (full - v_h) * crate::blend::blend_factor(share);
+                let got = v(angle, inside);
+                assert!(
+                    (got - expected).abs() < 1e-6 && (got - v_h).abs() > 1e-4,
+                    "{angle}° at d = {p}: {got} inside, {v_h} outside, expected {expected}"
+                );
+            }
+        }
+    }
+
     #[test]
     fn corrected_line_sampling_is_exact_for_every_straight_edge() {
         // Distance placement looks an edge up at T(d), the exact value, and gives its weight
