@@ -1014,9 +1014,10 @@ fn closed_pipes_end_quietly_and_full_disks_are_one_line() {
 }
 
 /// Regression: SIGINT or SIGTERM during the write left the hidden temporary file (up to
-/// 210 MB at 8192²). Signals are sent before the write, as soon as the temporary file
-/// appears and a little later; every time nothing but the output is left, and the output is
-/// either the previous file, untouched, or the whole new image.
+/// 210 MB at 8192²). Signals are sent at eleven points, during the render and from the
+/// moment the temporary file appears to 100 ms into the write; every time nothing but the
+/// output is left, and the output is either the previous file, untouched, or the whole new
+/// image.
 #[cfg(unix)]
 #[test]
 fn interrupts_leave_no_temporary_file_and_the_previous_output_intact() {
@@ -1032,13 +1033,13 @@ fn interrupts_leave_no_temporary_file_and_the_previous_output_intact() {
             .any(|e| e.file_name().to_string_lossy().starts_with(".linesample-"))
     };
     let (mut interrupted, mut writes) = (0, 0);
-    for (signal, after_temporary) in [
-        ("INT", None),
-        ("INT", Some(0)),
-        ("TERM", Some(0)),
-        ("INT", Some(30)),
-        ("TERM", Some(100)),
-    ] {
+    // Eleven signal points, alternating SIGINT and SIGTERM: three while rendering (ms after
+    // the start), eight while writing (ms after the temporary file appears).
+    let points = [(None, 5), (None, 40), (None, 120)]
+        .into_iter()
+        .chain([0, 2, 5, 10, 20, 40, 70, 100].map(|ms| (Some(ms), 0)));
+    for (k, (after_temporary, before)) in points.enumerate() {
+        let signal = if k % 2 == 0 { "INT" } else { "TERM" };
         std::fs::write(&out, b"previous").unwrap();
         let mut child = Std::new(&bin)
             .args(["render", "builtin:edge", "--method", "regular", "-q"])
@@ -1049,7 +1050,7 @@ fn interrupts_leave_no_temporary_file_and_the_previous_output_intact() {
             .unwrap();
         let start = Instant::now();
         match after_temporary {
-            None => std::thread::sleep(Duration::from_millis(20)),
+            None => std::thread::sleep(Duration::from_millis(before)),
             Some(ms) => {
                 while !temporary() && start.elapsed() < Duration::from_secs(60) {
                     if child.try_wait().unwrap().is_some() {
@@ -1080,10 +1081,10 @@ fn interrupts_leave_no_temporary_file_and_the_previous_output_intact() {
         }
     }
     assert!(
-        interrupted >= 3,
-        "only {interrupted} renders were interrupted"
+        interrupted >= 6,
+        "only {interrupted} of 11 renders were interrupted"
     );
-    eprintln!("{interrupted} interrupted, {writes} of them while writing");
+    eprintln!("11 signal points: {interrupted} interrupted, {writes} of them while writing");
     assert!(
         writes >= 1,
         "no signal arrived while the temporary file was being written"
