@@ -131,6 +131,11 @@ pub struct AnimateArgs {
     /// Worker threads; 0 or none: all cores. The frames are identical for every count.
     #[arg(long)]
     threads: Option<usize>,
+    /// Memory the frames being rendered at once may use (one per worker thread), estimated
+    /// before any is rendered; e.g. 512M, 8G. A larger run is refused with the estimate
+    /// (fewer --threads need less).
+    #[arg(long, default_value = "8G", value_parser = crate::parse_bytes)]
+    max_memory: u64,
     /// No progress bar.
     #[arg(short, long)]
     quiet: bool,
@@ -258,6 +263,13 @@ pub fn run(a: AnimateArgs) -> Result<(), String> {
     let method: Method = a.method.parse().map_err(|e| format!("--method: {e}"))?;
     let options = render_options(method, a.filter.spec()?);
     set_threads(a.threads)?;
+    let one = linesample::frame::MemoryEstimate::of(anim.base());
+    let at_once = rayon::current_num_threads().min(anim.frames() as usize) as u64;
+    crate::check_budget(
+        &format!("rendering {at_once} frames at once"),
+        &crate::estimate_parts(&one, at_once),
+        a.max_memory,
+    )?;
     // Everything that can refuse the run is checked on the first frame, before the folder or
     // its run.json is written (a refused method left a run.json that then blocked the
     // corrected command).

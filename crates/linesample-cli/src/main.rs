@@ -139,7 +139,7 @@ pub struct ViewArgs {
 }
 
 /// A byte count: an integer with an optional binary suffix K, M, G or T (`8G` = 8 GiB).
-fn parse_bytes(s: &str) -> Result<u64, String> {
+pub fn parse_bytes(s: &str) -> Result<u64, String> {
     let t = s.trim();
     let (digits, shift) = match t.char_indices().last() {
         Some((i, c)) if c.is_ascii_alphabetic() => {
@@ -165,16 +165,37 @@ fn parse_bytes(s: &str) -> Result<u64, String> {
 /// estimate and its parts.
 fn check_memory(scene: &Scene, budget: u64) -> Result<(), String> {
     let e = linesample::frame::MemoryEstimate::of(scene);
-    if e.total() <= budget {
+    check_budget("the render", &estimate_parts(&e, 1), budget)
+}
+
+/// The parts of `copies` renders' memory at once, for [`check_budget`].
+pub fn estimate_parts(
+    e: &linesample::frame::MemoryEstimate,
+    copies: u64,
+) -> Vec<(&'static str, u64)> {
+    vec![
+        ("image", e.image * copies),
+        ("triangles", e.triangles * copies),
+        ("grid", e.grid * copies),
+    ]
+}
+
+/// Refuses work (`what`: "the render", "the study") whose estimated memory, the sum of
+/// `parts`, exceeds `budget` bytes (`--max-memory`), naming the estimate and its parts.
+pub fn check_budget(what: &str, parts: &[(&str, u64)], budget: u64) -> Result<(), String> {
+    let total: u64 = parts.iter().map(|p| p.1).fold(0, u64::saturating_add);
+    if total <= budget {
         return Ok(());
     }
     let mib = |b: u64| b as f64 / (1u64 << 20) as f64;
+    let parts: Vec<String> = parts
+        .iter()
+        .map(|(name, b)| format!("{name} {:.0}", mib(*b)))
+        .collect();
     Err(format!(
-        "the render would need about {:.0} MiB (image {:.0}, triangles {:.0}, grid {:.0}), more than --max-memory {:.0} MiB",
-        mib(e.total()),
-        mib(e.image),
-        mib(e.triangles),
-        mib(e.grid),
+        "{what} would need about {:.0} MiB ({}), more than --max-memory {:.0} MiB",
+        mib(total),
+        parts.join(", "),
         mib(budget)
     ))
 }

@@ -67,6 +67,11 @@ pub struct StudyArgs {
     /// Worker threads; 0 or none: all cores. Results are identical for every count.
     #[arg(long)]
     threads: Option<usize>,
+    /// Memory the study may use, estimated before it starts: every method's frames and the
+    /// reference's are kept (frames × image, for each), plus one render's working memory;
+    /// e.g. 512M, 8G. A larger study is refused with the estimate.
+    #[arg(long, default_value = "8G", value_parser = crate::parse_bytes)]
+    max_memory: u64,
     /// No progress bar.
     #[arg(short, long)]
     quiet: bool,
@@ -111,6 +116,11 @@ pub fn run(a: StudyArgs) -> Result<(), String> {
         .as_deref()
         .map(|s| parse_pixel(s, w, h))
         .transpose()?;
+    let one = linesample::frame::MemoryEstimate::of(anim.base());
+    let sequences = (methods.len() as u64 + 1) * anim.frames() as u64;
+    let mut parts = vec![("frames kept", one.image.saturating_mul(sequences))];
+    parts.extend(crate::estimate_parts(&one, 1));
+    crate::check_budget("the study", &parts, a.max_memory)?;
     set_threads(a.threads)?;
     std::fs::create_dir_all(&a.output)
         .map_err(|e| format!("cannot create {}: {e}", a.output.display()))?;

@@ -1206,3 +1206,67 @@ fn scale_enlarges_a_pixel_space_scene_where_width_crops_it() {
         "{e}"
     );
 }
+
+/// The memory rule holds for animations too: `temporal-study` keeps every frame of every
+/// method, and 100000 frames of 2048² grew without bound until killed; `animate` renders a
+/// frame per thread. Both refuse up front, with the estimate, and create nothing.
+#[test]
+fn studies_and_animations_beyond_the_memory_budget_are_refused_before_starting() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("study");
+    let a = linesample()
+        .args(["temporal-study", "builtin:comb-slide", "--frames", "100000"])
+        .args([
+            "--width",
+            "2048",
+            "--height",
+            "2048",
+            "--methods",
+            "regular",
+            "-q",
+            "-o",
+        ])
+        .arg(&out)
+        .assert()
+        .failure();
+    let err = String::from_utf8(a.get_output().stderr.clone()).unwrap();
+    // 2 sequences × 100000 frames × 60 MiB (a 2048² image as MemoryEstimate counts it).
+    assert!(
+        err.starts_with("error: the study would need about 12000061 MiB")
+            && err.contains("frames kept 12000000")
+            && err.contains("more than --max-memory 8192 MiB"),
+        "{err}"
+    );
+    assert!(!out.exists());
+    let out = dir.path().join("anim");
+    let a = linesample()
+        .args([
+            "animate",
+            "builtin:edge-creep",
+            "--frames",
+            "4",
+            "--threads",
+            "2",
+        ])
+        .args([
+            "--width",
+            "4096",
+            "--height",
+            "4096",
+            "--max-memory",
+            "300M",
+            "-q",
+            "-o",
+        ])
+        .arg(&out)
+        .assert()
+        .failure();
+    let err = String::from_utf8(a.get_output().stderr.clone()).unwrap();
+    assert!(
+        err.starts_with("error: rendering 2 frames at once would need about 48")
+            && err.contains("image 480")
+            && err.contains("more than --max-memory 300 MiB"),
+        "{err}"
+    );
+    assert!(!out.exists());
+}
