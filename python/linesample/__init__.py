@@ -198,7 +198,8 @@ Scene.from_json = staticmethod(_from_json)
 
 
 def load(path, width=None, height=None, *, camera=None, eye=None, target=None, up=None,
-         fov=None, fit=False, shade="none", cull=False, angle=None, offset=None, count=None):
+         fov=None, fit=False, shade="none", cull=False, angle=None, offset=None, count=None,
+         scale=None):
     """Loads a scene as ``linesample render`` does.
 
     ``path``: a JSON scene, a mesh file (``.obj``, ``.gltf``, ``.glb``) or ``"builtin:NAME"``.
@@ -206,7 +207,9 @@ def load(path, width=None, height=None, *, camera=None, eye=None, target=None, u
     a camera or meshes, mesh files): ``camera`` ("perspective" or "orthographic"), ``eye``,
     ``target``, ``up`` (three numbers each), ``fov`` (degrees), ``fit`` (frame the whole
     scene), ``shade`` ("none" or "headlight"), ``cull`` (drop back faces). For built-ins:
-    ``angle``, ``offset``, ``count``. The loaders' warnings are issued as ``UserWarning``.
+    ``angle``, ``offset``, ``count``. ``scale`` resizes any source with its content (the
+    CLI's ``--scale``: a pixel-space scene's vertices follow the frame, a camera keeps its
+    view). The loaders' warnings are issued as ``UserWarning``.
     Raises :class:`FormatError` for a file that cannot be read or parsed, :class:`SceneError`
     for anything else wrong with the scene or the options.
     """
@@ -228,6 +231,7 @@ def load(path, width=None, height=None, *, camera=None, eye=None, target=None, u
         bool(fit),
         _str("shade", shade, error=SceneError),
         bool(cull),
+        _float("scale", scale, error=SceneError, none=True),
     )
     for w in warnings:
         _warnings.warn(w, UserWarning, stacklevel=2)
@@ -238,9 +242,10 @@ def builtin(name, width=None, height=None, **params):
     """A built-in scene (``linesample scene --help`` lists them; :func:`builtins` too).
 
     ``params`` are the CLI's shaping options: ``angle`` (degrees), ``offset`` (pixels) and
-    ``count`` (spikes, teeth, square size, cell size or triangles, per scene).
+    ``count`` (spikes, teeth, square size, cell size or triangles, per scene); and
+    ``scale``, as :func:`load`.
     """
-    unknown = set(params) - {"angle", "offset", "count"}
+    unknown = set(params) - {"angle", "offset", "count", "scale"}
     if unknown:
         raise TypeError(
             f"builtin() got unexpected keyword arguments {sorted(unknown)} "

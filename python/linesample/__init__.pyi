@@ -140,6 +140,7 @@ def load(
     angle: Optional[float] = ...,
     offset: Optional[float] = ...,
     count: Optional[int] = ...,
+    scale: Optional[float] = ...,
 ) -> Scene: ...
 def builtin(
     name: str,
@@ -149,6 +150,7 @@ def builtin(
     angle: Optional[float] = ...,
     offset: Optional[float] = ...,
     count: Optional[int] = ...,
+    scale: Optional[float] = ...,
 ) -> Scene: ...
 def builtins() -> dict[str, str]: ...
 def methods() -> dict[str, str]: ...

@@ -428,7 +428,8 @@ fn scene_from_json(py: Python<'_>, text: &str) -> PyResult<Scene> {
 /// warnings.
 #[pyfunction]
 #[pyo3(signature = (spec, width=None, height=None, angle=None, offset=None, count=None,
-    camera=None, eye=None, target=None, up=None, fov=None, fit=false, shade="none", cull=false))]
+    camera=None, eye=None, target=None, up=None, fov=None, fit=false, shade="none", cull=false,
+    scale=None))]
 fn load(
     py: Python<'_>,
     spec: &str,
@@ -445,6 +446,7 @@ fn load(
     fit: bool,
     shade: &str,
     cull: bool,
+    scale: Option<f64>,
 ) -> PyResult<(Scene, Vec<String>)> {
     let kind = match camera {
         None => None,
@@ -485,6 +487,7 @@ fn load(
         },
         cull,
         shade,
+        scale,
     };
     let loaded = py
         .detach(|| source::load(spec, &options))

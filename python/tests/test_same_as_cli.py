@@ -94,6 +94,8 @@ def sources(tmp_path):
          ls.load(obj, 32, 32, cull=True, camera="orthographic")),
         ([GLTF / "embedded.gltf", "--width", 32, "--height", 24, "--shade", "headlight"],
          ls.load(GLTF / "embedded.gltf", 32, 24, shade="headlight")),
+        (["builtin:checker", "--width", 20, "--height", 16, "--scale", 1.5],
+         ls.builtin("checker", 20, 16, scale=1.5)),
         ([GLTF / "binary.glb", "--width", 30, "--height", 30, "--fov", 30],
          ls.load(GLTF / "binary.glb", 30, 30, fov=30)),
     ]
@@ -116,7 +118,7 @@ def test_every_method_on_every_scene_equals_the_cli(tmp_path, run_cli):
             # render() is prepare() + Frame.render(): the same bits.
             assert np.array_equal(bits(ls.render(scene, method, **opts)), bits(got))
             compared += 1
-    assert compared == 8 * len(METHODS)
+    assert compared == 9 * len(METHODS)
 
 
 @pytest.mark.parametrize(

@@ -77,13 +77,33 @@ pub struct BuiltinArgs {
     /// default 0.
     #[arg(long, allow_negative_numbers = true)]
     angle: Option<f64>,
-    /// Sub-pixel shift in pixels (see `linesample scene --help`); default 0.
+    /// Sub-pixel shift in pixels: of the edge along its normal (edge), along x (comb), along
+    /// (1, 1) (starburst, checker, tiles, random); default 0.
     #[arg(long, allow_negative_numbers = true)]
     offset: Option<f64>,
-    /// Spikes (starburst), teeth (comb), square size (checker), cell size (tiles) or
-    /// triangles (random).
+    /// Spikes (starburst), teeth (comb), square size in pixels (checker), cell size in pixels
+    /// (tiles) or triangles (random); at least 1 (tiles: 2).
     #[arg(long)]
     count: Option<u32>,
+}
+
+/// The image size of a scene that is loaded (render, compare).
+#[derive(Args, Clone, Default)]
+pub struct SizeArgs {
+    /// Image width in pixels. A built-in is generated at this size; a JSON scene in pixel
+    /// space keeps its vertices where they are, so a smaller width crops it and a larger
+    /// one shows more of the plane (to enlarge the picture, use --scale); under a camera the
+    /// view keeps its vertical extent.
+    #[arg(long)]
+    width: Option<u32>,
+    /// Image height in pixels (as --width).
+    #[arg(long)]
+    height: Option<u32>,
+    /// Resize the image by this factor, content and all, after --width/--height: pixel-space
+    /// vertices follow the frame (--scale 2 renders a scene at twice its resolution), a
+    /// camera keeps its view. Sides are rounded to whole pixels.
+    #[arg(long)]
+    scale: Option<f64>,
 }
 
 /// Camera and shading options for world-space scenes (JSON with a camera or meshes, and
@@ -119,7 +139,7 @@ pub struct ViewArgs {
 }
 
 /// A byte count: an integer with an optional binary suffix K, M, G or T (`8G` = 8 GiB).
-fn parse_bytes(s: &str) -> Result<u64, String> {
+pub fn parse_bytes(s: &str) -> Result<u64, String> {
     let t = s.trim();
     let (digits, shift) = match t.char_indices().last() {
         Some((i, c)) if c.is_ascii_alphabetic() => {
@@ -145,16 +165,37 @@ fn parse_bytes(s: &str) -> Result<u64, String> {
 /// estimate and its parts.
 fn check_memory(scene: &Scene, budget: u64) -> Result<(), String> {
     let e = linesample::frame::MemoryEstimate::of(scene);
-    if e.total() <= budget {
+    check_budget("the render", &estimate_parts(&e, 1), budget)
+}
+
+/// The parts of `copies` renders' memory at once, for [`check_budget`].
+pub fn estimate_parts(
+    e: &linesample::frame::MemoryEstimate,
+    copies: u64,
+) -> Vec<(&'static str, u64)> {
+    vec![
+        ("image", e.image * copies),
+        ("triangles", e.triangles * copies),
+        ("grid", e.grid * copies),
+    ]
+}
+
+/// Refuses work (`what`: "the render", "the study") whose estimated memory, the sum of
+/// `parts`, exceeds `budget` bytes (`--max-memory`), naming the estimate and its parts.
+pub fn check_budget(what: &str, parts: &[(&str, u64)], budget: u64) -> Result<(), String> {
+    let total: u64 = parts.iter().map(|p| p.1).fold(0, u64::saturating_add);
+    if total <= budget {
         return Ok(());
     }
     let mib = |b: u64| b as f64 / (1u64 << 20) as f64;
+    let parts: Vec<String> = parts
+        .iter()
+        .map(|(name, b)| format!("{name} {:.0}", mib(*b)))
+        .collect();
     Err(format!(
-        "the render would need about {:.0} MiB (image {:.0}, triangles {:.0}, grid {:.0}), more than --max-memory {:.0} MiB",
-        mib(e.total()),
-        mib(e.image),
-        mib(e.triangles),
-        mib(e.grid),
+        "{what} would need about {:.0} MiB ({}), more than --max-memory {:.0} MiB",
+        mib(total),
+        parts.join(", "),
         mib(budget)
     ))
 }
@@ -300,12 +341,8 @@ struct RenderArgs {
     seed: Option<u64>,
     #[command(flatten)]
     filter: FilterArgs,
-    /// Override the image width.
-    #[arg(long)]
-    width: Option<u32>,
-    /// Override the image height.
-    #[arg(long)]
-    height: Option<u32>,
+    #[command(flatten)]
+    size: SizeArgs,
     /// Memory the render may use, estimated before it starts (image, screen triangles, grid),
     /// e.g. 512M, 8G, or bytes; a larger render is refused with the estimate.
     #[arg(long, default_value = "8G", value_parser = parse_bytes)]
@@ -399,15 +436,15 @@ fn print_scene(a: SceneArgs) -> Result<(), String> {
 /// options ([`linesample_mesh::source`]). Loader warnings go to stderr.
 pub fn load_scene(
     spec: &str,
-    width: Option<u32>,
-    height: Option<u32>,
+    size: &SizeArgs,
     shape: &BuiltinArgs,
     view: &ViewArgs,
 ) -> Result<Scene, String> {
     shape.note_unused(spec);
     let options = LoadOptions {
-        width,
-        height,
+        width: size.width,
+        height: size.height,
+        scale: size.scale,
         builtin: shape.shape(),
         view: view.request(),
         cull: view.cull,
@@ -461,7 +498,7 @@ fn render(a: RenderArgs) -> Result<(), String> {
         m => m.parse::<Method>().map_err(|e| format!("--method: {e}"))?,
     };
     note_unused_sampling(&a, method);
-    let scene = load_scene(&a.scene, a.width, a.height, &a.builtin, &a.view)?;
+    let scene = load_scene(&a.scene, &a.size, &a.builtin, &a.view)?;
     check_memory(&scene, a.max_memory)?;
     let options = RenderOptions {
         method,

@@ -1014,9 +1014,10 @@ fn closed_pipes_end_quietly_and_full_disks_are_one_line() {
 }
 
 /// Regression: SIGINT or SIGTERM during the write left the hidden temporary file (up to
-/// 210 MB at 8192²). Signals are sent before the write, as soon as the temporary file
-/// appears and a little later; every time nothing but the output is left, and the output is
-/// either the previous file, untouched, or the whole new image.
+/// 210 MB at 8192²). Signals are sent at eleven points, during the render and from the
+/// moment the temporary file appears to 100 ms into the write; every time nothing but the
+/// output is left, and the output is either the previous file, untouched, or the whole new
+/// image.
 #[cfg(unix)]
 #[test]
 fn interrupts_leave_no_temporary_file_and_the_previous_output_intact() {
@@ -1032,13 +1033,13 @@ fn interrupts_leave_no_temporary_file_and_the_previous_output_intact() {
             .any(|e| e.file_name().to_string_lossy().starts_with(".linesample-"))
     };
     let (mut interrupted, mut writes) = (0, 0);
-    for (signal, after_temporary) in [
-        ("INT", None),
-        ("INT", Some(0)),
-        ("TERM", Some(0)),
-        ("INT", Some(30)),
-        ("TERM", Some(100)),
-    ] {
+    // Eleven signal points, alternating SIGINT and SIGTERM: three while rendering (ms after
+    // the start), eight while writing (ms after the temporary file appears).
+    let points = [(None, 5), (None, 40), (None, 120)]
+        .into_iter()
+        .chain([0, 2, 5, 10, 20, 40, 70, 100].map(|ms| (Some(ms), 0)));
+    for (k, (after_temporary, before)) in points.enumerate() {
+        let signal = if k % 2 == 0 { "INT" } else { "TERM" };
         std::fs::write(&out, b"previous").unwrap();
         let mut child = Std::new(&bin)
             .args(["render", "builtin:edge", "--method", "regular", "-q"])
@@ -1049,7 +1050,7 @@ fn interrupts_leave_no_temporary_file_and_the_previous_output_intact() {
             .unwrap();
         let start = Instant::now();
         match after_temporary {
-            None => std::thread::sleep(Duration::from_millis(20)),
+            None => std::thread::sleep(Duration::from_millis(before)),
             Some(ms) => {
                 while !temporary() && start.elapsed() < Duration::from_secs(60) {
                     if child.try_wait().unwrap().is_some() {
@@ -1080,12 +1081,192 @@ fn interrupts_leave_no_temporary_file_and_the_previous_output_intact() {
         }
     }
     assert!(
-        interrupted >= 3,
-        "only {interrupted} renders were interrupted"
+        interrupted >= 6,
+        "only {interrupted} of 11 renders were interrupted"
     );
-    eprintln!("{interrupted} interrupted, {writes} of them while writing");
+    eprintln!("11 signal points: {interrupted} interrupted, {writes} of them while writing");
     assert!(
         writes >= 1,
         "no signal arrived while the temporary file was being written"
     );
+}
+
+/// `--count 0` means one thing on every built-in that reads a count: a one-line refusal
+/// naming what the count is and its minimum (`comb` and `random` failed with "no
+/// triangles", the others raised it silently to 1 or 2).
+#[test]
+fn count_zero_is_refused_alike_by_every_builtin_that_reads_it() {
+    let dir = tempfile::tempdir().unwrap();
+    for (scene, meaning, min) in [
+        ("starburst", "spikes", 1),
+        ("comb", "teeth", 1),
+        ("checker", "the square size in pixels", 1),
+        ("tiles", "the cell size in pixels", 2),
+        ("random", "triangles", 1),
+    ] {
+        let below = (min - 1).to_string();
+        let e = render_fails(
+            dir.path(),
+            &[&format!("builtin:{scene}"), "--count", &below, "-q"],
+        );
+        assert_eq!(
+            e.trim_end(),
+            format!(
+                "error: built-in scene '{scene}': --count is {meaning} and must be at least {min} (got {below})"
+            )
+        );
+    }
+}
+
+/// Help texts that misled: `scene --help` sent `--offset` readers to `scene --help`;
+/// `bench --help` printed the default of `--threads` twice; `compare --help` left out mesh
+/// files, which compare renders.
+#[test]
+fn help_texts_say_what_they_mean_once() {
+    let help = |cmd: &str| {
+        let out = linesample().args([cmd, "--help"]).assert().success();
+        String::from_utf8(out.get_output().stdout.clone()).unwrap()
+    };
+    let scene = help("scene");
+    assert!(!scene.contains("see `linesample scene --help`"), "{scene}");
+    assert!(scene.contains("along (1, 1)"), "{scene}");
+    let bench = help("bench");
+    let threads = bench
+        .lines()
+        .find(|l| l.trim_start().starts_with("--threads"))
+        .unwrap();
+    assert_eq!(threads.matches("default").count(), 1, "{threads}");
+    assert!(help("compare").contains("a mesh file (.obj, .gltf, .glb)"));
+}
+
+/// `--count` help names the minimum the scenes enforce.
+#[test]
+fn count_help_names_its_minimum() {
+    let out = linesample().args(["render", "--help"]).assert().success();
+    let text = String::from_utf8(out.get_output().stdout.clone()).unwrap();
+    assert!(text.contains("at least 1 (tiles: 2)"), "{text}");
+}
+
+/// `--width` on a JSON scene in pixel space crops (the vertices stay put); `--scale` resizes
+/// the picture with its frame: `--scale 2` gives the same image as the scene written at
+/// twice the size, byte for byte.
+#[test]
+fn scale_enlarges_a_pixel_space_scene_where_width_crops_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = |w: u32, h: u32, k: f64| {
+        format!(
+            r#"{{"width": {w}, "height": {h}, "triangles": [
+                {{"v": [[{a},{b},0],[{c},{d},0],[{e},{f},0]], "color": [1, 0.5, 0.25]}}]}}"#,
+            a = 1.3 * k,
+            b = 0.7 * k,
+            c = 7.2 * k,
+            d = 2.1 * k,
+            e = 2.4 * k,
+            f = 5.9 * k
+        )
+    };
+    let small = write(dir.path(), "small.json", scene(8, 6, 1.0).as_bytes());
+    let big = write(dir.path(), "big.json", scene(16, 12, 2.0).as_bytes());
+    let render = |args: &[&str], out: &str| {
+        let out = dir.path().join(out);
+        linesample()
+            .arg("render")
+            .args(args)
+            .arg("-o")
+            .arg(&out)
+            .arg("-q")
+            .assert()
+            .success();
+        let (px, samples) = read_png(&out);
+        assert_eq!(samples, 3);
+        let decoder = png::Decoder::new(std::fs::File::open(&out).unwrap());
+        let width = decoder.read_info().unwrap().info().width as usize;
+        (px, width)
+    };
+    let scaled = render(&[&small, "--scale", "2"], "scaled.png");
+    let written = render(&[&big], "written.png");
+    assert_eq!(scaled.1, 16);
+    assert_eq!(scaled, written);
+    let cropped = render(&[&small, "--width", "4"], "cropped.png");
+    let whole = render(&[&small], "whole.png");
+    assert_eq!((cropped.1, whole.1), (4, 8));
+    // The crop shows the left half: the triangle's part there, not the whole triangle
+    // squeezed (a squeezed one would cover more of the 4 columns).
+    let lit = |(px, w): &(Vec<u8>, usize), cols: usize| {
+        px.chunks(w * 3)
+            .flat_map(|row| row[..cols * 3].iter().step_by(3))
+            .filter(|&&r| r > 0)
+            .count()
+    };
+    assert_eq!(lit(&cropped, 4), lit(&whole, 4));
+    let fails = tempfile::tempdir().unwrap();
+    let e = render_fails(fails.path(), &[&small, "--scale", "0", "-q"]);
+    assert!(
+        e.starts_with("error: --scale: must be a finite number above 0"),
+        "{e}"
+    );
+}
+
+/// The memory rule holds for animations too: `temporal-study` keeps every frame of every
+/// method, and 100000 frames of 2048² grew without bound until killed; `animate` renders a
+/// frame per thread. Both refuse up front, with the estimate, and create nothing.
+#[test]
+fn studies_and_animations_beyond_the_memory_budget_are_refused_before_starting() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("study");
+    let a = linesample()
+        .args(["temporal-study", "builtin:comb-slide", "--frames", "100000"])
+        .args([
+            "--width",
+            "2048",
+            "--height",
+            "2048",
+            "--methods",
+            "regular",
+            "-q",
+            "-o",
+        ])
+        .arg(&out)
+        .assert()
+        .failure();
+    let err = String::from_utf8(a.get_output().stderr.clone()).unwrap();
+    // 2 sequences × 100000 frames × 60 MiB (a 2048² image as MemoryEstimate counts it).
+    assert!(
+        err.starts_with("error: the study would need about 12000061 MiB")
+            && err.contains("frames kept 12000000")
+            && err.contains("more than --max-memory 8192 MiB"),
+        "{err}"
+    );
+    assert!(!out.exists());
+    let out = dir.path().join("anim");
+    let a = linesample()
+        .args([
+            "animate",
+            "builtin:edge-creep",
+            "--frames",
+            "4",
+            "--threads",
+            "2",
+        ])
+        .args([
+            "--width",
+            "4096",
+            "--height",
+            "4096",
+            "--max-memory",
+            "300M",
+            "-q",
+            "-o",
+        ])
+        .arg(&out)
+        .assert()
+        .failure();
+    let err = String::from_utf8(a.get_output().stderr.clone()).unwrap();
+    assert!(
+        err.starts_with("error: rendering 2 frames at once would need about 48")
+            && err.contains("image 480")
+            && err.contains("more than --max-memory 300 MiB"),
+        "{err}"
+    );
+    assert!(!out.exists());
 }
