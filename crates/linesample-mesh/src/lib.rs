@@ -275,45 +275,98 @@ impl Loaded {
 pub fn load(path: &Path) -> Result<Loaded, LoadError> {
     let kind = FileKind::of(path);
     if kind != FileKind::Scene {
-        let mesh = load_mesh(path)?;
-        let (width, height) = match mesh.aspect {
-            Some(a) if a.is_finite() && a > 0.0 => {
-                let h = (DEFAULT_SIZE as f64 / a)
-                    .round()
-                    .clamp(1.0, 8.0 * DEFAULT_SIZE as f64);
-                (DEFAULT_SIZE, h as u32)
-            }
-            _ => (DEFAULT_SIZE, DEFAULT_SIZE),
-        };
-        let desc = SceneDesc {
-            width,
-            height,
-            background: [0.0; 3],
-            camera: mesh.camera.clone(),
-            cull_backfaces: false,
-            triangles: Vec::new(),
-            meshes: Vec::new(),
-        };
-        let warnings = mesh
-            .warnings
-            .iter()
-            .map(|w| format!("{}: {w}", path.display()))
-            .collect();
-        return Ok(Loaded {
-            path: path.to_path_buf(),
-            kind,
-            desc,
-            mesh_triangles: mesh.triangles,
-            warnings,
-        });
+        return Ok(mesh_loaded(path, kind, load_mesh(path)?));
     }
     let bytes = read_limited(path)?;
-    let text = utf8(&bytes).map_err(|e| LoadError::new(path, e))?;
-    let desc = SceneDesc::from_json(text).map_err(|e| LoadError::new(path, e.to_string()))?;
-    let (mesh_triangles, warnings) = resolve_meshes(&desc, path)?;
-    Ok(Loaded {
+    scene_loaded(path, &bytes, |desc| resolve_meshes(desc, path))
+}
+
+/// [`load`] for a file handed over as bytes rather than read from disk (a file dropped on a
+/// web page): `name` names it in errors and warnings, `kind` says what it is. Nothing else
+/// is read: an OBJ's material library is a warning (the faces get the default white), as a
+/// missing one is for [`load`]; a glTF file's external buffer, and the `meshes` of a JSON
+/// scene, are errors. Embedded data (`data:` URIs, GLB chunks) is read as usual.
+pub fn load_bytes(name: &str, kind: FileKind, bytes: &[u8]) -> Result<Loaded, LoadError> {
+    let path = Path::new(name);
+    if bytes.len() as u64 > MAX_FILE_BYTES {
+        return Err(LoadError::new(
+            path,
+            format!(
+                "{} bytes exceeds the limit of {MAX_FILE_BYTES} bytes",
+                bytes.len()
+            ),
+        ));
+    }
+    let no_file = |what: &str| format!("cannot read '{what}': {BYTES_HAVE_NO_FOLDER}");
+    match kind {
+        FileKind::Obj => {
+            let mesh = obj::parse(bytes, path, &|_| Err(BYTES_HAVE_NO_FOLDER.to_string()))?;
+            Ok(mesh_loaded(path, kind, mesh))
+        }
+        FileKind::Gltf | FileKind::Glb => {
+            let mesh = gltf_file::parse(bytes, path, &|uri: &str, _| Err(no_file(uri)))?;
+            Ok(mesh_loaded(path, kind, mesh))
+        }
+        FileKind::Scene => scene_loaded(path, bytes, |desc| match desc.meshes.first() {
+            None => Ok((Vec::new(), Vec::new())),
+            Some(m) => Err(LoadError::new(
+                path,
+                format!("meshes[0].path: {}", no_file(&m.path)),
+            )),
+        }),
+    }
+}
+
+/// Why [`load_bytes`] reads no file that another one names.
+const BYTES_HAVE_NO_FOLDER: &str = "a file given as bytes has no folder to read other files from";
+
+/// A mesh file as a [`Loaded`] scene: [`DEFAULT_SIZE`] wide (the glTF camera's aspect ratio,
+/// else square), black, the file's camera or none, its warnings prefixed with its name.
+fn mesh_loaded(path: &Path, kind: FileKind, mesh: Mesh) -> Loaded {
+    let (width, height) = match mesh.aspect {
+        Some(a) if a.is_finite() && a > 0.0 => {
+            let h = (DEFAULT_SIZE as f64 / a)
+                .round()
+                .clamp(1.0, 8.0 * DEFAULT_SIZE as f64);
+            (DEFAULT_SIZE, h as u32)
+        }
+        _ => (DEFAULT_SIZE, DEFAULT_SIZE),
+    };
+    let desc = SceneDesc {
+        width,
+        height,
+        background: [0.0; 3],
+        camera: mesh.camera.clone(),
+        cull_backfaces: false,
+        triangles: Vec::new(),
+        meshes: Vec::new(),
+    };
+    let warnings = mesh
+        .warnings
+        .iter()
+        .map(|w| format!("{}: {w}", path.display()))
+        .collect();
+    Loaded {
         path: path.to_path_buf(),
         kind,
+        desc,
+        mesh_triangles: mesh.triangles,
+        warnings,
+    }
+}
+
+/// A JSON scene's bytes as a [`Loaded`] scene, its `meshes` loaded by `resolve`.
+fn scene_loaded(
+    path: &Path,
+    bytes: &[u8],
+    resolve: impl FnOnce(&SceneDesc) -> Result<(Vec<Triangle>, Vec<String>), LoadError>,
+) -> Result<Loaded, LoadError> {
+    let text = utf8(bytes).map_err(|e| LoadError::new(path, e))?;
+    let desc = SceneDesc::from_json(text).map_err(|e| LoadError::new(path, e.to_string()))?;
+    let (mesh_triangles, warnings) = resolve(&desc)?;
+    Ok(Loaded {
+        path: path.to_path_buf(),
+        kind: FileKind::Scene,
         desc,
         mesh_triangles,
         warnings,

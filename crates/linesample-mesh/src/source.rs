@@ -150,7 +150,7 @@ pub fn load(spec: &str, options: &LoadOptions) -> Result<Loaded, SourceError> {
 pub fn load_with(
     spec: &str,
     options: &LoadOptions,
-    mut on_warning: impl FnMut(&str),
+    on_warning: impl FnMut(&str),
 ) -> Result<Scene, SourceError> {
     let (width, height) = (options.width, options.height);
     if let Some(name) = spec.strip_prefix(BUILTIN_PREFIX) {
@@ -165,7 +165,34 @@ pub fn load_with(
                 source,
             });
     }
-    let mut loaded = crate::load(Path::new(spec))?;
+    let loaded = crate::load(Path::new(spec))?;
+    finish(spec, loaded, options, on_warning)
+}
+
+/// [`load_with`] for a file handed over as bytes (see [`crate::load_bytes`] for what it
+/// reads): `name` names it in messages, `kind` says what it is; the same options apply, with
+/// the same rules.
+pub fn load_bytes_with(
+    name: &str,
+    kind: FileKind,
+    bytes: &[u8],
+    options: &LoadOptions,
+    on_warning: impl FnMut(&str),
+) -> Result<Scene, SourceError> {
+    let loaded = crate::load_bytes(name, kind, bytes)?;
+    finish(name, loaded, options, on_warning)
+}
+
+/// The options applied to a file read by [`crate::load`] or [`crate::load_bytes`]: its
+/// warnings handed on, the size overridden and checked, the view resolved, culling and
+/// shading applied.
+fn finish(
+    spec: &str,
+    mut loaded: crate::Loaded,
+    options: &LoadOptions,
+    mut on_warning: impl FnMut(&str),
+) -> Result<Scene, SourceError> {
+    let (width, height) = (options.width, options.height);
     for w in &loaded.warnings {
         on_warning(w);
     }
@@ -461,6 +488,104 @@ mod tests {
             plain.triangles.iter().map(|t| t.colors).collect::<Vec<_>>(),
             "headlight shading changes the colours"
         );
+    }
+
+    #[test]
+    fn bytes_load_as_the_same_file_does() {
+        let dir = tempfile::tempdir().unwrap();
+        let o = LoadOptions {
+            width: Some(24),
+            shade: Shade::Headlight,
+            ..Default::default()
+        };
+        let obj = write(dir.path(), "m.obj", CUBE_CORNER_OBJ);
+        let from_file = load(&obj, &o).unwrap().scene;
+        let from_bytes =
+            load_bytes_with(&obj, FileKind::Obj, CUBE_CORNER_OBJ.as_bytes(), &o, |_| {}).unwrap();
+        assert_eq!(from_bytes, from_file);
+        let json = write(dir.path(), "s.json", PIXEL_SCENE);
+        let o = LoadOptions {
+            height: Some(9),
+            ..Default::default()
+        };
+        let from_file = load(&json, &o).unwrap().scene;
+        let from_bytes =
+            load_bytes_with(&json, FileKind::Scene, PIXEL_SCENE.as_bytes(), &o, |_| {}).unwrap();
+        assert_eq!(from_bytes, from_file);
+        // The same rules: view options on a pixel-space scene are refused, naming it.
+        let e = load_bytes_with(
+            "s.json",
+            FileKind::Scene,
+            PIXEL_SCENE.as_bytes(),
+            &LoadOptions {
+                cull: true,
+                ..Default::default()
+            },
+            |_| {},
+        )
+        .unwrap_err();
+        assert_eq!(e, SourceError::PixelSpaceView("s.json".into()));
+    }
+
+    #[test]
+    fn bytes_read_no_other_file() {
+        // A material library is a warning (the geometry is right), as a missing one is.
+        let with_mtl = format!("mtllib m.mtl\n{CUBE_CORNER_OBJ}");
+        let mut warnings = vec![];
+        let s = load_bytes_with(
+            "m.obj",
+            FileKind::Obj,
+            with_mtl.as_bytes(),
+            &LoadOptions::default(),
+            |w| warnings.push(w.to_string()),
+        )
+        .unwrap();
+        assert_eq!(s.triangles.len(), 2);
+        assert_eq!(warnings.len(), 1, "{warnings:?}");
+        assert!(
+            warnings[0]
+                .starts_with("m.obj: material library 'm.mtl' not loaded (a file given as bytes"),
+            "{warnings:?}"
+        );
+        // An external glTF buffer and a JSON scene's meshes are errors naming the file.
+        let gltf =
+            r#"{"asset": {"version": "2.0"}, "buffers": [{"uri": "b.bin", "byteLength": 4}]}"#;
+        let e = load_bytes_with(
+            "t.gltf",
+            FileKind::Gltf,
+            gltf.as_bytes(),
+            &LoadOptions::default(),
+            |_| {},
+        )
+        .unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "t.gltf: buffer 0: cannot read 'b.bin': a file given as bytes has no folder to read other files from"
+        );
+        let json = r#"{"width": 8, "height": 8, "meshes": [{"path": "m.obj"}]}"#;
+        let e = load_bytes_with(
+            "s.json",
+            FileKind::Scene,
+            json.as_bytes(),
+            &LoadOptions::default(),
+            |_| {},
+        )
+        .unwrap_err();
+        assert!(
+            e.to_string()
+                .starts_with("s.json: meshes[0].path: cannot read 'm.obj': "),
+            "{e}"
+        );
+        // A broken file is the parser's error, named as given.
+        let e = load_bytes_with(
+            "bad.obj",
+            FileKind::Obj,
+            b"f 1 2 3\n",
+            &LoadOptions::default(),
+            |_| {},
+        )
+        .unwrap_err();
+        assert!(e.to_string().starts_with("bad.obj: line 1"), "{e}");
     }
 
     #[test]
