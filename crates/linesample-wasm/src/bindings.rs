@@ -1,0 +1,65 @@
+//! The `#[wasm_bindgen]` exports: thin wrappers over [`crate::render`] and
+//! [`crate::catalog`], called by `web/linesample.js`, which is the JS API.
+//!
+//! The macro expands to unsafe ABI shims, which is why this module alone allows unsafe code
+//! (the crate denies it; see `Cargo.toml`). Nothing here is written with `unsafe`.
+#![allow(unsafe_code)]
+
+use wasm_bindgen::prelude::*;
+
+/// A rendered image held on the wasm side until JS copies its arrays out.
+#[wasm_bindgen]
+pub struct Output {
+    inner: crate::Rendered,
+}
+
+#[wasm_bindgen]
+impl Output {
+    /// Width in pixels.
+    #[wasm_bindgen(getter)]
+    pub fn width(&self) -> u32 {
+        self.inner.width
+    }
+
+    /// Height in pixels.
+    #[wasm_bindgen(getter)]
+    pub fn height(&self) -> u32 {
+        self.inner.height
+    }
+
+    /// 8-bit sRGB RGBA (a copy, as a `Uint8Array`).
+    pub fn rgba(&self) -> Vec<u8> {
+        self.inner.rgba.clone()
+    }
+
+    /// Linear RGB (a copy, as a `Float32Array`).
+    pub fn linear(&self) -> Vec<f32> {
+        self.inner.linear.clone()
+    }
+
+    /// The loaders' warnings.
+    pub fn warnings(&self) -> Vec<String> {
+        self.inner.warnings.clone()
+    }
+}
+
+/// Renders a scene: `kind` is `builtin` (then `scene` is the name), `json`, `obj`, `gltf`
+/// or `glb`; `options` is the JSON text of [`crate::Options`]. Errors are JS `Error`s whose
+/// message is the library's.
+#[wasm_bindgen(js_name = render)]
+pub fn render_js(kind: &str, scene: &[u8], options: &str) -> Result<Output, JsError> {
+    let run = || -> Result<crate::Rendered, String> {
+        let input = crate::Input::from_kind(kind, scene)?;
+        let options = crate::Options::from_json(options)?;
+        crate::render(input, &options)
+    };
+    run()
+        .map(|inner| Output { inner })
+        .map_err(|e| JsError::new(&e))
+}
+
+/// [`crate::catalog`]: the methods, filters and built-in scenes, as JSON text.
+#[wasm_bindgen(js_name = catalog)]
+pub fn catalog_js() -> String {
+    crate::catalog()
+}

@@ -1,0 +1,370 @@
+//! # linesample-wasm
+//!
+//! The renderer for the browser. [`render`] takes a scene (a built-in's name, a scene-format
+//! JSON text, or the bytes of an OBJ, glTF or GLB file) and the options of the CLI's
+//! `render` command as JSON, and returns the image both as 8-bit sRGB RGBA (encoded exactly
+//! as the CLI's PNG: [`linesample::Image::to_srgb8`]) and as linear RGB floats.
+//!
+//! It holds no rendering, loading or encoding logic of its own: scenes load through
+//! [`linesample_mesh::source`] (the one loader every front end calls), images render through
+//! [`linesample::render`]. The `#[wasm_bindgen]` exports are thin wrappers in `bindings`;
+//! `web/linesample.js` wraps them in turn into the JS API (`render(scene, options)`).
+//!
+//! Everything here builds and is tested on the host too; only the `.wasm` is built for
+//! `wasm32-unknown-unknown` (`scripts/build-web.sh`).
+
+use linesample::builtin;
+use linesample::filter::FilterKind;
+use linesample::frame::MemoryEstimate;
+use linesample::method::{Method, METHODS};
+use linesample::{FilterSpec, RenderOptions, Scene};
+use linesample_mesh::source::{self, BuiltinShape, LoadOptions, Shade};
+use linesample_mesh::view::{CameraRequest, Kind, Sphere};
+use linesample_mesh::FileKind;
+use serde::Deserialize;
+
+mod bindings;
+
+/// The largest render accepted, by [`MemoryEstimate`]: a wasm32 module has at most 4 GiB of
+/// memory, and running out aborts the module (a trap, not an error), so a render whose
+/// estimate is over half of that is refused up front with the estimate.
+pub const MAX_MEMORY: u64 = 2 << 30;
+
+/// A scene as the page hands it over.
+#[derive(Clone, Copy, Debug)]
+pub enum Input<'a> {
+    /// A built-in scene, by name (`starburst`, without `builtin:`).
+    Builtin(&'a str),
+    /// A file's bytes: a scene-format JSON text ([`FileKind::Scene`]) or a mesh file.
+    File {
+        /// What the bytes are.
+        kind: FileKind,
+        /// The bytes.
+        bytes: &'a [u8],
+    },
+}
+
+impl<'a> Input<'a> {
+    /// The input named by the JS API's `kind`: `builtin` (the bytes are the name, UTF-8),
+    /// `json`, `obj`, `gltf` or `glb`.
+    pub fn from_kind(kind: &str, bytes: &'a [u8]) -> Result<Input<'a>, String> {
+        let file = |kind| Ok(Input::File { kind, bytes });
+        match kind {
+            "builtin" => std::str::from_utf8(bytes)
+                .map(Input::Builtin)
+                .map_err(|_| "a built-in scene's name must be UTF-8 text".to_string()),
+            "json" => file(FileKind::Scene),
+            "obj" => file(FileKind::Obj),
+            "gltf" => file(FileKind::Gltf),
+            "glb" => file(FileKind::Glb),
+            _ => Err(format!(
+                "format: unknown format '{kind}' (expected json, obj, gltf or glb)"
+            )),
+        }
+    }
+}
+
+/// The options of a render: the CLI's `render` options under the same names and with the
+/// same defaults (`method` line, `filter` gaussian, `seed` 0, `spp` 16, `sampler`
+/// stratified, the scene's own size), the built-in shaping options (`angle`, `offset`,
+/// `count`), the view options for world-space scenes (`camera`, `eye`, `target`, `up`,
+/// `fov`, `fit`, `shade`, `cull`), and two of the page's: `name`, the file named in messages,
+/// and `orbit`, `[azimuth, elevation]` in degrees, a camera circling a mesh's bounds.
+/// Unknown names are errors, so that a misspelt option is not silently ignored.
+#[derive(Clone, Debug, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Options {
+    /// Antialiasing method: `line`, `line:corrected`, `regular`, `point[:SPP[:SAMPLER]]`,
+    /// `analytic`.
+    pub method: Option<String>,
+    /// Samples per pixel of `method: "point"` (default 16).
+    pub spp: Option<u32>,
+    /// Sample pattern of `method: "point"`: `stratified` (default) or `random`.
+    pub sampler: Option<String>,
+    /// Seed of point sampling's samples (default 0).
+    pub seed: Option<u64>,
+    /// Filter: `gaussian` (default), `box`, `tent`, `mitchell`.
+    pub filter: Option<String>,
+    /// Gaussian standard deviation in pixels.
+    pub sigma: Option<f64>,
+    /// Filter radius in pixels.
+    pub radius: Option<f64>,
+    /// Image width override.
+    pub width: Option<u32>,
+    /// Image height override.
+    pub height: Option<u32>,
+    /// Built-in scenes: rotation or edge direction in degrees.
+    pub angle: Option<f64>,
+    /// Built-in scenes: sub-pixel shift in pixels.
+    pub offset: Option<f64>,
+    /// Built-in scenes: spikes, teeth, square size, cell size or triangles.
+    pub count: Option<u32>,
+    /// Projection: `perspective` or `orthographic`.
+    pub camera: Option<String>,
+    /// Eye position.
+    pub eye: Option<[f64; 3]>,
+    /// Point looked at.
+    pub target: Option<[f64; 3]>,
+    /// Up direction.
+    pub up: Option<[f64; 3]>,
+    /// Vertical field of view in degrees.
+    pub fov: Option<f64>,
+    /// Frame the whole scene, keeping the view direction.
+    #[serde(default)]
+    pub fit: bool,
+    /// Shading: `none` (default) or `headlight`.
+    pub shade: Option<String>,
+    /// Drop back faces.
+    #[serde(default)]
+    pub cull: bool,
+    /// The file's name in messages (default `scene.json`, `mesh.obj`, …).
+    pub name: Option<String>,
+    /// A camera on a sphere around the scene's bounds, looking at their centre:
+    /// `[azimuth, elevation]` in degrees (azimuth 0 looks down −z; elevation clamped to ±89°).
+    pub orbit: Option<[f64; 2]>,
+}
+
+impl Options {
+    /// Parses the JSON options object (empty text: all defaults).
+    pub fn from_json(text: &str) -> Result<Options, String> {
+        if text.trim().is_empty() {
+            return Ok(Options::default());
+        }
+        serde_json::from_str(text).map_err(|e| format!("options: {e}"))
+    }
+
+    /// The method, as the CLI reads it: `point` alone takes `spp` and `sampler`.
+    pub fn method(&self) -> Result<Method, String> {
+        let name = self.method.as_deref().unwrap_or("line");
+        if name == "point" {
+            return Ok(Method::Point {
+                spp: self.spp.unwrap_or(linesample::render::DEFAULT_SPP),
+                sampler: self
+                    .sampler
+                    .as_deref()
+                    .unwrap_or("stratified")
+                    .parse()
+                    .map_err(|e| format!("sampler: {e}"))?,
+            });
+        }
+        name.parse().map_err(|e| format!("method: {e}"))
+    }
+
+    /// The filter, validated.
+    pub fn filter(&self) -> Result<FilterSpec, String> {
+        let kind: FilterKind = self
+            .filter
+            .as_deref()
+            .unwrap_or("gaussian")
+            .parse()
+            .map_err(|e| format!("filter: {e}"))?;
+        let spec = FilterSpec {
+            kind,
+            sigma: self.sigma,
+            radius: self.radius,
+        };
+        spec.build().map_err(|e| format!("filter: {e}"))?;
+        Ok(spec)
+    }
+
+    fn load_options(&self) -> Result<LoadOptions, String> {
+        let kind = match self.camera.as_deref() {
+            None => None,
+            Some("perspective") => Some(Kind::Perspective),
+            Some("orthographic") => Some(Kind::Orthographic),
+            Some(k) => {
+                return Err(format!(
+                    "camera: unknown projection '{k}' (expected perspective or orthographic)"
+                ))
+            }
+        };
+        let shade = match self.shade.as_deref() {
+            None | Some("none") => Shade::None,
+            Some("headlight") => Shade::Headlight,
+            Some(s) => {
+                return Err(format!(
+                    "shade: unknown shading '{s}' (expected none or headlight)"
+                ))
+            }
+        };
+        Ok(LoadOptions {
+            width: self.width,
+            height: self.height,
+            builtin: BuiltinShape {
+                angle: self.angle.unwrap_or(0.0),
+                offset: self.offset.unwrap_or(0.0),
+                count: self.count,
+            },
+            view: CameraRequest {
+                kind,
+                eye: self.eye,
+                target: self.target,
+                up: self.up,
+                fov_y_deg: self.fov,
+                fit: self.fit,
+            },
+            cull: self.cull,
+            shade,
+        })
+    }
+}
+
+/// A rendered image.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Rendered {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// 8-bit sRGB RGBA, rows top to bottom, alpha 255: the CLI's PNG bytes with an alpha.
+    pub rgba: Vec<u8>,
+    /// Linear RGB, `f32`, rows top to bottom.
+    pub linear: Vec<f32>,
+    /// The loaders' warnings (a material library not read, degenerate triangles skipped).
+    pub warnings: Vec<String>,
+}
+
+/// Loads `input` with the options applied; the loaders' warnings go to `warnings`.
+pub fn load(
+    input: Input<'_>,
+    options: &Options,
+    warnings: &mut Vec<String>,
+) -> Result<Scene, String> {
+    let mut load = options.load_options()?;
+    match input {
+        Input::Builtin(name) => {
+            if options.orbit.is_some() {
+                return Err(format!(
+                    "orbit: built-in scene '{name}' is in pixel space and has no camera to move"
+                ));
+            }
+            source::load(&format!("{}{name}", source::BUILTIN_PREFIX), &load)
+                .map(|l| l.scene)
+                .map_err(|e| e.to_string())
+        }
+        Input::File { kind, bytes } => {
+            let name = options.name.clone().unwrap_or_else(|| {
+                match kind {
+                    FileKind::Scene => "scene.json",
+                    FileKind::Obj => "mesh.obj",
+                    FileKind::Gltf => "mesh.gltf",
+                    FileKind::Glb => "mesh.glb",
+                }
+                .to_string()
+            });
+            if let Some([azimuth, elevation]) = options.orbit {
+                load.view = orbit(&name, kind, bytes, azimuth, elevation, load.view)?;
+            }
+            source::load_bytes_with(&name, kind, bytes, &load, |w| warnings.push(w.into()))
+                .map_err(|e| e.to_string())
+        }
+    }
+}
+
+/// The camera of `orbit`: the eye on a sphere about the bounds' centre, three radii away,
+/// framed to the bounds (`fit`) with the other view options kept.
+fn orbit(
+    name: &str,
+    kind: FileKind,
+    bytes: &[u8],
+    azimuth: f64,
+    elevation: f64,
+    view: CameraRequest,
+) -> Result<CameraRequest, String> {
+    if !azimuth.is_finite() || !elevation.is_finite() {
+        return Err("orbit: azimuth and elevation must be finite".into());
+    }
+    let loaded = linesample_mesh::load_bytes(name, kind, bytes).map_err(|e| e.to_string())?;
+    let Some(sphere) = Sphere::around(&loaded.world_points()) else {
+        return Err(format!(
+            "orbit: {name} has no world-space geometry to orbit (a pixel-space scene, or too few points)"
+        ));
+    };
+    let (az, el) = (
+        azimuth.to_radians(),
+        elevation.clamp(-89.0, 89.0).to_radians(),
+    );
+    let dir = [el.cos() * az.sin(), el.sin(), -el.cos() * az.cos()];
+    let c = sphere.center;
+    let d = 3.0 * sphere.radius;
+    Ok(CameraRequest {
+        eye: Some([c.x - d * dir[0], c.y - d * dir[1], c.z - d * dir[2]]),
+        target: Some([c.x, c.y, c.z]),
+        fit: true,
+        ..view
+    })
+}
+
+/// Renders `input` with `options`; the error is the library's message, as the CLI prints it
+/// after `error: ` (with the option named as the JS API names it).
+pub fn render(input: Input<'_>, options: &Options) -> Result<Rendered, String> {
+    let method = options.method()?;
+    let filter = options.filter()?;
+    let mut warnings = Vec::new();
+    let scene = load(input, options, &mut warnings)?;
+    let estimate = MemoryEstimate::of(&scene);
+    if estimate.total() > MAX_MEMORY {
+        let mib = |b: u64| b as f64 / (1u64 << 20) as f64;
+        return Err(format!(
+            "the render would need about {:.0} MiB, more than the {:.0} MiB a web page may use",
+            mib(estimate.total()),
+            mib(MAX_MEMORY)
+        ));
+    }
+    let render_options = RenderOptions {
+        method,
+        filter,
+        seed: options.seed.unwrap_or(0),
+        engine: None,
+    };
+    let image = linesample::render(&scene, &render_options, None).map_err(|e| e.to_string())?;
+    let srgb = image.to_srgb8();
+    let mut rgba = Vec::with_capacity(srgb.len() / 3 * 4);
+    for p in srgb.chunks_exact(3) {
+        rgba.extend_from_slice(&[p[0], p[1], p[2], 255]);
+    }
+    Ok(Rendered {
+        width: image.width,
+        height: image.height,
+        rgba,
+        linear: image.pixels.iter().flatten().copied().collect(),
+        warnings,
+    })
+}
+
+/// What the page offers, from the library's registries, as JSON: `methods` (name, syntax,
+/// one line), `filters` (name, default radius), `scenes` (name, one line, and which of
+/// `angle`, `offset`, `count` shape it), and `defaultSpp`.
+pub fn catalog() -> String {
+    let methods: Vec<_> = METHODS
+        .iter()
+        .map(|m| serde_json::json!({"name": m.name, "syntax": m.syntax, "about": m.about}))
+        .collect();
+    let filters: Vec<_> = FilterKind::ALL
+        .iter()
+        .map(|k| serde_json::json!({"name": k.name(), "radius": k.default_radius()}))
+        .collect();
+    let scenes: Vec<_> = builtin::BUILTINS
+        .iter()
+        .map(|(name, about)| {
+            let s = builtin::shaping(name);
+            serde_json::json!({
+                "name": name,
+                "about": about,
+                "angle": s.is_some_and(|s| s.angle),
+                "offset": s.is_some_and(|s| s.offset),
+                "count": s.is_some_and(|s| s.count),
+            })
+        })
+        .collect();
+    serde_json::json!({
+        "methods": methods,
+        "filters": filters,
+        "scenes": scenes,
+        "defaultSpp": linesample::render::DEFAULT_SPP,
+    })
+    .to_string()
+}
+
+#[cfg(test)]
+mod tests;

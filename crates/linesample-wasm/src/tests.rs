@@ -1,0 +1,187 @@
+use super::*;
+
+const TETRA_OBJ: &str = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+
+fn opts(json: &str) -> Options {
+    Options::from_json(json).unwrap()
+}
+
+fn decode_png(bytes: &[u8]) -> (u32, u32, Vec<u8>) {
+    let decoder = png::Decoder::new(bytes);
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    assert_eq!(info.color_type, png::ColorType::Rgb);
+    buf.truncate(info.buffer_size());
+    (info.width, info.height, buf)
+}
+
+#[test]
+fn rgba_is_the_cli_png_and_linear_the_film() {
+    // The CLI writes its PNG with linesample_io::png_bytes; the RGB of `rgba` must be those
+    // decoded bytes exactly, alpha 255, and `linear` the film's floats.
+    for (name, _) in builtin::BUILTINS {
+        for method in ["line", "point:4:random"] {
+            let o = opts(&format!(
+                r#"{{"width": 24, "height": 20, "method": "{method}"}}"#
+            ));
+            let got = render(Input::Builtin(name), &o).unwrap();
+            let scene = source::load(&format!("builtin:{name}"), &o.load_options().unwrap())
+                .unwrap()
+                .scene;
+            let image = linesample::render(
+                &scene,
+                &RenderOptions {
+                    method: method.parse().unwrap(),
+                    ..Default::default()
+                },
+                None,
+            )
+            .unwrap();
+            let (w, h, rgb) = decode_png(&linesample_io::png_bytes(&image).unwrap());
+            assert_eq!((got.width, got.height), (w, h));
+            let got_rgb: Vec<u8> = got
+                .rgba
+                .chunks_exact(4)
+                .flat_map(|p| p[..3].to_vec())
+                .collect();
+            assert_eq!(got_rgb, rgb, "{name} {method}");
+            assert!(got.rgba.chunks_exact(4).all(|p| p[3] == 255));
+            let film: Vec<f32> = image.pixels.iter().flatten().copied().collect();
+            assert_eq!(got.linear, film, "{name} {method}");
+        }
+    }
+}
+
+#[test]
+fn options_take_the_cli_names_and_defaults() {
+    let o = opts("");
+    assert_eq!(o.method().unwrap(), Method::Line);
+    assert_eq!(o.filter().unwrap(), FilterSpec::default());
+    let p = opts(r#"{"method": "point", "spp": 9, "sampler": "random"}"#);
+    assert_eq!(
+        p.method().unwrap(),
+        "point:9:random".parse::<Method>().unwrap()
+    );
+    // A misspelt option is an error naming it, not silently a default.
+    let e = Options::from_json(r#"{"metod": "line"}"#).unwrap_err();
+    assert!(e.starts_with("options: unknown field `metod`"), "{e}");
+    // The library's messages, after the option's name.
+    let e = opts(r#"{"method": "nope"}"#).method().unwrap_err();
+    let lib = "nope".parse::<Method>().unwrap_err().to_string();
+    assert_eq!(e, format!("method: {lib}"));
+    let e = opts(r#"{"filter": "box", "sigma": 0.3}"#)
+        .filter()
+        .unwrap_err();
+    assert!(e.starts_with("filter: "), "{e}");
+    // Switching the method changes the image.
+    let a = render(
+        Input::Builtin("starburst"),
+        &opts(r#"{"width": 32, "height": 32}"#),
+    );
+    let b = render(
+        Input::Builtin("starburst"),
+        &opts(r#"{"width": 32, "height": 32, "method": "regular"}"#),
+    );
+    assert_ne!(a.unwrap().rgba, b.unwrap().rgba);
+}
+
+#[test]
+fn shaping_options_reach_the_builtins() {
+    let a = render(
+        Input::Builtin("edge"),
+        &opts(r#"{"width": 16, "height": 16}"#),
+    )
+    .unwrap();
+    let b = render(
+        Input::Builtin("edge"),
+        &opts(r#"{"width": 16, "height": 16, "angle": 30}"#),
+    )
+    .unwrap();
+    assert_ne!(a.linear, b.linear);
+    let e = render(Input::Builtin("edge"), &opts(r#"{"orbit": [0, 0]}"#)).unwrap_err();
+    assert!(e.starts_with("orbit: built-in scene 'edge'"), "{e}");
+}
+
+#[test]
+fn meshes_render_from_bytes_and_the_orbit_moves_the_camera() {
+    let mesh = Input::File {
+        kind: FileKind::Obj,
+        bytes: TETRA_OBJ.as_bytes(),
+    };
+    let front = render(
+        mesh,
+        &opts(r#"{"width": 40, "height": 40, "shade": "headlight", "orbit": [30, 20]}"#),
+    )
+    .unwrap();
+    assert!(front.linear.iter().any(|&v| v > 0.1), "the mesh is in view");
+    let side = render(
+        mesh,
+        &opts(r#"{"width": 40, "height": 40, "shade": "headlight", "orbit": [120, 20]}"#),
+    )
+    .unwrap();
+    assert!(side.linear.iter().any(|&v| v > 0.1), "the mesh is in view");
+    assert_ne!(front.linear, side.linear);
+    // Without an orbit, a mesh is framed by the default camera, as the CLI frames it.
+    assert!(render(mesh, &opts(r#"{"width": 20, "height": 20}"#)).is_ok());
+}
+
+#[test]
+fn a_broken_file_is_the_loaders_error_naming_it() {
+    let bad = Input::File {
+        kind: FileKind::Obj,
+        bytes: b"v 0 0 0\nf 1 2 3\n",
+    };
+    let e = render(bad, &opts(r#"{"name": "broken.obj"}"#)).unwrap_err();
+    let lib = linesample_mesh::load_bytes("broken.obj", FileKind::Obj, b"v 0 0 0\nf 1 2 3\n")
+        .unwrap_err()
+        .to_string();
+    assert_eq!(e, lib);
+    assert!(e.starts_with("broken.obj: line 2"), "{e}");
+    let e = render(
+        Input::File {
+            kind: FileKind::Scene,
+            bytes: b"{\"width\": 4,",
+        },
+        &Options::default(),
+    )
+    .unwrap_err();
+    assert!(e.starts_with("scene.json: "), "{e}");
+    assert!(Input::from_kind("png", b"").is_err());
+}
+
+#[test]
+fn a_render_too_large_for_the_page_is_refused_up_front() {
+    let e = render(
+        Input::Builtin("edge"),
+        &opts(r#"{"width": 16000, "height": 16000}"#),
+    )
+    .unwrap_err();
+    assert!(
+        e.contains("more than the 2048 MiB a web page may use"),
+        "{e}"
+    );
+}
+
+#[test]
+fn the_catalog_lists_the_registries() {
+    let c: serde_json::Value = serde_json::from_str(&catalog()).unwrap();
+    let names = |key: &str| -> Vec<String> {
+        c[key]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|m| m["name"].as_str().unwrap().to_string())
+            .collect()
+    };
+    assert_eq!(
+        names("methods"),
+        METHODS.iter().map(|m| m.name).collect::<Vec<_>>()
+    );
+    assert_eq!(
+        names("scenes"),
+        builtin::BUILTINS.iter().map(|b| b.0).collect::<Vec<_>>()
+    );
+    assert_eq!(c["scenes"][1]["count"], true); // starburst reads its spike count
+    assert_eq!(c["scenes"][0]["count"], false); // edge does not
+}

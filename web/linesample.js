@@ -1,0 +1,88 @@
+// linesample for the browser: the JS API over the WebAssembly build of the renderer.
+//
+//   import init, { render } from './linesample.js';
+//   await init();
+//   const { width, height, rgba, linear } = render('builtin:starburst', { method: 'line' });
+//
+// `scene` is a scene-format JSON string or object, `builtin:NAME`, or a Uint8Array of an
+// OBJ, glTF or GLB file with `options.format` = "json" | "obj" | "gltf" | "glb". The options
+// are the CLI's `render` options with its names and defaults: method, filter, sigma, radius,
+// spp, sampler, seed, width, height; for built-ins angle, offset, count; for world-space
+// scenes camera, eye, target, up, fov, fit, shade, cull, and orbit: [azimuth, elevation]
+// (degrees, a camera circling the bounds); name: the file named in messages.
+//
+// `rgba` is a Uint8ClampedArray encoded exactly as the CLI's PNG (sRGB, 8-bit; alpha 255),
+// ready for `new ImageData(rgba, width, height)`; `linear` a Float32Array of linear RGB.
+// Errors are thrown as JS Errors carrying the library's message.
+
+import initGlue, * as glue from './linesample_glue.js';
+
+let ready = null;
+
+/**
+ * Loads and instantiates the WebAssembly module (once; later calls return the same promise).
+ * @param {URL|string|WebAssembly.Module|Response|BufferSource} [module] where the module is:
+ *   by default linesample.wasm beside this file; a compiled WebAssembly.Module (as a worker
+ *   receives it) is instantiated without fetching.
+ */
+export default function init(module) {
+  if (!ready) {
+    ready = initGlue({ module_or_path: module ?? new URL('linesample.wasm', import.meta.url) });
+  }
+  return ready;
+}
+
+const FORMATS = ['json', 'obj', 'gltf', 'glb'];
+
+/**
+ * Renders a scene. See the header of this file for `scene` and `options`.
+ * @returns {{width: number, height: number, rgba: Uint8ClampedArray, linear: Float32Array,
+ *   warnings: string[]}}
+ */
+export function render(scene, options = {}) {
+  const { format, ...rest } = options ?? {};
+  let kind;
+  let bytes;
+  if (scene instanceof Uint8Array) {
+    kind = format ?? 'json';
+    if (!FORMATS.includes(kind)) {
+      throw new Error(`format: unknown format '${kind}' (expected json, obj, gltf or glb)`);
+    }
+    bytes = scene;
+  } else if (typeof scene === 'string') {
+    if (scene.startsWith('builtin:')) {
+      kind = 'builtin';
+      bytes = new TextEncoder().encode(scene.slice('builtin:'.length));
+    } else {
+      kind = 'json';
+      bytes = new TextEncoder().encode(scene);
+    }
+  } else if (scene !== null && typeof scene === 'object') {
+    kind = 'json';
+    bytes = new TextEncoder().encode(JSON.stringify(scene));
+  } else {
+    throw new Error('scene: expected a JSON string or object, builtin:NAME, or a Uint8Array');
+  }
+  const out = glue.render(kind, bytes, JSON.stringify(rest));
+  try {
+    const rgba = out.rgba();
+    return {
+      width: out.width,
+      height: out.height,
+      rgba: new Uint8ClampedArray(rgba.buffer, rgba.byteOffset, rgba.length),
+      linear: out.linear(),
+      warnings: out.warnings(),
+    };
+  } finally {
+    out.free();
+  }
+}
+
+/**
+ * What the renderer offers, from the library's registries: methods (name, syntax, about),
+ * filters (name, default radius), built-in scenes (name, about, and which of angle, offset,
+ * count shape it), defaultSpp.
+ */
+export function catalog() {
+  return JSON.parse(glue.catalog());
+}
