@@ -27,3 +27,6 @@ echo "== cargo doc of the libraries (warnings are errors: broken links, private 
 RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --locked -p linesample -p linesample-mesh -p linesample-io -p linesample-bench
 echo "== cargo test"
 cargo test --workspace --locked
+
+echo "== web page (scripts/test-web.sh)"
+bash scripts/test-web.sh

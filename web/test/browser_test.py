@@ -1,0 +1,312 @@
+"""The web page in a real browser: headless Chromium (Debian's package) driven by Playwright.
+
+Serves web/dist on 127.0.0.1 (an ephemeral port) and checks:
+- the page loads, renders its three panels, and logs no console error or page error;
+- `render` of the JS API equals the CLI's PNG byte for byte, for every built-in scene and
+  several methods and filters (both decoded: the PNG's 8-bit RGB against `rgba`'s RGB, and
+  alpha 255); exact, since both run the same code on the same floats (IEEE arithmetic, libm
+  in Rust, no platform maths) and encode with the same function;
+- the API's errors are JS Errors with the library's message (the CLI's, after `error: `);
+- switching a panel's method changes its image; a new request cancels a running one;
+- a dropped OBJ renders (no error, pixels lit) and an orbit drag changes the view; a broken
+  OBJ shows the library's error on the page, the CLI's message exactly.
+A failing check saves a screenshot to OUT/FAIL-<check>.png. With --screenshots DIR it also
+saves the page's screenshots for the docs.
+
+Usage: browser_test.py --dist web/dist --cli target/debug/linesample --out DIR
+       [--chromium /usr/bin/chromium] [--screenshots docs/images]
+Closes with 'web: N passed, M failed'; exits 1 if any failed.
+"""
+
+import argparse
+import base64
+import functools
+import http.server
+import os
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+import traceback
+
+import png
+from playwright.sync_api import sync_playwright
+
+TETRA_OBJ = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n"
+BROKEN_OBJ = "v 0 0 0\nf 1 2 3\n"  # face indices past the one vertex
+
+# (scene, CLI arguments, JS options): every built-in at its default size with line sampling,
+# and methods and filters that take other paths (scanline and bands engines, the analytic
+# integrator, separable filters, a sampler's seed) at sizes that keep the test short.
+CASES = [(f"builtin:{s}", [], {}) for s in ["edge", "starburst", "comb", "checker", "tiles", "random"]]
+CASES += [
+    ("builtin:starburst", ["--method", "line:corrected", "--width", "96", "--height", "96"],
+     {"method": "line:corrected", "width": 96, "height": 96}),
+    ("builtin:comb", ["--method", "regular"], {"method": "regular"}),
+    ("builtin:checker", ["--method", "point", "--spp", "9", "--sampler", "random", "--seed", "7", "--angle", "20"],
+     {"method": "point", "spp": 9, "sampler": "random", "seed": 7, "angle": 20}),
+    ("builtin:tiles", ["--method", "analytic", "--filter", "mitchell"], {"method": "analytic", "filter": "mitchell"}),
+    ("builtin:edge", ["--filter", "box", "--angle", "33", "--offset", "0.3"],
+     {"filter": "box", "angle": 33, "offset": 0.3}),
+    ("builtin:starburst", ["--filter", "gaussian", "--sigma", "0.4", "--radius", "1.2", "--count", "40", "--width", "80", "--height", "64"],
+     {"filter": "gaussian", "sigma": 0.4, "radius": 1.2, "count": 40, "width": 80, "height": 64}),
+]
+
+
+class Quiet(http.server.SimpleHTTPRequestHandler):
+    extensions_map = {**http.server.SimpleHTTPRequestHandler.extensions_map,
+                      ".wasm": "application/wasm", ".js": "text/javascript"}
+
+    def log_message(self, *args):
+        pass
+
+
+def serve(directory):
+    handler = functools.partial(Quiet, directory=directory)
+    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
+    threading.Thread(target=server.serve_forever, daemon=True).start()
+    return server
+
+
+def cli_png(cli, scene, args, workdir):
+    out = os.path.join(workdir, "cli.png")
+    subprocess.run([cli, "render", scene, "-o", out, "-q", *args], check=True, cwd=workdir)
+    w, h, rows, info = png.Reader(filename=out).read_flat()
+    assert info["planes"] == 3 and info["bitdepth"] == 8, info
+    return w, h, bytes(rows)
+
+
+def cli_error(cli, scene, workdir):
+    p = subprocess.run([cli, "render", scene, "-o", "x.png", "-q"], cwd=workdir, capture_output=True, text=True)
+    assert p.returncode != 0
+    line = p.stderr.strip().splitlines()[-1]
+    assert line.startswith("error: "), line
+    return line[len("error: "):]
+
+
+API_RENDER = """async ([scene, options]) => {
+  const m = await import('./linesample.js');
+  await m.default();
+  const r = m.render(scene, options);
+  let s = '';
+  for (let i = 0; i < r.rgba.length; i += 0x8000) s += String.fromCharCode(...r.rgba.subarray(i, i + 0x8000));
+  return { width: r.width, height: r.height, rgba: btoa(s), isClamped: r.rgba instanceof Uint8ClampedArray,
+           linear: r.linear.length, isFloat: r.linear instanceof Float32Array };
+}"""
+
+API_ERROR = """async ([scene, options]) => {
+  const m = await import('./linesample.js');
+  await m.default();
+  try { m.render(scene, options); return null; } catch (e) { return { isError: e instanceof Error, message: e.message }; }
+}"""
+
+CANVAS_PIXELS = """(i) => {
+  const c = document.querySelectorAll('.panel canvas')[i];
+  const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+  let lit = 0, sum = 0;
+  for (let k = 0; k < d.length; k += 4) { if (d[k] + d[k+1] + d[k+2] > 30) lit++; sum = (sum * 31 + d[k] + 7 * d[k+1] + 13 * d[k+2]) % 1000000007; }
+  return { w: c.width, h: c.height, lit, hash: sum };
+}"""
+
+DROP = """([name, text]) => {
+  const dt = new DataTransfer();
+  dt.items.add(new File([text], name));
+  document.body.dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
+}"""
+
+
+def wait_idle(page, after):
+    """Waits until a renderAll started after generation `after` has finished."""
+    page.wait_for_function(
+        "g => document.body.dataset.state === 'idle' && Number(document.body.dataset.generation) > g",
+        arg=after, timeout=60_000)
+
+
+def generation(page):
+    return int(page.evaluate("Number(document.body.dataset.generation || 0)"))
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--dist", required=True)
+    ap.add_argument("--cli", required=True)
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--chromium", default="/usr/bin/chromium")
+    ap.add_argument("--screenshots")
+    a = ap.parse_args()
+    os.makedirs(a.out, exist_ok=True)
+    cli = os.path.abspath(a.cli)
+    server = serve(os.path.abspath(a.dist))
+    url = f"http://127.0.0.1:{server.server_address[1]}/"
+    work = tempfile.mkdtemp(prefix="linesample-web-")
+    passed, failed = 0, 0
+    console_errors = []
+
+    with sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=a.chromium, headless=True)
+        page = browser.new_page(viewport={"width": 1360, "height": 900})
+        page.on("console", lambda m: console_errors.append(f"console.{m.type}: {m.text}") if m.type == "error" else None)
+        page.on("pageerror", lambda e: console_errors.append(f"pageerror: {e}"))
+
+        def check(name):
+            def wrap(f):
+                nonlocal passed, failed
+                t0 = time.time()
+                try:
+                    f()
+                    passed += 1
+                    print(f"ok   {name} ({time.time() - t0:.1f} s)")
+                except Exception:
+                    failed += 1
+                    shot = os.path.join(a.out, f"FAIL-{name}.png")
+                    try:
+                        page.screenshot(path=shot, full_page=True)
+                    except Exception as e:  # the page may be gone
+                        shot = f"(no screenshot: {e})"
+                    print(f"FAIL {name}: screenshot {shot}\n{traceback.format_exc()}")
+                return f
+            return wrap
+
+        @check("page-loads-without-console-errors")
+        def _():
+            page.goto(url)
+            page.wait_for_function("document.body.dataset.ready === 'true'", timeout=60_000)
+            states = page.eval_on_selector_all(".panel", "ps => ps.map(p => p.dataset.state)")
+            assert states == ["done"] * 3, states
+            times = page.eval_on_selector_all(".panel .time", "ts => ts.map(t => t.textContent)")
+            assert all(t.endswith(" ms") for t in times), times
+            assert page.is_hidden("#error")
+            assert not console_errors, console_errors
+
+        @check("render-equals-the-cli-png")
+        def _():
+            for scene, args, options in CASES:
+                w, h, rgb = cli_png(cli, scene, args, work)
+                r = page.evaluate(API_RENDER, [scene, options])
+                assert r["isClamped"] and r["isFloat"], r
+                assert (r["width"], r["height"]) == (w, h), (scene, args, r["width"], r["height"], w, h)
+                assert r["linear"] == 3 * w * h
+                rgba = base64.b64decode(r["rgba"])
+                assert len(rgba) == 4 * w * h
+                assert all(v == 255 for v in rgba[3::4]), f"{scene} {args}: alpha not 255"
+                got = bytes(b for i, b in enumerate(rgba) if i % 4 != 3)
+                if got != rgb:
+                    diff = sum(1 for x, y in zip(got, rgb) if x != y)
+                    worst = max(abs(x - y) for x, y in zip(got, rgb))
+                    raise AssertionError(f"{scene} {args}: {diff} channels differ from the CLI's PNG, by up to {worst}")
+            print(f"     {len(CASES)} renders identical to the CLI's PNGs")
+
+        @check("errors-are-js-errors-with-the-librarys-message")
+        def _():
+            for scene, options, cli_scene in [
+                ("builtin:nope", {}, "builtin:nope"),
+                ("builtin:edge", {"method": "point:0"}, None),
+            ]:
+                r = page.evaluate(API_ERROR, [scene, options])
+                assert r and r["isError"], r
+                if cli_scene:
+                    assert r["message"] == cli_error(cli, cli_scene, work), r
+            r = page.evaluate(API_ERROR, ["builtin:edge", {"metod": "line"}])
+            assert r["message"].startswith("options: unknown field `metod`"), r
+            assert not console_errors, console_errors
+
+        @check("switching-method-changes-the-image")
+        def _():
+            before = page.evaluate(CANVAS_PIXELS, 0)
+            g = generation(page)
+            page.select_option(".panel:nth-child(1) select.method", "regular")
+            page.wait_for_function("document.querySelector('.panel').dataset.state === 'done'", timeout=60_000)
+            page.wait_for_timeout(50)
+            after = page.evaluate(CANVAS_PIXELS, 0)
+            assert (after["w"], after["h"]) == (before["w"], before["h"])
+            assert after["hash"] != before["hash"], (before, after)
+            page.select_option(".panel:nth-child(1) select.method", "line")
+            page.wait_for_function("document.querySelector('.panel').dataset.state === 'done'", timeout=60_000)
+            page.wait_for_timeout(50)
+            assert page.evaluate(CANVAS_PIXELS, 0)["hash"] == before["hash"], "back to line gives the first image"
+            del g
+
+        @check("a-new-request-cancels-a-running-one")
+        def _():
+            n = page.evaluate("app.stats.cancelled")
+            g = generation(page)
+            # Two requests back to back: the first is still in its workers when the second
+            # comes, so each of the three workers is ended and replaced.
+            page.evaluate("() => { document.getElementById('angle').value = '7'; app.renderAll(); document.getElementById('angle').value = '0'; return app.renderAll(); }")
+            wait_idle(page, g)
+            assert page.evaluate("app.stats.cancelled") == n + 3
+            states = page.eval_on_selector_all(".panel", "ps => ps.map(p => p.dataset.state)")
+            assert states == ["done"] * 3, states
+
+        @check("a-dropped-obj-renders-and-orbits")
+        def _():
+            g = generation(page)
+            page.evaluate(DROP, ["tetra.obj", TETRA_OBJ])
+            wait_idle(page, g)
+            assert page.is_hidden("#error"), page.inner_text("#error")
+            assert page.is_visible("#mesh-controls")
+            first = page.evaluate(CANVAS_PIXELS, 0)
+            assert (first["w"], first["h"]) == (512, 512), first  # a mesh's default size
+            assert first["lit"] > 1000, first
+            box = page.locator(".panel canvas").first.bounding_box()
+            g = generation(page)
+            page.mouse.move(box["x"] + 100, box["y"] + 100)
+            page.mouse.down()
+            page.mouse.move(box["x"] + 180, box["y"] + 130, steps=4)
+            page.mouse.up()
+            wait_idle(page, g)
+            page.wait_for_function("document.body.dataset.state === 'idle'", timeout=60_000)
+            moved = page.evaluate(CANVAS_PIXELS, 0)
+            assert moved["lit"] > 1000 and moved["hash"] != first["hash"], (first, moved)
+            assert not console_errors, console_errors
+
+        @check("a-broken-obj-shows-the-librarys-error")
+        def _():
+            g = generation(page)
+            page.evaluate(DROP, ["broken.obj", BROKEN_OBJ])
+            wait_idle(page, g)
+            assert page.is_visible("#error")
+            with open(os.path.join(work, "broken.obj"), "w") as f:
+                f.write(BROKEN_OBJ)
+            expected = cli_error(cli, "broken.obj", work)
+            assert expected.startswith("broken.obj: line 2"), expected
+            assert page.inner_text("#error") == expected, (page.inner_text("#error"), expected)
+            states = page.eval_on_selector_all(".panel", "ps => ps.map(p => p.dataset.state)")
+            assert states == ["error"] * 3, states
+
+        if a.screenshots:
+            @check("screenshots")
+            def _():
+                # A mesh at a size that fits three panels across, orbited a little.
+                page.fill("#width", "320")
+                page.fill("#height", "320")
+                page.fill("#azimuth", "35")
+                page.fill("#elevation", "25")
+                g = generation(page)
+                page.evaluate(DROP, ["tetra.obj", TETRA_OBJ])
+                wait_idle(page, g)
+                page.hover(".panel:nth-child(1) canvas", position={"x": 100, "y": 180})
+                page.screenshot(path=os.path.join(a.screenshots, "web-mesh.png"))
+                page.fill("#width", "")
+                page.fill("#height", "")
+                g = generation(page)
+                page.click("#back-to-builtin")
+                wait_idle(page, g)
+                # The magnifier over the regular render's centre, where its aliasing is.
+                page.hover(".panel:nth-child(3) canvas", position={"x": 138, "y": 112})
+                page.screenshot(path=os.path.join(a.screenshots, "web-starburst.png"))
+                g = generation(page)
+                page.select_option("#scene", "comb")
+                wait_idle(page, g)
+                page.hover(".panel:nth-child(3) canvas", position={"x": 190, "y": 200})
+                page.screenshot(path=os.path.join(a.screenshots, "web-comb.png"))
+
+        browser.close()
+    server.shutdown()
+    print(f"web: {passed} passed, {failed} failed")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
