@@ -27,10 +27,12 @@ for b in "$(command -v wasm-bindgen || true)" "$HOME/.cargo/bin/wasm-bindgen" "$
 done
 if [ -z "$bindgen" ]; then
   echo "== installing wasm-bindgen-cli $version into target/tools (once; a few minutes)"
-  # --locked first, for the dependencies the release was tested with; the registry here may
-  # lack one of them (webpki-roots 1.0.11 was missing), and then the newest compatible ones.
-  cargo install wasm-bindgen-cli --version "=$version" --locked --root "$tools" ||
-    cargo install wasm-bindgen-cli --version "=$version" --root "$tools"
+  # Only the wasm-bindgen binary, without TLS (the default features add rustls, for the
+  # test runner's downloads): measured here, 4 min instead of about 15. --locked first, for
+  # the dependencies the release was tested with; the registry here may lack one of them
+  # (webpki-roots 1.0.11 was missing), and then the newest compatible ones.
+  args=(wasm-bindgen-cli --version "=$version" --no-default-features --bin wasm-bindgen --root "$tools")
+  cargo install "${args[@]}" --locked || cargo install "${args[@]}"
   bindgen="$tools/bin/wasm-bindgen"
 fi
 

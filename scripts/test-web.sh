@@ -13,8 +13,12 @@ fi
 
 bash scripts/build-web.sh
 
-echo "== cargo build --profile test -p linesample-cli (the PNGs the page must equal; the profile cargo test built it with)"
-cargo build --profile test --locked -p linesample-cli
+# The CLI as `cargo test --workspace` builds it (target/debug/linesample, the same profile and
+# features), so that after scripts/test.sh's tests this builds nothing.
+echo "== cargo test --workspace --no-run (the CLI, whose PNGs the page must equal)"
+cargo test --workspace --locked --no-run
+echo "== cargo doc -p linesample-wasm (warnings are errors)"
+RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --locked -p linesample-wasm
 
 chromium=$(command -v chromium || true)
 if [ -z "$chromium" ]; then

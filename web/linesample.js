@@ -40,6 +40,34 @@ const FORMATS = ['json', 'obj', 'gltf', 'glb'];
  *   warnings: string[]}}
  */
 export function render(scene, options = {}) {
+  const [kind, bytes, rest] = request(scene, options);
+  const out = glue.render(kind, bytes, JSON.stringify(rest));
+  try {
+    const rgba = out.rgba();
+    return {
+      width: out.width,
+      height: out.height,
+      rgba: new Uint8ClampedArray(rgba.buffer, rgba.byteOffset, rgba.length),
+      linear: out.linear(),
+      warnings: out.warnings(),
+    };
+  } finally {
+    out.free();
+  }
+}
+
+/**
+ * For benchmarks: the milliseconds of each of `runs` renders of the request after a warm-up
+ * (the scene loaded once; frame setup and the render, without the sRGB encoding and the
+ * copies that `render` adds), as a Float64Array.
+ */
+export function timeRender(scene, options = {}, runs = 5) {
+  const [kind, bytes, rest] = request(scene, options);
+  return glue.timeRender(kind, bytes, JSON.stringify(rest), runs);
+}
+
+/** The glue's arguments for a scene and options: kind, bytes, options without format. */
+function request(scene, options) {
   const { format, ...rest } = options ?? {};
   let kind;
   let bytes;
@@ -63,19 +91,7 @@ export function render(scene, options = {}) {
   } else {
     throw new Error('scene: expected a JSON string or object, builtin:NAME, or a Uint8Array');
   }
-  const out = glue.render(kind, bytes, JSON.stringify(rest));
-  try {
-    const rgba = out.rgba();
-    return {
-      width: out.width,
-      height: out.height,
-      rgba: new Uint8ClampedArray(rgba.buffer, rgba.byteOffset, rgba.length),
-      linear: out.linear(),
-      warnings: out.warnings(),
-    };
-  } finally {
-    out.free();
-  }
+  return [kind, bytes, rest];
 }
 
 /**

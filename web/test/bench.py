@@ -1,10 +1,13 @@
-"""Times the WebAssembly build in headless Chromium: `render('builtin:starburst', ...)` of the
-JS API (scene generation, setup, render, sRGB encoding and the copies out of wasm memory: what
-a page pays), one warm-up and RUNS timed calls per case, median and range in seconds.
+"""Times the WebAssembly build in headless Chromium, on the page's thread, per case:
+- `render`: `timeRender` of the JS API, frame setup and the render, the scene generated once:
+  what `linesample bench` times natively;
+- `api`: the whole `render(scene, options)` call a page makes, which adds the scene's
+  generation, the sRGB encoding and the copies out of wasm memory.
+One warm-up and RUNS timed calls of each; median and range in seconds.
 
 Usage: bench.py --dist web/dist [--chromium /usr/bin/chromium] [--runs 5]
        [--cases starburst:512:line,starburst:2048:line,...]
-Prints one line per case: `wasm CASE METHOD median min max` (seconds), and JSON with --json.
+Prints `wasm CASE METHOD render MEDIAN MIN MAX api MEDIAN MIN MAX` per case; JSON with --json.
 """
 
 import argparse
@@ -23,14 +26,15 @@ DEFAULT = ",".join(
 TIME = """async ([scene, options, runs]) => {
   const m = await import('./linesample.js');
   await m.default();
+  const render = Array.from(m.timeRender(scene, options, runs), (ms) => ms / 1000);
   m.render(scene, options);  // warm-up
-  const t = [];
+  const api = [];
   for (let i = 0; i < runs; i++) {
     const t0 = performance.now();
     m.render(scene, options);
-    t.push((performance.now() - t0) / 1000);
+    api.push((performance.now() - t0) / 1000);
   }
-  return t;
+  return { render, api };
 }"""
 
 
@@ -60,10 +64,15 @@ def main():
         for case in a.cases.split(","):
             scene, size, method = case.split(":", 2)
             options = {"width": int(size), "height": int(size), "method": method}
-            t = sorted(page.evaluate(TIME, [f"builtin:{scene}", options, a.runs]))
-            med = t[len(t) // 2]
-            results.append({"case": f"{scene}-{size}", "method": method, "median": med, "min": t[0], "max": t[-1]})
-            print(f"wasm {scene}-{size} {method} {med:.4f} {t[0]:.4f} {t[-1]:.4f}", flush=True)
+            r = page.evaluate(TIME, [f"builtin:{scene}", options, a.runs])
+            row = {"case": f"{scene}-{size}", "method": method}
+            line = f"wasm {scene}-{size} {method}"
+            for what in ["render", "api"]:
+                t = sorted(r[what])
+                row[what] = {"median": t[len(t) // 2], "min": t[0], "max": t[-1]}
+                line += f" {what} {t[len(t) // 2]:.4f} {t[0]:.4f} {t[-1]:.4f}"
+            results.append(row)
+            print(line, flush=True)
         browser.close()
     server.shutdown()
     if a.json:

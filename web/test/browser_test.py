@@ -8,6 +8,8 @@ Serves web/dist on 127.0.0.1 (an ephemeral port) and checks:
   in Rust, no platform maths) and encode with the same function;
 - the API's errors are JS Errors with the library's message (the CLI's, after `error: `);
 - switching a panel's method changes its image; a new request cancels a running one;
+- the magnifier shows whole pixels enlarged (8x8 blocks of one colour: no smoothing); the
+  animation advances the angle and changes the image, and angle 0 gives the first image back;
 - a dropped OBJ renders (no error, pixels lit) and an orbit drag changes the view; a broken
   OBJ shows the library's error on the page, the CLI's message exactly.
 A failing check saves a screenshot to OUT/FAIL-<check>.png. With --screenshots DIR it also
@@ -211,6 +213,15 @@ def main():
             assert r["message"].startswith("options: unknown field `metod`"), r
             assert not console_errors, console_errors
 
+        @check("timeRender-times-renders")
+        def _():
+            t = page.evaluate("""async () => {
+              const m = await import('./linesample.js');
+              await m.default();
+              return Array.from(m.timeRender('builtin:edge', { width: 64, height: 64 }, 3));
+            }""")
+            assert len(t) == 3 and all(x >= 0 for x in t), t
+
         @check("switching-method-changes-the-image")
         def _():
             before = page.evaluate(CANVAS_PIXELS, 0)
@@ -238,6 +249,46 @@ def main():
             assert page.evaluate("app.stats.cancelled") == n + 3
             states = page.eval_on_selector_all(".panel", "ps => ps.map(p => p.dataset.state)")
             assert states == ["done"] * 3, states
+
+        @check("the-magnifier-shows-enlarged-pixels-unsmoothed")
+        def _():
+            page.hover(".panel:nth-child(3) canvas", position={"x": 138, "y": 112})
+            assert page.is_visible("#lens")
+            # 22 image pixels across 176 lens pixels: each image pixel is an 8x8 block of one
+            # colour (smoothing would blend neighbours), and the centre is not all one colour.
+            blocks = page.evaluate("""() => {
+              const c = document.getElementById('lens-canvas');
+              const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+              let uniform = 0, total = 0; const colours = new Set();
+              for (let by = 0; by < 22; by++) for (let bx = 0; bx < 22; bx++) {
+                const at = (x, y) => { const k = 4 * (y * c.width + x); return d[k] << 16 | d[k+1] << 8 | d[k+2]; };
+                const v = at(bx * 8, by * 8); colours.add(v); let same = true;
+                for (let y = 0; y < 8; y++) for (let x = 0; x < 8; x++) if (at(bx * 8 + x, by * 8 + y) !== v) same = false;
+                uniform += same; total++;
+              }
+              return { uniform, total, colours: colours.size };
+            }""")
+            assert blocks["uniform"] == blocks["total"], blocks
+            assert blocks["colours"] >= 2, blocks
+            page.mouse.move(5, 5)
+            assert page.is_hidden("#lens")
+
+        @check("the-animation-rotates-the-scene")
+        def _():
+            g = generation(page)
+            first = page.evaluate(CANVAS_PIXELS, 0)
+            page.check("#animate")
+            page.wait_for_function("g => Number(document.body.dataset.generation) >= g + 3", arg=g, timeout=60_000)
+            page.uncheck("#animate")
+            page.wait_for_function("document.body.dataset.state === 'idle'", timeout=60_000)
+            angle = float(page.input_value("#angle"))
+            assert angle >= 0.75, angle  # three or more steps of 0.25 degrees
+            assert page.evaluate(CANVAS_PIXELS, 0)["hash"] != first["hash"]
+            g = generation(page)
+            page.evaluate("() => { document.getElementById('angle').value = '0'; return app.renderAll(); }")
+            wait_idle(page, g)
+            assert page.evaluate(CANVAS_PIXELS, 0)["hash"] == first["hash"], "angle 0 again gives the first image"
+            assert not console_errors, console_errors
 
         @check("a-dropped-obj-renders-and-orbits")
         def _():
@@ -299,7 +350,7 @@ def main():
                 g = generation(page)
                 page.select_option("#scene", "comb")
                 wait_idle(page, g)
-                page.hover(".panel:nth-child(3) canvas", position={"x": 190, "y": 200})
+                page.hover(".panel:nth-child(2) canvas", position={"x": 150, "y": 40})
                 page.screenshot(path=os.path.join(a.screenshots, "web-comb.png"))
 
         browser.close()

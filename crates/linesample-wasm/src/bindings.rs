@@ -58,6 +58,38 @@ pub fn render_js(kind: &str, scene: &[u8], options: &str) -> Result<Output, JsEr
         .map_err(|e| JsError::new(&e))
 }
 
+#[wasm_bindgen]
+extern "C" {
+    /// `performance.now()`, in milliseconds (in a page and in a worker): `std::time` has no
+    /// clock on `wasm32-unknown-unknown`.
+    #[wasm_bindgen(js_namespace = performance, js_name = now)]
+    fn performance_now() -> f64;
+}
+
+/// For benchmarks: the milliseconds of each of `runs` renders of the request (scene loaded
+/// once; each run is [`crate::Prepared::image`]: frame setup and the render, no sRGB
+/// encoding or copies), after one warm-up render. What `linesample bench` times natively.
+#[wasm_bindgen(js_name = timeRender)]
+pub fn time_render(
+    kind: &str,
+    scene: &[u8],
+    options: &str,
+    runs: u32,
+) -> Result<Vec<f64>, JsError> {
+    let run = || -> Result<Vec<f64>, String> {
+        let input = crate::Input::from_kind(kind, scene)?;
+        let prepared = crate::prepare(input, &crate::Options::from_json(options)?)?;
+        prepared.image()?;
+        (0..runs)
+            .map(|_| {
+                let t0 = performance_now();
+                prepared.image().map(|_| performance_now() - t0)
+            })
+            .collect()
+    };
+    run().map_err(|e| JsError::new(&e))
+}
+
 /// [`crate::catalog`]: the methods, filters and built-in scenes, as JSON text.
 #[wasm_bindgen(js_name = catalog)]
 pub fn catalog_js() -> String {

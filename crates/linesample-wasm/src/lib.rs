@@ -7,7 +7,7 @@
 //!
 //! It holds no rendering, loading or encoding logic of its own: scenes load through
 //! [`linesample_mesh::source`] (the one loader every front end calls), images render through
-//! [`linesample::render`]. The `#[wasm_bindgen]` exports are thin wrappers in `bindings`;
+//! [`linesample::render()`]. The `#[wasm_bindgen]` exports are thin wrappers in `bindings`;
 //! `web/linesample.js` wraps them in turn into the JS API (`render(scene, options)`).
 //!
 //! Everything here builds and is tested on the host too; only the `.wasm` is built for
@@ -295,9 +295,9 @@ fn orbit(
     })
 }
 
-/// Renders `input` with `options`; the error is the library's message, as the CLI prints it
-/// after `error: ` (with the option named as the JS API names it).
-pub fn render(input: Input<'_>, options: &Options) -> Result<Rendered, String> {
+/// The scene and the render options of a request, checked (the estimate of the memory the
+/// render needs included) but not rendered.
+pub fn prepare(input: Input<'_>, options: &Options) -> Result<Prepared, String> {
     let method = options.method()?;
     let filter = options.filter()?;
     let mut warnings = Vec::new();
@@ -311,13 +311,42 @@ pub fn render(input: Input<'_>, options: &Options) -> Result<Rendered, String> {
             mib(MAX_MEMORY)
         ));
     }
-    let render_options = RenderOptions {
+    let options = RenderOptions {
         method,
         filter,
         seed: options.seed.unwrap_or(0),
         engine: None,
     };
-    let image = linesample::render(&scene, &render_options, None).map_err(|e| e.to_string())?;
+    Ok(Prepared {
+        scene,
+        options,
+        warnings,
+    })
+}
+
+/// A request ready to render ([`prepare`]).
+#[derive(Clone, Debug)]
+pub struct Prepared {
+    /// The validated scene.
+    pub scene: Scene,
+    /// The method, filter and seed.
+    pub options: RenderOptions,
+    /// The loaders' warnings.
+    pub warnings: Vec<String>,
+}
+
+impl Prepared {
+    /// The linear image ([`linesample::render()`]: frame setup and the render).
+    pub fn image(&self) -> Result<linesample::Image, String> {
+        linesample::render(&self.scene, &self.options, None).map_err(|e| e.to_string())
+    }
+}
+
+/// Renders `input` with `options`; the error is the library's message, as the CLI prints it
+/// after `error: ` (with the option named as the JS API names it).
+pub fn render(input: Input<'_>, options: &Options) -> Result<Rendered, String> {
+    let prepared = prepare(input, options)?;
+    let image = prepared.image()?;
     let srgb = image.to_srgb8();
     let mut rgba = Vec::with_capacity(srgb.len() / 3 * 4);
     for p in srgb.chunks_exact(3) {
@@ -328,7 +357,7 @@ pub fn render(input: Input<'_>, options: &Options) -> Result<Rendered, String> {
         height: image.height,
         rgba,
         linear: image.pixels.iter().flatten().copied().collect(),
-        warnings,
+        warnings: prepared.warnings,
     })
 }
 
