@@ -17,7 +17,7 @@ fi
 
 # wasm-bindgen-cli must be the version of the wasm-bindgen crate the module was built with.
 version=$(awk '/^name = "wasm-bindgen"$/ { getline; gsub(/[^0-9.]/, ""); print; exit }' Cargo.lock)
-tools="$PWD/target/tools"
+tools="${LINESAMPLE_TOOLS:-$PWD/target/tools}"  # where wasm-bindgen-cli is installed when missing
 bindgen=""
 for b in "$(command -v wasm-bindgen || true)" "$HOME/.cargo/bin/wasm-bindgen" "$tools/bin/wasm-bindgen"; do
   if [ -n "$b" ] && [ -x "$b" ] && [ "$("$b" --version 2>/dev/null)" = "wasm-bindgen $version" ]; then
@@ -26,7 +26,7 @@ for b in "$(command -v wasm-bindgen || true)" "$HOME/.cargo/bin/wasm-bindgen" "$
   fi
 done
 if [ -z "$bindgen" ]; then
-  echo "== installing wasm-bindgen-cli $version into target/tools (once; a few minutes)"
+  echo "== installing wasm-bindgen-cli $version into $tools (once; a few minutes)"
   # Only the wasm-bindgen binary, without TLS (the default features add rustls, for the
   # test runner's downloads): measured here, 4 min instead of about 15. --locked first, for
   # the dependencies the release was tested with; the registry here may lack one of them

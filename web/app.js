@@ -8,7 +8,12 @@ const DISPLAY_WIDTH = 384; // small scenes are shown enlarged (pixelated) to abo
 
 // The compiled module is shared with every worker (a WebAssembly.Module can be posted), so a
 // replacement worker starts without fetching or compiling again.
-const wasmModule = await WebAssembly.compileStreaming(fetch(new URL('linesample.wasm', import.meta.url)));
+// compileStreaming needs the server to send application/wasm; any static server will do
+// with the fallback.
+const wasmUrl = new URL('linesample.wasm', import.meta.url);
+const wasmModule = await WebAssembly.compileStreaming(fetch(wasmUrl)).catch(
+  async () => WebAssembly.compile(await (await fetch(wasmUrl)).arrayBuffer()),
+);
 await init(wasmModule);
 const cat = catalog();
 
