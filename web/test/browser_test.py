@@ -6,6 +6,7 @@ Serves web/dist on 127.0.0.1 (an ephemeral port) and checks:
   several methods and filters (both decoded: the PNG's 8-bit RGB against `rgba`'s RGB, and
   alpha 255); exact, since both run the same code on the same floats (IEEE arithmetic, libm
   in Rust, no platform maths) and encode with the same function;
+- OBJ and glTF bytes render as the CLI renders the same files, byte for byte;
 - the API's errors are JS Errors with the library's message (the CLI's, after `error: `);
 - switching a panel's method changes its image; a new request cancels a running one;
 - the magnifier shows whole pixels enlarged (8x8 blocks of one colour: no smoothing); the
@@ -37,6 +38,21 @@ from playwright.sync_api import sync_playwright
 
 TETRA_OBJ = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n"
 BROKEN_OBJ = "v 0 0 0\nf 1 2 3\n"  # face indices past the one vertex
+
+
+def triangle_gltf():
+    """A glTF file with one triangle, its buffer embedded as a data: URI."""
+    import json
+    import struct
+    data = struct.pack("<9f", 0, 0, 0, 1, 0, 0, 0, 1, 0.5)
+    return json.dumps({
+        "asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+        "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+        "buffers": [{"byteLength": len(data), "uri": "data:application/octet-stream;base64," + base64.b64encode(data).decode()}],
+        "bufferViews": [{"buffer": 0, "byteLength": len(data)}],
+        "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+                       "min": [0, 0, 0], "max": [1, 1, 0.5]}],
+    })
 
 # (scene, CLI arguments, JS options): every built-in at its default size with line sampling,
 # and methods and filters that take other paths (scanline and bands engines, the analytic
@@ -95,6 +111,15 @@ API_RENDER = """async ([scene, options]) => {
   for (let i = 0; i < r.rgba.length; i += 0x8000) s += String.fromCharCode(...r.rgba.subarray(i, i + 0x8000));
   return { width: r.width, height: r.height, rgba: btoa(s), isClamped: r.rgba instanceof Uint8ClampedArray,
            linear: r.linear.length, isFloat: r.linear instanceof Float32Array };
+}"""
+
+API_RENDER_BYTES = """async ([text, options]) => {
+  const m = await import('./linesample.js');
+  await m.default();
+  const r = m.render(new TextEncoder().encode(text), options);
+  let s = '';
+  for (let i = 0; i < r.rgba.length; i += 0x8000) s += String.fromCharCode(...r.rgba.subarray(i, i + 0x8000));
+  return { width: r.width, height: r.height, rgba: btoa(s) };
 }"""
 
 API_ERROR = """async ([scene, options]) => {
@@ -198,6 +223,27 @@ def main():
                     worst = max(abs(x - y) for x, y in zip(got, rgb))
                     raise AssertionError(f"{scene} {args}: {diff} channels differ from the CLI's PNG, by up to {worst}")
             print(f"     {len(CASES)} renders identical to the CLI's PNGs")
+
+        @check("mesh-files-render-as-the-cli-renders-them")
+        def _():
+            # The bytes path (OBJ and glTF handed over as a Uint8Array) against the CLI
+            # reading the same files: the same framing, shading and pixels.
+            for name, text, fmt, args, options in [
+                ("tetra.obj", TETRA_OBJ, "obj", ["--shade", "headlight", "--width", "96", "--height", "80"],
+                 {"shade": "headlight", "width": 96, "height": 80}),
+                ("tetra.obj", TETRA_OBJ, "obj", ["--eye", "-2,-1.5,-3", "--fit", "--cull", "--width", "64", "--height", "64"],
+                 {"eye": [-2, -1.5, -3], "fit": True, "cull": True, "width": 64, "height": 64}),
+                ("tri.gltf", triangle_gltf(), "gltf", ["--width", "72", "--height", "72"], {"width": 72, "height": 72}),
+            ]:
+                with open(os.path.join(work, name), "w") as f:
+                    f.write(text)
+                w, h, rgb = cli_png(cli, name, args, work)
+                r = page.evaluate(API_RENDER_BYTES, [text, {**options, "format": fmt, "name": name}])
+                assert (r["width"], r["height"]) == (w, h), (name, r["width"], r["height"], w, h)
+                rgba = base64.b64decode(r["rgba"])
+                got = bytes(b for i, b in enumerate(rgba) if i % 4 != 3)
+                assert got != bytes(len(got)), f"{name}: all black"
+                assert got == rgb, f"{name} {args}: {sum(x != y for x, y in zip(got, rgb))} channels differ from the CLI's PNG"
 
         @check("errors-are-js-errors-with-the-librarys-message")
         def _():
