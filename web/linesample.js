@@ -7,7 +7,7 @@
 // `scene` is a scene-format JSON string or object, `builtin:NAME`, or a Uint8Array of an
 // OBJ, glTF or GLB file with `options.format` = "json" | "obj" | "gltf" | "glb". The options
 // are the CLI's `render` options with its names and defaults: method, filter, sigma, radius,
-// spp, sampler, seed, width, height; for built-ins angle, offset, count; for world-space
+// spp, sampler, seed, width, height, scale; for built-ins angle, offset, count; for world-space
 // scenes camera, eye, target, up, fov, fit, shade, cull, and orbit: [azimuth, elevation]
 // (degrees, a camera circling the bounds); name: the file named in messages.
 //

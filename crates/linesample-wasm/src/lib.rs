@@ -93,6 +93,8 @@ pub struct Options {
     pub width: Option<u32>,
     /// Image height override.
     pub height: Option<u32>,
+    /// Resize the image by this factor, content and all (the CLI's `--scale`).
+    pub scale: Option<f64>,
     /// Built-in scenes: rotation or edge direction in degrees.
     pub angle: Option<f64>,
     /// Built-in scenes: sub-pixel shift in pixels.
@@ -190,6 +192,7 @@ impl Options {
         Ok(LoadOptions {
             width: self.width,
             height: self.height,
+            scale: self.scale,
             builtin: BuiltinShape {
                 angle: self.angle.unwrap_or(0.0),
                 offset: self.offset.unwrap_or(0.0),

@@ -185,3 +185,19 @@ fn the_catalog_lists_the_registries() {
     assert_eq!(c["scenes"][1]["count"], true); // starburst reads its spike count
     assert_eq!(c["scenes"][0]["count"], false); // edge does not
 }
+
+#[test]
+fn scale_resizes_as_the_cli_does() {
+    // `scale` is the CLI's `--scale`: the picture at another resolution, content and all.
+    let scaled = render(
+        Input::Builtin("checker"),
+        &opts(r#"{"width": 20, "height": 16, "scale": 2}"#),
+    )
+    .unwrap();
+    assert_eq!((scaled.width, scaled.height), (40, 32));
+    let e = render(Input::Builtin("checker"), &opts(r#"{"scale": 0}"#)).unwrap_err();
+    assert!(
+        e.starts_with("--scale: must be a finite number above 0"),
+        "{e}"
+    );
+}
