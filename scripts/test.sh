@@ -28,3 +28,6 @@ RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --locked -p linesample -p linesam
 echo "== cargo test"
 cargo test --workspace --locked
 bash scripts/test-python.sh # the Python package (python/): its own venv, build and pytest
+
+echo "== web page (scripts/test-web.sh)"
+bash scripts/test-web.sh
