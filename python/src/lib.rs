@@ -29,7 +29,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyType};
 use std::collections::HashMap;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{Arc, Mutex, OnceLock};
+use std::sync::Arc;
 use std::time::Duration;
 
 /// The exception `class` of `linesample.errors` with `message`.
@@ -559,24 +559,29 @@ fn engine_of(py: Python<'_>, engine: Option<&str>) -> PyResult<Option<Engine>> {
         .map_err(|e| error(py, "MethodError", format!("engine: {e}")))
 }
 
-/// Rayon pools of a given thread count, built once each.
+/// A rayon pool of `threads` threads for renders called from this (Python) thread, built
+/// once per calling thread and count. One pool per calling thread, not one per count for the
+/// whole process: two Python threads rendering with `threads=1` each shared one pool of one
+/// thread, so their renders ran one after the other (measured 1.00× on an idle 2-core
+/// machine; `python/bench/gil.py`). The pools go with their thread.
 fn pool(threads: usize) -> Result<Arc<rayon::ThreadPool>, String> {
-    static POOLS: OnceLock<Mutex<HashMap<usize, Arc<rayon::ThreadPool>>>> = OnceLock::new();
-    let mut pools = POOLS
-        .get_or_init(Default::default)
-        .lock()
-        .unwrap_or_else(|p| p.into_inner());
-    if let Some(p) = pools.get(&threads) {
-        return Ok(p.clone());
+    thread_local! {
+        static POOLS: std::cell::RefCell<HashMap<usize, Arc<rayon::ThreadPool>>> =
+            Default::default();
     }
-    let p = Arc::new(
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .map_err(|e| format!("cannot start {threads} threads: {e}"))?,
-    );
-    pools.insert(threads, p.clone());
-    Ok(p)
+    POOLS.with(|pools| {
+        if let Some(p) = pools.borrow().get(&threads) {
+            return Ok(p.clone());
+        }
+        let p = Arc::new(
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .map_err(|e| format!("cannot start {threads} threads: {e}"))?,
+        );
+        pools.borrow_mut().insert(threads, p.clone());
+        Ok(p)
+    })
 }
 
 /// The payload of the panic with which a progress callback cancels a render.
