@@ -520,14 +520,8 @@ fn filter_spec(
     let kind: FilterKind = filter
         .parse()
         .map_err(|e| error(py, "FilterError", format!("filter: {e}")))?;
-    let spec = FilterSpec {
-        kind,
-        sigma,
-        radius,
-    };
-    spec.build()
-        .map_err(|e| error(py, "FilterError", format!("filter: {e}")))?;
-    Ok(spec)
+    FilterSpec::checked(kind, sigma, radius)
+        .map_err(|e| error(py, "FilterError", format!("filter: {e}")))
 }
 
 /// The method the CLI's `--method/--spp/--sampler` select: `point` alone takes `spp` and

@@ -302,13 +302,7 @@ impl FilterArgs {
     /// The filter these arguments select, with its parameters validated.
     pub fn spec(&self) -> Result<FilterSpec, String> {
         let kind: FilterKind = self.filter.parse().map_err(|e| format!("--filter: {e}"))?;
-        let spec = FilterSpec {
-            kind,
-            sigma: self.sigma,
-            radius: self.radius,
-        };
-        spec.build().map_err(|e| format!("filter: {e}"))?;
-        Ok(spec)
+        FilterSpec::checked(kind, self.sigma, self.radius).map_err(|e| format!("filter: {e}"))
     }
 }
 

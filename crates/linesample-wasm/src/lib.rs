@@ -160,13 +160,7 @@ impl Options {
             .unwrap_or("gaussian")
             .parse()
             .map_err(|e| format!("filter: {e}"))?;
-        let spec = FilterSpec {
-            kind,
-            sigma: self.sigma,
-            radius: self.radius,
-        };
-        spec.build().map_err(|e| format!("filter: {e}"))?;
-        Ok(spec)
+        FilterSpec::checked(kind, self.sigma, self.radius).map_err(|e| format!("filter: {e}"))
     }
 
     fn load_options(&self) -> Result<LoadOptions, String> {

@@ -287,6 +287,25 @@ impl FilterSpec {
         }
     }
 
+    /// The request of family `kind` with these parameters, refused as [`FilterSpec::build`]
+    /// refuses it (radius or σ out of range, σ on a family without one). For front ends that
+    /// take a request from their options and build the filter later (in
+    /// [`crate::Frame::new`]): the CLI, the Python package and the wasm module all check a
+    /// request this way.
+    pub fn checked(
+        kind: FilterKind,
+        sigma: Option<f64>,
+        radius: Option<f64>,
+    ) -> Result<FilterSpec, FilterError> {
+        let spec = FilterSpec {
+            kind,
+            sigma,
+            radius,
+        };
+        spec.build()?;
+        Ok(spec)
+    }
+
     /// Validates the parameters and builds the filter.
     pub fn build(&self) -> Result<Filter, FilterError> {
         let radius = self.radius.unwrap_or(self.kind.default_radius());

@@ -163,3 +163,30 @@ fn invalid_parameters_are_rejected() {
         FilterKind::Mitchell
     );
 }
+
+/// `FilterSpec::checked` refuses exactly what `build` refuses, with the same error, and keeps
+/// the request as given (the front ends build the filter again from it later).
+#[test]
+fn checked_requests_are_refused_as_build_refuses_them() {
+    for kind in FilterKind::ALL {
+        for (sigma, radius) in [
+            (None, None),
+            (Some(0.3), None),
+            (None, Some(0.0)),
+            (None, Some(9.0)),
+            (Some(f64::NAN), Some(1.0)),
+            (Some(0.001), Some(2.0)),
+        ] {
+            let spec = FilterSpec {
+                kind,
+                sigma,
+                radius,
+            };
+            match (FilterSpec::checked(kind, sigma, radius), spec.build()) {
+                (Ok(checked), Ok(_)) => assert_eq!(checked, spec),
+                (Err(a), Err(b)) => assert_eq!(a.to_string(), b.to_string()), // NaN ≠ NaN
+                (a, b) => panic!("{kind:?} {sigma:?} {radius:?}: {a:?} against {:?}", b.err()),
+            }
+        }
+    }
+}
