@@ -25,10 +25,12 @@
 //!
 //! A node transform with a negative determinant mirrors the mesh; the glTF specification
 //! says the winding then reverses, so such triangles are re-wound to keep front faces front.
+//! Before the crate reads the file, [`crate::gltf_precheck`] refuses glTF 1.0 and required
+//! extensions by name and warns of `alphaMode` MASK / BLEND (drawn opaque).
 //! Sparse accessors, accessors without a buffer view, and quantized positions
 //! (KHR_mesh_quantization) are errors (unsupported).
 
-use crate::{read_limited, utf8, LoadError, Mesh, TriangleSink, MAX_FILE_BYTES};
+use crate::{gltf_precheck, read_limited, utf8, LoadError, Mesh, TriangleSink, MAX_FILE_BYTES};
 use base64::Engine;
 use glam::{DMat4, DVec3};
 use gltf::accessor::{DataType, Dimensions};
@@ -67,6 +69,7 @@ pub fn load(path: &Path) -> Result<Mesh, LoadError> {
 /// Parses glTF JSON or GLB bytes; `path` names the file in errors.
 pub fn parse(bytes: &[u8], path: &Path, read_buffer: &BufferReader) -> Result<Mesh, LoadError> {
     let err = |m: String| LoadError::new(path, m);
+    let mut warnings = gltf_precheck::check(bytes).map_err(err)?;
     check_container(bytes).map_err(err)?;
     let doc = parse_document(bytes).map_err(err)?;
     let buffers = resolve_buffers(&doc, read_buffer).map_err(err)?;
@@ -78,7 +81,7 @@ pub fn parse(bytes: &[u8], path: &Path, read_buffer: &BufferReader) -> Result<Me
         warnings: Vec::new(),
     };
     walker.walk(&doc).map_err(err)?;
-    let mut warnings = walker.warnings;
+    warnings.append(&mut walker.warnings);
     walker.sink.warnings(&mut warnings);
     Ok(Mesh {
         triangles: walker.sink.triangles,

@@ -1,9 +1,13 @@
 //! # linesample-mesh
 //!
 //! Mesh files in, [`linesample::Scene`]s out: Wavefront OBJ with MTL materials ([`obj`]),
-//! glTF 2.0 as `.gltf` (external or embedded buffers) and `.glb` ([`gltf_file`]), JSON
-//! scenes whose `meshes` name such files ([`load`]), and the camera helpers a front end needs
-//! for them ([`view`]: framing, headlight shading).
+//! glTF 2.0 as `.gltf` (external or embedded buffers) and `.glb` ([`gltf_file`]), PLY
+//! ([`ply`]) and STL ([`stl`]), ASCII or binary, JSON scenes whose `meshes` name such files
+//! ([`load`]), and the camera helpers a front end needs for them ([`view`]: framing,
+//! headlight shading; [`view_preset`]: the named views and each format's up axis).
+//!
+//! A mesh file with no triangles to draw is an error that says what was skipped (points,
+//! lines, degenerate triangles, other PLY elements), not an empty image.
 //!
 //! The core crate reads no files (it must build for wasm32 with lean dependencies), so
 //! everything that touches the file system or a file format lives here.
@@ -31,10 +35,15 @@
 #[doc(hidden)]
 pub mod fuzz_support;
 pub mod gltf_file;
+pub mod gltf_precheck;
 pub mod obj;
+pub mod ply;
 pub mod source;
+pub mod stl;
+pub mod tolerant;
 pub mod triangulate;
 pub mod view;
+pub mod view_preset;
 
 use glam::{DMat4, DVec3};
 use linesample::camera::CameraDesc;
@@ -195,6 +204,10 @@ pub enum FileKind {
     Gltf,
     /// Binary glTF 2.0 (`.glb`).
     Glb,
+    /// PLY, ASCII or binary (`.ply`).
+    Ply,
+    /// STL, ASCII or binary (`.stl`).
+    Stl,
 }
 
 impl FileKind {
@@ -207,21 +220,44 @@ impl FileKind {
             Some("obj") => FileKind::Obj,
             Some("gltf") => FileKind::Gltf,
             Some("glb") => FileKind::Glb,
+            Some("ply") => FileKind::Ply,
+            Some("stl") => FileKind::Stl,
             _ => FileKind::Scene,
         }
     }
 }
 
-/// Loads one mesh file (`.obj`, `.gltf` or `.glb`).
+/// The mesh file extensions, for messages.
+pub const MESH_EXTENSIONS: &str = ".obj, .gltf, .glb, .ply or .stl";
+
+/// Loads one mesh file (see [`MESH_EXTENSIONS`]); one with nothing to draw is an error
+/// ([`something_to_draw`]).
 pub fn load_mesh(path: &Path) -> Result<Mesh, LoadError> {
-    match FileKind::of(path) {
+    let mesh = match FileKind::of(path) {
         FileKind::Obj => obj::load(path),
         FileKind::Gltf | FileKind::Glb => gltf_file::load(path),
+        FileKind::Ply => ply::load(path),
+        FileKind::Stl => stl::load(path),
         FileKind::Scene => Err(LoadError::new(
             path,
-            "not a mesh file (expected .obj, .gltf or .glb)",
+            format!("not a mesh file (expected {MESH_EXTENSIONS})"),
         )),
+    }?;
+    something_to_draw(path, mesh)
+}
+
+/// `mesh` if it has a triangle; otherwise an error saying what its loader skipped (its
+/// warnings), so a file of points or lines does not render as an empty image unexplained.
+pub fn something_to_draw(path: &Path, mesh: Mesh) -> Result<Mesh, LoadError> {
+    if !mesh.triangles.is_empty() {
+        return Ok(mesh);
     }
+    let why = if mesh.warnings.is_empty() {
+        "the file has no faces".to_string()
+    } else {
+        mesh.warnings.join("; ")
+    };
+    Err(LoadError::new(path, format!("nothing to draw: {why}")))
 }
 
 /// A scene read from a file, before validation: the description (camera, size, the file's
@@ -301,12 +337,22 @@ pub fn load_bytes(name: &str, kind: FileKind, bytes: &[u8]) -> Result<Loaded, Lo
     match kind {
         FileKind::Obj => {
             let mesh = obj::parse(bytes, path, &|_| Err(BYTES_HAVE_NO_FOLDER.to_string()))?;
-            Ok(mesh_loaded(path, kind, mesh))
+            Ok(mesh_loaded(path, kind, something_to_draw(path, mesh)?))
         }
         FileKind::Gltf | FileKind::Glb => {
             let mesh = gltf_file::parse(bytes, path, &|uri: &str, _| Err(no_file(uri)))?;
-            Ok(mesh_loaded(path, kind, mesh))
+            Ok(mesh_loaded(path, kind, something_to_draw(path, mesh)?))
         }
+        FileKind::Ply => Ok(mesh_loaded(
+            path,
+            kind,
+            something_to_draw(path, ply::parse(bytes, path)?)?,
+        )),
+        FileKind::Stl => Ok(mesh_loaded(
+            path,
+            kind,
+            something_to_draw(path, stl::parse(bytes, path)?)?,
+        )),
         FileKind::Scene => scene_loaded(path, bytes, |desc| match desc.meshes.first() {
             None => Ok((Vec::new(), Vec::new())),
             Some(m) => Err(LoadError::new(
@@ -395,7 +441,7 @@ pub fn resolve_meshes(
             return Err(LoadError::new(
                 path,
                 format!(
-                    "meshes[{i}].path: '{}' is not a mesh file (expected .obj, .gltf or .glb)",
+                    "meshes[{i}].path: '{}' is not a mesh file (expected {MESH_EXTENSIONS})",
                     m.path
                 ),
             ));
@@ -435,15 +481,15 @@ fn place(out: &mut Vec<Triangle>, tris: Vec<Triangle>, m: DMat4, color: Option<D
     }
 }
 
-/// Loads and validates a scene or mesh file. A mesh file, or a JSON scene with meshes, that
-/// has no camera gets the default view ([`view::default_camera`], framed to its bounds).
+/// Loads and validates a scene or mesh file with no options: [`source::load`]'s rules (a
+/// mesh file, or a JSON scene with meshes, that has no camera gets the three-quarter view
+/// with its format's up axis, framed to its bounds).
 pub fn load_scene(path: &Path) -> Result<Scene, LoadError> {
-    let mut loaded = load(path)?;
-    let world = loaded.kind != FileKind::Scene || !loaded.desc.meshes.is_empty();
-    if world && loaded.desc.camera.is_none() {
-        let aspect = loaded.desc.width as f64 / loaded.desc.height as f64;
-        let sphere = view::Sphere::around(&loaded.world_points());
-        loaded.desc.camera = sphere.map(|s| view::default_camera(&s, aspect));
-    }
-    loaded.into_scene()
+    let spec = path.to_string_lossy();
+    source::load(&spec, &source::LoadOptions::default())
+        .map(|l| l.scene)
+        .map_err(|e| match e {
+            source::SourceError::File(e) => e,
+            e => LoadError::new(path, e.to_string()),
+        })
 }

@@ -18,14 +18,17 @@
 //! is still right, and exporters often leave a stale `mtllib` line behind; the faces get the
 //! default white (and `--shade headlight` still shows their shape).
 //!
-//! Robustness: before `tobj` sees the text, one pass checks it line by line (UTF-8, numbers
+//! Text that is not UTF-8 (a Latin-1 material name) is decoded lossily with a warning, and
+//! UTF-16 is read ([`crate::tolerant`]).
+//!
+//! Robustness: before `tobj` sees the text, one pass checks it line by line (numbers
 //! finite, face indices in range, face sizes bounded) and rewrites faces to plain absolute
 //! position indices. That gives errors with line numbers and keeps inputs away from `tobj`
 //! paths that panic (an overflow on texture index 0, `Kd` with fewer than three numbers).
 //! MTL files get the same treatment: only `newmtl` and a checked `Kd` are passed on.
 
 use crate::triangulate::{triangulate, MAX_FACE_VERTICES};
-use crate::{read_limited, utf8, LoadError, Mesh, TriangleSink};
+use crate::{read_limited, tolerant, LoadError, Mesh, TriangleSink};
 use glam::DVec3;
 use std::cell::RefCell;
 use std::collections::BTreeSet;
@@ -47,8 +50,10 @@ pub fn load(path: &Path) -> Result<Mesh, LoadError> {
 /// Parses OBJ bytes; `path` names the file in errors; `read_mtl` reads material libraries.
 pub fn parse(bytes: &[u8], path: &Path, read_mtl: &MtlReader) -> Result<Mesh, LoadError> {
     let err = |m: String| LoadError::new(path, m);
-    let text = utf8(bytes).map_err(err)?;
-    let clean = sanitize(text).map_err(err)?;
+    let mut decoded = Vec::new();
+    let text = tolerant::text(bytes, &mut decoded).map_err(err)?;
+    let mut clean = sanitize(&text).map_err(err)?;
+    clean.warnings.splice(0..0, decoded);
     let warnings = RefCell::new(clean.warnings);
     let mut material_names: BTreeSet<String> = BTreeSet::new();
     let names = RefCell::new(&mut material_names);
@@ -66,15 +71,23 @@ pub fn parse(bytes: &[u8], path: &Path, read_mtl: &MtlReader) -> Result<Mesh, Lo
                 ))
             }
         };
-        let text = match utf8(&bytes) {
-            Ok(t) => t,
+        let mut decoded = Vec::new();
+        let text = match tolerant::text(&bytes, &mut decoded) {
+            Ok(t) => {
+                for w in decoded {
+                    warnings
+                        .borrow_mut()
+                        .push(format!("material library '{name}': {w}"));
+                }
+                t
+            }
             Err(e) => {
                 return fail(format!(
                     "material library '{name}': {e}; its faces are white"
                 ))
             }
         };
-        let mtl = match sanitize_mtl(text) {
+        let mtl = match sanitize_mtl(&text) {
             Ok(m) => m,
             Err(e) => {
                 return fail(format!(
@@ -418,17 +431,38 @@ mod tests {
     }
 
     #[test]
-    fn non_utf8_names_the_line() {
-        let e = parse(
-            b"v 0 0 0\nv 1 0 0\n# caf\xe9\n",
+    fn latin1_material_names_load_with_one_warning_naming_the_line() {
+        // One Latin-1 byte in the names (as an old Windows exporter writes "Café") once
+        // refused the whole file; now the names decode the same way in OBJ and MTL, so the
+        // face still gets its material's colour.
+        let mtl = |_: &str| Ok(b"newmtl Caf\xe9\nKd 1 0 0\n".to_vec());
+        let m = parse(
+            b"mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl Caf\xe9\nf 1 2 3\n",
             Path::new("t.obj"),
-            &no_mtl,
+            &mtl,
         )
-        .unwrap_err();
+        .unwrap();
+        assert_eq!(m.triangles.len(), 1);
+        assert_eq!(m.triangles[0].colors[0], DVec3::X, "the material's Kd");
         assert_eq!(
-            e.to_string(),
-            "t.obj: line 3: not UTF-8 text (invalid byte at offset 21)"
+            m.warnings,
+            [
+                "line 5: not UTF-8 (byte 0xE9); decoded lossily (bad bytes shown as U+FFFD)",
+                "material library 'm.mtl': line 1: not UTF-8 (byte 0xE9); decoded lossily (bad bytes shown as U+FFFD)"
+            ]
         );
+    }
+
+    #[test]
+    fn utf16_obj_is_read() {
+        let text = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+        let bytes: Vec<u8> = [0xFF, 0xFE]
+            .into_iter()
+            .chain(text.encode_utf16().flat_map(u16::to_le_bytes))
+            .collect();
+        let m = parse(&bytes, Path::new("t.obj"), &no_mtl).unwrap();
+        assert_eq!(m.triangles.len(), 1);
+        assert_eq!(m.warnings, ["read as UTF-16 (little endian)"]);
     }
 
     #[test]

@@ -1,5 +1,5 @@
 //! Scene sources as a front end names them: `builtin:NAME`, or a path to a JSON scene or a
-//! mesh file (`.obj`, `.gltf`, `.glb`), with the image size, camera, culling and shading
+//! mesh file (`.obj`, `.gltf`, `.glb`, `.ply`, `.stl`), with the image size, camera, culling and shading
 //! options applied ([`load`], [`load_with`]).
 //!
 //! Rules, shared by every front end:
@@ -10,7 +10,9 @@
 //!   crop or a wider view). [`LoadOptions::scale`] then resizes any source, content and all.
 //! - A JSON scene without a camera and without meshes is in pixel space: view options are an
 //!   error. Any other file is in world space; with no camera in the file and no eye asked for,
-//!   the view is framed to the geometry ([`view::resolve`]).
+//!   the view is the three-quarter view ([`view_preset::ViewPreset::Iso`], with the format's
+//!   up axis [`view_preset::UpAxis::of`]) framed to the geometry ([`view::resolve`]); a
+//!   named view ([`CameraRequest::preset`], `--view`) replaces the file's camera the same way.
 //! - Back-face culling is switched on with [`LoadOptions::cull`]; [`Shade::Headlight`]
 //!   shades the validated scene with [`view::shade_headlight`].
 //!
@@ -19,6 +21,7 @@
 //! onto [`LoadOptions`].
 
 use crate::view::{self, CameraRequest};
+use crate::view_preset;
 use crate::{FileKind, LoadError};
 use linesample::animation::{builtin_animation, Animation, AnimationDesc, AnimationOptions};
 use linesample::builtin::{self, BuiltinOptions};
@@ -233,11 +236,16 @@ fn finish(
         return Err(SourceError::PixelSpaceView(spec.to_string()));
     }
     let mut req = options.view.clone();
-    if world && desc.camera.is_none() && req.eye.is_none() {
-        req.fit = true; // no camera anywhere: frame the geometry
-    }
+    let no_view = world && desc.camera.is_none() && req.eye.is_none();
     let aspect = desc.width as f64 / desc.height as f64;
     let sphere = view::Sphere::around(&loaded.world_points());
+    let preset = req.preset.take();
+    if preset.is_some() || no_view {
+        // No camera anywhere: the three-quarter view (or the one asked for), framed.
+        let up = view_preset::UpAxis::of(loaded.kind);
+        view_preset::apply(&mut req, preset.unwrap_or_default(), up, sphere.as_ref())
+            .map_err(SourceError::Camera)?;
+    }
     let camera = view::resolve(loaded.desc.camera.as_ref(), &req, sphere.as_ref(), aspect)
         .map_err(SourceError::Camera)?;
     loaded.desc.camera = camera;

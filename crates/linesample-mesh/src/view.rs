@@ -61,6 +61,9 @@ pub struct CameraRequest {
     pub fov_y_deg: Option<f64>,
     /// Frame the scene's bounds.
     pub fit: bool,
+    /// A named view (`--view`), applied by [`crate::source`] through
+    /// [`crate::view_preset::apply`] before [`resolve`].
+    pub preset: Option<crate::view_preset::ViewPreset>,
 }
 
 impl CameraRequest {

@@ -237,11 +237,15 @@ fn non_utf8_files_name_the_place() {
             .ends_with("s.json: line 2: not UTF-8 text (invalid byte at offset 27)"),
         "{e}"
     );
-    let e = obj::parse(b"v 0 0 0\n\xff\n", Path::new("o.obj"), &no_mtl).unwrap_err();
+    // OBJ text is decoded lossily instead (names and comments from other tools), with one
+    // warning naming the line; a bad byte in a number is still an error.
+    let m = obj::parse(b"v 0 0 0\n# \xff\n", Path::new("o.obj"), &no_mtl).unwrap();
     assert_eq!(
-        e.to_string(),
-        "o.obj: line 2: not UTF-8 text (invalid byte at offset 8)"
+        m.warnings,
+        ["line 2: not UTF-8 (byte 0xFF); decoded lossily (bad bytes shown as U+FFFD)"]
     );
+    let e = obj::parse(b"v 0 0 0\xff\n", Path::new("o.obj"), &no_mtl).unwrap_err();
+    assert!(e.to_string().starts_with("o.obj: line 1: "), "{e}");
 }
 
 #[test]
@@ -267,8 +271,7 @@ fn missing_files_directories_and_empty_meshes_are_clear() {
     let e = load_scene(&p).unwrap_err();
     assert!(
         e.to_string()
-            .ends_with("empty.obj: meshes: the meshes hold no triangles")
-            || e.message.contains("no triangles"),
+            .ends_with("empty.obj: nothing to draw: the file has no faces"),
         "{e}"
     );
     let e = load_mesh(&write(dir.path(), "bad.gltf", b"{\"asset\": 1}")).unwrap_err();
