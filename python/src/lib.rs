@@ -484,6 +484,7 @@ fn load(
             up,
             fov_y_deg: fov,
             fit,
+            preset: None,
         },
         cull,
         shade,

@@ -27,6 +27,7 @@ use linesample::filter::{FilterKind, FilterSpec};
 use linesample::{Engine, Method, RenderOptions, Scene};
 use linesample_mesh::source::{self, BuiltinShape, LoadOptions, Shade};
 use linesample_mesh::view::{CameraRequest, Kind};
+use linesample_mesh::view_preset::ViewPreset;
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -113,6 +114,11 @@ pub struct ViewArgs {
     /// Projection (default: the scene's, else perspective).
     #[arg(long, value_parser = ["perspective", "orthographic"])]
     camera: Option<String>,
+    /// A named view, framed: `front` (from +Z, or −Y for STL), `back`, `left`, `right`,
+    /// `top`, `bottom`, or `iso` (above front-right, the three-quarter view that a mesh
+    /// without a camera gets by default). Up is +Y, or +Z for STL; replaces the file's camera.
+    #[arg(long, value_parser = ViewPreset::parse, conflicts_with = "eye")]
+    view: Option<ViewPreset>,
     /// Eye position, `x,y,z` (default: the scene's; without one, framed with --fit).
     #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true)]
     eye: Option<[f64; 3]>,
@@ -227,6 +233,7 @@ impl ViewArgs {
             up: self.up,
             fov_y_deg: self.fov,
             fit: self.fit,
+            preset: self.view,
         }
     }
 

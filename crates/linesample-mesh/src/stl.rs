@@ -8,7 +8,8 @@
 //!
 //! Which layout: a file whose size is exactly `84 + 50·n` for the triangle count `n` in its
 //! binary header is binary, even when its 80-byte header starts with `solid` (many CAD
-//! exporters write that); otherwise a file starting with `solid` is ASCII; otherwise binary.
+//! exporters write that); otherwise a file starting with `solid` and with no zero byte in
+//! its first 512 bytes is ASCII; otherwise binary.
 //! `stl_io` itself looks only at the `solid ` prefix, so the layout is decided here and the
 //! crate is handed bytes that make it take the same decision.
 //!
@@ -26,6 +27,9 @@ use std::path::Path;
 
 /// Bytes of a binary STL header (80) and triangle count (4).
 const BINARY_HEADER: usize = 84;
+/// Bytes looked at for a zero byte, which text never has and a binary header or triangle
+/// almost always has (a count below 2²⁴ ends in one).
+const TEXT_PROBE: usize = 512;
 /// Bytes of one binary STL triangle: normal, three vertices (12 f32) and 2 attribute bytes.
 const BINARY_TRIANGLE: usize = 50;
 
@@ -54,7 +58,8 @@ fn layout(bytes: &[u8]) -> Result<Layout, String> {
         .map(|c| u32::from_le_bytes([c[0], c[1], c[2], c[3]]) as usize);
     let exact_binary =
         declared.is_some_and(|n| (n as u128) * BINARY_TRIANGLE as u128 + 84 == bytes.len() as u128);
-    if !exact_binary && bytes.starts_with(b"solid") {
+    let text_like = !bytes[..bytes.len().min(TEXT_PROBE)].contains(&0);
+    if !exact_binary && bytes.starts_with(b"solid") && text_like {
         return Ok(Layout::Ascii);
     }
     let n = declared.ok_or_else(|| {

@@ -199,6 +199,7 @@ impl Options {
                 up: self.up,
                 fov_y_deg: self.fov,
                 fit: self.fit,
+                preset: None,
             },
             cull: self.cull,
             shade,
