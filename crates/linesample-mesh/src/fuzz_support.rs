@@ -1,7 +1,7 @@
 //! Shared by the cargo-fuzz targets (`fuzz/`) and the corpus replay test: how each target
 //! turns its input bytes into a call, so a replay runs exactly what the fuzzer ran.
 
-use crate::{gltf_file, obj, LoadError, Mesh};
+use crate::{gltf_file, obj, ply, stl, LoadError, Mesh};
 use linesample::camera::CameraDesc;
 use linesample::scene::TriangleDesc;
 use linesample::{render, Method, RenderOptions, Scene, SceneDesc};
@@ -26,6 +26,16 @@ pub fn obj(data: &[u8]) -> Result<Mesh, LoadError> {
 pub fn gltf(data: &[u8]) -> Result<Mesh, LoadError> {
     let none = |_: &str, _: u64| Err("no external files while fuzzing".to_string());
     gltf_file::parse(data, Path::new("fuzz.gltf"), &none)
+}
+
+/// The PLY loader.
+pub fn ply(data: &[u8]) -> Result<Mesh, LoadError> {
+    ply::parse(data, Path::new("fuzz.ply"))
+}
+
+/// The STL loader.
+pub fn stl(data: &[u8]) -> Result<Mesh, LoadError> {
+    stl::parse(data, Path::new("fuzz.stl"))
 }
 
 /// A triangle soup from bytes: byte 0 picks the camera (none, perspective, orthographic)

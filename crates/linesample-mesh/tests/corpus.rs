@@ -55,6 +55,16 @@ fn gltf_corpus_replays_cleanly() {
 }
 
 #[test]
+fn ply_corpus_replays_cleanly() {
+    assert!(replay("fuzz_ply", |d| fuzz_support::ply(d).is_ok()) >= 3);
+}
+
+#[test]
+fn stl_corpus_replays_cleanly() {
+    assert!(replay("fuzz_stl", |d| fuzz_support::stl(d).is_ok()) >= 2);
+}
+
+#[test]
 fn render_corpus_replays_cleanly() {
     let ok = replay("fuzz_render", |d| match fuzz_support::soup(d) {
         Some(img) => {
