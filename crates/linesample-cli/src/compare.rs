@@ -14,7 +14,7 @@ use std::path::{Path, PathBuf};
 /// Arguments of `compare`.
 #[derive(Args)]
 pub struct CompareArgs {
-    /// A scene JSON file, a mesh file (.obj, .gltf, .glb), or `builtin:NAME` (edge,
+    /// A scene JSON file, a mesh file (.obj, .gltf, .glb, .ply, .stl), or `builtin:NAME` (edge,
     /// starburst, comb, checker, tiles, random).
     scene: String,
     /// Methods, comma-separated: line, line:corrected, regular, analytic, point:N[:random].

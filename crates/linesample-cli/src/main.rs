@@ -315,7 +315,7 @@ impl FilterArgs {
 
 #[derive(Args)]
 struct RenderArgs {
-    /// A scene JSON file, a mesh file (.obj, .gltf, .glb), or `builtin:NAME` (edge,
+    /// A scene JSON file, a mesh file (.obj, .gltf, .glb, .ply, .stl), or `builtin:NAME` (edge,
     /// starburst, comb, checker, tiles, random).
     scene: String,
     /// Output image; the extension picks the format: .png or .exr.
