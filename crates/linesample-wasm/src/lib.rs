@@ -46,7 +46,7 @@ pub enum Input<'a> {
 
 impl<'a> Input<'a> {
     /// The input named by the JS API's `kind`: `builtin` (the bytes are the name, UTF-8),
-    /// `json`, `obj`, `gltf` or `glb`.
+    /// `json`, `obj`, `gltf`, `glb`, `ply` or `stl`.
     pub fn from_kind(kind: &str, bytes: &'a [u8]) -> Result<Input<'a>, String> {
         let file = |kind| Ok(Input::File { kind, bytes });
         match kind {
@@ -57,8 +57,10 @@ impl<'a> Input<'a> {
             "obj" => file(FileKind::Obj),
             "gltf" => file(FileKind::Gltf),
             "glb" => file(FileKind::Glb),
+            "ply" => file(FileKind::Ply),
+            "stl" => file(FileKind::Stl),
             _ => Err(format!(
-                "format: unknown format '{kind}' (expected json, obj, gltf or glb)"
+                "format: unknown format '{kind}' (expected json, obj, gltf, glb, ply or stl)"
             )),
         }
     }
@@ -247,6 +249,8 @@ pub fn load(
                     FileKind::Obj => "mesh.obj",
                     FileKind::Gltf => "mesh.gltf",
                     FileKind::Glb => "mesh.glb",
+                    FileKind::Ply => "mesh.ply",
+                    FileKind::Stl => "mesh.stl",
                 }
                 .to_string()
             });
