@@ -266,7 +266,8 @@ fn mesh_files_render_directly_with_camera_options() {
         "--cull",
     ]);
     assert_eq!(&under[centre..centre + 3], &[255, 255, 255]);
-    // A triangle wound clockwise as seen from the default eye (+z) is culled, else drawn.
+    // A triangle wound clockwise as seen from the front (+z; the default is the three-quarter
+    // view, which sees it slanted) is culled, else drawn.
     let back = write(
         dir.path(),
         "back.obj",
@@ -274,8 +275,11 @@ fn mesh_files_render_directly_with_camera_options() {
     );
     for (cull, want) in [(false, 255u8), (true, 0)] {
         let mut cmd = linesample();
-        cmd.args(["render", &back, "-q", "--width", "8", "--height", "8", "-o"])
-            .arg(&out);
+        cmd.args([
+            "render", &back, "-q", "--width", "8", "--height", "8", "--view", "front",
+        ])
+        .arg("-o")
+        .arg(&out);
         if cull {
             cmd.arg("--cull");
         }
@@ -1136,7 +1140,7 @@ fn help_texts_say_what_they_mean_once() {
         .find(|l| l.trim_start().starts_with("--threads"))
         .unwrap();
     assert_eq!(threads.matches("default").count(), 1, "{threads}");
-    assert!(help("compare").contains("a mesh file (.obj, .gltf, .glb)"));
+    assert!(help("compare").contains("a mesh file (.obj, .gltf, .glb, .ply, .stl)"));
 }
 
 /// `--count` help names the minimum the scenes enforce.
@@ -1269,4 +1273,62 @@ fn studies_and_animations_beyond_the_memory_budget_are_refused_before_starting()
         "{err}"
     );
     assert!(!out.exists());
+}
+
+/// PLY and STL render from the command line, `--view` names its choices, and a glTF 1.0
+/// file and a PLY with an extra element say what they are on stderr.
+#[test]
+fn ply_stl_views_and_asset_messages() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("o.png");
+    let stl = write(
+        dir.path(),
+        "t.stl",
+        b"solid\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid\n",
+    );
+    linesample()
+        .args([
+            "render", &stl, "-q", "--width", "8", "--height", "8", "--view", "top", "-o",
+        ])
+        .arg(&out)
+        .assert()
+        .success();
+    let (px, n) = read_png(&out);
+    assert!(px.chunks(n).any(|p| p[0] > 0), "the triangle is drawn");
+    let ply = write(
+        dir.path(),
+        "t.ply",
+        b"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nelement edge 1\nproperty int a\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n7\n",
+    );
+    let o = linesample()
+        .args(["render", &ply, "--width", "8", "--height", "8", "-o"])
+        .arg(&out)
+        .assert()
+        .success();
+    let err = String::from_utf8(o.get_output().stderr.clone()).unwrap();
+    let warning = format!("warning: {ply}: element 'edge' (1 item) skipped");
+    assert_eq!(err.matches(&warning).count(), 1, "{err}");
+    let o = linesample()
+        .args(["render", &stl, "--view", "side", "-o"])
+        .arg(&out)
+        .assert()
+        .failure();
+    let err = String::from_utf8(o.get_output().stderr.clone()).unwrap();
+    assert!(
+        err.contains(
+            "unknown view 'side' (expected one of front, back, left, right, top, bottom, iso)"
+        ),
+        "{err}"
+    );
+    let gltf = write(dir.path(), "old.gltf", br#"{"asset": {"version": "1.0"}}"#);
+    let o = linesample()
+        .args(["render", &gltf, "-o"])
+        .arg(&out)
+        .assert()
+        .failure();
+    let err = String::from_utf8(o.get_output().stderr.clone()).unwrap();
+    assert!(
+        err.contains("glTF 1.0 is not supported (only 2.0)"),
+        "{err}"
+    );
 }
