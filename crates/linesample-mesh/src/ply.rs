@@ -21,6 +21,9 @@
 //! format's authors (Turk, "The PLY Polygon File Format", 1994) and of OBJ and glTF, and are
 //! passed on in file order.
 //!
+//! A header line that is not UTF-8 (a Latin-1 comment) is decoded lossily with a warning
+//! naming the line ([`crate::tolerant`]).
+//!
 //! Hostile input: the header is parsed first and every element's declared count is checked
 //! against the bytes after the header *before* any element is read: a binary element needs
 //! at least the sum of its scalar sizes and list-count sizes per item, an ASCII one at least
@@ -56,6 +59,9 @@ fn parse_ply(bytes: &[u8]) -> Result<Mesh, String> {
     if !bytes.starts_with(b"ply") {
         return Err("not a PLY file (it does not start with 'ply')".into());
     }
+    let mut warnings = Vec::new();
+    let fixed = utf8_header(bytes, &mut warnings);
+    let bytes: &[u8] = fixed.as_deref().unwrap_or(bytes);
     let mut reader = Cursor::new(bytes);
     let header = Parser::<Skipped>::new()
         .read_header(&mut reader)
@@ -64,7 +70,6 @@ fn parse_ply(bytes: &[u8]) -> Result<Mesh, String> {
     check_counts(&header, body)?;
     let mut vertices: Vec<PlyVertex> = Vec::new();
     let mut faces: Vec<PlyFace> = Vec::new();
-    let mut warnings = Vec::new();
     for (name, element) in &header.elements {
         let what = |e: std::io::Error| format!("element '{name}': {e}");
         match name.as_str() {
@@ -105,6 +110,22 @@ fn parse_ply(bytes: &[u8]) -> Result<Mesh, String> {
         aspect: None,
         warnings,
     })
+}
+
+/// The file with its header decoded lossily when the header (a comment, an `obj_info`) is
+/// not UTF-8, which `ply-rs-bw` refuses whole; `None` when it is UTF-8 or has no
+/// `end_header` line (then the parser names the problem). The body is kept byte for byte.
+fn utf8_header(bytes: &[u8], warnings: &mut Vec<String>) -> Option<Vec<u8>> {
+    const END: &[u8] = b"end_header";
+    let end = bytes.windows(END.len()).position(|w| w == END)? + END.len();
+    let header = &bytes[..end];
+    if std::str::from_utf8(header).is_ok() {
+        return None;
+    }
+    let text = crate::tolerant::text(header, warnings).ok()?;
+    let mut fixed = text.into_owned().into_bytes();
+    fixed.extend_from_slice(&bytes[end..]);
+    Some(fixed)
 }
 
 /// Checks every element's declared count against the `body` bytes after the header (see

@@ -245,3 +245,16 @@ fn default_view_is_from_above_front_right_with_the_format_up_axis() {
         assert_eq!(s.triangles.len(), 80);
     }
 }
+
+#[test]
+fn a_latin1_header_comment_loads_with_a_warning() {
+    let m = icosphere(0).f32_exact();
+    let text = ply_ascii(&m).replace("comment written by hand", "comment caf\u{e9}");
+    let latin1: Vec<u8> = text.chars().map(|c| c as u32 as u8).collect();
+    let a = ply::parse(&latin1, Path::new("l.ply")).unwrap();
+    assert_eq!(read(&a), expected(&m));
+    assert_eq!(
+        a.warnings,
+        ["line 3: not UTF-8 (byte 0xE9); decoded lossily (bad bytes shown as U+FFFD)"]
+    );
+}
