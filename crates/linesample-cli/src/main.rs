@@ -128,9 +128,10 @@ pub struct ViewArgs {
     /// Frame the whole scene (its bounding sphere), keeping the view direction.
     #[arg(long)]
     fit: bool,
-    /// Shading: `headlight` multiplies each triangle's colour by a Lambert term for a light
-    /// along the view direction (flat per face: coplanar triangles shade alike), so
-    /// uncoloured meshes show their shape.
+    /// Shading: `headlight` multiplies each vertex colour by a Lambert term for a light
+    /// along the view direction (smooth, from the file's vertex normals or normals computed
+    /// with a 30° crease angle; flat faces shade evenly), so uncoloured meshes show their
+    /// shape.
     #[arg(long, value_parser = ["none", "headlight"], default_value = "none")]
     shade: String,
     /// Drop back faces (counter-clockwise is front, as in OBJ and glTF).

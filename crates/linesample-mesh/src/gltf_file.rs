@@ -17,6 +17,8 @@
 //!   ignored), and the material's `baseColorFactor` (alpha ignored), multiplied as the
 //!   specification says; base colour textures are ignored with a warning. glTF colours are
 //!   linear, as ours are;
+//! - `NORMAL` (f32 VEC3), into world space for `--shade headlight` (without it, shading
+//!   computes normals: [`crate::normals`]);
 //! - the first camera met in the scene (depth-first, children in order) converted to a
 //!   [`CameraDesc`]: the camera looks down its node's −z with +y up; perspective `yfov`
 //!   (radians) → `fov_y_deg`, `znear` → `near`, `aspectRatio` → the default image shape;
@@ -82,6 +84,7 @@ pub fn parse(bytes: &[u8], path: &Path, read_buffer: &BufferReader) -> Result<Me
     walker.sink.warnings(&mut warnings);
     Ok(Mesh {
         triangles: walker.sink.triangles,
+        normals: walker.sink.normals,
         camera: walker.camera,
         aspect: walker.aspect,
         warnings,
@@ -474,6 +477,7 @@ impl Walker<'_> {
                     .collect()
             }
         };
+        let normals = self.normals(prim, world, n)?;
         let indices: Vec<usize> = match prim.indices() {
             None => (0..n).collect(),
             Some(acc) => {
@@ -501,12 +505,42 @@ impl Walker<'_> {
             if mirror {
                 tri.swap(1, 2);
             }
-            self.sink
-                .push(tri.map(|i| positions[i]), tri.map(|i| colors[i]), &|| {
-                    format!("{what}, triangle {t}")
-                })?;
+            let given = normals.as_ref().map(|ns| tri.map(|i| ns[i]));
+            self.sink.push_smooth(
+                tri.map(|i| positions[i]),
+                tri.map(|i| colors[i]),
+                given,
+                &|| format!("{what}, triangle {t}"),
+            )?;
         }
         Ok(())
+    }
+
+    /// The primitive's `NORMAL`s (float VEC3, one per vertex) in world space: through the
+    /// inverse transpose of `world`'s linear part, which keeps them perpendicular to the
+    /// transformed surface; `None` when it has none.
+    fn normals(
+        &self,
+        prim: &gltf::Primitive,
+        world: DMat4,
+        n: usize,
+    ) -> Result<Option<Vec<DVec3>>, String> {
+        let Some(acc) = prim.get(&gltf::Semantic::Normals) else {
+            return Ok(None);
+        };
+        if acc.data_type() != DataType::F32 || acc.dimensions() != Dimensions::Vec3 {
+            return Err("NORMAL must be float VEC3".into());
+        }
+        if acc.count() != n {
+            return Err(format!("NORMAL has {} elements, POSITION {n}", acc.count()));
+        }
+        let (v, _) = read_accessor(&acc, self.buffers)?;
+        let m = glam::DMat3::from_mat4(world).inverse().transpose();
+        Ok(Some(
+            v.chunks_exact(3)
+                .map(|c| m * DVec3::new(c[0], c[1], c[2]))
+                .collect(),
+        ))
     }
 
     /// The camera of `node` with world matrix `world`; an unusable one is a warning.

@@ -31,6 +31,7 @@
 #[doc(hidden)]
 pub mod fuzz_support;
 pub mod gltf_file;
+pub mod normals;
 pub mod obj;
 pub mod source;
 pub mod triangulate;
@@ -74,6 +75,9 @@ impl LoadError {
 pub struct Mesh {
     /// The triangles, in file order, validated (finite, non-degenerate, colours ≥ 0).
     pub triangles: Vec<Triangle>,
+    /// Unit vertex normals from the file, one entry per triangle (`None`: the file gives
+    /// none for it; shading computes them, [`normals`]).
+    pub normals: Vec<Option<[DVec3; 3]>>,
     /// The file's camera, if it has one (glTF only).
     pub camera: Option<CameraDesc>,
     /// The file's camera aspect ratio (width / height), if it states one.
@@ -87,17 +91,43 @@ pub struct Mesh {
 #[derive(Debug, Default)]
 pub(crate) struct TriangleSink {
     pub(crate) triangles: Vec<Triangle>,
+    /// One entry per triangle: its vertex normals from the file, unit length.
+    pub(crate) normals: Vec<Option<[DVec3; 3]>>,
     pub(crate) degenerate: usize,
 }
 
 impl TriangleSink {
-    /// Adds a triangle; `what` names it for errors (e.g. `face at line 12`).
+    /// Adds a triangle with no normals from the file; `what` names it for errors (e.g.
+    /// `face at line 12`). Kept for readers of formats without normals.
+    #[allow(dead_code)]
     pub(crate) fn push(
         &mut self,
         v: [DVec3; 3],
         colors: [DVec3; 3],
         what: &dyn Fn() -> String,
     ) -> Result<(), String> {
+        self.push_smooth(v, colors, None, what)
+    }
+
+    /// [`TriangleSink::push`] with the file's vertex normals, if it gives them. A normal
+    /// that is not finite is an error; one of zero length drops the triangle's normals
+    /// (they are computed instead), since exporters write zeros for "none".
+    pub(crate) fn push_smooth(
+        &mut self,
+        v: [DVec3; 3],
+        colors: [DVec3; 3],
+        normals: Option<[DVec3; 3]>,
+        what: &dyn Fn() -> String,
+    ) -> Result<(), String> {
+        if let Some(n) = normals {
+            if n.iter().any(|n| !n.is_finite()) {
+                return Err(format!("{}: a normal is not finite: {n:?}", what()));
+            }
+        }
+        let normals = normals.and_then(|n| {
+            let [a, b, c] = n.map(DVec3::try_normalize);
+            Some([a?, b?, c?])
+        });
         if v.iter().any(|p| !p.is_finite()) {
             return Err(format!("{}: a vertex is not finite: {v:?}", what()));
         }
@@ -120,6 +150,7 @@ impl TriangleSink {
             ));
         }
         self.triangles.push(Triangle { v, colors });
+        self.normals.push(normals);
         Ok(())
     }
 
@@ -238,6 +269,9 @@ pub struct Loaded {
     pub desc: SceneDesc,
     /// World-space triangles of the meshes (transforms and colour overrides applied).
     pub mesh_triangles: Vec<Triangle>,
+    /// Their world-space unit vertex normals from the files, one entry per mesh triangle
+    /// (`None` where a file gives none).
+    pub mesh_normals: Vec<Option<[DVec3; 3]>>,
     /// Warnings from the loaders, each naming its file.
     pub warnings: Vec<String>,
 }
@@ -278,7 +312,7 @@ pub fn load(path: &Path) -> Result<Loaded, LoadError> {
         return Ok(mesh_loaded(path, kind, load_mesh(path)?));
     }
     let bytes = read_limited(path)?;
-    scene_loaded(path, &bytes, |desc| resolve_meshes(desc, path))
+    scene_loaded(path, &bytes, |desc| place_meshes(desc, path))
 }
 
 /// [`load`] for a file handed over as bytes rather than read from disk (a file dropped on a
@@ -308,7 +342,7 @@ pub fn load_bytes(name: &str, kind: FileKind, bytes: &[u8]) -> Result<Loaded, Lo
             Ok(mesh_loaded(path, kind, mesh))
         }
         FileKind::Scene => scene_loaded(path, bytes, |desc| match desc.meshes.first() {
-            None => Ok((Vec::new(), Vec::new())),
+            None => Ok(Placed::default()),
             Some(m) => Err(LoadError::new(
                 path,
                 format!("meshes[0].path: {}", no_file(&m.path)),
@@ -351,6 +385,7 @@ fn mesh_loaded(path: &Path, kind: FileKind, mesh: Mesh) -> Loaded {
         kind,
         desc,
         mesh_triangles: mesh.triangles,
+        mesh_normals: mesh.normals,
         warnings,
     }
 }
@@ -359,18 +394,28 @@ fn mesh_loaded(path: &Path, kind: FileKind, mesh: Mesh) -> Loaded {
 fn scene_loaded(
     path: &Path,
     bytes: &[u8],
-    resolve: impl FnOnce(&SceneDesc) -> Result<(Vec<Triangle>, Vec<String>), LoadError>,
+    resolve: impl FnOnce(&SceneDesc) -> Result<Placed, LoadError>,
 ) -> Result<Loaded, LoadError> {
     let text = utf8(bytes).map_err(|e| LoadError::new(path, e))?;
     let desc = SceneDesc::from_json(text).map_err(|e| LoadError::new(path, e.to_string()))?;
-    let (mesh_triangles, warnings) = resolve(&desc)?;
+    let placed = resolve(&desc)?;
     Ok(Loaded {
         path: path.to_path_buf(),
         kind: FileKind::Scene,
         desc,
-        mesh_triangles,
-        warnings,
+        mesh_triangles: placed.triangles,
+        mesh_normals: placed.normals,
+        warnings: placed.warnings,
     })
+}
+
+/// The meshes of a scene, placed in world space.
+#[derive(Debug, Default)]
+struct Placed {
+    triangles: Vec<Triangle>,
+    /// One entry per triangle, as [`Mesh::normals`], transformed with the triangles.
+    normals: Vec<Option<[DVec3; 3]>>,
+    warnings: Vec<String>,
 }
 
 /// Loads the `meshes` of a scene description written in the file `path` (mesh paths are
@@ -380,9 +425,14 @@ pub fn resolve_meshes(
     desc: &SceneDesc,
     path: &Path,
 ) -> Result<(Vec<Triangle>, Vec<String>), LoadError> {
+    let placed = place_meshes(desc, path)?;
+    Ok((placed.triangles, placed.warnings))
+}
+
+/// [`resolve_meshes`], keeping the files' vertex normals.
+fn place_meshes(desc: &SceneDesc, path: &Path) -> Result<Placed, LoadError> {
     let base = path.parent().unwrap_or(Path::new(""));
-    let mut mesh_triangles = Vec::new();
-    let mut warnings = Vec::new();
+    let mut placed = Placed::default();
     for (i, m) in desc.meshes.iter().enumerate() {
         let matrix = m
             .matrix(i)
@@ -401,36 +451,48 @@ pub fn resolve_meshes(
             ));
         }
         let mesh = load_mesh(&mesh_path)?;
-        warnings.extend(
+        placed.warnings.extend(
             mesh.warnings
                 .iter()
                 .map(|w| format!("{}: {w}", mesh_path.display())),
         );
-        if mesh.triangles.len() > MAX_TRIANGLES - mesh_triangles.len().min(MAX_TRIANGLES) {
+        if mesh.triangles.len() > MAX_TRIANGLES - placed.triangles.len().min(MAX_TRIANGLES) {
             return Err(LoadError::new(
                 path,
                 format!("the meshes hold more than {MAX_TRIANGLES} triangles"),
             ));
         }
-        place(&mut mesh_triangles, mesh.triangles, matrix, color);
+        place(&mut placed, mesh, matrix, color);
     }
-    Ok((mesh_triangles, warnings))
+    Ok(placed)
 }
 
-/// Appends `tris` transformed by `m` (a mirroring transform reverses the winding back, so
-/// front faces stay front faces) with an optional colour override.
-fn place(out: &mut Vec<Triangle>, tris: Vec<Triangle>, m: DMat4, color: Option<DVec3>) {
+/// Appends the triangles of `mesh` transformed by `m` (a mirroring transform reverses the
+/// winding back, so front faces stay front faces) with an optional colour override; normals
+/// go through the inverse transpose of `m`'s linear part (which keeps them perpendicular to
+/// the transformed surface) and are normalized again.
+fn place(out: &mut Placed, mesh: Mesh, m: DMat4, color: Option<DVec3>) {
     let mirror = m.determinant() < 0.0;
-    for t in tris {
+    let normal_matrix = glam::DMat3::from_mat4(m).inverse().transpose();
+    let normals = mesh.normals.into_iter().chain(std::iter::repeat(None));
+    for (t, n) in mesh.triangles.into_iter().zip(normals) {
         let mut v = t.v.map(|p| m.transform_point3(p));
         let mut colors = color.map_or(t.colors, |c| [c; 3]);
+        let mut n = n.and_then(|n| {
+            let [a, b, c] = n.map(|n| (normal_matrix * n).try_normalize());
+            Some([a?, b?, c?])
+        });
         if mirror {
             v.swap(1, 2);
             colors.swap(1, 2);
+            if let Some(n) = &mut n {
+                n.swap(1, 2);
+            }
         }
         // A valid transform keeps a valid triangle valid unless it is extreme; re-check.
         if v.iter().all(|p| p.is_finite()) && !Triangle::is_degenerate(&v) {
-            out.push(Triangle { v, colors });
+            out.triangles.push(Triangle { v, colors });
+            out.normals.push(n);
         }
     }
 }

@@ -3,8 +3,10 @@
 //! What is read: vertex positions (`v x y z`, `v x y z w`), vertex colours (`v x y z r g b`,
 //! used when *every* vertex has one; otherwise ignored with a warning), faces (`f`, any
 //! number of vertices, relative and absolute indices, `v/vt/vn` forms), groups and objects,
-//! `mtllib` / `usemtl` with the diffuse colour `Kd`. Texture coordinates, normals, lines
-//! (`l`) and points (`p`) are skipped: the renderer draws flat or vertex-coloured triangles.
+//! `mtllib` / `usemtl` with the diffuse colour `Kd`, vertex normals (`vn`, used when every
+//! face vertex names one, as vertex colours are; else computed, with a warning, for
+//! `--shade headlight`: [`crate::normals`]). Texture coordinates, lines (`l`) and points
+//! (`p`) are skipped.
 //!
 //! Colour of a face: its vertex colours if the file has them, else its material's `Kd`, else
 //! white. `Kd` and vertex colours are taken as linear RGB (OBJ does not say; this is what
@@ -123,6 +125,7 @@ pub fn parse(bytes: &[u8], path: &Path, read_mtl: &MtlReader) -> Result<Mesh, Lo
     sink.warnings(&mut warnings);
     Ok(Mesh {
         triangles: sink.triangles,
+        normals: sink.normals,
         camera: None,
         aspect: None,
         warnings,
@@ -148,6 +151,14 @@ fn add_model(
             .map(|c| DVec3::new(c[0], c[1], c[2]));
         Ok((DVec3::new(p[0], p[1], p[2]), c))
     };
+    let normal = |k: u32| -> Result<DVec3, String> {
+        let k = k as usize;
+        let n = mesh
+            .normals
+            .get(3 * k..3 * k + 3)
+            .ok_or_else(|| format!("object '{name}': normal index {k} out of range"))?;
+        Ok(DVec3::new(n[0], n[1], n[2]))
+    };
     let default = kd.unwrap_or(DVec3::ONE);
     let mut start = 0usize;
     let arities: Vec<usize> = if mesh.face_arities.is_empty() {
@@ -168,8 +179,15 @@ fn add_model(
             pts.push(p);
             cols.push(c.unwrap_or(default));
         }
+        // The sanitizer passes normals on for every face vertex or for none.
+        let normals: Option<Vec<DVec3>> = mesh
+            .normal_indices
+            .get(start - n..start)
+            .map(|ns| ns.iter().map(|&k| normal(k)).collect())
+            .transpose()?;
         for t in triangulate(&pts) {
-            sink.push(t.map(|k| pts[k]), t.map(|k| cols[k]), &|| {
+            let given = normals.as_ref().map(|ns| t.map(|k| ns[k]));
+            sink.push_smooth(t.map(|k| pts[k]), t.map(|k| cols[k]), given, &|| {
                 format!("object '{name}', face {f}")
             })?;
         }
@@ -215,8 +233,9 @@ fn sanitize(text: &str) -> Result<Clean, String> {
         }
     }
     let colors_used = n_colored > 0 && n_colored == n_vertices;
+    let normals = normals_of_every_face(text);
     let mut out = String::with_capacity(text.len());
-    let mut seen = 0usize;
+    let (mut seen, mut seen_normals) = (0usize, 0usize);
     let (mut skipped_faces, mut lines_points) = (0usize, 0usize);
     let mut used_materials = BTreeSet::new();
     for (lineno, line) in text.lines().enumerate() {
@@ -248,10 +267,28 @@ fn sanitize(text: &str) -> Result<Clean, String> {
                     for r in refs {
                         let i = face_index(r, seen).map_err(|e| format!("line {at}: {e}"))?;
                         out.push_str(&format!(" {i}"));
+                        if normals == Normals::Used {
+                            let n = normal_index(r, seen_normals)
+                                .map_err(|e| format!("line {at}: {e}"))?;
+                            out.push_str(&format!("//{n}"));
+                        }
                     }
                 }
             }
-            Some("vt" | "vn" | "vp") => {}
+            Some("vn") => {
+                seen_normals += 1;
+                let n = numbers(words, at)?;
+                if n.len() != 3 {
+                    return Err(format!(
+                        "line {at}: a normal has {} numbers (expected x y z)",
+                        n.len()
+                    ));
+                }
+                if normals == Normals::Used {
+                    out.push_str(&format!("vn {} {} {}", n[0], n[1], n[2]));
+                }
+            }
+            Some("vt" | "vp") => {}
             Some("l" | "p") => lines_points += 1,
             Some("usemtl") => {
                 let name = line.trim_start()["usemtl".len()..].trim();
@@ -279,6 +316,12 @@ fn sanitize(text: &str) -> Result<Clean, String> {
         out.push('\n');
     }
     let mut warnings = Vec::new();
+    if normals == Normals::Partial {
+        warnings.push(
+            "only some face vertices have normals (vn); normals are computed from the faces instead"
+                .into(),
+        );
+    }
     if skipped_faces > 0 {
         warnings.push(format!(
             "skipped {skipped_faces} face(s) with fewer than three vertices"
@@ -298,6 +341,44 @@ fn sanitize(text: &str) -> Result<Clean, String> {
     })
 }
 
+/// Whether a file's faces give normals (`v//vn`, `v/vt/vn`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Normals {
+    /// No face vertex names a normal.
+    None,
+    /// Some do and some do not: the given ones are dropped (as partial vertex colours are),
+    /// since `tobj` makes up a missing index from the previous one.
+    Partial,
+    /// Every vertex of every face names one: they are passed on.
+    Used,
+}
+
+/// Looks at the faces of `text` (those of three or more vertices, which are drawn).
+fn normals_of_every_face(text: &str) -> Normals {
+    let (mut with, mut without) = (false, false);
+    for line in text.lines() {
+        let mut words = line.split_whitespace();
+        if words.next() != Some("f") {
+            continue;
+        }
+        let refs: Vec<&str> = words.collect();
+        if refs.len() < 3 {
+            continue;
+        }
+        for r in refs {
+            match r.split('/').nth(2) {
+                Some(n) if !n.is_empty() => with = true,
+                _ => without = true,
+            }
+        }
+    }
+    match (with, without) {
+        (false, _) => Normals::None,
+        (true, true) => Normals::Partial,
+        (true, false) => Normals::Used,
+    }
+}
+
 /// Parses finite numbers.
 fn numbers<'a>(words: impl Iterator<Item = &'a str>, line: usize) -> Result<Vec<f64>, String> {
     words
@@ -313,9 +394,31 @@ fn numbers<'a>(words: impl Iterator<Item = &'a str>, line: usize) -> Result<Vec<
 /// index, given `seen` vertices so far (OBJ indices refer to vertices defined before).
 fn face_index(r: &str, seen: usize) -> Result<usize, String> {
     let v = r.split('/').next().unwrap_or("");
-    let i: i64 = v
-        .parse()
-        .map_err(|_| format!("face vertex '{r}' is not an index"))?;
+    absolute_index(v, seen).map_err(|e| match e {
+        None => format!("face vertex '{r}' is not an index"),
+        Some(i) => {
+            format!("face vertex index {i} is out of range ({seen} vertices defined so far)")
+        }
+    })
+}
+
+/// The absolute 1-based normal index of a face vertex `v//vn` or `v/vt/vn`, given `seen`
+/// normals so far.
+fn normal_index(r: &str, seen: usize) -> Result<usize, String> {
+    let n = r.split('/').nth(2).unwrap_or("");
+    absolute_index(n, seen).map_err(|e| match e {
+        None => format!("face vertex '{r}': its normal is not an index"),
+        Some(i) => format!(
+            "face vertex '{r}': normal index {i} is out of range ({seen} normals defined so far)"
+        ),
+    })
+}
+
+/// An OBJ index (1-based, or negative counting back from the last of `seen` elements) →
+/// absolute 1-based index; `Err(None)` when it is not a number, `Err(Some(i))` when it is
+/// out of range.
+fn absolute_index(text: &str, seen: usize) -> Result<usize, Option<i64>> {
+    let i: i64 = text.parse().map_err(|_| None)?;
     let abs = if i > 0 {
         i as u64
     } else if i < 0 {
@@ -324,9 +427,7 @@ fn face_index(r: &str, seen: usize) -> Result<usize, String> {
         0
     };
     if abs == 0 || abs > seen as u64 {
-        return Err(format!(
-            "face vertex index {i} is out of range ({seen} vertices defined so far)"
-        ));
+        return Err(Some(i));
     }
     Ok(abs as usize)
 }
@@ -380,7 +481,25 @@ mod tests {
             parse_str("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvn 0 0 1\nf -3/1/1 -2//1 3/1\n").unwrap();
         assert_eq!(m.triangles.len(), 1);
         assert_eq!(m.triangles[0].v[1], DVec3::X);
+        // The last vertex names no normal, so none are used (and that is said).
+        assert_eq!(m.normals, [None]);
+        assert_eq!(m.warnings.len(), 1, "{:?}", m.warnings);
+        assert!(m.warnings[0].contains("only some face vertices have normals"));
+    }
+
+    #[test]
+    fn normals_pass_through_when_every_face_vertex_names_one() {
+        let text = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvn 0 0 2\nvn 0 1 1\n\
+                    f 1//1 2//-1 3//1\nf 2//2 4//2 3//1\n";
+        let m = parse_str(text).unwrap();
         assert!(m.warnings.is_empty(), "{:?}", m.warnings);
+        let (z, yz) = (DVec3::Z, DVec3::new(0.0, 1.0, 1.0).normalize());
+        assert_eq!(m.normals, [Some([z, yz, z]), Some([yz, yz, z])]);
+        let bad = parse_str("v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//2 3//1\n");
+        assert_eq!(
+            bad.unwrap_err().to_string(),
+            "t.obj: line 5: face vertex '2//2': normal index 2 is out of range (1 normals defined so far)"
+        );
     }
 
     #[test]

@@ -60,7 +60,8 @@ pub enum Shade {
     /// The scene's own colours.
     #[default]
     None,
-    /// [`view::shade_headlight`]: a Lambert term for a light at the eye, flat per triangle.
+    /// [`view::shade_headlight`]: a Lambert term for a light at the eye, per vertex (the
+    /// files' normals, or normals computed with a crease angle).
     Headlight,
 }
 
@@ -244,9 +245,13 @@ fn finish(
     if options.cull {
         loaded.desc.cull_backfaces = true;
     }
+    // The scene's triangles are its own (no normals) followed by the meshes'.
+    let given: Vec<_> = std::iter::repeat_n(None, loaded.desc.triangles.len())
+        .chain(std::mem::take(&mut loaded.mesh_normals))
+        .collect();
     let mut scene = loaded.into_scene()?;
     if options.shade == Shade::Headlight {
-        view::shade_headlight(&mut scene);
+        view::shade_headlight(&mut scene, &given);
     }
     Ok(scene)
 }

@@ -8,6 +8,7 @@
 //! field (a sphere seen from distance `d` subtends the half-angle `asin(r/d)`). The near plane
 //! goes to half the distance to the sphere, so nothing in the scene is clipped.
 
+use crate::normals;
 use glam::DVec3;
 use linesample::camera::CameraDesc;
 use linesample::Scene;
@@ -211,22 +212,35 @@ pub fn resolve(
 /// Ambient term of headlight shading, so faces seen edge-on stay visible.
 pub const HEADLIGHT_AMBIENT: f64 = 0.1;
 
-/// Headlight shading: every triangle's colours are multiplied by
-/// `HEADLIGHT_AMBIENT + (1 − HEADLIGHT_AMBIENT)·|n·l|`, with `n` the triangle's unit normal
-/// and `l = −forward`, the direction back along the view axis: Lambert's cosine law for a
-/// distant light behind the eye, one factor per triangle (flat, so the facets read),
-/// two-sided because both windings render. The light has one direction for the whole scene,
-/// so coplanar triangles get the same factor however a face is triangulated (a light at the
-/// eye, seen from each triangle's centroid, showed a cube face's diagonal: 190 against 205
-/// in red). Does nothing to a pixel-space scene.
-pub fn shade_headlight(scene: &mut Scene) {
+/// Headlight shading: every vertex colour is multiplied by
+/// `HEADLIGHT_AMBIENT + (1 − HEADLIGHT_AMBIENT)·max(0, n·l)`, with `n` the vertex's unit
+/// normal and `l = −forward`, the direction back along the view axis: Lambert's cosine law
+/// for a distant light behind the eye, evaluated per vertex. The engines integrate vertex
+/// colours exactly as affine colour planes (perspective-correct through
+/// `linesample::setup`), so curved meshes shade smoothly (Gouraud). Normals are
+/// `given[i]` for triangle `i` where it is `Some` (the file's), else computed with
+/// [`normals::DEFAULT_CREASE_DEG`] ([`normals::vertex_normals`]).
+///
+/// Two-sided, because both windings render: a normal is first turned to the side of its
+/// triangle's face normal (files whose normals disagree with their winding still shade),
+/// and for a triangle facing away from the light the whole side is flipped, so a back face
+/// is lit as its front would be (for a flat triangle this is `|n·l|`).
+///
+/// The light has one direction for the whole scene, so a flat face (whose corners all have
+/// its own normal) gets one factor however it is triangulated (a light at the eye, seen
+/// from each triangle's centroid, showed a cube face's diagonal: 190 against 205 in red).
+/// Does nothing to a pixel-space scene.
+pub fn shade_headlight(scene: &mut Scene, given: &[Option<[DVec3; 3]>]) {
     let Some(cam) = scene.camera else { return };
     let l = -cam.forward;
-    for t in &mut scene.triangles {
-        let n = (t.v[1] - t.v[0]).cross(t.v[2] - t.v[0]).normalize_or_zero();
-        let k = HEADLIGHT_AMBIENT + (1.0 - HEADLIGHT_AMBIENT) * n.dot(l).abs();
-        for c in &mut t.colors {
-            *c *= k;
+    let normals = normals::vertex_normals(&scene.triangles, given, normals::DEFAULT_CREASE_DEG);
+    for (t, n) in scene.triangles.iter_mut().zip(normals) {
+        let face = normals::face_normal(&t.v);
+        let side = if face.dot(l) < 0.0 { -1.0 } else { 1.0 };
+        for (c, n) in t.colors.iter_mut().zip(n) {
+            let n = if n.dot(face) < 0.0 { -n } else { n };
+            let lambert = (side * n.dot(l)).max(0.0);
+            *c *= HEADLIGHT_AMBIENT + (1.0 - HEADLIGHT_AMBIENT) * lambert;
         }
     }
 }
@@ -368,7 +382,7 @@ mod tests {
             colors: [DVec3::new(0.5, 1.0, 0.0); 3],
         };
         let mut scene = desc.validate_with(vec![facing, tilted]).unwrap();
-        shade_headlight(&mut scene);
+        shade_headlight(&mut scene, &[]);
         assert_eq!(scene.triangles[0].colors[0], DVec3::ONE);
         let k = HEADLIGHT_AMBIENT + (1.0 - HEADLIGHT_AMBIENT) * 0.5;
         assert!((scene.triangles[1].colors[2] - DVec3::new(0.5, 1.0, 0.0) * k).length() < 1e-12);
@@ -424,8 +438,8 @@ mod tests {
     #[test]
     fn a_cube_shades_and_renders_the_same_whichever_diagonal_splits_its_faces() {
         let (mut a, mut b) = (cube(false, true), cube(true, true));
-        shade_headlight(&mut a);
-        shade_headlight(&mut b);
+        shade_headlight(&mut a, &[]);
+        shade_headlight(&mut b, &[]);
         for f in 0..6 {
             let ka = a.triangles[2 * f].colors;
             assert_eq!(ka, a.triangles[2 * f + 1].colors, "face {f}");
@@ -449,8 +463,8 @@ mod tests {
         // apart; line sampling can (0.033 at pixels where a hidden face's triangles meet
         // the visible ones along the cube's edges: noted in ARCHITECTURE.md's awkward spots).
         let (mut a, mut b) = (cube(false, false), cube(true, false));
-        shade_headlight(&mut a);
-        shade_headlight(&mut b);
+        shade_headlight(&mut a, &[]);
+        shade_headlight(&mut b, &[]);
         let worst = largest_difference(&a, &b, linesample::Method::Analytic);
         assert!(worst < 1e-6, "analytic with hidden faces: {worst}");
     }

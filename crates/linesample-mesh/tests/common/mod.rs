@@ -130,6 +130,71 @@ pub fn obj_text(m: &TriMesh, mtllib: Option<&str>, groups: &[(&str, usize, usize
     s
 }
 
+/// OBJ text with one normal per vertex: `v` and `vn` lines, faces `a//a b//b c//c`.
+pub fn obj_text_with_normals(m: &TriMesh, normals: &[[f64; 3]]) -> String {
+    let mut s = String::from("# written by the test's own writer\n");
+    for v in &m.verts {
+        writeln!(s, "v {:?} {:?} {:?}", v[0], v[1], v[2]).unwrap();
+    }
+    for n in normals {
+        writeln!(s, "vn {:?} {:?} {:?}", n[0], n[1], n[2]).unwrap();
+    }
+    for f in &m.faces {
+        let [a, b, c] = f.map(|i| i + 1);
+        writeln!(s, "f {a}//{a} {b}//{b} {c}//{c}").unwrap();
+    }
+    s
+}
+
+/// glTF JSON with an embedded buffer for one white primitive with `POSITION`, `NORMAL`
+/// (one per vertex) and u32 indices.
+pub fn gltf_with_normals(m: &TriMesh, normals: &[[f64; 3]]) -> String {
+    let mut bin = Vec::new();
+    for v in m.verts.iter().chain(normals) {
+        for x in v {
+            bin.extend((*x as f32).to_le_bytes());
+        }
+    }
+    let n = m.verts.len();
+    for f in &m.faces {
+        for i in f {
+            bin.extend(i.to_le_bytes());
+        }
+    }
+    let (lo, hi) = f32_bounds(m);
+    format!(
+        r#"{{"asset": {{"version": "2.0", "generator": "test writer"}},
+  "scene": 0, "scenes": [{{"nodes": [0]}}], "nodes": [{{"mesh": 0}}],
+  "meshes": [{{"primitives": [{{"attributes": {{"POSITION": 0, "NORMAL": 1}}, "indices": 2}}]}}],
+  "accessors": [
+    {{"bufferView": 0, "componentType": 5126, "count": {n}, "type": "VEC3", "min": {lo:?}, "max": {hi:?}}},
+    {{"bufferView": 0, "byteOffset": {}, "componentType": 5126, "count": {n}, "type": "VEC3"}},
+    {{"bufferView": 1, "componentType": 5125, "count": {}, "type": "SCALAR"}}],
+  "bufferViews": [{{"buffer": 0, "byteOffset": 0, "byteLength": {}}},
+                  {{"buffer": 0, "byteOffset": {}, "byteLength": {}}}],
+  "buffers": [{{"byteLength": {}, "uri": "data:application/octet-stream;base64,{}"}}]}}"#,
+        n * 12,
+        m.faces.len() * 3,
+        n * 24,
+        n * 24,
+        m.faces.len() * 12,
+        bin.len(),
+        b64(&bin)
+    )
+}
+
+/// The bounds of the positions rounded to f32, as a glTF accessor's `min` and `max`.
+fn f32_bounds(m: &TriMesh) -> ([f64; 3], [f64; 3]) {
+    m.verts
+        .iter()
+        .fold(([f64::MAX; 3], [f64::MIN; 3]), |(lo, hi), v| {
+            (
+                [0, 1, 2].map(|k| lo[k].min(v[k] as f32 as f64)),
+                [0, 1, 2].map(|k| hi[k].max(v[k] as f32 as f64)),
+            )
+        })
+}
+
 /// Standard base64 with padding.
 pub fn b64(data: &[u8]) -> String {
     const A: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
@@ -185,15 +250,7 @@ pub fn gltf_json(
 ) -> (String, Vec<u8>) {
     let (bin, ioff) = pack(m);
     let n = m.verts.len();
-    let (lo, hi) = m
-        .verts
-        .iter()
-        .fold(([f64::MAX; 3], [f64::MIN; 3]), |(lo, hi), v| {
-            (
-                [0, 1, 2].map(|k| lo[k].min(v[k] as f32 as f64)),
-                [0, 1, 2].map(|k| hi[k].max(v[k] as f32 as f64)),
-            )
-        });
+    let (lo, hi) = f32_bounds(m);
     let whole = [([1.0, 1.0, 1.0], 0, m.faces.len())];
     let groups: &[([f64; 3], usize, usize)] = if groups.is_empty() { &whole } else { groups };
     let mut accessors = vec![format!(
