@@ -28,6 +28,11 @@ pub fn gltf(data: &[u8]) -> Result<Mesh, LoadError> {
     gltf_file::parse(data, Path::new("fuzz.gltf"), &none)
 }
 
+/// The texture image decoder (PNG, JPEG) with the default sampler.
+pub fn texture(data: &[u8]) -> Result<linesample::texture::Texture, String> {
+    crate::texture_file::decode(data, linesample::texture::Sampler::default())
+}
+
 /// A triangle soup from bytes: byte 0 picks the camera (none, perspective, orthographic)
 /// and the method, the rest are little-endian f32 triples for vertices (nine per triangle)
 /// and the colour. Returns `None` when the soup does not validate. Renders 12×10.

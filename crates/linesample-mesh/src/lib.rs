@@ -34,6 +34,7 @@ pub mod gltf_file;
 pub mod normals;
 pub mod obj;
 pub mod source;
+pub mod texture_file;
 pub mod triangulate;
 pub mod view;
 

@@ -55,6 +55,12 @@ fn gltf_corpus_replays_cleanly() {
 }
 
 #[test]
+fn texture_corpus_replays_cleanly() {
+    // One seed is a valid PNG; the others are hostile (a 100000² claim, truncated).
+    assert!(replay("fuzz_texture", |d| fuzz_support::texture(d).is_ok()) >= 1);
+}
+
+#[test]
 fn render_corpus_replays_cleanly() {
     let ok = replay("fuzz_render", |d| match fuzz_support::soup(d) {
         Some(img) => {

@@ -57,6 +57,7 @@ pub mod scene;
 pub mod setup;
 pub mod study;
 pub mod temporal;
+pub mod texture;
 pub mod visibility;
 
 #[cfg(test)]

@@ -343,3 +343,62 @@ pub fn tiny_gltf_parts() -> TriMesh {
         faces: vec![[0, 1, 2]],
     }
 }
+
+/// A PNG of 8-bit RGB `pixels` (row-major from the top), written by hand: the chunks with
+/// their CRC-32, the image data as zlib *stored* blocks with its Adler-32 (no compressor, so
+/// nothing is shared with the decoders under test). `claim` overrides the header's size.
+pub fn png_rgb(width: u32, height: u32, pixels: &[[u8; 3]], claim: Option<(u32, u32)>) -> Vec<u8> {
+    let mut raw = Vec::new();
+    for row in pixels.chunks(width as usize) {
+        raw.push(0); // filter type None
+        raw.extend(row.iter().flatten());
+    }
+    let mut z = vec![0x78, 0x01];
+    let blocks: Vec<&[u8]> = if raw.is_empty() {
+        vec![&[]]
+    } else {
+        raw.chunks(65535).collect()
+    };
+    for (k, b) in blocks.iter().enumerate() {
+        z.push(u8::from(k + 1 == blocks.len()));
+        z.extend((b.len() as u16).to_le_bytes());
+        z.extend((!(b.len() as u16)).to_le_bytes());
+        z.extend(*b);
+    }
+    let (mut a, mut s) = (1u32, 0u32);
+    for &x in &raw {
+        a = (a + x as u32) % 65521;
+        s = (s + a) % 65521;
+    }
+    z.extend(((s << 16) | a).to_be_bytes());
+    let (w, h) = claim.unwrap_or((width, height));
+    let mut ihdr = Vec::new();
+    ihdr.extend(w.to_be_bytes());
+    ihdr.extend(h.to_be_bytes());
+    ihdr.extend([8, 2, 0, 0, 0]);
+    let mut out = vec![0x89, b'P', b'N', b'G', 0x0D, 0x0A, 0x1A, 0x0A];
+    for (kind, data) in [(b"IHDR", ihdr), (b"IDAT", z), (b"IEND", vec![])] {
+        out.extend((data.len() as u32).to_be_bytes());
+        let mut body = kind.to_vec();
+        body.extend(&data);
+        out.extend(&body);
+        out.extend(crc32(&body).to_be_bytes());
+    }
+    out
+}
+
+/// CRC-32 (ISO 3309, as PNG uses), bit by bit.
+fn crc32(data: &[u8]) -> u32 {
+    let mut c = !0u32;
+    for &b in data {
+        c ^= b as u32;
+        for _ in 0..8 {
+            c = if c & 1 != 0 {
+                0xEDB8_8320 ^ (c >> 1)
+            } else {
+                c >> 1
+            };
+        }
+    }
+    !c
+}
