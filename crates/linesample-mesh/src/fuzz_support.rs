@@ -38,6 +38,11 @@ pub fn stl(data: &[u8]) -> Result<Mesh, LoadError> {
     stl::parse(data, Path::new("fuzz.stl"))
 }
 
+/// The texture image decoder (PNG, JPEG) with the default sampler.
+pub fn texture(data: &[u8]) -> Result<linesample::texture::Texture, String> {
+    crate::texture_file::decode(data, linesample::texture::Sampler::default())
+}
+
 /// A triangle soup from bytes: byte 0 picks the camera (none, perspective, orthographic)
 /// and the method, the rest are little-endian f32 triples for vertices (nine per triangle)
 /// and the colour. Returns `None` when the soup does not validate. Renders 12×10.

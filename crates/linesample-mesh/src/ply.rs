@@ -106,6 +106,7 @@ fn parse_ply(bytes: &[u8]) -> Result<Mesh, String> {
     sink.warnings(&mut warnings);
     Ok(Mesh {
         triangles: sink.triangles,
+        normals: sink.normals,
         camera: None,
         aspect: None,
         warnings,

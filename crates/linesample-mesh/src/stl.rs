@@ -126,6 +126,7 @@ fn parse_stl(bytes: &[u8]) -> Result<Mesh, String> {
     sink.warnings(&mut warnings);
     Ok(Mesh {
         triangles: sink.triangles,
+        normals: sink.normals,
         camera: None,
         aspect: None,
         warnings,
