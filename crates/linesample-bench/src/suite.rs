@@ -249,6 +249,12 @@ pub fn methods() -> Vec<MethodSpec> {
             options: with(point(16, Sampler::Random), None),
             default: false,
         },
+        // The dense-scene target of `line:hybrid` (issue 16) is against 64 stratified samples.
+        MethodSpec {
+            name: "point:64",
+            options: with(point(64, Sampler::Stratified), None),
+            default: false,
+        },
         MethodSpec {
             name: "point:256",
             options: with(point(256, Sampler::Stratified), None),
@@ -282,9 +288,11 @@ pub fn select_methods<'a>(
 }
 
 /// Ratios `a / b` of median times printed when both methods ran.
-pub const RATIOS: [(&str, &str); 6] = [
+pub const RATIOS: [(&str, &str); 8] = [
     ("line", "regular"),
     ("line:corrected", "regular"),
+    ("line:hybrid", "regular"),
+    ("line:hybrid", "point:64"),
     ("line-pixel", "line"),
     ("point:16", "line"),
     ("point:16:random", "line"),

@@ -82,7 +82,7 @@ pub enum MethodError {
 /// The method names as [`MethodError::Unknown`] lists them (the registry, `crate::method`,
 /// is a layer above; a test there checks that they agree).
 pub(crate) const METHOD_NAMES: &str =
-    "line, line:corrected, regular, analytic, point or point:SPP[:SAMPLER]";
+    "line, line:corrected, line:hybrid, regular, analytic, point or point:SPP[:SAMPLER]";
 
 /// Why a render could not start.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]

@@ -3,11 +3,12 @@
 //! # What
 //!
 //! Every built-in scene ([`BUILTINS`]) at 40×32 pixels × every method (`line`,
-//! `line:corrected`, `regular`, `point:16` stratified, `point:4:random`, `analytic`) with the
-//! default Gaussian filter; `line`, `line:corrected` and `regular` on both engines. Then, for
+//! `line:corrected`, `line:hybrid`, `regular`, `point:16` stratified, `point:4:random`,
+//! `analytic`) with the default Gaussian filter; `line`, `line:corrected`, `line:hybrid` and
+//! `regular` on both engines. Then, for
 //! `starburst` and `checker`, the `box`, `tent` and `mitchell` filters with the methods that use
 //! a filter and accept it (`line` on both engines, `point:16`, `point:4:random`, `analytic`;
-//! `line:corrected` is Gaussian-only, and `regular` ignores the filter). Seed 0. [`cases`] lists
+//! `line:corrected` and `line:hybrid` are Gaussian-only, and `regular` ignores the filter). Seed 0. [`cases`] lists
 //! them; each is one file `tests/golden/<case>.exr`.
 //!
 //! # Storage
@@ -113,7 +114,7 @@ impl Case {
 }
 
 /// Methods with two engines.
-const TWO_ENGINES: [&str; 3] = ["line", "line:corrected", "regular"];
+const TWO_ENGINES: [&str; 4] = ["line", "line:corrected", "line:hybrid", "regular"];
 /// Methods with one engine.
 const ONE_ENGINE: [&str; 3] = ["point:16", "point:4:random", "analytic"];
 /// Scenes also rendered with the other filters.

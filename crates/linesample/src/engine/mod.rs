@@ -18,6 +18,7 @@
 //! [`Estimator`]: crate::method::Estimator
 
 pub mod bands;
+pub mod hybrid;
 pub mod pixel;
 pub mod scanline;
 
@@ -26,6 +27,7 @@ use crate::error::MethodError;
 use crate::film::Image;
 use crate::frame::Frame;
 use crate::method::analytic::Analytic;
+use crate::method::hybrid::{Hybrid, HybridMask};
 use crate::method::line::{check_filter, LineEstimator};
 use crate::method::placement::Placement;
 use crate::method::point::MAX_SPP;
@@ -105,6 +107,8 @@ enum Job {
     PixelRegular,
     /// The exact integral, pixel by pixel.
     PixelAnalytic,
+    /// `line:hybrid`: by scanlines with the flagged pixels recomputed, or pixel by pixel.
+    Hybrid(Engine),
     /// Point samples splatted into bands.
     Bands { spp: u32, sampler: Sampler },
 }
@@ -121,6 +125,7 @@ fn job(engine: Engine, method: Method) -> Option<Job> {
         }
         (Engine::Pixel, Method::Regular) => Job::PixelRegular,
         (Engine::Pixel, Method::Analytic) => Job::PixelAnalytic,
+        (Engine::Scanline | Engine::Pixel, Method::LineHybrid) => Job::Hybrid(engine),
         (Engine::Bands, Method::Point { spp, sampler }) => Job::Bands { spp, sampler },
         _ => return None,
     })
@@ -145,6 +150,7 @@ enum Bound {
     PixelLine(Placement, Arc<TriangleGrid>),
     PixelRegular(Arc<TriangleGrid>),
     PixelAnalytic(Arc<TriangleGrid>),
+    Hybrid(HybridBound),
     Bands {
         spp: u32,
         sampler: Sampler,
@@ -182,6 +188,10 @@ impl<'f> Renderer<'f> {
             }
             Job::PixelRegular => Bound::PixelRegular(frame.grid(r)),
             Job::PixelAnalytic => Bound::PixelAnalytic(frame.grid(r)),
+            Job::Hybrid(engine) => {
+                check_filter(method, Placement::Distance, frame.filter())?;
+                Bound::Hybrid(HybridBound::new(frame, engine))
+            }
             Job::Bands { spp, sampler } => {
                 if !(1..=MAX_SPP).contains(&spp) {
                     return Err(MethodError::SamplesPerPixel { spp, max: MAX_SPP });
@@ -204,6 +214,7 @@ impl<'f> Renderer<'f> {
     pub fn chunk_rows(&self) -> u32 {
         match &self.bound {
             Bound::ScanlineLine(_) => scanline::strip_rows(self.frame.width()),
+            Bound::Hybrid(h) if h.line_grid.is_none() => scanline::strip_rows(self.frame.width()),
             Bound::Bands { .. } => bands::BAND,
             _ => 1,
         }
@@ -252,6 +263,7 @@ impl<'f> Renderer<'f> {
             Bound::PixelAnalytic(grid) => {
                 pixel::sweep_rows(&Analytic::new(tris, grid, filter, bg), size, rows, progress)
             }
+            Bound::Hybrid(h) => h.render_rows(self.frame, rows, progress),
             Bound::Bands { spp, sampler, grid } => {
                 let e = bands::Supersampler {
                     tris,
@@ -264,6 +276,50 @@ impl<'f> Renderer<'f> {
                     seed: self.seed,
                 };
                 e.render_rows(rows, progress)
+            }
+        }
+    }
+}
+
+/// What `line:hybrid` reads beyond the frame: the mask, the analytic grid, and on the
+/// per-pixel engine the line grid (`None` on the scanline engine).
+#[derive(Debug)]
+struct HybridBound {
+    mask: HybridMask,
+    grid: Arc<TriangleGrid>,
+    line_grid: Option<Arc<TriangleGrid>>,
+}
+
+impl HybridBound {
+    fn new(frame: &Frame, engine: Engine) -> Self {
+        let r = frame.filter().radius();
+        let (w, h) = (frame.width(), frame.height());
+        HybridBound {
+            mask: HybridMask::new(frame.triangles(), w, h, r),
+            grid: frame.grid(r),
+            line_grid: (engine == Engine::Pixel)
+                .then(|| frame.grid(Placement::Distance.sample_half_length(r))),
+        }
+    }
+
+    fn render_rows(&self, f: &Frame, rows: std::ops::Range<u32>, progress: Progress<'_>) -> Image {
+        let (tris, filter, bg) = (f.triangles(), f.filter(), f.background());
+        let size = (f.width(), f.height());
+        match &self.line_grid {
+            Some(line_grid) => {
+                let grids = (&**line_grid, &*self.grid);
+                let e = Hybrid::new(tris, grids, filter, bg, &self.mask);
+                pixel::sweep_rows(&e, size, rows, progress)
+            }
+            None => {
+                let parts = hybrid::HybridParts {
+                    tris,
+                    filter,
+                    grid: &self.grid,
+                    mask: &self.mask,
+                    background: bg,
+                };
+                hybrid::render_rows(&parts, size, rows, progress)
             }
         }
     }

@@ -2,7 +2,8 @@
 //!
 //! The closed set of methods is [`Method`]; each is an estimator in its own module —
 //! [`mod@line`] (the paper's line sampling, with [`placement`] saying where its boundaries are
-//! looked up; `line` and `line:corrected`), [`regular`] (one point sample at the centre),
+//! looked up; `line` and `line:corrected`), [`hybrid`] (`line:corrected` with the exact
+//! integral where a vertex or an edge crossing lies in the footprint), [`regular`] (one point sample at the centre),
 //! [`point`] (supersampling with the filter splat) and [`analytic`] (the exact filter
 //! integral). How the pixels of a frame are visited is an engine's business
 //! ([`crate::engine`]); an estimator that is computed pixel by pixel implements
@@ -12,6 +13,7 @@
 //! lists them from [`METHODS`], so a name means the same in every command.
 
 pub mod analytic;
+pub mod hybrid;
 pub mod line;
 pub mod placement;
 pub mod point;
@@ -40,6 +42,9 @@ pub enum Method {
     /// the pixel centre ([`Placement::Distance`]): exact for every straight edge, otherwise
     /// the paper's method. Needs a radially symmetric filter (the Gaussian).
     LineCorrected,
+    /// `line:corrected`, and the exact integral in the pixels where a vertex or an edge
+    /// crossing lies in the footprint ([`hybrid`]). Needs the Gaussian.
+    LineHybrid,
     /// One point sample at each pixel centre (no antialiasing).
     Regular,
     /// Supersampling: `spp` point samples per pixel area, splatted through the filter
@@ -71,9 +76,10 @@ pub struct MethodInfo {
 }
 
 /// The registry of methods, in documentation order: every name a front end accepts.
-pub const METHODS: [MethodInfo; 5] = [
+pub const METHODS: [MethodInfo; 6] = [
     line::INFO,
     line::CORRECTED_INFO,
+    hybrid::INFO,
     regular::INFO,
     point::INFO,
     analytic::INFO,
@@ -99,6 +105,7 @@ impl Method {
         match self {
             Method::Line => &line::INFO,
             Method::LineCorrected => &line::CORRECTED_INFO,
+            Method::LineHybrid => &hybrid::INFO,
             Method::Regular => &regular::INFO,
             Method::Point { .. } => &point::INFO,
             Method::Analytic => &analytic::INFO,
@@ -201,7 +208,14 @@ mod tests {
                 "{bad}"
             );
         }
-        for bad in ["line:2", "regular:1", "analytic:x", "line:corrected:1", ""] {
+        for bad in [
+            "line:2",
+            "regular:1",
+            "analytic:x",
+            "line:corrected:1",
+            "line:hybrid:1",
+            "",
+        ] {
             assert!(bad.parse::<Method>().is_err(), "{bad}");
         }
     }

@@ -1,0 +1,361 @@
+//! `line:hybrid`: `line:corrected` where its assumption holds, the exact integral where it
+//! cannot (issue 16).
+//!
+//! `line:corrected` ([`Placement::Distance`]) filters every boundary that crosses the whole
+//! footprint as a straight chord exactly: a half-plane's integral under a radially symmetric
+//! filter is the marginal's `T(d)` at the chord's distance `d` from the centre
+//! ([`crate::method::placement`]), and chords that do not cross each other inside the
+//! footprint split it into regions whose integrals are differences of such half-planes. What
+//! it cannot describe is a pixel whose footprint holds
+//! - a **vertex** of a triangle (the chord ends inside: the starburst's apex, the spikes'
+//!   square ends, the comb's tips, sub-pixel polygons, a corner entering the pixel, §4.3), or
+//! - two edges that **cross** inside it (the image is then made of wedges, not slabs): two
+//!   triangles' edges, a hidden edge that ends under a nearer triangle, or a created
+//!   (depth-crossing) edge of two interpenetrating triangles.
+//!
+//! Those pixels are flagged in a [`HybridMask`] and take the analytic value
+//! ([`crate::method::analytic`]); the others take `line:corrected`'s.
+//!
+//! **The mask** is built once per render from every triangle of the frame (a triangle that
+//! may be hidden counts as visible: flagging too much costs time only). With `R` the filter's
+//! radius, pixel `(i, j)` (centre `(i + 0.5, j + 0.5)`) is flagged when the box
+//! `|x − i − 0.5| ≤ R + SLACK`, `|y − j − 0.5| ≤ R + SLACK` (which holds the footprint disk)
+//! contains
+//! 1. a vertex of any triangle (each vertex splats a box of pixels);
+//! 2. a proper crossing of two edges of different triangles (segments found by pairs of
+//!    triangles binned into [`CELL`]-pixel cells, each pair tested once, in the first cell
+//!    both bounds share); crossings at an end point are vertices already, and collinear
+//!    overlaps end at vertices;
+//! 3. any point of a created edge: where two triangles overlap on screen and their depth
+//!    planes cross inside the overlap, the zero line of the depth difference clipped to the
+//!    overlap is splatted at points at most `STEP` apart, each with `STEP / 2` more slack.
+//!
+//! `SLACK` (1e-7 px) covers the rounding of the crossing points. The cost is `O(n)` splats
+//! plus the pairs of triangles that share a cell; `docs/line-sampling.md` gives the figures.
+//!
+//! **Both engines** give the same image: the per-pixel engine asks the mask pixel by pixel
+//! ([`Hybrid`]); the scanline engine renders `line:corrected` by scanlines and overwrites
+//! the flagged pixels with the same analytic values (`engine/hybrid.rs`). They differ by
+//! `line:corrected`'s own 1e-5 between engines, in unflagged pixels only.
+
+use crate::accel::TriangleGrid;
+use crate::filter::Filter;
+use crate::method::analytic::{self, Analytic};
+use crate::method::line::{self, LineEstimator};
+use crate::method::placement::Placement;
+use crate::method::{Estimator, Method, MethodInfo};
+use crate::setup::ScreenTriangle;
+use glam::{DVec2, DVec3};
+
+/// The registry entry of `line:hybrid`.
+pub const INFO: MethodInfo = MethodInfo {
+    name: "line:hybrid",
+    syntax: "line:hybrid",
+    about: "line:corrected, and the exact integral in pixels with a vertex or an edge crossing in the footprint (gaussian filter only)",
+    parse: |s| crate::method::exactly(s, "line:hybrid", Method::LineHybrid),
+};
+
+/// Side in pixels of the cells that pair triangles for the crossing test.
+pub const CELL: u32 = 16;
+
+/// Extra margin of every splat, in pixels: covers the rounding of computed crossing points.
+pub const SLACK: f64 = 1e-7;
+
+/// Largest spacing of the points splatted along a created edge, in pixels.
+pub const STEP: f64 = 0.5;
+
+/// The pixels whose footprint may hold a vertex or a crossing (see the module docs).
+#[derive(Clone, Debug, PartialEq)]
+pub struct HybridMask {
+    width: u32,
+    height: u32,
+    radius: f64,
+    flags: Vec<bool>,
+}
+
+impl HybridMask {
+    /// The mask of `tris` for a `width × height` image and a filter of support radius
+    /// `radius`.
+    pub fn new(tris: &[ScreenTriangle], width: u32, height: u32, radius: f64) -> Self {
+        let mut mask = HybridMask {
+            width,
+            height,
+            radius,
+            flags: vec![false; width as usize * height as usize],
+        };
+        if mask.flags.is_empty() {
+            return mask;
+        }
+        for t in tris {
+            for p in t.p {
+                mask.splat(p, 0.0);
+            }
+        }
+        mask.splat_pairs(tris);
+        mask
+    }
+
+    /// Whether pixel `(i, j)` is flagged (takes the analytic value).
+    #[inline]
+    pub fn is_flagged(&self, i: u32, j: u32) -> bool {
+        self.flags[j as usize * self.width as usize + i as usize]
+    }
+
+    /// How many pixels are flagged.
+    pub fn flagged(&self) -> usize {
+        self.flags.iter().filter(|&&f| f).count()
+    }
+
+    /// The flags of row `j`, one per pixel.
+    pub fn row(&self, j: u32) -> &[bool] {
+        let w = self.width as usize;
+        &self.flags[j as usize * w..(j as usize + 1) * w]
+    }
+
+    /// Flags every pixel whose footprint box, grown by `extra`, holds `p`.
+    fn splat(&mut self, p: DVec2, extra: f64) {
+        let r = self.radius + SLACK + extra;
+        // Centre i + 0.5 within [p.x − r, p.x + r]  ⇔  i ∈ [p.x − r − 0.5, p.x + r − 0.5].
+        let range = |c: f64, n: u32| -> Option<(u32, u32)> {
+            let lo = (c - r - 0.5).ceil().max(0.0);
+            let hi = (c + r - 0.5).floor().min(n as f64 - 1.0);
+            (lo <= hi).then_some((lo as u32, hi as u32))
+        };
+        let (Some((i0, i1)), Some((j0, j1))) = (range(p.x, self.width), range(p.y, self.height))
+        else {
+            return;
+        };
+        let w = self.width as usize;
+        for j in j0..=j1 {
+            self.flags[j as usize * w + i0 as usize..=j as usize * w + i1 as usize].fill(true);
+        }
+    }
+
+    /// Tests each pair of triangles that share a cell once, for edge crossings and a created
+    /// edge, and splats what it finds.
+    fn splat_pairs(&mut self, tris: &[ScreenTriangle]) {
+        let cells = PairCells::new(tris, self.width, self.height, self.radius);
+        let mut found = Vec::new();
+        for (c, list) in cells.lists.iter().enumerate() {
+            for (k, &a) in list.iter().enumerate() {
+                for &b in &list[k + 1..] {
+                    let (ta, tb) = (&tris[a as usize], &tris[b as usize]);
+                    if cells.first_shared(ta, tb) == Some(c) && bounds_overlap(ta, tb) {
+                        pair_features(ta, tb, &mut found);
+                    }
+                }
+            }
+        }
+        for (p, extra) in found {
+            self.splat(p, extra);
+        }
+    }
+}
+
+/// Triangles binned by their bounds into [`CELL`]-pixel cells over the image grown by the
+/// filter radius (bounds beyond it are clamped to the border cells, which keeps every pair
+/// that overlaps in a shared cell).
+struct PairCells {
+    cols: u32,
+    rows: u32,
+    origin: f64,
+    lists: Vec<Vec<u32>>,
+}
+
+impl PairCells {
+    fn new(tris: &[ScreenTriangle], width: u32, height: u32, radius: f64) -> Self {
+        let origin = -radius.ceil() - 1.0;
+        let span = |n: u32| ((n as f64 - 2.0 * origin) / CELL as f64).ceil().max(1.0) as u32;
+        let mut cells = PairCells {
+            cols: span(width),
+            rows: span(height),
+            origin,
+            lists: Vec::new(),
+        };
+        cells.lists = vec![Vec::new(); (cells.cols * cells.rows) as usize];
+        for (k, t) in tris.iter().enumerate() {
+            let (x0, y0, x1, y1) = cells.range(t);
+            for cy in y0..=y1 {
+                for cx in x0..=x1 {
+                    cells.lists[(cy * cells.cols + cx) as usize].push(k as u32);
+                }
+            }
+        }
+        cells
+    }
+
+    /// The cells `(x0, y0, x1, y1)` that `t`'s bounds touch, clamped to the grid.
+    fn range(&self, t: &ScreenTriangle) -> (u32, u32, u32, u32) {
+        let cell = |v: f64, n: u32| {
+            ((v - self.origin) / CELL as f64)
+                .floor()
+                .clamp(0.0, n as f64 - 1.0) as u32
+        };
+        let b = t.bounds;
+        (
+            cell(b[0], self.cols),
+            cell(b[1], self.rows),
+            cell(b[2], self.cols),
+            cell(b[3], self.rows),
+        )
+    }
+
+    /// The first cell (lowest row, then column) that both triangles' ranges hold, if any.
+    fn first_shared(&self, a: &ScreenTriangle, b: &ScreenTriangle) -> Option<usize> {
+        let (ra, rb) = (self.range(a), self.range(b));
+        let (x0, y0) = (ra.0.max(rb.0), ra.1.max(rb.1));
+        (x0 <= ra.2.min(rb.2) && y0 <= ra.3.min(rb.3)).then_some((y0 * self.cols + x0) as usize)
+    }
+}
+
+/// Whether two triangles' bounds overlap (touching counts).
+fn bounds_overlap(a: &ScreenTriangle, b: &ScreenTriangle) -> bool {
+    let (p, q) = (a.bounds, b.bounds);
+    p[0] <= q[2] && q[0] <= p[2] && p[1] <= q[3] && q[1] <= p[3]
+}
+
+/// The points to splat for one pair of triangles, with their extra slack: the proper
+/// crossings of their edges, and points along their created edge.
+fn pair_features(a: &ScreenTriangle, b: &ScreenTriangle, out: &mut Vec<(DVec2, f64)>) {
+    for ka in 0..3 {
+        let (p0, p1) = (a.p[ka], a.p[(ka + 1) % 3]);
+        for kb in 0..3 {
+            let (q0, q1) = (b.p[kb], b.p[(kb + 1) % 3]);
+            if let Some(x) = proper_crossing(p0, p1, q0, q1) {
+                out.push((x, 0.0));
+            }
+        }
+    }
+    if let Some((s, e)) = created_edge(a, b) {
+        let steps = ((e - s).length() / STEP).ceil().max(1.0) as usize;
+        for k in 0..=steps {
+            out.push((s.lerp(e, k as f64 / steps as f64), 0.5 * STEP));
+        }
+    }
+}
+
+/// Twice the signed area of `(a, b, c)`.
+fn orient(a: DVec2, b: DVec2, c: DVec2) -> f64 {
+    (b - a).perp_dot(c - a)
+}
+
+/// Where segments `p0p1` and `q0q1` cross at interior points of both; `None` when they do
+/// not, touch at an end point (a vertex, splatted already) or are collinear (their overlap
+/// ends at vertices).
+fn proper_crossing(p0: DVec2, p1: DVec2, q0: DVec2, q1: DVec2) -> Option<DVec2> {
+    let (d0, d1) = (orient(p0, p1, q0), orient(p0, p1, q1));
+    let (e0, e1) = (orient(q0, q1, p0), orient(q0, q1, p1));
+    let strictly = |u: f64, v: f64| (u < 0.0 && v > 0.0) || (u > 0.0 && v < 0.0);
+    if !(strictly(d0, d1) && strictly(e0, e1)) {
+        return None;
+    }
+    // d0 and d1 have opposite signs, so the denominator is nonzero.
+    Some(q0 + (q1 - q0) * (d0 / (d0 - d1)))
+}
+
+/// The created edge of two triangles whose depth planes cross where they overlap on screen:
+/// the segment of the overlap where their depths are equal, or `None`.
+fn created_edge(a: &ScreenTriangle, b: &ScreenTriangle) -> Option<(DVec2, DVec2)> {
+    let overlap = clip_to_triangle(&a.p, b);
+    let g = |p: DVec2| a.depth_at(p.x, p.y) - b.depth_at(p.x, p.y);
+    let values: Vec<f64> = overlap.iter().map(|&p| g(p)).collect();
+    let (lo, hi) = values
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| {
+            (l.min(v), h.max(v))
+        });
+    if overlap.len() < 3 || lo > 0.0 || hi < 0.0 || (lo == 0.0 && hi == 0.0) {
+        return None;
+    }
+    // The zero line of the affine g meets the convex overlap in one segment: collect its
+    // points on the overlap's boundary and keep the two farthest apart.
+    let mut pts = Vec::new();
+    for k in 0..overlap.len() {
+        let (p, q) = (overlap[k], overlap[(k + 1) % overlap.len()]);
+        let (gp, gq) = (values[k], values[(k + 1) % overlap.len()]);
+        if gp == 0.0 {
+            pts.push(p);
+        } else if (gp < 0.0) != (gq < 0.0) && gq != 0.0 {
+            pts.push(p + (q - p) * (gp / (gp - gq)));
+        }
+    }
+    let first = *pts.first()?;
+    let last = pts.iter().copied().max_by(|u, v| {
+        u.distance_squared(first)
+            .total_cmp(&v.distance_squared(first))
+    })?;
+    Some((first, last))
+}
+
+/// The polygon `poly` clipped to triangle `t` (Sutherland–Hodgman against its three edge
+/// equations, each positive inside).
+fn clip_to_triangle(poly: &[DVec2], t: &ScreenTriangle) -> Vec<DVec2> {
+    let mut cur = poly.to_vec();
+    for e in &t.edges {
+        let mut next = Vec::with_capacity(cur.len() + 1);
+        for k in 0..cur.len() {
+            let (p, q) = (cur[k], cur[(k + 1) % cur.len()]);
+            let (fp, fq) = (e.eval(p.x, p.y), e.eval(q.x, q.y));
+            if fp >= 0.0 {
+                next.push(p);
+            }
+            if (fp >= 0.0) != (fq >= 0.0) {
+                next.push(p + (q - p) * (fp / (fp - fq)));
+            }
+        }
+        cur = next;
+        if cur.is_empty() {
+            break;
+        }
+    }
+    cur
+}
+
+/// Per-thread buffers of the hybrid: both estimators'.
+#[derive(Debug, Default)]
+pub struct Scratch {
+    line: line::Scratch,
+    analytic: analytic::Scratch,
+}
+
+/// The hybrid, pixel by pixel: the analytic value where `mask` flags the pixel, else
+/// `line:corrected`'s.
+pub struct Hybrid<'a> {
+    line: LineEstimator<'a>,
+    analytic: Analytic<'a>,
+    mask: &'a HybridMask,
+}
+
+impl<'a> Hybrid<'a> {
+    /// The hybrid over `tris`: `line_grid` binned with margin at least `line:corrected`'s
+    /// sample half-length, `analytic_grid` with at least the filter's radius.
+    pub fn new(
+        tris: &'a [ScreenTriangle],
+        (line_grid, analytic_grid): (&'a TriangleGrid, &'a TriangleGrid),
+        filter: &'a Filter,
+        background: DVec3,
+        mask: &'a HybridMask,
+    ) -> Self {
+        Hybrid {
+            line: LineEstimator::new(tris, line_grid, filter, background)
+                .with_placement(Placement::Distance),
+            analytic: Analytic::new(tris, analytic_grid, filter, background),
+            mask,
+        }
+    }
+}
+
+impl Estimator for Hybrid<'_> {
+    type Scratch = Scratch;
+    #[inline]
+    fn pixel(&self, i: u32, j: u32, scratch: &mut Scratch) -> DVec3 {
+        if self.mask.is_flagged(i, j) {
+            self.analytic.pixel(i, j, &mut scratch.analytic)
+        } else {
+            self.line.pixel(i, j, &mut scratch.line).value
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests;
