@@ -58,8 +58,9 @@ pub struct BenchArgs {
     #[arg(long, value_delimiter = ',')]
     scenes: Vec<String>,
     /// Methods to run, comma-separated (default: line, regular). Also: line:corrected (ours:
-    /// edges placed at their distance from the pixel centre), line-pixel and
-    /// regular-pixel (the per-pixel engines, slow on the large cases), point:16 and point:256
+    /// edges placed at their distance from the pixel centre), line:hybrid (line:corrected
+    /// with the exact integral at vertices and crossings), line-pixel and regular-pixel (the
+    /// per-pixel engines, slow on the large cases), point:16, point:64 and point:256
     /// (stratified supersampling), point:16:random (the random sampler) and analytic.
     #[arg(long, value_delimiter = ',')]
     methods: Vec<String>,

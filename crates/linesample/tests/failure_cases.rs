@@ -71,3 +71,34 @@ fn the_starburst_step_is_a_thin_spikes_end_on_the_vertical_sample() {
         exact[2]
     );
 }
+
+fn render_with(scene: &Scene, method: Method) -> linesample::Image {
+    let o = RenderOptions {
+        method,
+        ..Default::default()
+    };
+    render(scene, &o, None).unwrap()
+}
+
+/// `line:hybrid` takes the exact integral where the §4.3 cases put a vertex in the
+/// footprint: the corner entering pixel (8, 8) of `corner-enter` (line sampling reads 0
+/// while the corner touches neither sample, then jumps), and the 45° checker's pixel
+/// (32, 9) at frame 10, whose vertical sample runs along a white square's diagonal and
+/// through a checker vertex (`line:corrected` reads 0.222 there, the exact value 0.512).
+/// The tolerance is the f32 rounding of the image (the values are the analytic method's).
+#[test]
+fn the_hybrid_is_exact_at_the_corner_and_checker_failures() {
+    for (name, frame, (i, j)) in [("corner-enter", 22, (8, 8)), ("checker-45", 10, (32, 9))] {
+        let desc = builtin_animation(name, &AnimationOptions::default()).unwrap();
+        let anim = Animation::from_json(&serde_json::to_string(&desc).unwrap()).unwrap();
+        let scene = anim.frame(frame);
+        let exact = analytic(&scene, i, j);
+        let hybrid = render_with(&scene, Method::LineHybrid).get(i, j)[0] as f64;
+        let corrected = render_with(&scene, Method::LineCorrected).get(i, j)[0] as f64;
+        assert!((hybrid - exact).abs() < 1e-6, "{name}: {hybrid} vs {exact}");
+        assert!(
+            (corrected - exact).abs() > 0.1,
+            "{name}: the failure is still there for line:corrected ({corrected} vs {exact})"
+        );
+    }
+}
