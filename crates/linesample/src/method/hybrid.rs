@@ -22,16 +22,16 @@
 //! `|x − i − 0.5| ≤ R + SLACK`, `|y − j − 0.5| ≤ R + SLACK` (which holds the footprint disk)
 //! contains
 //! 1. a vertex of any triangle (each vertex splats a box of pixels);
-//! 2. a proper crossing of two edges of different triangles (segments found by pairs of
-//!    triangles binned into [`CELL`]-pixel cells, each pair tested once, in the first cell
-//!    both bounds share); crossings at an end point are vertices already, and collinear
-//!    overlaps end at vertices;
+//! 2. a proper crossing of two edges of different triangles (found by pairs of triangles
+//!    binned into [`CELL`]-pixel cells; each cell keeps the points inside it, and a cell
+//!    whose nearby pixels the vertices flagged already is skipped); crossings at an end
+//!    point are vertices already, and collinear overlaps end at vertices;
 //! 3. any point of a created edge: where two triangles overlap on screen and their depth
 //!    planes cross inside the overlap, the zero line of the depth difference clipped to the
 //!    overlap is splatted at points at most `STEP` apart, each with `STEP / 2` more slack.
 //!
 //! `SLACK` (1e-7 px) covers the rounding of the crossing points. The cost is `O(n)` splats
-//! plus the pairs of triangles that share a cell; `docs/line-sampling.md` gives the figures.
+//! plus the pairs of triangles in each cell not yet fully flagged; `docs/line-sampling.md` gives the figures.
 //!
 //! **Both engines** give the same image: the per-pixel engine asks the mask pixel by pixel
 //! ([`Hybrid`]); the scanline engine renders `line:corrected` by scanlines and overwrites
@@ -131,24 +131,57 @@ impl HybridMask {
         }
     }
 
-    /// Tests each pair of triangles that share a cell once, for edge crossings and a created
-    /// edge, and splats what it finds.
+    /// Tests the pairs of triangles in each cell for edge crossings and a created edge, and
+    /// splats the points found inside that cell (each point lies in one cell, so every
+    /// crossing is kept once whatever cells the pair shares). A cell whose nearby pixels are
+    /// all flagged already (by vertices: dense scenes) is skipped, since a point inside it
+    /// could only flag those pixels.
     fn splat_pairs(&mut self, tris: &[ScreenTriangle]) {
         let cells = PairCells::new(tris, self.width, self.height, self.radius);
         let mut found = Vec::new();
         for (c, list) in cells.lists.iter().enumerate() {
+            let rect = cells.rect(c);
+            if self.all_flagged_near(rect) {
+                continue;
+            }
+            found.clear();
             for (k, &a) in list.iter().enumerate() {
                 for &b in &list[k + 1..] {
                     let (ta, tb) = (&tris[a as usize], &tris[b as usize]);
-                    if cells.first_shared(ta, tb) == Some(c) && bounds_overlap(ta, tb) {
+                    if bounds_overlap(ta, tb) {
                         pair_features(ta, tb, &mut found);
                     }
                 }
             }
+            // Grown by 1e-6 px: a point on a cell border (where rounding may have binned the
+            // triangles on either side) is kept by both cells rather than by neither.
+            let inside = |p: DVec2| {
+                let e = 1e-6;
+                rect[0] - e <= p.x && p.x < rect[2] + e && rect[1] - e <= p.y && p.y < rect[3] + e
+            };
+            for &(p, extra) in found.iter().filter(|(p, _)| inside(*p)) {
+                self.splat(p, extra);
+            }
         }
-        for (p, extra) in found {
-            self.splat(p, extra);
-        }
+    }
+
+    /// Whether every pixel that a point inside `rect` (`[x0, y0, x1, y1]`) could flag is
+    /// flagged already (also when there is no such pixel).
+    fn all_flagged_near(&self, rect: [f64; 4]) -> bool {
+        let r = self.radius + SLACK + STEP;
+        let range = |lo: f64, hi: f64, n: u32| -> Option<(usize, usize)> {
+            let lo = (lo - r - 0.5).ceil().max(0.0);
+            let hi = (hi + r - 0.5).floor().min(n as f64 - 1.0);
+            (lo <= hi).then_some((lo as usize, hi as usize))
+        };
+        let (Some((i0, i1)), Some((j0, j1))) = (
+            range(rect[0], rect[2], self.width),
+            range(rect[1], rect[3], self.height),
+        ) else {
+            return true;
+        };
+        let w = self.width as usize;
+        (j0..=j1).all(|j| self.flags[j * w + i0..=j * w + i1].iter().all(|&f| f))
     }
 }
 
@@ -200,11 +233,25 @@ impl PairCells {
         )
     }
 
-    /// The first cell (lowest row, then column) that both triangles' ranges hold, if any.
-    fn first_shared(&self, a: &ScreenTriangle, b: &ScreenTriangle) -> Option<usize> {
-        let (ra, rb) = (self.range(a), self.range(b));
-        let (x0, y0) = (ra.0.max(rb.0), ra.1.max(rb.1));
-        (x0 <= ra.2.min(rb.2) && y0 <= ra.3.min(rb.3)).then_some((y0 * self.cols + x0) as usize)
+    /// The region of cell `c`, `[x0, y0, x1, y1]`, half-open; the border cells reach to
+    /// infinity, as the bounds clamped into them do.
+    fn rect(&self, c: usize) -> [f64; 4] {
+        let (cx, cy) = (c as u32 % self.cols, c as u32 / self.cols);
+        let edge = |k: u32, n: u32, lo: bool| {
+            if lo && k == 0 {
+                f64::NEG_INFINITY
+            } else if !lo && k == n - 1 {
+                f64::INFINITY
+            } else {
+                self.origin + ((k + u32::from(!lo)) * CELL) as f64
+            }
+        };
+        [
+            edge(cx, self.cols, true),
+            edge(cy, self.rows, true),
+            edge(cx, self.cols, false),
+            edge(cy, self.rows, false),
+        ]
     }
 }
 
