@@ -26,6 +26,7 @@ use crate::error::MethodError;
 use crate::film::Image;
 use crate::frame::Frame;
 use crate::method::analytic::Analytic;
+use crate::method::line::directions::{self, DirectedEstimator, Directions};
 use crate::method::line::{check_filter, LineEstimator};
 use crate::method::placement::Placement;
 use crate::method::point::MAX_SPP;
@@ -101,6 +102,8 @@ enum Job {
     ScanlineCentres,
     /// Line sampling pixel by pixel.
     PixelLine(Placement),
+    /// `N` line samples per pixel, pixel by pixel.
+    PixelDirected(Placement, Directions),
     /// One sample at each pixel centre, pixel by pixel.
     PixelRegular,
     /// The exact integral, pixel by pixel.
@@ -119,6 +122,13 @@ fn job(engine: Engine, method: Method) -> Option<Job> {
         (Engine::Pixel, Method::Line | Method::LineCorrected) => {
             Job::PixelLine(method.placement()?)
         }
+        (
+            Engine::Pixel,
+            Method::LineDirected {
+                placement,
+                directions,
+            },
+        ) => Job::PixelDirected(placement, directions),
         (Engine::Pixel, Method::Regular) => Job::PixelRegular,
         (Engine::Pixel, Method::Analytic) => Job::PixelAnalytic,
         (Engine::Bands, Method::Point { spp, sampler }) => Job::Bands { spp, sampler },
@@ -143,6 +153,7 @@ enum Bound {
     ScanlineLine(Placement),
     ScanlineCentres,
     PixelLine(Placement, Arc<TriangleGrid>),
+    PixelDirected(Placement, Directions, Arc<TriangleGrid>),
     PixelRegular(Arc<TriangleGrid>),
     PixelAnalytic(Arc<TriangleGrid>),
     Bands {
@@ -179,6 +190,11 @@ impl<'f> Renderer<'f> {
             Job::PixelLine(p) => {
                 check_filter(method, p, frame.filter())?;
                 Bound::PixelLine(p, frame.grid(p.sample_half_length(r)))
+            }
+            Job::PixelDirected(p, d) => {
+                check_filter(method, p, frame.filter())?;
+                directions::check_filter(method, frame.filter())?;
+                Bound::PixelDirected(p, d, frame.grid(p.sample_half_length(r)))
             }
             Job::PixelRegular => Bound::PixelRegular(frame.grid(r)),
             Job::PixelAnalytic => Bound::PixelAnalytic(frame.grid(r)),
@@ -239,6 +255,11 @@ impl<'f> Renderer<'f> {
             }
             Bound::PixelLine(placement, grid) => {
                 let e = LineEstimator::new(tris, grid, filter, bg).with_placement(*placement);
+                pixel::sweep_rows(&e, size, rows, progress)
+            }
+            Bound::PixelDirected(placement, d, grid) => {
+                let line = LineEstimator::new(tris, grid, filter, bg).with_placement(*placement);
+                let e = DirectedEstimator::new(line, *d, self.seed);
                 pixel::sweep_rows(&e, size, rows, progress)
             }
             Bound::PixelRegular(grid) => {

@@ -40,6 +40,16 @@ pub enum Method {
     /// the pixel centre ([`Placement::Distance`]): exact for every straight edge, otherwise
     /// the paper's method. Needs a radially symmetric filter (the Gaussian).
     LineCorrected,
+    /// Line sampling with `N` directions per pixel, fixed or stochastically rotated, blended
+    /// by [`crate::blend::blend_many`] ([`line::directions`]; `line:4`, `line:8:stochastic`,
+    /// `line:corrected:4`). Never the paper's two fixed directions: those are [`Method::Line`]
+    /// and [`Method::LineCorrected`]. Needs the Gaussian; per-pixel engine only.
+    LineDirected {
+        /// Where boundaries are looked up, as for `line` or `line:corrected`.
+        placement: Placement,
+        /// How many samples and their orientation.
+        directions: line::directions::Directions,
+    },
     /// One point sample at each pixel centre (no antialiasing).
     Regular,
     /// Supersampling: `spp` point samples per pixel area, splatted through the filter
@@ -85,6 +95,7 @@ impl Method {
         match self {
             Method::Line => Some(Placement::AlongSample),
             Method::LineCorrected => Some(Placement::Distance),
+            Method::LineDirected { placement, .. } => Some(placement),
             _ => None,
         }
     }
@@ -99,6 +110,10 @@ impl Method {
         match self {
             Method::Line => &line::INFO,
             Method::LineCorrected => &line::CORRECTED_INFO,
+            Method::LineDirected { placement, .. } => match placement {
+                Placement::AlongSample => &line::INFO,
+                Placement::Distance => &line::CORRECTED_INFO,
+            },
             Method::Regular => &regular::INFO,
             Method::Point { .. } => &point::INFO,
             Method::Analytic => &analytic::INFO,
@@ -107,16 +122,27 @@ impl Method {
 
     /// Whether the image depends on the seed.
     pub fn is_stochastic(self) -> bool {
-        matches!(self, Method::Point { .. })
+        match self {
+            Method::Point { .. } => true,
+            Method::LineDirected { directions, .. } => {
+                directions.orientation == line::directions::Orientation::Stochastic
+            }
+            _ => false,
+        }
     }
 }
 
 /// The name with parameters, as [`Method::from_str`](std::str::FromStr) reads it back:
-/// `line`, `line:corrected`, `regular`, `point:16`, `point:16:random`.
+/// `line`, `line:corrected`, `line:4`, `line:8:stochastic`, `regular`, `point:16`,
+/// `point:16:random`.
 impl std::fmt::Display for Method {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             Method::Point { spp, sampler } => point::write_name(f, *spp, *sampler),
+            Method::LineDirected {
+                placement,
+                directions,
+            } => line::directions::write_name(f, *placement, *directions),
             m => f.write_str(m.name()),
         }
     }
@@ -163,6 +189,36 @@ mod tests {
     }
 
     #[test]
+    fn directions_read_back_and_the_papers_pair_is_line_itself() {
+        use line::directions::{Directions, Orientation};
+        assert_eq!("line:2".parse::<Method>().unwrap(), Method::Line);
+        assert_eq!("line:2:fixed".parse::<Method>().unwrap(), Method::Line);
+        assert_eq!(
+            "line:corrected:2".parse::<Method>().unwrap(),
+            Method::LineCorrected
+        );
+        let m = "line:corrected:8:stochastic".parse::<Method>().unwrap();
+        assert_eq!(
+            m,
+            Method::LineDirected {
+                placement: Placement::Distance,
+                directions: Directions {
+                    count: 8,
+                    orientation: Orientation::Stochastic
+                }
+            }
+        );
+        assert!(m.is_stochastic() && !"line:4".parse::<Method>().unwrap().is_stochastic());
+        for s in ["line:4", "line:2:stochastic", "line:corrected:3", "line:16"] {
+            assert_eq!(s.parse::<Method>().unwrap().to_string(), s);
+        }
+        assert_eq!(
+            "line:4:fixed".parse::<Method>().unwrap().to_string(),
+            "line:4"
+        );
+    }
+
+    #[test]
     fn the_unknown_method_message_lists_the_registry() {
         let listed = crate::error::METHOD_NAMES;
         for m in METHODS {
@@ -201,7 +257,21 @@ mod tests {
                 "{bad}"
             );
         }
-        for bad in ["line:2", "regular:1", "analytic:x", "line:corrected:1", ""] {
+        for bad in [
+            "line:1",
+            "line:17",
+            "line:x",
+            "line:4:spin",
+            "line:4:fixed:1",
+            "line:corrected:1",
+            "line:corrected:corrected",
+        ] {
+            assert!(
+                matches!(bad.parse::<Method>(), Err(MethodError::Parameters { .. })),
+                "{bad}"
+            );
+        }
+        for bad in ["regular:1", "analytic:x", "lines", ""] {
             assert!(bad.parse::<Method>().is_err(), "{bad}");
         }
     }

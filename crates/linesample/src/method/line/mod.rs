@@ -25,10 +25,13 @@ use crate::error::MethodError;
 use crate::filter::Filter;
 use crate::method::placement::{Chain, EdgeExtent, Placement};
 use crate::method::{Estimator, Method, MethodInfo};
+use crate::sample::directed::SampleLine;
 use crate::sample::line::{intersect, Axis, LineSample, Segment};
 use crate::setup::ScreenTriangle;
 use crate::visibility::{self, BoundaryKind, Visible};
 use glam::{DVec2, DVec3};
+
+pub mod directions;
 
 /// Colour change below which a boundary is not an image edge (see the module docs).
 pub const COLOR_JUMP_EPS: f64 = 1e-9;
@@ -64,15 +67,15 @@ pub struct Scratch {
 /// The registry entry of `line`.
 pub const INFO: MethodInfo = MethodInfo {
     name: "line",
-    syntax: "line",
+    syntax: "line[:N[:ORIENTATION]]",
     about: "the paper's line sampling: two perpendicular line samples, filtered exactly in 1D, blended by edge orientation",
-    parse: |s| crate::method::exactly(s, "line", Method::Line),
+    parse: directions::parse,
 };
 
 /// The registry entry of `line:corrected`.
 pub const CORRECTED_INFO: MethodInfo = MethodInfo {
     name: "line:corrected",
-    syntax: "line:corrected",
+    syntax: "line:corrected[:N[:ORIENTATION]]",
     about: "line sampling with each edge looked up at its distance from the pixel centre: exact for straight edges (gaussian filter only)",
     parse: |s| crate::method::exactly(s, "line:corrected", Method::LineCorrected),
 };
@@ -181,16 +184,13 @@ impl<'a> LineEstimator<'a> {
     }
 
     /// Colour (constant part at the sample centre, slope along the sample) of a piece.
-    fn piece_color(&self, s: &LineSample, seg: Option<&Segment>) -> (DVec3, DVec3) {
+    fn piece_color(&self, s: &impl SampleLine, seg: Option<&Segment>) -> (DVec3, DVec3) {
         match seg {
             None => (self.background, DVec3::ZERO),
             Some(seg) => {
                 let plane = &self.tris[seg.tri as usize].color;
-                let slope = match s.axis {
-                    Axis::Horizontal => plane.dx,
-                    Axis::Vertical => plane.dy,
-                };
-                (plane.at(s.center.x, s.center.y), slope)
+                let c = s.center();
+                (plane.at(c.x, c.y), s.color_slope(plane))
             }
         }
     }
@@ -200,10 +200,17 @@ impl<'a> LineEstimator<'a> {
     /// Each boundary between pieces is looked up in the filter table at its place
     /// ([`crate::method::placement`]): its position along the sample, or under
     /// [`Placement::Distance`] its distance from the pixel centre. The scanline engine's cut
-    /// ([`crate::engine::scanline`]) repeats this loop number for number.
-    pub fn filter_visible(&self, s: &LineSample, segs: &[Segment], vis: &Visible) -> SampleResult {
+    /// ([`crate::engine::scanline`]) repeats this loop number for number. Any
+    /// [`SampleLine`] is filtered so: the axis samples, and the directed samples of
+    /// [`directions`].
+    pub fn filter_visible(
+        &self,
+        s: &impl SampleLine,
+        segs: &[Segment],
+        vis: &Visible,
+    ) -> SampleResult {
         let f = self.filter;
-        let r = s.radius;
+        let r = s.radius();
         let mut value = DVec3::ZERO;
         let mut weight = 0.0;
         // A run of merged pieces of one constant colour: (start place, colour).
@@ -253,7 +260,7 @@ impl<'a> LineEstimator<'a> {
     /// whether the colour jumps across it, i.e. whether it is an edge of the image.
     fn boundary_edge(
         &self,
-        s: &LineSample,
+        s: &impl SampleLine,
         segs: &[Segment],
         k: usize,
         b: Option<&visibility::Boundary>,
@@ -269,41 +276,38 @@ impl<'a> LineEstimator<'a> {
         if jump <= COLOR_JUMP_EPS {
             return (0.0, false);
         }
-        (self.boundary_sin2(s.axis, segs, b.kind), true)
+        (self.boundary_sin2(s, segs, b.kind), true)
     }
 
     /// What placement needs of a boundary: the triangle edge it lies on and where that edge
     /// crosses the sample (a created edge has no tracked extent).
     fn boundary_extent(
         &self,
-        s: &LineSample,
+        s: &impl SampleLine,
         segs: &[Segment],
         b: Option<&visibility::Boundary>,
         sin2: f64,
         jumps: bool,
     ) -> EdgeExtent {
-        self.placement.extent(sin2, jumps, s.axis.unit(), || {
+        self.placement.extent(sin2, jumps, s.unit(), || {
             let ends = b.and_then(|b| match b.kind {
                 BoundaryKind::Edge { seg, edge } => {
                     Some(self.tris[segs[seg].tri as usize].edge_ends(edge))
                 }
                 BoundaryKind::Created { .. } => None,
             });
-            let crossing = s.center + s.axis.unit() * b.map_or(0.0, |b| b.t);
+            let crossing = s.center() + s.unit() * b.map_or(0.0, |b| b.t);
             (ends, crossing)
         })
     }
 
     /// `sin²θ` between the sample axis and the boundary's direction in the image.
-    fn boundary_sin2(&self, axis: Axis, segs: &[Segment], kind: BoundaryKind) -> f64 {
-        let to_x = match kind {
-            BoundaryKind::Edge { seg, edge } => {
-                self.tris[segs[seg].tri as usize].edges[edge as usize].sin2_to_x_axis()
-            }
-            BoundaryKind::Created { a, b } => self.tris[segs[a].tri as usize]
-                .created_edge_sin2_to_x_axis(&self.tris[segs[b].tri as usize]),
-        };
-        axis.sin2_from_x(to_x)
+    fn boundary_sin2(&self, s: &impl SampleLine, segs: &[Segment], kind: BoundaryKind) -> f64 {
+        let tri = |seg: usize| &self.tris[segs[seg].tri as usize];
+        match kind {
+            BoundaryKind::Edge { seg, edge } => s.edge_sin2(&tri(seg).edges[edge as usize]),
+            BoundaryKind::Created { a, b } => s.created_sin2(tri(a), tri(b)),
+        }
     }
 
     /// Both samples of pixel `(i, j)` and their blend.
