@@ -11,6 +11,7 @@
 //! it: its cases and methods ([`suite`]), the torus scene of its mesh cases ([`torus`]), and
 //! its timing rounds and statistics ([`timing`]).
 
+pub mod frontier;
 pub mod suite;
 pub mod timing;
 pub mod torus;
@@ -46,6 +47,9 @@ pub enum BenchError {
         /// The known names, comma-separated.
         known: String,
     },
+    /// A method string the registry refuses (the frontier's `--methods`).
+    #[error("--methods: {0}")]
+    Method(#[from] linesample::MethodError),
     /// A thread pool could not start.
     #[error("cannot start {threads} threads: {message}")]
     Threads {

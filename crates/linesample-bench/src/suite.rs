@@ -56,7 +56,14 @@ pub enum Source {
 impl Case {
     /// The scene, validated.
     pub fn scene(&self) -> Result<Scene, BenchError> {
-        let desc = match &self.source {
+        self.source.scene(&self.name)
+    }
+}
+
+impl Source {
+    /// The scene, validated (errors name `case`).
+    pub fn scene(&self, case: &str) -> Result<Scene, BenchError> {
+        let desc = match self {
             Source::Builtin(name, options) => {
                 builtin::generate(name, options).map_err(BenchError::Scene)?
             }
@@ -68,7 +75,7 @@ impl Case {
             } => torus::torus(*width, *height, *major, *minor),
         };
         desc.validate().map_err(|source| BenchError::InvalidScene {
-            case: self.name.clone(),
+            case: case.to_string(),
             source,
         })
     }

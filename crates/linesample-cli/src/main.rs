@@ -17,6 +17,7 @@ mod animate;
 mod bench;
 mod compare;
 mod edge_study;
+mod frontier;
 mod output;
 mod report;
 mod temporal_study;
@@ -68,6 +69,8 @@ enum Command {
     TemporalStudy(temporal_study::StudyArgs),
     /// Time every method on a fixed suite of scenes (see docs/benchmarks.md).
     Bench(bench::BenchArgs),
+    /// Every method's RMSE against analytic against its render time (see docs/results.md).
+    Frontier(frontier::FrontierArgs),
 }
 
 /// Options that shape a built-in scene.
@@ -406,6 +409,7 @@ fn main() -> ExitCode {
         Command::Animate(a) => animate::run(a),
         Command::TemporalStudy(a) => temporal_study::run(a),
         Command::Bench(a) => bench::run(a),
+        Command::Frontier(a) => frontier::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

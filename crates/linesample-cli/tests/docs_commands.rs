@@ -13,6 +13,9 @@
 //! - `bench`: each name in `--scenes` must match a case of `bench --scenes list`; the command
 //!   then runs on the smallest case (`starburst-512`) with `--runs 1 --threads 1 --no-rmse`
 //!   and `point:256` as `point:16` (a 512² point:256 render takes seconds).
+//! - `frontier`: Fig. 5 at 16² (`--scenes fig5 --scale 0.0625 --runs 1`), its methods as
+//!   written (default: `regular,line,line:4:stochastic,analytic`) with `point:1024` and
+//!   `point:256` as `point:16`.
 //! - `printf … > FILE` lines (making inputs) run in `sh`.
 //! - Not run: `cargo build`/`test`/`bench`, `scripts/…`, `valgrind` and environment-prefixed
 //!   commands: tools, not the renderer's interface (`scripts/test.sh` runs the tests itself).
@@ -137,6 +140,17 @@ fn shrink(mut args: Vec<String>, bench_cases: &[String], what: &str) -> Vec<Stri
             if !args.iter().any(|a| a == "--no-rmse") {
                 args.push("--no-rmse".into());
             }
+        }
+        "frontier" => {
+            // Fig. 5 at 16², one round, no supersampling beyond 16 samples.
+            set(&mut args, "--scenes", "fig5");
+            set(&mut args, "--scale", "0.0625");
+            set(&mut args, "--runs", "1");
+            let m = value(&args, "--methods").unwrap_or("regular,line,line:4:stochastic,analytic");
+            let m = m
+                .replace("point:1024", "point:16")
+                .replace("point:256", "point:16");
+            set(&mut args, "--methods", &m);
         }
         "figure" | "edge-study" | "scene" => {}
         other => panic!("{what}: no shrinking rule for `linesample {other}`; add one here"),

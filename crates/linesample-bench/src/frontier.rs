@@ -1,0 +1,309 @@
+//! The quality–cost frontier (issue 16): every method's RMSE against `analytic` beside its
+//! render time, on a few scenes, in one run (`linesample frontier`).
+//!
+//! **Cases** ([`cases`]): the paper's Fig. 5 (starburst, 256²) and Fig. 6 (comb, 128×112),
+//! a dense random scene (`builtin:random`, 2·10⁴ thin triangles at 1024²) and the
+//! tessellated torus of [`crate::torus`] (256²); each size is scaled by `scale`. Sized so
+//! that `analytic`, the reference, renders each in at most about 20 s on one thread of the
+//! bench machine (measured on a shared 2-core machine, release build: 1.1 s, 1.0 s, 21 s).
+//!
+//! **Methods** ([`default_methods`]): method strings of the registry
+//! ([`linesample::method::METHODS`]; parsed by `Method::from_str`, so `--methods` takes any
+//! of them): regular, point:N stratified and random for N = 4 … 1024, line with 2, 4 and 8
+//! directions fixed and stochastic, line:corrected with 2 and 4, every other registered
+//! method under its own name (analytic, and those added later) — each on its default engine.
+//!
+//! **Measurement.** The reference is rendered once per case (on the same pool, timed). Then
+//! `runs` rounds each render every method once, the order turning by one method a round
+//! (as [`crate::timing::time_rounds`] does); a method's time is the median of its rounds and
+//! its RMSE ([`linesample::metrics::rmse`], linear light) that of its last image (the image
+//! does not change from round to round: stochastic methods are seeded, seed 0).
+
+use crate::suite::Source;
+use crate::timing::median;
+use crate::torus;
+use crate::BenchError;
+use linesample::builtin::BuiltinOptions;
+use linesample::method::METHODS;
+use linesample::{metrics, Method, RenderOptions, Scene};
+use std::time::Instant;
+
+/// One scene of the frontier.
+#[derive(Clone, Debug)]
+pub struct FrontierCase {
+    /// Name shown and selected with `--scenes`.
+    pub name: &'static str,
+    /// Its scene.
+    pub source: Source,
+}
+
+impl FrontierCase {
+    /// The scene, validated.
+    pub fn scene(&self) -> Result<Scene, BenchError> {
+        self.source.scene(self.name)
+    }
+}
+
+/// The frontier's cases with every size multiplied by `scale` (at least 1 pixel).
+pub fn cases(scale: f64) -> Vec<FrontierCase> {
+    let px = |n: u32| ((n as f64 * scale).round() as u32).max(1);
+    let sized = |w: u32, h: u32, count: Option<u32>| BuiltinOptions {
+        width: Some(px(w)),
+        height: Some(px(h)),
+        count,
+        ..Default::default()
+    };
+    vec![
+        FrontierCase {
+            name: "fig5",
+            source: Source::Builtin("starburst", sized(256, 256, None)),
+        },
+        FrontierCase {
+            name: "fig6",
+            source: Source::Builtin("comb", sized(128, 112, None)),
+        },
+        FrontierCase {
+            name: "dense",
+            source: Source::Builtin("random", sized(1024, 1024, Some(DENSE_TRIANGLES))),
+        },
+        FrontierCase {
+            name: "torus",
+            source: Source::Torus {
+                width: px(256),
+                height: px(256),
+                major: torus::MAJOR,
+                minor: torus::MINOR,
+            },
+        },
+    ]
+}
+
+/// Thin triangles of the dense case.
+pub const DENSE_TRIANGLES: u32 = 20_000;
+
+/// The cases named by `names` (exact names, in the order given); all with no names.
+pub fn select_cases(
+    all: &[FrontierCase],
+    names: &[String],
+) -> Result<Vec<FrontierCase>, BenchError> {
+    if names.is_empty() {
+        return Ok(all.to_vec());
+    }
+    names
+        .iter()
+        .map(|n| {
+            all.iter()
+                .find(|c| c.name == n)
+                .cloned()
+                .ok_or_else(|| BenchError::UnknownCase(n.clone()))
+        })
+        .collect()
+}
+
+/// The default method list (see the module docs), as method strings.
+pub fn default_methods() -> Vec<String> {
+    let mut v = vec!["regular".to_string()];
+    for n in [4, 16, 64, 256, 1024] {
+        v.push(format!("point:{n}"));
+        v.push(format!("point:{n}:random"));
+    }
+    for d in [2, 4, 8] {
+        v.push(if d == 2 {
+            "line".into()
+        } else {
+            format!("line:{d}")
+        });
+        v.push(format!("line:{d}:stochastic"));
+    }
+    v.extend(
+        [
+            "line:corrected",
+            "line:corrected:4",
+            "line:corrected:4:stochastic",
+        ]
+        .map(String::from),
+    );
+    for m in METHODS {
+        if m.name != "point" && !v.iter().any(|s| s == m.name) {
+            v.push(m.name.to_string());
+        }
+    }
+    v
+}
+
+/// The methods of `names`, parsed; the default list with no names.
+pub fn parse_methods(names: &[String]) -> Result<Vec<(String, Method)>, BenchError> {
+    let names = if names.is_empty() {
+        default_methods()
+    } else {
+        names.to_vec()
+    };
+    names
+        .into_iter()
+        .map(|n| Ok((n.clone(), n.parse::<Method>()?)))
+        .collect()
+}
+
+/// One point of the frontier.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Point {
+    /// The case.
+    pub case: &'static str,
+    /// The method string.
+    pub method: String,
+    /// Median render time, seconds.
+    pub seconds: f64,
+    /// RMSE against the analytic reference.
+    pub rmse: f64,
+}
+
+/// Measures `methods` on `case` (see the module docs) on the current thread pool; also
+/// returns the reference's render time.
+pub fn measure(
+    case: &FrontierCase,
+    methods: &[(String, Method)],
+    runs: usize,
+) -> Result<(f64, Vec<Point>), BenchError> {
+    let scene = case.scene()?;
+    let start = Instant::now();
+    let reference = linesample::render(&scene, &crate::timing::reference_options(), None).map_err(
+        |source| BenchError::Reference {
+            case: case.name.to_string(),
+            source,
+        },
+    )?;
+    let reference_s = start.elapsed().as_secs_f64();
+    let runs = runs.max(1);
+    let mut times = vec![Vec::with_capacity(runs); methods.len()];
+    let mut rmse = vec![f64::NAN; methods.len()];
+    for round in 0..runs {
+        for i in (0..methods.len()).map(|i| (i + round) % methods.len()) {
+            let (name, method) = &methods[i];
+            let options = RenderOptions {
+                method: *method,
+                ..Default::default()
+            };
+            let start = Instant::now();
+            let image = linesample::render(&scene, &options, None).map_err(|source| {
+                BenchError::Render {
+                    method: name.clone(),
+                    source,
+                }
+            })?;
+            times[i].push(start.elapsed().as_secs_f64());
+            if round + 1 == runs {
+                rmse[i] = metrics::rmse(&image, &reference).map_err(|source| BenchError::Rmse {
+                    method: name.clone(),
+                    source,
+                })?;
+            }
+        }
+    }
+    let points = methods
+        .iter()
+        .zip(times.into_iter().zip(rmse))
+        .map(|((name, _), (t, rmse))| Point {
+            case: case.name,
+            method: name.clone(),
+            seconds: median(t),
+            rmse,
+        })
+        .collect();
+    Ok((reference_s, points))
+}
+
+/// The points that no other point of their case beats in both time and RMSE (ties kept).
+pub fn pareto(points: &[Point]) -> Vec<&Point> {
+    points
+        .iter()
+        .filter(|p| {
+            !points.iter().any(|q| {
+                q.case == p.case
+                    && q.seconds <= p.seconds
+                    && q.rmse <= p.rmse
+                    && (q.seconds < p.seconds || q.rmse < p.rmse)
+            })
+        })
+        .collect()
+}
+
+/// The family a method's point belongs to on the plot: the method string without its sample
+/// count (`point:64:random` → `point:random`, `line:8:stochastic` → `line:stochastic`).
+pub fn family(method: &str) -> String {
+    let parts: Vec<&str> = method
+        .split(':')
+        .filter(|p| p.parse::<u32>().is_err())
+        .collect();
+    match parts.as_slice() {
+        ["point"] => "point:stratified".into(),
+        _ => parts.join(":"),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_methods_parse_and_cover_the_issues_list() {
+        let m = parse_methods(&[]).unwrap();
+        let names: Vec<&str> = m.iter().map(|(n, _)| n.as_str()).collect();
+        for n in [
+            "regular",
+            "point:4",
+            "point:1024:random",
+            "line",
+            "line:8:stochastic",
+        ] {
+            assert!(names.contains(&n), "{n}");
+        }
+        assert!(names.contains(&"analytic") && names.contains(&"line:corrected"));
+        assert!(parse_methods(&["line:99".into()]).is_err());
+    }
+
+    #[test]
+    fn a_tiny_frontier_measures_every_method_against_the_reference() {
+        let case = FrontierCase {
+            name: "tiny",
+            source: Source::Builtin(
+                "starburst",
+                BuiltinOptions {
+                    width: Some(16),
+                    height: Some(16),
+                    ..Default::default()
+                },
+            ),
+        };
+        let methods = parse_methods(&["regular", "line:4", "analytic"].map(String::from)).unwrap();
+        let (_, points) = measure(&case, &methods, 2).unwrap();
+        assert_eq!(points.len(), 3);
+        let by = |m: &str| points.iter().find(|p| p.method == m).unwrap();
+        assert_eq!(by("analytic").rmse, 0.0);
+        // Line sampling antialiases the starburst: better than one sample per pixel.
+        assert!(by("line:4").rmse < by("regular").rmse);
+        assert!(points.iter().all(|p| p.seconds > 0.0));
+        assert!(pareto(&points).iter().any(|p| p.method == "analytic"));
+    }
+
+    #[test]
+    fn families_drop_the_counts_and_pareto_drops_the_beaten() {
+        assert_eq!(family("point:64:random"), "point:random");
+        assert_eq!(family("point:16"), "point:stratified");
+        assert_eq!(family("line:8:stochastic"), "line:stochastic");
+        assert_eq!(family("line:corrected:4"), "line:corrected");
+        let p = |m: &str, seconds, rmse| Point {
+            case: "c",
+            method: m.into(),
+            seconds,
+            rmse,
+        };
+        let pts = [p("a", 1.0, 0.1), p("b", 2.0, 0.2), p("c", 3.0, 0.05)];
+        let front: Vec<&str> = pareto(&pts).iter().map(|p| p.method.as_str()).collect();
+        assert_eq!(front, ["a", "c"]);
+        assert_eq!(
+            select_cases(&cases(1.0), &["dense".into()]).unwrap()[0].name,
+            "dense"
+        );
+        assert!(select_cases(&cases(1.0), &["nope".into()]).is_err());
+    }
+}
