@@ -3,7 +3,8 @@
 //! # What
 //!
 //! Every built-in scene ([`BUILTINS`]) at 40×32 pixels × every method (`line`,
-//! `line:corrected`, `regular`, `point:16` stratified, `point:4:random`, `analytic`) with the
+//! `line:corrected`, `regular`, `point:16` stratified, `point:4:random`, `analytic`, `line:4`,
+//! `line:4:stochastic`) with the
 //! default Gaussian filter; `line`, `line:corrected` and `regular` on both engines. Then, for
 //! `starburst` and `checker`, the `box`, `tent` and `mitchell` filters with the methods that use
 //! a filter and accept it (`line` on both engines, `point:16`, `point:4:random`, `analytic`;
@@ -116,6 +117,8 @@ impl Case {
 const TWO_ENGINES: [&str; 3] = ["line", "line:corrected", "regular"];
 /// Methods with one engine.
 const ONE_ENGINE: [&str; 3] = ["point:16", "point:4:random", "analytic"];
+/// Methods with one engine that take the Gaussian only (the `N`-direction line samples).
+const GAUSSIAN_ONLY: [&str; 2] = ["line:4", "line:4:stochastic"];
 /// Scenes also rendered with the other filters.
 const FILTER_SCENES: [&str; 2] = ["starburst", "checker"];
 
@@ -134,7 +137,7 @@ fn cases() -> Vec<Case> {
                 });
             }
         }
-        for method in ONE_ENGINE {
+        for method in ONE_ENGINE.into_iter().chain(GAUSSIAN_ONLY) {
             v.push(Case {
                 scene,
                 method,
