@@ -28,6 +28,7 @@ use crate::film::Image;
 use crate::frame::Frame;
 use crate::method::analytic::Analytic;
 use crate::method::hybrid::{Hybrid, HybridMask};
+use crate::method::line::directions::{self, DirectedEstimator, Directions};
 use crate::method::line::{check_filter, LineEstimator};
 use crate::method::placement::Placement;
 use crate::method::point::MAX_SPP;
@@ -103,6 +104,8 @@ enum Job {
     ScanlineCentres,
     /// Line sampling pixel by pixel.
     PixelLine(Placement),
+    /// `N` line samples per pixel, pixel by pixel.
+    PixelDirected(Placement, Directions),
     /// One sample at each pixel centre, pixel by pixel.
     PixelRegular,
     /// The exact integral, pixel by pixel.
@@ -123,6 +126,13 @@ fn job(engine: Engine, method: Method) -> Option<Job> {
         (Engine::Pixel, Method::Line | Method::LineCorrected) => {
             Job::PixelLine(method.placement()?)
         }
+        (
+            Engine::Pixel,
+            Method::LineDirected {
+                placement,
+                directions,
+            },
+        ) => Job::PixelDirected(placement, directions),
         (Engine::Pixel, Method::Regular) => Job::PixelRegular,
         (Engine::Pixel, Method::Analytic) => Job::PixelAnalytic,
         (Engine::Scanline | Engine::Pixel, Method::LineHybrid) => Job::Hybrid(engine),
@@ -148,6 +158,7 @@ enum Bound {
     ScanlineLine(Placement),
     ScanlineCentres,
     PixelLine(Placement, Arc<TriangleGrid>),
+    PixelDirected(Placement, Directions, Arc<TriangleGrid>),
     PixelRegular(Arc<TriangleGrid>),
     PixelAnalytic(Arc<TriangleGrid>),
     Hybrid(HybridBound),
@@ -185,6 +196,11 @@ impl<'f> Renderer<'f> {
             Job::PixelLine(p) => {
                 check_filter(method, p, frame.filter())?;
                 Bound::PixelLine(p, frame.grid(p.sample_half_length(r)))
+            }
+            Job::PixelDirected(p, d) => {
+                check_filter(method, p, frame.filter())?;
+                directions::check_filter(method, frame.filter())?;
+                Bound::PixelDirected(p, d, frame.grid(p.sample_half_length(r)))
             }
             Job::PixelRegular => Bound::PixelRegular(frame.grid(r)),
             Job::PixelAnalytic => Bound::PixelAnalytic(frame.grid(r)),
@@ -250,6 +266,11 @@ impl<'f> Renderer<'f> {
             }
             Bound::PixelLine(placement, grid) => {
                 let e = LineEstimator::new(tris, grid, filter, bg).with_placement(*placement);
+                pixel::sweep_rows(&e, size, rows, progress)
+            }
+            Bound::PixelDirected(placement, d, grid) => {
+                let line = LineEstimator::new(tris, grid, filter, bg).with_placement(*placement);
+                let e = DirectedEstimator::new(line, *d, self.seed);
                 pixel::sweep_rows(&e, size, rows, progress)
             }
             Bound::PixelRegular(grid) => {
