@@ -26,6 +26,9 @@ def client():
     cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                                        dashboard_address=None)
     c = distributed.Client(cluster)
+    # Both workers must be up before a test counts them: on a loaded machine the second can
+    # register after the first scatter (seen once: a broadcast reached one worker of two).
+    c.wait_for_workers(2)
     yield c
     c.close()
     cluster.close()

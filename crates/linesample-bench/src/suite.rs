@@ -394,7 +394,7 @@ mod tests {
         let e = select_methods(&all, &["nope".into()]).unwrap_err();
         assert!(matches!(&e, BenchError::UnknownMethod { name, .. } if name == "nope"));
         assert!(e.to_string().starts_with(
-            "--methods: unknown method 'nope' (expected one of: line, line:corrected, regular, "
+            "--methods: unknown method 'nope' (expected one of: line, line:corrected, line:hybrid, regular, "
         ));
     }
 
