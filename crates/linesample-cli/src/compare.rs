@@ -17,7 +17,7 @@ pub struct CompareArgs {
     /// A scene JSON file, a mesh file (.obj, .gltf, .glb, .ply, .stl), or `builtin:NAME` (edge,
     /// starburst, comb, checker, tiles, random).
     scene: String,
-    /// Methods, comma-separated: line, line:corrected, regular, analytic, point:N[:random].
+    /// Methods, comma-separated: line, line:corrected, line:hybrid, line:N[:stochastic], regular, analytic, point:N[:random].
     #[arg(
         long,
         value_delimiter = ',',

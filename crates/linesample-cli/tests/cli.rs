@@ -581,7 +581,9 @@ fn an_engine_that_does_not_run_the_method_is_refused_before_rendering() {
     // with the registry's list.
     let err = render_fails(dir.path(), &["builtin:edge", "--method", "lines"]);
     assert!(
-        err.contains("--method: unknown method 'lines' (expected line, line:corrected, regular"),
+        err.contains(
+            "--method: unknown method 'lines' (expected line, line:corrected, line:hybrid, regular"
+        ),
         "{err}"
     );
     let out = dir.path().join("p.png");
