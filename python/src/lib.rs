@@ -182,6 +182,7 @@ mod wire {
             triangles.push(Triangle {
                 v: [r.v()?, r.v()?, r.v()?],
                 colors: [r.v()?, r.v()?, r.v()?],
+                tex: None,
             });
         }
         Some(Scene {
@@ -191,6 +192,7 @@ mod wire {
             camera,
             cull_backfaces,
             triangles,
+            textures: Vec::new(),
         })
     }
 }

@@ -158,7 +158,7 @@ impl TriangleSink {
                 "more than {MAX_TRIANGLES} triangles (the renderer's limit)"
             ));
         }
-        self.triangles.push(Triangle { v, colors });
+        self.triangles.push(Triangle::new(v, colors));
         self.normals.push(normals);
         Ok(())
     }
@@ -537,7 +537,7 @@ fn place(out: &mut Placed, mesh: Mesh, m: DMat4, color: Option<DVec3>) {
         }
         // A valid transform keeps a valid triangle valid unless it is extreme; re-check.
         if v.iter().all(|p| p.is_finite()) && !Triangle::is_degenerate(&v) {
-            out.triangles.push(Triangle { v, colors });
+            out.triangles.push(Triangle::new(v, colors));
             out.normals.push(n);
         }
     }

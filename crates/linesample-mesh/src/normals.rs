@@ -88,6 +88,7 @@ mod tests {
         Triangle {
             v: v.map(DVec3::from_array),
             colors: [DVec3::ONE; 3],
+            tex: None,
         }
     }
 

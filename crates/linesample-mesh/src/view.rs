@@ -373,6 +373,7 @@ mod tests {
         let facing = Triangle {
             v: [DVec3::ZERO, DVec3::X, DVec3::Y],
             colors: [DVec3::ONE; 3],
+            tex: None,
         };
         // Tilted 60° away from the view direction: cos = 1/2.
         let tilt = 60f64.to_radians();
@@ -383,6 +384,7 @@ mod tests {
                 DVec3::new(tilt.cos(), 0.0, -tilt.sin()),
             ],
             colors: [DVec3::new(0.5, 1.0, 0.0); 3],
+            tex: None,
         };
         let mut scene = desc.validate_with(vec![facing, tilted]).unwrap();
         shade_headlight(&mut scene, &[]);

@@ -13,8 +13,10 @@
 
 use crate::camera::{Camera, CameraDesc};
 pub use crate::error::SceneError;
-use glam::{DMat3, DMat4, DVec3, DVec4};
+use crate::texture::Texture;
+use glam::{DMat3, DMat4, DVec2, DVec3, DVec4};
 use serde::{Deserialize, Serialize};
+use std::sync::Arc;
 
 /// Largest accepted image side, in pixels.
 pub const MAX_SIDE: u32 = 32_768;
@@ -222,9 +224,32 @@ pub struct Triangle {
     pub v: [DVec3; 3],
     /// Linear RGB at each vertex (all three equal for a flat triangle).
     pub colors: [DVec3; 3],
+    /// Its texture, if it has one: the colour is then the vertex colour times the texture.
+    pub tex: Option<TexCoords>,
+}
+
+/// A triangle's texture: which of the scene's [`Scene::textures`], and the texture
+/// coordinates at each vertex (in [`crate::texture`]'s convention: `(0, 0)` the top-left
+/// corner of the image, `v` down; any transform such as glTF's `KHR_texture_transform`
+/// already applied). They are interpolated perspective-correctly (affinely in world space).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TexCoords {
+    /// Index into [`Scene::textures`].
+    pub texture: u32,
+    /// `(u, v)` at each vertex, finite.
+    pub uv: [DVec2; 3],
 }
 
 impl Triangle {
+    /// An untextured triangle.
+    pub fn new(v: [DVec3; 3], colors: [DVec3; 3]) -> Self {
+        Triangle {
+            v,
+            colors,
+            tex: None,
+        }
+    }
+
     /// True when the vertices are collinear or coincide to within a relative `1e-12` of the
     /// longest edge squared (zero area: nothing to render), or are not finite.
     pub fn is_degenerate(v: &[DVec3; 3]) -> bool {
@@ -257,6 +282,9 @@ pub struct Scene {
     pub cull_backfaces: bool,
     /// The triangles, in file order (the order breaks exact depth ties).
     pub triangles: Vec<Triangle>,
+    /// The textures that triangles' [`TexCoords::texture`] index (shared, so that frames and
+    /// threads do not copy texels).
+    pub textures: Vec<Arc<Texture>>,
 }
 
 impl From<serde_json::Error> for SceneError {
@@ -346,7 +374,7 @@ fn check_triangle(i: usize, t: &TriangleDesc) -> Result<Triangle, SceneError> {
         }
         None => [check_color(&format!("triangles[{i}].color"), t.color)?; 3],
     };
-    Ok(Triangle { v, colors })
+    Ok(Triangle::new(v, colors))
 }
 
 impl SceneDesc {
@@ -390,6 +418,17 @@ impl SceneDesc {
     /// Validates the description with `mesh_triangles` (world space, already validated, read
     /// from `self.meshes` by a loader) appended after the file's own triangles.
     pub fn validate_with(&self, mesh_triangles: Vec<Triangle>) -> Result<Scene, SceneError> {
+        self.validate_with_textures(mesh_triangles, Vec::new())
+    }
+
+    /// [`SceneDesc::validate_with`] for mesh triangles that may be textured: each
+    /// [`TexCoords::texture`] must index `textures` and every coordinate be finite.
+    pub fn validate_with_textures(
+        &self,
+        mesh_triangles: Vec<Triangle>,
+        textures: Vec<Arc<Texture>>,
+    ) -> Result<Scene, SceneError> {
+        check_texture_refs(&mesh_triangles, textures.len())?;
         check_image_size(self.width, self.height)?;
         let background = check_color("background", self.background)?;
         if self.triangles.is_empty() && self.meshes.is_empty() && mesh_triangles.is_empty() {
@@ -438,6 +477,7 @@ impl SceneDesc {
             camera,
             cull_backfaces: self.cull_backfaces,
             triangles,
+            textures,
         })
     }
 
@@ -710,6 +750,7 @@ mod tests {
         let t = Triangle {
             v: [DVec3::ZERO, DVec3::X, DVec3::Y],
             colors: [DVec3::ONE; 3],
+            tex: None,
         };
         let e = px.validate_with(vec![t]).unwrap_err().to_string();
         assert_eq!(e, "camera: meshes are in world space and need a camera");
@@ -721,4 +762,25 @@ mod tests {
         let again: SceneDesc = serde_json::from_str(&desc.to_json()).unwrap();
         assert_eq!(desc, again);
     }
+}
+
+/// Checks that every textured triangle indexes one of `count` textures with finite
+/// coordinates (mesh triangles come from loaders; the message names the first bad one).
+fn check_texture_refs(triangles: &[Triangle], count: usize) -> Result<(), SceneError> {
+    for (i, t) in triangles.iter().enumerate() {
+        let Some(tex) = &t.tex else { continue };
+        if tex.texture as usize >= count {
+            return Err(invalid(
+                "meshes",
+                format!("mesh triangle {i} uses texture {} of {count}", tex.texture),
+            ));
+        }
+        if !tex.uv.iter().all(|p| p.is_finite()) {
+            return Err(invalid(
+                "meshes",
+                format!("mesh triangle {i} has texture coordinates that are not finite"),
+            ));
+        }
+    }
+    Ok(())
 }

@@ -81,6 +81,7 @@ fn parser_accepts(doc: &Value) -> Result<(), String> {
     let a_triangle = || linesample::scene::Triangle {
         v: [DVec3::ZERO, DVec3::X, DVec3::Y],
         colors: [DVec3::ONE; 3],
+        tex: None,
     };
     let mesh_triangles = desc.meshes.iter().map(|_| a_triangle()).collect();
     desc.validate_with(mesh_triangles)
