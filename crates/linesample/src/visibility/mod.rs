@@ -166,7 +166,14 @@ fn classify(segs: &[Segment], left: Piece, right: Piece) -> Option<Boundary> {
 /// Whether two segments meeting at `t` have the same depth there (a shared edge of one
 /// surface rather than a silhouette).
 pub fn depth_continuous(a: &Segment, b: &Segment, t: f64) -> bool {
-    let (za, zb) = (a.depth(t), b.depth(t));
+    depths_meet(a.depth(t), b.depth(t))
+}
+
+/// Whether two depths at one point are equal to [`DEPTH_CONTINUITY_EPS`] (relative, with an
+/// absolute floor of the same size near 0): the test for one surface continuing across a
+/// boundary, shared by both engines.
+#[inline]
+pub fn depths_meet(za: f64, zb: f64) -> bool {
     (za - zb).abs() <= DEPTH_CONTINUITY_EPS * (1.0 + za.abs().max(zb.abs()))
 }
 

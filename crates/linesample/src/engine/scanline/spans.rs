@@ -21,10 +21,11 @@
 //! the colour-jump rule and `sin²θ` of [`crate::method::line`] are applied once per
 //! boundary here, so the per-pixel step only sums weights.
 
-use crate::method::line::COLOR_JUMP_EPS;
+use crate::method::line::{edge_share, COLOR_JUMP_EPS};
 use crate::method::placement::{EdgeExtent, Placement};
 use crate::sample::line::{line_crossing, Axis, LineCrossing};
 use crate::setup::ScreenTriangle;
+use crate::visibility;
 use glam::{DVec2, DVec3};
 
 /// Owner value of a background span.
@@ -329,11 +330,24 @@ impl LineContext<'_> {
                     _ => None,
                 },
             };
+            // A shared edge of one surface: both segments meet on an edge here at one depth
+            // (the per-pixel engine's `is_shared_edge`).
+            let shared = match (ends, starts) {
+                (Some((a, _)), Some((b, _))) => visibility::depths_meet(a.depth(x), b.depth(x)),
+                _ => false,
+            };
+            let jump = match bound {
+                Some(_) => self.jump_between(line, x, (l, r), &out.flat[k..k + 2], segs),
+                None => 0.0,
+            };
             let (weight, edge) = match bound {
-                Some(b) if self.jumps_between(line, x, (l, r), &out.flat[k..k + 2], segs) => {
+                Some(b) if jump > COLOR_JUMP_EPS => {
                     let sin2 = self.sin2(b);
                     let e = self.extent(b, sin2, line, x);
-                    (sin2, e.covering_within(self.sample_radius, self.footprint))
+                    (
+                        sin2 * edge_share(shared, jump),
+                        e.covering_within(self.sample_radius, self.footprint),
+                    )
                 }
                 _ => (0.0, EdgeExtent::NOT_AN_EDGE),
             };
@@ -401,34 +415,33 @@ impl LineContext<'_> {
         }
     }
 
-    /// Whether the colour changes across a boundary at `x` (see
+    /// The colour change across a boundary at `x`, the largest channel's (see
     /// [`crate::method::line`]'s module docs on edge weights).
-    pub(crate) fn colour_jumps(&self, line: f64, x: f64, l: Option<u32>, r: Option<u32>) -> bool {
-        let jump = (self.colour_at(l, line, x) - self.colour_at(r, line, x))
+    pub(crate) fn colour_jump(&self, line: f64, x: f64, l: Option<u32>, r: Option<u32>) -> f64 {
+        (self.colour_at(l, line, x) - self.colour_at(r, line, x))
             .abs()
-            .max_element();
-        jump > COLOR_JUMP_EPS
+            .max_element()
     }
 
-    /// [`Self::colour_jumps`] between the pieces `l` and `r` (segment indices or
+    /// [`Self::colour_jump`] between the pieces `l` and `r` (segment indices or
     /// [`BACKGROUND`]) meeting at `x`, whose constant colours, if any, are `flat`. Between
     /// two flat colours the jump is read from them: a flat plane's `at` is its base exactly
     /// (it adds `0·(x − o)`), so the answer is the same (a fifth of the sweep's instructions
     /// on the comb went to evaluating the two planes).
     #[inline]
-    fn jumps_between(
+    fn jump_between(
         &self,
         line: f64,
         x: f64,
         (l, r): (u32, u32),
         flat: &[Option<DVec3>],
         segs: &[LineSeg],
-    ) -> bool {
+    ) -> f64 {
         if let [Some(a), Some(b)] = flat {
-            return (*a - *b).abs().max_element() > COLOR_JUMP_EPS;
+            return (*a - *b).abs().max_element();
         }
         let tri = |s: u32| (s != BACKGROUND).then(|| segs[s as usize].tri);
-        self.colour_jumps(line, x, tri(l), tri(r))
+        self.colour_jump(line, x, tri(l), tri(r))
     }
 
     /// What placement needs of the image edge `b` crossing the line `line` at `x` (the

@@ -8,13 +8,33 @@
 //! ([`crate::filter`]), and the two values are blended by edge weights ([`crate::blend`]).
 //!
 //! **Edge weights.** A sample's weight is the sum, over the visible boundaries inside it,
-//! of `sin²θ` between the sample and the boundary's direction: a triangle edge's own
+//! of `sin²θ` between the sample and the boundary's direction (a triangle edge's own
 //! direction, or for a created (interpenetration) edge the image of the cross product of
-//! the two screen-space plane normals. A boundary across which the colour does not change
-//! (a shared edge inside one surface of one colour, or a silhouette against an identical
-//! colour) carries weight 0: it is not an edge of the image. This is our reading of the
-//! paper's "shared edges … should contribute according to the change in color" applied
-//! uniformly; it is what makes a watertight one-colour mesh render as a constant image.
+//! the two screen-space plane normals), times the boundary's *share* ([`edge_share`]):
+//!
+//! - A boundary across which the colour does not change (`Δ ≤` [`COLOR_JUMP_EPS`], `Δ` the
+//!   largest channel's jump at the crossing) is not an edge of the image: weight 0. This is
+//!   what makes a watertight one-colour mesh render as a constant image.
+//! - A **shared edge** (the paper's §3.1: "shared between adjacent triangles in an object,
+//!   and should contribute to the weights according to the change in color across the
+//!   shared edge", a heuristic the paper leaves open) carries `sin²θ · min(1, Δ/Δ₁)` with
+//!   `Δ₁ =` [`SHARED_EDGE_FULL_JUMP`] `= 1`, a black-to-white step in linear light. It is
+//!   found as the paper says, by equal segment endpoints: the piece on the left is a
+//!   triangle's segment ending exactly (bitwise) at the boundary on one of its edges, the
+//!   piece on the right another triangle's segment starting exactly there on one of its
+//!   edges ([`crate::sample::line`] gives both triangles of an edge the identical crossing),
+//!   and the two depths meet there ([`visibility::depths_meet`]), so it is one surface and
+//!   not a silhouette over an edge that happens to lie behind it.
+//! - Every other image edge (a silhouette, against the background or another surface; a
+//!   created edge; a T-junction, where only one side's segment ends on an edge) carries
+//!   `sin²θ`, the paper's rule.
+//!
+//! Tie cases: `Δ` exactly [`COLOR_JUMP_EPS`] is no edge; `Δ ≥ Δ₁` (also HDR jumps) a full
+//! edge; a shared edge whose clipped ends differ by rounding (near-plane clipping) is not
+//! found shared and counts fully. The share is continuous in `Δ` on shared edges (it tends
+//! to 0 with the jump), so a faceted surface whose neighbouring faces differ little —
+//! flat-shaded tessellations — no longer hands its facets' edges full say in the blend.
+//! Scenes with no shared edges (single triangles, disjoint polygons) are unchanged.
 //!
 //! **Exactness.** Adjacent visible pieces of the same constant colour are merged before
 //! filtering, so a fully covered footprint evaluates `c·(T(R) − T(−R)) = c·1` exactly.
@@ -35,6 +55,22 @@ pub mod directions;
 
 /// Colour change below which a boundary is not an image edge (see the module docs).
 pub const COLOR_JUMP_EPS: f64 = 1e-9;
+
+/// The colour jump `Δ₁` at which a shared edge carries its full `sin²θ` (see the module
+/// docs): a black-to-white step in linear light.
+pub const SHARED_EDGE_FULL_JUMP: f64 = 1.0;
+
+/// The share of its `sin²θ` an image edge carries in the blend (see the module docs): 1,
+/// or `min(1, jump / Δ₁)` for an edge shared by two triangles of one surface. `jump` is the
+/// largest channel's colour change across the edge, already above [`COLOR_JUMP_EPS`].
+#[inline]
+pub fn edge_share(shared: bool, jump: f64) -> f64 {
+    if shared {
+        (jump / SHARED_EDGE_FULL_JUMP).min(1.0)
+    } else {
+        1.0
+    }
+}
 
 /// The filtered value of one line sample and its edge weight.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -62,6 +98,18 @@ pub struct Scratch {
     segments: Vec<Segment>,
     visible: Visible,
     vis: visibility::Scratch,
+}
+
+/// Whether the boundary at `t` between segment `a` (on its left) and `b` (on its right) is
+/// a shared edge of one surface, by the module docs' rule: `a` ends on an edge exactly at
+/// `t`, `b` starts on an edge exactly there, and their depths meet.
+#[inline]
+pub fn is_shared_edge(a: &Segment, b: &Segment, t: f64) -> bool {
+    a.t1 == t
+        && a.edge1.is_some()
+        && b.t0 == t
+        && b.edge0.is_some()
+        && visibility::depths_meet(a.depth(t), b.depth(t))
 }
 
 /// The registry entry of `line`.
@@ -223,11 +271,11 @@ impl<'a> LineEstimator<'a> {
             // The piece's end: the sample's end, or the boundary with the next piece.
             let t1 = match vis.boundaries.get(k) {
                 Some(b) => {
-                    let (sin2, jumps) = self.boundary_edge(s, segs, k, b.as_ref(), vis);
+                    let (sin2, share, jumps) = self.boundary_edge(s, segs, k, b.as_ref(), vis);
                     let e = self.boundary_extent(s, segs, b.as_ref(), sin2, jumps);
                     let place = self.placement.place(p.t1, &e, self.footprint, &mut chain);
                     if jumps && self.placement.counts(place, self.footprint) {
-                        weight += sin2;
+                        weight += sin2 * share;
                     }
                     place
                 }
@@ -256,8 +304,9 @@ impl<'a> LineEstimator<'a> {
         SampleResult { value, weight }
     }
 
-    /// The boundary after piece `k`: `sin²θ` against the sample (0 when it has no edge) and
-    /// whether the colour jumps across it, i.e. whether it is an edge of the image.
+    /// The boundary after piece `k`: `sin²θ` against the sample (0 when it has no edge),
+    /// its share of the weight ([`edge_share`]), and whether the colour jumps across it,
+    /// i.e. whether it is an edge of the image.
     fn boundary_edge(
         &self,
         s: &impl SampleLine,
@@ -265,8 +314,8 @@ impl<'a> LineEstimator<'a> {
         k: usize,
         b: Option<&visibility::Boundary>,
         vis: &Visible,
-    ) -> (f64, bool) {
-        let Some(b) = b else { return (0.0, false) };
+    ) -> (f64, f64, bool) {
+        let Some(b) = b else { return (0.0, 0.0, false) };
         let (l, r) = (&vis.pieces[k], &vis.pieces[k + 1]);
         let colour_at = |seg: Option<usize>| {
             let (c0, c1) = self.piece_color(s, seg.map(|q| &segs[q]));
@@ -274,9 +323,17 @@ impl<'a> LineEstimator<'a> {
         };
         let jump = (colour_at(l.seg) - colour_at(r.seg)).abs().max_element();
         if jump <= COLOR_JUMP_EPS {
-            return (0.0, false);
+            return (0.0, 0.0, false);
         }
-        (self.boundary_sin2(s, segs, b.kind), true)
+        let shared = match (l.seg, r.seg) {
+            (Some(a), Some(c)) => is_shared_edge(&segs[a], &segs[c], b.t),
+            _ => false,
+        };
+        (
+            self.boundary_sin2(s, segs, b.kind),
+            edge_share(shared, jump),
+            true,
+        )
     }
 
     /// What placement needs of a boundary: the triangle edge it lies on and where that edge

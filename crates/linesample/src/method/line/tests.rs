@@ -235,3 +235,129 @@ fn vertex_colours_are_integrated_exactly_along_the_sample() {
         p.value.x
     );
 }
+
+/// Pixel (10, 10) of a surface of two rectangles that share the horizontal edge `y = 10.7`
+/// (colours `0.5` above, `0.5 + jump` below; the bottom one at depth `bottom_depth`, the top
+/// at 0), each split by a diagonal far from the pixel, with a black triangle in front whose
+/// vertical edge `x = 10.3` the horizontal sample crosses. The vertical sample crosses only
+/// the shared edge.
+fn shared_edge_pixel(jump: f64, bottom_depth: f64) -> PixelResult {
+    let (top, bottom) = ([0.5; 3], [0.5 + jump; 3]);
+    let d = bottom_depth;
+    let tri = |k: u32, v: [[f64; 3]; 3], c: [f64; 3]| flat_triangle(k, v, c).unwrap();
+    let tris = vec![
+        tri(
+            0,
+            [
+                [-100.0, -100.0, -1.0],
+                [10.3, -100.0, -1.0],
+                [10.3, 100.0, -1.0],
+            ],
+            [0.0; 3],
+        ),
+        tri(
+            1,
+            [[0.0, 0.0, 0.0], [30.0, 0.0, 0.0], [30.0, 10.7, 0.0]],
+            top,
+        ),
+        tri(
+            2,
+            [[0.0, 0.0, 0.0], [30.0, 10.7, 0.0], [0.0, 10.7, 0.0]],
+            top,
+        ),
+        tri(
+            3,
+            [[0.0, 10.7, d], [30.0, 10.7, d], [30.0, 30.0, d]],
+            bottom,
+        ),
+        tri(4, [[0.0, 10.7, d], [30.0, 30.0, d], [0.0, 30.0, d]], bottom),
+    ];
+    let fx = Fixture::new(tris, paper());
+    fx.engine().pixel(10, 10, &mut Scratch::default())
+}
+
+#[test]
+fn a_shared_edge_weighs_in_proportion_to_its_colour_change() {
+    // sin²θ = 1 for both edges against the sample crossing them; the silhouette counts
+    // fully, the shared edge by its jump (exact: sin² of an axis-aligned edge is 1 exactly).
+    for jump in [0.5, 0.01, 1e-6] {
+        let p = shared_edge_pixel(jump, 0.0);
+        assert_eq!(p.horizontal.weight, 1.0, "jump {jump}");
+        assert!(
+            (p.vertical.weight - jump).abs() <= 1e-15,
+            "jump {jump}: vertical weight {}",
+            p.vertical.weight
+        );
+    }
+    // A jump of 1 or more (black to white, or HDR) counts fully.
+    assert_eq!(shared_edge_pixel(1.5, 0.0).vertical.weight, 1.0);
+}
+
+#[test]
+fn a_shared_edge_with_no_colour_change_gives_no_weight_and_the_blend_is_continuous() {
+    assert_eq!(shared_edge_pixel(0.0, 0.0).vertical.weight, 0.0);
+    // As the jump tends to 0 the pixel tends to the no-jump value (the earlier all-or-nothing
+    // rule jumped by a quarter of the samples' difference here, 0.5·|v_v − v_h| ≈ 0.1, as
+    // soon as the jump passed 1e-9). Bound: the horizontal sample does not see the bottom
+    // rectangle; the vertical one moves by ≤ jump (its colour there moves by jump, on
+    // filter mass ≤ 1); the blend factor is g(x) ≤ 3x² with x = jump/(1 + jump) ≤ jump.
+    // So the pixel moves by at most jump + 3·jump²·|v_v − v_h| ≤ 2·jump.
+    let flat = shared_edge_pixel(0.0, 0.0).value;
+    for jump in [1e-3, 1e-6, 1e-8] {
+        let v = shared_edge_pixel(jump, 0.0).value;
+        assert!(
+            (v - flat).abs().max_element() <= 2.0 * jump,
+            "jump {jump}: {v} against {flat}"
+        );
+    }
+}
+
+#[test]
+fn a_silhouette_over_an_aligned_edge_keeps_its_full_weight() {
+    // The same geometry with the bottom rectangle behind (depth 1): the edge at y = 10.7 is
+    // now the top rectangle's silhouette over the bottom one, not a shared edge: sin²θ = 1
+    // whatever the jump.
+    for jump in [0.5, 0.01] {
+        let p = shared_edge_pixel(jump, 1.0);
+        assert_eq!(p.vertical.weight, 1.0, "jump {jump}");
+    }
+}
+
+#[test]
+fn is_shared_edge_needs_both_ends_on_edges_at_one_depth() {
+    let seg = |t0: f64, t1: f64, depth_c: f64, e0: Option<u8>, e1: Option<u8>| Segment {
+        t0,
+        t1,
+        depth_c,
+        depth_slope: 0.0,
+        tri: 0,
+        source: 0,
+        edge0: e0,
+        edge1: e1,
+    };
+    let left = seg(-1.0, 0.25, 0.0, None, Some(1));
+    assert!(is_shared_edge(
+        &left,
+        &seg(0.25, 1.0, 0.0, Some(2), None),
+        0.25
+    ));
+    // The right segment does not start on an edge there (a T-junction: it continues).
+    assert!(!is_shared_edge(
+        &left,
+        &seg(0.25, 1.0, 0.0, None, None),
+        0.25
+    ));
+    // It starts an ulp later: not the same endpoint.
+    let later = f64::from_bits(0.25f64.to_bits() + 1);
+    assert!(!is_shared_edge(
+        &left,
+        &seg(later, 1.0, 0.0, Some(2), None),
+        0.25
+    ));
+    // Another depth: a silhouette over an edge behind.
+    assert!(!is_shared_edge(
+        &left,
+        &seg(0.25, 1.0, 0.5, Some(2), None),
+        0.25
+    ));
+}
