@@ -102,3 +102,45 @@ fn the_hybrid_is_exact_at_the_corner_and_checker_failures() {
         );
     }
 }
+
+/// The 45° checkerboard's "all-white pixels" (§4.3): with `line` a pixel near a white
+/// square's corner reads white while black wedges fill part of its footprint, because
+/// neither axis sample crosses them (about 200 such pixels a frame, exact value below 0.99).
+/// `line:corrected` leaves none. Its squares' diagonals (axis-aligned at 45°) are shared
+/// edges with no colour change, so under the shared-edge rule (`docs/line-sampling.md`)
+/// they carry no blend weight: counting them as the paper's literal rule would (every visible
+/// edge weighs `sin²θ`) raised `line:corrected`'s RMSE on these frames from 0.0373–0.0379 to
+/// 0.0402–0.0412 (measured by patching the rule out), so the bound 0.039 pins the rule.
+/// Border pixels (2 px) are left out: the board does not reach past the image.
+#[test]
+fn the_45_degree_checkers_diagonals_take_no_weight_and_no_pixel_reads_all_white() {
+    let desc = builtin_animation("checker-45", &AnimationOptions::default()).unwrap();
+    let anim = Animation::from_json(&serde_json::to_string(&desc).unwrap()).unwrap();
+    for frame in [0, 5, 10, 15] {
+        let scene = anim.frame(frame);
+        let exact = render_with(&scene, Method::Analytic);
+        let stats = |img: &linesample::Image| {
+            let (mut se, mut n, mut white) = (0.0f64, 0usize, 0usize);
+            for j in 2..scene.height - 2 {
+                for i in 2..scene.width - 2 {
+                    let (v, e) = (img.get(i, j)[0] as f64, exact.get(i, j)[0] as f64);
+                    se += (v - e) * (v - e);
+                    n += 1;
+                    white += usize::from(v >= 0.999 && e < 0.99);
+                }
+            }
+            ((se / n as f64).sqrt(), white)
+        };
+        let (_, line_white) = stats(&render_with(&scene, Method::Line));
+        let (rmse, white) = stats(&render_with(&scene, Method::LineCorrected));
+        assert!(
+            line_white > 100,
+            "frame {frame}: line's failure is gone ({line_white})"
+        );
+        assert_eq!(
+            white, 0,
+            "frame {frame}: line:corrected reads all-white pixels"
+        );
+        assert!(rmse < 0.039, "frame {frame}: line:corrected RMSE {rmse}");
+    }
+}
