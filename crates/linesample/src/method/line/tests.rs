@@ -361,3 +361,52 @@ fn is_shared_edge_needs_both_ends_on_edges_at_one_depth() {
         0.25
     ));
 }
+
+#[test]
+fn overlapping_triangles_make_no_shared_edges_so_their_weights_are_the_papers() {
+    // A boundary against the background is never shared (both sides must be segments), so
+    // single triangles and disjoint ones weigh every edge by sin²θ·1, the paper's rule, by
+    // construction. What could go wrong is a silhouette over another triangle (a T-junction)
+    // or two crossing edges taken for a shared edge: random triples of overlapping triangles
+    // at random depths give hundreds of triangle-to-triangle boundaries (896), none shared.
+    let mut rng = crate::sample::rng::SplitMix64::new(7);
+    let mut checked = 0;
+    for case in 0..20 {
+        let tris: Vec<_> = (0..3)
+            .filter_map(|k| {
+                let mut c = |lo: f64, hi: f64| lo + (hi - lo) * rng.next_f64();
+                let v = [0, 1, 2].map(|_| [c(-2.0, 26.0), c(-2.0, 26.0), c(0.0, 1.0)]);
+                flat_triangle(k, v, [c(0.1, 1.0); 3])
+            })
+            .collect();
+        let fx = Fixture::new(tris, paper());
+        let e = fx.engine();
+        let (mut segs, mut vis) = (vec![], Visible::default());
+        let mut scratch = visibility::Scratch::default();
+        for j in 0..24 {
+            for i in 0..24 {
+                for axis in [Axis::Horizontal, Axis::Vertical] {
+                    let s = e.sample_of(i, j, axis);
+                    e.segments(&s, fx.grid.candidates(i, j), &mut segs);
+                    visibility::resolve(&segs, s.radius, &mut scratch, &mut vis);
+                    for (k, b) in vis.boundaries.iter().enumerate() {
+                        let (Some(b), Some(a), Some(c)) =
+                            (b, vis.pieces[k].seg, vis.pieces[k + 1].seg)
+                        else {
+                            continue;
+                        };
+                        checked += 1;
+                        assert!(
+                            !is_shared_edge(&segs[a], &segs[c], b.t),
+                            "case {case}, pixel ({i}, {j}) {axis:?}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+    assert!(
+        checked > 500,
+        "only {checked} triangle-to-triangle boundaries"
+    );
+}
