@@ -15,8 +15,17 @@
 //!   or not; POINTS and LINES* primitives are skipped with a warning;
 //! - `POSITION` (f32 VEC3), `COLOR_0` (VEC3 or VEC4; f32, or normalized u8/u16; alpha
 //!   ignored), and the material's `baseColorFactor` (alpha ignored), multiplied as the
-//!   specification says; base colour textures are ignored with a warning. glTF colours are
-//!   linear, as ours are;
+//!   specification says. glTF colours are linear, as ours are;
+//! - the material's `baseColorTexture`: its image (PNG or JPEG; a `data:` URI, a file
+//!   inside the model's folder ([`texture_file::relative_path`]), or a buffer view, as GLB
+//!   files hold them) decoded by [`texture_file::decode`] (sRGB to linear, as §3.9.2 says of
+//!   base colour; the size checked before decoding), its sampler's `wrapS`, `wrapT` and
+//!   `magFilter` (defaults REPEAT and LINEAR; `minFilter` is the renderer's own business),
+//!   and the coordinates `TEXCOORD_n` of its `texCoord` (f32, or normalized u8/u16 VEC2),
+//!   through `KHR_texture_transform` when the texture info has it ([`transform_uv`]). The
+//!   texture multiplies the colour above. glTF's uv convention (origin at the top-left, v
+//!   down) is the renderer's, so coordinates pass unchanged. A primitive without the
+//!   coordinates its texture names is drawn untextured, with a warning;
 //! - `NORMAL` (f32 VEC3), into world space for `--shade headlight` (without it, shading
 //!   computes normals: [`crate::normals`]);
 //! - the first camera met in the scene (depth-first, children in order) converted to a
@@ -32,23 +41,37 @@
 //! Sparse accessors, accessors without a buffer view, and quantized positions
 //! (KHR_mesh_quantization) are errors (unsupported).
 
+use crate::texture_file;
 use crate::{gltf_precheck, read_limited, utf8, LoadError, Mesh, TriangleSink, MAX_FILE_BYTES};
 use base64::Engine;
-use glam::{DMat4, DVec3};
+use glam::{DMat4, DVec2, DVec3};
 use gltf::accessor::{DataType, Dimensions};
 use gltf::mesh::Mode;
 use linesample::camera::CameraDesc;
+use linesample::scene::TexCoords;
+use linesample::texture::{Sampler, TexelFilter, Wrap};
+use std::collections::HashMap;
 use std::io::Read;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 /// Reads the external buffer `uri` (already percent-decoded) of which the file claims
 /// `claimed` bytes; returns at least that many bytes or an error.
 pub type BufferReader<'a> = dyn Fn(&str, u64) -> Result<Vec<u8>, String> + 'a;
 
-/// Loads a `.gltf` or `.glb` file; external buffers are read relative to its folder.
+/// Reads the external image file `rel` (a path inside the model's folder, already checked
+/// by [`texture_file::relative_path`]) whole, within [`MAX_FILE_BYTES`].
+pub type ImageReader<'a> = dyn Fn(&Path) -> Result<Vec<u8>, String> + 'a;
+
+/// Loads a `.gltf` or `.glb` file; external buffers and images are read relative to its
+/// folder.
 pub fn load(path: &Path) -> Result<Mesh, LoadError> {
     let bytes = read_limited(path)?;
     let base = path.parent().unwrap_or(Path::new("")).to_path_buf();
+    let image_base = base.clone();
+    let read_image = move |rel: &Path| -> Result<Vec<u8>, String> {
+        read_limited(&image_base.join(rel)).map_err(|e| e.message)
+    };
     let read = move |uri: &str, claimed: u64| -> Result<Vec<u8>, String> {
         let p = base.join(uri);
         let meta = std::fs::metadata(&p).map_err(|e| format!("cannot read '{uri}': {e}"))?;
@@ -65,11 +88,28 @@ pub fn load(path: &Path) -> Result<Mesh, LoadError> {
             .map_err(|e| format!("cannot read '{uri}': {e}"))?;
         Ok(data)
     };
-    parse(&bytes, path, &read)
+    parse_with_images(&bytes, path, &read, &read_image)
 }
 
-/// Parses glTF JSON or GLB bytes; `path` names the file in errors.
+/// Parses glTF JSON or GLB bytes; `path` names the file in errors. External image files are
+/// errors (there is no folder to read them from); [`parse_with_images`] reads them.
 pub fn parse(bytes: &[u8], path: &Path, read_buffer: &BufferReader) -> Result<Mesh, LoadError> {
+    let no_folder = |rel: &Path| -> Result<Vec<u8>, String> {
+        Err(format!(
+            "cannot read '{}': there is no folder to read image files from",
+            rel.display()
+        ))
+    };
+    parse_with_images(bytes, path, read_buffer, &no_folder)
+}
+
+/// [`parse`], reading external images with `read_image`.
+pub fn parse_with_images(
+    bytes: &[u8],
+    path: &Path,
+    read_buffer: &BufferReader,
+    read_image: &ImageReader,
+) -> Result<Mesh, LoadError> {
     let err = |m: String| LoadError::new(path, m);
     let mut warnings = gltf_precheck::check(bytes).map_err(err)?;
     check_container(bytes).map_err(err)?;
@@ -77,6 +117,8 @@ pub fn parse(bytes: &[u8], path: &Path, read_buffer: &BufferReader) -> Result<Me
     let buffers = resolve_buffers(&doc, read_buffer).map_err(err)?;
     let mut walker = Walker {
         buffers: &buffers,
+        read_image,
+        texture_ids: HashMap::new(),
         sink: TriangleSink::default(),
         camera: None,
         aspect: None,
@@ -84,13 +126,11 @@ pub fn parse(bytes: &[u8], path: &Path, read_buffer: &BufferReader) -> Result<Me
     };
     walker.walk(&doc).map_err(err)?;
     warnings.append(&mut walker.warnings);
-    walker.sink.warnings(&mut warnings);
+    let (camera, aspect) = (walker.camera, walker.aspect);
     Ok(Mesh {
-        triangles: walker.sink.triangles,
-        normals: walker.sink.normals,
-        camera: walker.camera,
-        aspect: walker.aspect,
-        warnings,
+        camera,
+        aspect,
+        ..walker.sink.into_mesh(warnings)
     })
 }
 
@@ -178,12 +218,10 @@ fn resolve_buffers(doc: &gltf::Gltf, read: &BufferReader) -> Result<Vec<Vec<u8>>
             }
             gltf::buffer::Source::Uri(uri) => {
                 let file = percent_decode(uri).map_err(|e| format!("{name}: {e}"))?;
-                if file.contains("://") || file.starts_with('/') || file.contains(':') {
-                    return Err(format!(
-                        "{name}: uri '{uri}' is not a relative file path or a data: URI"
-                    ));
-                }
-                read(&file, claimed).map_err(|e| format!("{name}: {e}"))?
+                let rel = texture_file::relative_path(&file).map_err(|e| {
+                    format!("{name}: uri '{uri}' is not a relative file path or a data: URI ({e})")
+                })?;
+                read(&rel.to_string_lossy(), claimed).map_err(|e| format!("{name}: {e}"))?
             }
         };
         if (data.len() as u64) < claimed {
@@ -348,9 +386,12 @@ fn component(t: DataType, p: &[u8], normalized: bool) -> f64 {
     }
 }
 
-/// Walks the scene graph, collecting triangles and the first camera.
+/// Walks the scene graph, collecting triangles, their textures and the first camera.
 struct Walker<'b> {
     buffers: &'b [Vec<u8>],
+    read_image: &'b ImageReader<'b>,
+    /// glTF texture index → index in `sink.textures` (each decoded once).
+    texture_ids: HashMap<usize, u32>,
     sink: TriangleSink,
     camera: Option<CameraDesc>,
     aspect: Option<f64>,
@@ -381,7 +422,6 @@ impl Walker<'_> {
             .map(|n| (n, DMat4::IDENTITY))
             .collect();
         let mut skipped_modes = 0usize;
-        let mut textured = false;
         while let Some((node, parent)) = stack.pop() {
             let i = node.index();
             if std::mem::replace(&mut visited[i], true) {
@@ -410,11 +450,6 @@ impl Walker<'_> {
                             continue;
                         }
                     }
-                    textured |= prim
-                        .material()
-                        .pbr_metallic_roughness()
-                        .base_color_texture()
-                        .is_some();
                     self.primitive(&prim, world, &what)
                         .map_err(|e| format!("{what} (node {i}): {e}"))?;
                 }
@@ -428,11 +463,6 @@ impl Walker<'_> {
             self.warnings.push(format!(
                 "skipped {skipped_modes} point/line primitive(s) (only triangles are drawn)"
             ));
-        }
-        if textured {
-            self.warnings.push(
-                "base colour textures are ignored (baseColorFactor and COLOR_0 are used)".into(),
-            );
         }
         Ok(())
     }
@@ -481,6 +511,7 @@ impl Walker<'_> {
             }
         };
         let normals = self.normals(prim, world, n)?;
+        let tex = self.base_texture(prim, n, what)?;
         let indices: Vec<usize> = match prim.indices() {
             None => (0..n).collect(),
             Some(acc) => {
@@ -509,10 +540,15 @@ impl Walker<'_> {
                 tri.swap(1, 2);
             }
             let given = normals.as_ref().map(|ns| tri.map(|i| ns[i]));
-            self.sink.push_smooth(
+            let tc = tex.as_ref().map(|(texture, uv)| TexCoords {
+                texture: *texture,
+                uv: tri.map(|i| uv[i]),
+            });
+            self.sink.push_textured(
                 tri.map(|i| positions[i]),
                 tri.map(|i| colors[i]),
                 given,
+                tc,
                 &|| format!("{what}, triangle {t}"),
             )?;
         }
@@ -544,6 +580,121 @@ impl Walker<'_> {
                 .map(|c| m * DVec3::new(c[0], c[1], c[2]))
                 .collect(),
         ))
+    }
+
+    /// The primitive's base colour texture (its index in the sink) and the texture
+    /// coordinates of its `n` vertices, transformed by `KHR_texture_transform`; `None`
+    /// without a texture, or (with a warning) when the primitive lacks the coordinates.
+    fn base_texture(
+        &mut self,
+        prim: &gltf::Primitive,
+        n: usize,
+        what: &str,
+    ) -> Result<Option<(u32, Vec<DVec2>)>, String> {
+        let Some(info) = prim
+            .material()
+            .pbr_metallic_roughness()
+            .base_color_texture()
+        else {
+            return Ok(None);
+        };
+        let transform = info.texture_transform();
+        // The extension's texCoord, when given, overrides the texture info's (its spec).
+        let set = transform
+            .as_ref()
+            .and_then(|t| t.tex_coord())
+            .unwrap_or(info.tex_coord());
+        let Some(acc) = prim.get(&gltf::Semantic::TexCoords(set)) else {
+            self.warnings.push(format!(
+                "{what}: its base colour texture uses TEXCOORD_{set}, which it lacks; drawn untextured"
+            ));
+            return Ok(None);
+        };
+        let ok_type = acc.data_type() == DataType::F32
+            || (acc.normalized() && matches!(acc.data_type(), DataType::U8 | DataType::U16));
+        if !ok_type || acc.dimensions() != Dimensions::Vec2 {
+            return Err(format!(
+                "TEXCOORD_{set} must be VEC2 of float or normalized u8/u16"
+            ));
+        }
+        if acc.count() != n {
+            return Err(format!(
+                "TEXCOORD_{set} has {} elements, POSITION {n}",
+                acc.count()
+            ));
+        }
+        let (c, _) = read_accessor(&acc, self.buffers)?;
+        let t = transform.map(|t| UvTransform {
+            offset: t.offset().map(f64::from),
+            rotation: f64::from(t.rotation()),
+            scale: t.scale().map(f64::from),
+        });
+        let uv = c
+            .chunks_exact(2)
+            .map(|c| {
+                let uv = DVec2::new(c[0], c[1]);
+                t.as_ref().map_or(uv, |t| transform_uv(t, uv))
+            })
+            .collect();
+        let texture = self.texture(&info.texture())?;
+        Ok(Some((texture, uv)))
+    }
+
+    /// The sink's index of glTF texture `tex`, decoding its image the first time.
+    fn texture(&mut self, tex: &gltf::Texture) -> Result<u32, String> {
+        if let Some(&k) = self.texture_ids.get(&tex.index()) {
+            return Ok(k);
+        }
+        let image = tex.source();
+        let (bytes, name) = self.image_bytes(&image)?;
+        let what = format!("texture {}, image {}{name}", tex.index(), image.index());
+        let texture = texture_file::decode(&bytes, sampler(&tex.sampler()))
+            .map_err(|e| format!("{what}: {e}"))?;
+        let k = self.sink.textures.len() as u32;
+        self.sink.textures.push(Arc::new(texture));
+        self.texture_ids.insert(tex.index(), k);
+        Ok(k)
+    }
+
+    /// An image's encoded bytes and, for a file, `" 'NAME'"` for messages. A buffer view is
+    /// bounds-checked against its buffer; a file must lie inside the model's folder.
+    fn image_bytes(&self, image: &gltf::Image) -> Result<(Vec<u8>, String), String> {
+        let what = format!("image {}", image.index());
+        match image.source() {
+            gltf::image::Source::View { view, .. } => {
+                let data = self
+                    .buffers
+                    .get(view.buffer().index())
+                    .ok_or_else(|| format!("{what}: no such buffer"))?;
+                let end = view
+                    .offset()
+                    .checked_add(view.length())
+                    .filter(|&e| e <= data.len())
+                    .ok_or_else(|| {
+                        format!(
+                            "{what}: buffer view {} (bytes {}..+{}) runs past buffer {} ({} bytes)",
+                            view.index(),
+                            view.offset(),
+                            view.length(),
+                            view.buffer().index(),
+                            data.len()
+                        )
+                    })?;
+                Ok((data[view.offset()..end].to_vec(), String::new()))
+            }
+            gltf::image::Source::Uri { uri, .. } if uri.starts_with("data:") => {
+                let bytes = decode_data_uri(uri, 0).map_err(|e| format!("{what}: {e}"))?;
+                Ok((bytes, String::new()))
+            }
+            gltf::image::Source::Uri { uri, .. } => {
+                let file = percent_decode(uri).map_err(|e| format!("{what}: {e}"))?;
+                let rel: PathBuf =
+                    texture_file::relative_path(&file).map_err(|e| format!("{what}: {e}"))?;
+                let name = format!(" '{}'", rel.display());
+                let bytes = (self.read_image)(&rel).map_err(|e| format!("{what}{name}: {e}"))?;
+                Ok((bytes, name))
+            }
+        }
     }
 
     /// The camera of `node` with world matrix `world`; an unusable one is a warning.
@@ -587,6 +738,49 @@ impl Walker<'_> {
             }
         }
     }
+}
+
+/// The sampler of a texture (glTF §5.26; defaults REPEAT, and LINEAR for an absent
+/// `magFilter`).
+fn sampler(s: &gltf::texture::Sampler) -> Sampler {
+    use gltf::texture::{MagFilter, WrappingMode};
+    let wrap = |w: WrappingMode| match w {
+        WrappingMode::Repeat => Wrap::Repeat,
+        WrappingMode::ClampToEdge => Wrap::ClampToEdge,
+        WrappingMode::MirroredRepeat => Wrap::MirroredRepeat,
+    };
+    Sampler {
+        wrap_u: wrap(s.wrap_s()),
+        wrap_v: wrap(s.wrap_t()),
+        mag: match s.mag_filter() {
+            Some(MagFilter::Nearest) => TexelFilter::Nearest,
+            Some(MagFilter::Linear) | None => TexelFilter::Linear,
+        },
+    }
+}
+
+/// A `KHR_texture_transform`: offset, rotation (radians), scale.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct UvTransform {
+    /// Added last.
+    pub offset: [f64; 2],
+    /// Radians, counter-clockwise in the texture image seen with v down (the extension's).
+    pub rotation: f64,
+    /// Applied first.
+    pub scale: [f64; 2],
+}
+
+/// `KHR_texture_transform` applied to `uv`: the extension's matrix `T · R · S` times
+/// `(u, v, 1)`, with (from its specification) `T = [[1, 0, oₓ], [0, 1, o_y], [0, 0, 1]]`,
+/// `R = [[cos r, sin r, 0], [−sin r, cos r, 0], [0, 0, 1]]`, `S = diag(sₓ, s_y, 1)`; so
+/// `u' = cos r·sₓu + sin r·s_yv + oₓ`, `v' = −sin r·sₓu + cos r·s_yv + o_y`.
+pub fn transform_uv(t: &UvTransform, uv: DVec2) -> DVec2 {
+    let (s, c) = t.rotation.sin_cos();
+    let (su, sv) = (t.scale[0] * uv.x, t.scale[1] * uv.y);
+    DVec2::new(
+        c * su + s * sv + t.offset[0],
+        -s * su + c * sv + t.offset[1],
+    )
 }
 
 /// Triangles of a primitive as vertex index triples (glTF 2.0 §3.7.2.1 vertex orders).

@@ -4,9 +4,9 @@
 //!   top-level objects keyed by name where 2.0 has arrays) is refused as
 //!   "glTF 1.0 is not supported (only 2.0)" (1.0 read as 2.0 gave
 //!   "invalid type: map, expected a sequence");
-//! - each entry of `extensionsRequired` is refused by name ("KHR_draco_mesh_compression is
-//!   required but not supported"): the crate is built with no extension enabled, and a
-//!   compressed primitive read without its extension gave "Missing data";
+//! - each entry of `extensionsRequired` but those read ([`SUPPORTED_EXTENSIONS`]) is refused
+//!   by name ("KHR_draco_mesh_compression is required but not supported"): a compressed
+//!   primitive read without its extension gave "Missing data";
 //! - materials with `alphaMode` `MASK` or `BLEND` are drawn opaque, with one warning naming
 //!   them (the renderer has no transparency).
 //!
@@ -66,12 +66,19 @@ fn check_version(root: &Value) -> Result<(), String> {
     Ok(())
 }
 
+/// The extensions the reader implements (so a file may require them).
+pub const SUPPORTED_EXTENSIONS: [&str; 1] = ["KHR_texture_transform"];
+
 fn check_required_extensions(root: &Value) -> Result<(), String> {
     let required: Vec<&str> = root
         .get("extensionsRequired")
         .and_then(Value::as_array)
         .map(|a| a.iter().filter_map(Value::as_str).collect())
         .unwrap_or_default();
+    let required: Vec<&str> = required
+        .into_iter()
+        .filter(|e| !SUPPORTED_EXTENSIONS.contains(e))
+        .collect();
     match required.as_slice() {
         [] => Ok(()),
         [one] => Err(format!("{one} is required but not supported")),
@@ -141,11 +148,14 @@ mod tests {
             check(one.as_bytes()),
             Err("KHR_draco_mesh_compression is required but not supported".into())
         );
-        let two = r#"{"asset": {"version": "2.0"}, "extensionsRequired": ["A", "B"]}"#;
+        let two = r#"{"asset": {"version": "2.0"}, "extensionsRequired": ["A", "KHR_texture_transform", "B"]}"#;
         assert_eq!(
             check(two.as_bytes()),
             Err("A, B are required but not supported".into())
         );
+        let read =
+            r#"{"asset": {"version": "2.0"}, "extensionsRequired": ["KHR_texture_transform"]}"#;
+        assert_eq!(check(read.as_bytes()), Ok(vec![]));
     }
 
     #[test]

@@ -49,9 +49,11 @@ pub mod view_preset;
 
 use glam::{DMat4, DVec3};
 use linesample::camera::CameraDesc;
-use linesample::scene::{Triangle, MAX_TRIANGLES};
+use linesample::scene::{TexCoords, Triangle, MAX_TRIANGLES};
+use linesample::texture::Texture;
 use linesample::{Scene, SceneDesc};
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 /// Largest file (scene, mesh, MTL, glTF buffer) read, in bytes: 2 GiB.
 pub const MAX_FILE_BYTES: u64 = 2 << 30;
@@ -83,11 +85,14 @@ impl LoadError {
 /// a JSON scene).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Mesh {
-    /// The triangles, in file order, validated (finite, non-degenerate, colours ≥ 0).
+    /// The triangles, in file order, validated (finite, non-degenerate, colours ≥ 0;
+    /// texture coordinates finite, each [`TexCoords::texture`] indexing [`Mesh::textures`]).
     pub triangles: Vec<Triangle>,
     /// Unit vertex normals from the file, one entry per triangle (`None`: the file gives
     /// none for it; shading computes them, [`normals`]).
     pub normals: Vec<Option<[DVec3; 3]>>,
+    /// The decoded textures the triangles index (glTF base colour textures, OBJ `map_Kd`).
+    pub textures: Vec<Arc<Texture>>,
     /// The file's camera, if it has one (glTF only).
     pub camera: Option<CameraDesc>,
     /// The file's camera aspect ratio (width / height), if it states one.
@@ -103,12 +108,14 @@ pub(crate) struct TriangleSink {
     pub(crate) triangles: Vec<Triangle>,
     /// One entry per triangle: its vertex normals from the file, unit length.
     pub(crate) normals: Vec<Option<[DVec3; 3]>>,
+    /// The textures the triangles' [`TexCoords::texture`] index.
+    pub(crate) textures: Vec<Arc<Texture>>,
     pub(crate) degenerate: usize,
 }
 
 impl TriangleSink {
     /// Adds a triangle with no normals from the file; `what` names it for errors (e.g.
-    /// `face at line 12`). For readers of formats without normals (STL, PLY).
+    /// `face at line 12`). For readers of formats without normals (STL).
     pub(crate) fn push(
         &mut self,
         v: [DVec3; 3],
@@ -128,6 +135,29 @@ impl TriangleSink {
         normals: Option<[DVec3; 3]>,
         what: &dyn Fn() -> String,
     ) -> Result<(), String> {
+        self.push_textured(v, colors, normals, None, what)
+    }
+
+    /// [`TriangleSink::push_smooth`] with texture coordinates into [`TriangleSink::textures`]
+    /// (the reader adds the texture first); coordinates that are not finite are an error.
+    pub(crate) fn push_textured(
+        &mut self,
+        v: [DVec3; 3],
+        colors: [DVec3; 3],
+        normals: Option<[DVec3; 3]>,
+        tex: Option<TexCoords>,
+        what: &dyn Fn() -> String,
+    ) -> Result<(), String> {
+        if let Some(t) = &tex {
+            if !t.uv.iter().all(|p| p.is_finite()) {
+                return Err(format!(
+                    "{}: a texture coordinate is not finite: {:?}",
+                    what(),
+                    t.uv
+                ));
+            }
+            debug_assert!((t.texture as usize) < self.textures.len());
+        }
         if let Some(n) = normals {
             if n.iter().any(|n| !n.is_finite()) {
                 return Err(format!("{}: a normal is not finite: {n:?}", what()));
@@ -158,18 +188,29 @@ impl TriangleSink {
                 "more than {MAX_TRIANGLES} triangles (the renderer's limit)"
             ));
         }
-        self.triangles.push(Triangle::new(v, colors));
+        self.triangles.push(Triangle { v, colors, tex });
         self.normals.push(normals);
         Ok(())
     }
 
-    pub(crate) fn warnings(&self, out: &mut Vec<String>) {
+    /// The mesh the triangles make, with the reader's `warnings` followed by the count of
+    /// skipped degenerate triangles; no camera (a reader that finds one sets it after).
+    /// Every reader ends with this.
+    pub(crate) fn into_mesh(self, mut warnings: Vec<String>) -> Mesh {
         if self.degenerate > 0 {
-            out.push(format!(
+            warnings.push(format!(
                 "skipped {} degenerate (zero-area) triangle{}",
                 self.degenerate,
                 if self.degenerate == 1 { "" } else { "s" }
             ));
+        }
+        Mesh {
+            triangles: self.triangles,
+            normals: self.normals,
+            textures: self.textures,
+            camera: None,
+            aspect: None,
+            warnings,
         }
     }
 }
@@ -308,6 +349,9 @@ pub struct Loaded {
     /// Their world-space unit vertex normals from the files, one entry per mesh triangle
     /// (`None` where a file gives none).
     pub mesh_normals: Vec<Option<[DVec3; 3]>>,
+    /// The textures the mesh triangles index, those of every mesh in mesh order (each
+    /// mesh's [`TexCoords::texture`] indices offset by the textures of the meshes before).
+    pub mesh_textures: Vec<Arc<Texture>>,
     /// Warnings from the loaders, each naming its file.
     pub warnings: Vec<String>,
 }
@@ -331,11 +375,11 @@ impl Loaded {
         pts
     }
 
-    /// Validates into a scene.
+    /// Validates into a scene (with the meshes' textures).
     pub fn into_scene(self) -> Result<Scene, LoadError> {
         let path = self.path;
         self.desc
-            .validate_with(self.mesh_triangles)
+            .validate_with_textures(self.mesh_triangles, self.mesh_textures)
             .map_err(|e| LoadError::new(&path, e.to_string()))
     }
 }
@@ -432,6 +476,7 @@ fn mesh_loaded(path: &Path, kind: FileKind, mesh: Mesh) -> Loaded {
         desc,
         mesh_triangles: mesh.triangles,
         mesh_normals: mesh.normals,
+        mesh_textures: mesh.textures,
         warnings,
     }
 }
@@ -451,6 +496,7 @@ fn scene_loaded(
         desc,
         mesh_triangles: placed.triangles,
         mesh_normals: placed.normals,
+        mesh_textures: placed.textures,
         warnings: placed.warnings,
     })
 }
@@ -461,7 +507,30 @@ struct Placed {
     triangles: Vec<Triangle>,
     /// One entry per triangle, as [`Mesh::normals`], transformed with the triangles.
     normals: Vec<Option<[DVec3; 3]>>,
+    /// The textures of all the meshes, indexed by the triangles' [`TexCoords::texture`].
+    textures: Vec<Arc<Texture>>,
     warnings: Vec<String>,
+}
+
+/// The meshes of a scene description, placed in world space: see [`resolve_meshes_textured`].
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct PlacedMeshes {
+    /// World-space triangles, in mesh order.
+    pub triangles: Vec<Triangle>,
+    /// The textures the triangles index.
+    pub textures: Vec<Arc<Texture>>,
+    /// The loaders' warnings, each naming its file.
+    pub warnings: Vec<String>,
+}
+
+/// [`resolve_meshes`] with the meshes' textures.
+pub fn resolve_meshes_textured(desc: &SceneDesc, path: &Path) -> Result<PlacedMeshes, LoadError> {
+    let placed = place_meshes(desc, path)?;
+    Ok(PlacedMeshes {
+        triangles: placed.triangles,
+        textures: placed.textures,
+        warnings: placed.warnings,
+    })
 }
 
 /// Loads the `meshes` of a scene description written in the file `path` (mesh paths are
@@ -516,9 +585,13 @@ fn place_meshes(desc: &SceneDesc, path: &Path) -> Result<Placed, LoadError> {
 /// Appends the triangles of `mesh` transformed by `m` (a mirroring transform reverses the
 /// winding back, so front faces stay front faces) with an optional colour override; normals
 /// go through the inverse transpose of `m`'s linear part (which keeps them perpendicular to
-/// the transformed surface) and are normalized again.
+/// the transformed surface) and are normalized again. The mesh's textures are appended to
+/// `out`'s, so its triangles' texture indices are offset by the textures already there; a
+/// colour override replaces the vertex colours and keeps the texture (it multiplies it).
 fn place(out: &mut Placed, mesh: Mesh, m: DMat4, color: Option<DVec3>) {
     let mirror = m.determinant() < 0.0;
+    let first_texture = out.textures.len() as u32;
+    out.textures.extend(mesh.textures);
     let normal_matrix = glam::DMat3::from_mat4(m).inverse().transpose();
     let normals = mesh.normals.into_iter().chain(std::iter::repeat(None));
     for (t, n) in mesh.triangles.into_iter().zip(normals) {
@@ -528,16 +601,23 @@ fn place(out: &mut Placed, mesh: Mesh, m: DMat4, color: Option<DVec3>) {
             let [a, b, c] = n.map(|n| (normal_matrix * n).try_normalize());
             Some([a?, b?, c?])
         });
+        let mut tex = t.tex.map(|tc| TexCoords {
+            texture: tc.texture + first_texture,
+            uv: tc.uv,
+        });
         if mirror {
             v.swap(1, 2);
             colors.swap(1, 2);
             if let Some(n) = &mut n {
                 n.swap(1, 2);
             }
+            if let Some(tc) = &mut tex {
+                tc.uv.swap(1, 2);
+            }
         }
         // A valid transform keeps a valid triangle valid unless it is extreme; re-check.
         if v.iter().all(|p| p.is_finite()) && !Triangle::is_degenerate(&v) {
-            out.triangles.push(Triangle::new(v, colors));
+            out.triangles.push(Triangle { v, colors, tex });
             out.normals.push(n);
         }
     }

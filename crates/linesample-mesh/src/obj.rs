@@ -3,10 +3,23 @@
 //! What is read: vertex positions (`v x y z`, `v x y z w`), vertex colours (`v x y z r g b`,
 //! used when *every* vertex has one; otherwise ignored with a warning), faces (`f`, any
 //! number of vertices, relative and absolute indices, `v/vt/vn` forms), groups and objects,
-//! `mtllib` / `usemtl` with the diffuse colour `Kd`, vertex normals (`vn`, used when every
-//! face vertex names one, as vertex colours are; else computed, with a warning, for
-//! `--shade headlight`: [`crate::normals`]). Texture coordinates, lines (`l`) and points
-//! (`p`) are skipped.
+//! `mtllib` / `usemtl` with the diffuse colour `Kd` and the diffuse texture `map_Kd`, vertex
+//! normals (`vn`, used when every face vertex names one, as vertex colours are; else
+//! computed, with a warning, for `--shade headlight`: [`crate::normals`]), texture
+//! coordinates (`vt`, used under the same rule). Lines (`l`) and points (`p`) are skipped.
+//!
+//! Textures: a face whose material has a `map_Kd` is textured with that image (PNG or JPEG,
+//! a file inside the OBJ's folder, [`texture_file::relative_path`], read relative to that
+//! folder as material libraries are; decoded by [`texture_file::decode`] from sRGB to
+//! linear, since image files hold display colours), times `Kd` (or white). OBJ's `v` runs
+//! *up* from the bottom of the image while ours runs down from the top, so
+//! `v_ours = 1 − v_obj` (and `u` is unchanged). The `map_Kd` options `-o u v` (offset) and
+//! `-s u v` (scale) apply in OBJ's coordinates first (`uv·s + o`), `-clamp on` clamps to the
+//! edge (else the texture repeats); other options are skipped. A texture file that cannot
+//! be read (missing, as when a model is copied without its images) is a *warning* and its
+//! faces are drawn untextured, as a missing material library is; a file that is there but
+//! is not a usable image (corrupt, truncated, too large), or a name outside the folder, is
+//! an error naming it, since drawing white would hide a broken asset.
 //!
 //! Colour of a face: its vertex colours if the file has them, else its material's `Kd`, else
 //! white. `Kd` and vertex colours are taken as linear RGB (OBJ does not say; this is what
@@ -27,16 +40,22 @@
 //! finite, face indices in range, face sizes bounded) and rewrites faces to plain absolute
 //! position indices. That gives errors with line numbers and keeps inputs away from `tobj`
 //! paths that panic (an overflow on texture index 0, `Kd` with fewer than three numbers).
-//! MTL files get the same treatment: only `newmtl` and a checked `Kd` are passed on.
+//! MTL files get the same treatment: only `newmtl` and a checked `Kd` are passed on (and
+//! `map_Kd` is read here, not by `tobj`).
 
+use crate::texture_file;
 use crate::triangulate::{triangulate, MAX_FACE_VERTICES};
 use crate::{read_limited, tolerant, LoadError, Mesh, TriangleSink};
-use glam::DVec3;
+use glam::{DVec2, DVec3};
+use linesample::scene::TexCoords;
+use linesample::texture::{Sampler, Wrap};
 use std::cell::RefCell;
-use std::collections::BTreeSet;
+use std::collections::{BTreeMap, BTreeSet, HashMap};
 use std::path::Path;
+use std::sync::Arc;
 
-/// Reads the material library `name` (as written in the OBJ) and returns its bytes.
+/// Reads a file the OBJ names (a material library, or a texture image named by one), by
+/// its name as written, and returns its bytes.
 pub type MtlReader<'a> = dyn Fn(&str) -> Result<Vec<u8>, String> + 'a;
 
 /// Loads an OBJ file; material libraries are read relative to its folder.
@@ -59,6 +78,7 @@ pub fn parse(bytes: &[u8], path: &Path, read_mtl: &MtlReader) -> Result<Mesh, Lo
     let warnings = RefCell::new(clean.warnings);
     let mut material_names: BTreeSet<String> = BTreeSet::new();
     let names = RefCell::new(&mut material_names);
+    let diffuse_maps: RefCell<BTreeMap<String, MapKd>> = RefCell::new(BTreeMap::new());
     let loader = |p: &Path| -> tobj::MTLLoadResult {
         let name = p.to_string_lossy().into_owned();
         let fail = |w: String| {
@@ -90,7 +110,10 @@ pub fn parse(bytes: &[u8], path: &Path, read_mtl: &MtlReader) -> Result<Mesh, Lo
             }
         };
         let mtl = match sanitize_mtl(&text) {
-            Ok(m) => m,
+            Ok((m, maps)) => {
+                diffuse_maps.borrow_mut().extend(maps);
+                m
+            }
             Err(e) => {
                 return fail(format!(
                     "material library '{name}': {e}; its faces are white"
@@ -123,33 +146,118 @@ pub fn parse(bytes: &[u8], path: &Path, read_mtl: &MtlReader) -> Result<Mesh, Lo
         }
     }
     let mut sink = TriangleSink::default();
+    let diffuse_maps = diffuse_maps.into_inner();
+    let mut textures = Textures::default();
     for model in &models {
-        let kd = model
-            .mesh
-            .material_id
-            .and_then(|i| materials.get(i))
-            .and_then(|m| m.diffuse)
-            .map(DVec3::from_array);
-        add_model(&model.mesh, &model.name, kd, &mut sink).map_err(err)?;
+        let material = model.mesh.material_id.and_then(|i| materials.get(i));
+        let kd = material.and_then(|m| m.diffuse).map(DVec3::from_array);
+        let map = material.and_then(|m| diffuse_maps.get(&m.name));
+        let tex = match map {
+            Some(map) if model.mesh.texcoord_indices.is_empty() => {
+                warnings.push(format!(
+                    "object '{}': its material has map_Kd '{}' but not every face vertex of the file has texture coordinates (vt); drawn untextured",
+                    model.name, map.file
+                ));
+                None
+            }
+            Some(map) => textures
+                .get(map, read_mtl, &mut sink, &mut warnings)
+                .map_err(err)?
+                .map(|k| (k, map)),
+            None => None,
+        };
+        add_model(&model.mesh, &model.name, kd, tex, &mut sink).map_err(err)?;
     }
     if !clean.colors_used && clean.some_colors {
         warnings.push("only some vertices have colours; vertex colours ignored".into());
     }
-    sink.warnings(&mut warnings);
-    Ok(Mesh {
-        triangles: sink.triangles,
-        normals: sink.normals,
-        camera: None,
-        aspect: None,
-        warnings,
-    })
+    Ok(sink.into_mesh(warnings))
 }
 
-/// Turns one `tobj` mesh (untriangulated) into triangles.
+/// A material's `map_Kd`: the file and the options we apply.
+#[derive(Clone, Debug, PartialEq)]
+struct MapKd {
+    /// The file name as written (options removed).
+    file: String,
+    /// `-o u v`: added to the coordinates after the scale.
+    offset: DVec2,
+    /// `-s u v`: multiplies the coordinates.
+    scale: DVec2,
+    /// `-clamp on`.
+    clamp: bool,
+}
+
+impl MapKd {
+    /// Our texture coordinates of OBJ coordinates `vt` (see the module doc).
+    fn uv(&self, vt: DVec2) -> DVec2 {
+        let t = vt * self.scale + self.offset;
+        DVec2::new(t.x, 1.0 - t.y)
+    }
+
+    fn sampler(&self) -> Sampler {
+        let wrap = if self.clamp {
+            Wrap::ClampToEdge
+        } else {
+            Wrap::Repeat
+        };
+        Sampler {
+            wrap_u: wrap,
+            wrap_v: wrap,
+            ..Sampler::default()
+        }
+    }
+}
+
+/// The textures read so far, by file name and clamping (each decoded once).
+#[derive(Default)]
+struct Textures {
+    /// `None`: the file could not be read (warned once).
+    ids: HashMap<(String, bool), Option<u32>>,
+}
+
+impl Textures {
+    /// The sink's index of the texture of `map`, reading and decoding it the first time;
+    /// `None` (with a warning) when the file cannot be read; an error when it is not a
+    /// usable image or lies outside the OBJ's folder.
+    fn get(
+        &mut self,
+        map: &MapKd,
+        read: &MtlReader,
+        sink: &mut TriangleSink,
+        warnings: &mut Vec<String>,
+    ) -> Result<Option<u32>, String> {
+        let key = (map.file.clone(), map.clamp);
+        if let Some(&k) = self.ids.get(&key) {
+            return Ok(k);
+        }
+        let what = format!("map_Kd '{}'", map.file);
+        let rel = texture_file::relative_path(&map.file).map_err(|e| format!("{what}: {e}"))?;
+        let k = match read(&rel.to_string_lossy()) {
+            Err(e) => {
+                warnings.push(format!(
+                    "{what} not loaded ({e}); its faces are drawn untextured"
+                ));
+                None
+            }
+            Ok(bytes) => {
+                let t = texture_file::decode(&bytes, map.sampler())
+                    .map_err(|e| format!("{what}: {e}"))?;
+                sink.textures.push(Arc::new(t));
+                Some(sink.textures.len() as u32 - 1)
+            }
+        };
+        self.ids.insert(key, k);
+        Ok(k)
+    }
+}
+
+/// Turns one `tobj` mesh (untriangulated) into triangles; `tex` is its texture (the sink's
+/// index) and `map_Kd`, when it has one and the mesh has texture coordinates.
 fn add_model(
     mesh: &tobj::Mesh,
     name: &str,
     kd: Option<DVec3>,
+    tex: Option<(u32, &MapKd)>,
     sink: &mut TriangleSink,
 ) -> Result<(), String> {
     let vertex = |i: u32| -> Result<(DVec3, Option<DVec3>), String> {
@@ -171,6 +279,14 @@ fn add_model(
             .get(3 * k..3 * k + 3)
             .ok_or_else(|| format!("object '{name}': normal index {k} out of range"))?;
         Ok(DVec3::new(n[0], n[1], n[2]))
+    };
+    let texcoord = |k: u32, map: &MapKd| -> Result<DVec2, String> {
+        let k = k as usize;
+        let t = mesh
+            .texcoords
+            .get(2 * k..2 * k + 2)
+            .ok_or_else(|| format!("object '{name}': texture coordinate index {k} out of range"))?;
+        Ok(map.uv(DVec2::new(t[0], t[1])))
     };
     let default = kd.unwrap_or(DVec3::ONE);
     let mut start = 0usize;
@@ -198,9 +314,24 @@ fn add_model(
             .get(start - n..start)
             .map(|ns| ns.iter().map(|&k| normal(k)).collect())
             .transpose()?;
+        // Likewise texture coordinates, for every face vertex or none.
+        let uvs: Option<(u32, Vec<DVec2>)> =
+            match (tex, mesh.texcoord_indices.get(start - n..start)) {
+                (Some((k, map)), Some(ts)) => Some((
+                    k,
+                    ts.iter()
+                        .map(|&t| texcoord(t, map))
+                        .collect::<Result<_, _>>()?,
+                )),
+                _ => None,
+            };
         for t in triangulate(&pts) {
             let given = normals.as_ref().map(|ns| t.map(|k| ns[k]));
-            sink.push_smooth(t.map(|k| pts[k]), t.map(|k| cols[k]), given, &|| {
+            let tc = uvs.as_ref().map(|(texture, uv)| TexCoords {
+                texture: *texture,
+                uv: t.map(|k| uv[k]),
+            });
+            sink.push_textured(t.map(|k| pts[k]), t.map(|k| cols[k]), given, tc, &|| {
                 format!("object '{name}', face {f}")
             })?;
         }
@@ -246,9 +377,10 @@ fn sanitize(text: &str) -> Result<Clean, String> {
         }
     }
     let colors_used = n_colored > 0 && n_colored == n_vertices;
-    let normals = normals_of_every_face(text);
+    let normals = of_every_face(text, 2);
+    let texcoords = of_every_face(text, 1);
     let mut out = String::with_capacity(text.len());
-    let (mut seen, mut seen_normals) = (0usize, 0usize);
+    let (mut seen, mut seen_normals, mut seen_texcoords) = (0usize, 0usize, 0usize);
     let (mut skipped_faces, mut lines_points) = (0usize, 0usize);
     let mut used_materials = BTreeSet::new();
     for (lineno, line) in text.lines().enumerate() {
@@ -280,10 +412,19 @@ fn sanitize(text: &str) -> Result<Clean, String> {
                     for r in refs {
                         let i = face_index(r, seen).map_err(|e| format!("line {at}: {e}"))?;
                         out.push_str(&format!(" {i}"));
-                        if normals == Normals::Used {
-                            let n = normal_index(r, seen_normals)
+                        let t = if texcoords == Attribute::Used {
+                            let t = attribute_index(r, 1, "texture coordinate", seen_texcoords)
                                 .map_err(|e| format!("line {at}: {e}"))?;
-                            out.push_str(&format!("//{n}"));
+                            t.to_string()
+                        } else {
+                            String::new()
+                        };
+                        if normals == Attribute::Used {
+                            let n = attribute_index(r, 2, "normal", seen_normals)
+                                .map_err(|e| format!("line {at}: {e}"))?;
+                            out.push_str(&format!("/{t}/{n}"));
+                        } else if !t.is_empty() {
+                            out.push_str(&format!("/{t}"));
                         }
                     }
                 }
@@ -297,11 +438,25 @@ fn sanitize(text: &str) -> Result<Clean, String> {
                         n.len()
                     ));
                 }
-                if normals == Normals::Used {
+                if normals == Attribute::Used {
                     out.push_str(&format!("vn {} {} {}", n[0], n[1], n[2]));
                 }
             }
-            Some("vt" | "vp") => {}
+            Some("vt") => {
+                seen_texcoords += 1;
+                let t = numbers(words, at)?;
+                if t.is_empty() || t.len() > 3 {
+                    return Err(format!(
+                        "line {at}: a texture coordinate has {} numbers (expected u [v [w]])",
+                        t.len()
+                    ));
+                }
+                if texcoords == Attribute::Used {
+                    // `v` defaults to 0 (the MTL/OBJ specification); `w` is not used.
+                    out.push_str(&format!("vt {} {}", t[0], t.get(1).unwrap_or(&0.0)));
+                }
+            }
+            Some("vp") => {}
             Some("l" | "p") => lines_points += 1,
             Some("usemtl") => {
                 let name = line.trim_start()["usemtl".len()..].trim();
@@ -329,12 +484,13 @@ fn sanitize(text: &str) -> Result<Clean, String> {
         out.push('\n');
     }
     let mut warnings = Vec::new();
-    if normals == Normals::Partial {
+    if normals == Attribute::Partial {
         warnings.push(
             "only some face vertices have normals (vn); normals are computed from the faces instead"
                 .into(),
         );
     }
+
     if skipped_faces > 0 {
         warnings.push(format!(
             "skipped {skipped_faces} face(s) with fewer than three vertices"
@@ -354,10 +510,11 @@ fn sanitize(text: &str) -> Result<Clean, String> {
     })
 }
 
-/// Whether a file's faces give normals (`v//vn`, `v/vt/vn`).
+/// Whether a file's faces give normals (`v//vn`, `v/vt/vn`) or texture coordinates
+/// (`v/vt`, `v/vt/vn`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Normals {
-    /// No face vertex names a normal.
+enum Attribute {
+    /// No face vertex names one.
     None,
     /// Some do and some do not: the given ones are dropped (as partial vertex colours are),
     /// since `tobj` makes up a missing index from the previous one.
@@ -366,8 +523,9 @@ enum Normals {
     Used,
 }
 
-/// Looks at the faces of `text` (those of three or more vertices, which are drawn).
-fn normals_of_every_face(text: &str) -> Normals {
+/// Looks at the faces of `text` (those of three or more vertices, which are drawn) for the
+/// attribute in `slot` of their `v/vt/vn` references (1: `vt`, 2: `vn`).
+fn of_every_face(text: &str, slot: usize) -> Attribute {
     let (mut with, mut without) = (false, false);
     for line in text.lines() {
         let mut words = line.split_whitespace();
@@ -379,16 +537,16 @@ fn normals_of_every_face(text: &str) -> Normals {
             continue;
         }
         for r in refs {
-            match r.split('/').nth(2) {
+            match r.split('/').nth(slot) {
                 Some(n) if !n.is_empty() => with = true,
                 _ => without = true,
             }
         }
     }
     match (with, without) {
-        (false, _) => Normals::None,
-        (true, true) => Normals::Partial,
-        (true, false) => Normals::Used,
+        (false, _) => Attribute::None,
+        (true, true) => Attribute::Partial,
+        (true, false) => Attribute::Used,
     }
 }
 
@@ -415,14 +573,14 @@ fn face_index(r: &str, seen: usize) -> Result<usize, String> {
     })
 }
 
-/// The absolute 1-based normal index of a face vertex `v//vn` or `v/vt/vn`, given `seen`
-/// normals so far.
-fn normal_index(r: &str, seen: usize) -> Result<usize, String> {
-    let n = r.split('/').nth(2).unwrap_or("");
+/// The absolute 1-based index of the attribute in `slot` (1: texture coordinate `vt`,
+/// 2: normal `vn`; named `what`) of a face vertex `v/vt/vn`, given `seen` of them so far.
+fn attribute_index(r: &str, slot: usize, what: &str, seen: usize) -> Result<usize, String> {
+    let n = r.split('/').nth(slot).unwrap_or("");
     absolute_index(n, seen).map_err(|e| match e {
-        None => format!("face vertex '{r}': its normal is not an index"),
+        None => format!("face vertex '{r}': its {what} is not an index"),
         Some(i) => format!(
-            "face vertex '{r}': normal index {i} is out of range ({seen} normals defined so far)"
+            "face vertex '{r}': {what} index {i} is out of range ({seen} {what}s defined so far)"
         ),
     })
 }
@@ -445,9 +603,12 @@ fn absolute_index(text: &str, seen: usize) -> Result<usize, Option<i64>> {
     Ok(abs as usize)
 }
 
-/// Keeps `newmtl NAME` and checked `Kd r g b` lines of an MTL file.
-fn sanitize_mtl(text: &str) -> Result<String, String> {
+/// Keeps `newmtl NAME` and checked `Kd r g b` lines of an MTL file, and reads each
+/// material's `map_Kd` (by material name).
+fn sanitize_mtl(text: &str) -> Result<(String, BTreeMap<String, MapKd>), String> {
     let mut out = String::new();
+    let mut maps = BTreeMap::new();
+    let mut current: Option<String> = None;
     for (lineno, line) in text.lines().enumerate() {
         let mut words = line.split_whitespace();
         match words.next() {
@@ -456,6 +617,7 @@ fn sanitize_mtl(text: &str) -> Result<String, String> {
                 if name.is_empty() {
                     return Err(format!("line {}: newmtl without a name", lineno + 1));
                 }
+                current = Some(name.to_string());
                 out.push_str("newmtl ");
                 out.push_str(name);
                 out.push('\n');
@@ -470,10 +632,71 @@ fn sanitize_mtl(text: &str) -> Result<String, String> {
                 }
                 out.push_str(&format!("Kd {} {} {}\n", k[0], k[1], k[2]));
             }
+            Some("map_Kd") => {
+                let map = map_kd(words.collect(), lineno + 1)?;
+                if let Some(m) = &current {
+                    maps.insert(m.clone(), map);
+                }
+            }
             _ => {}
         }
     }
-    Ok(out)
+    Ok((out, maps))
+}
+
+/// A `map_Kd` statement's words after the keyword: options, then the file name (which may
+/// hold spaces). Numbers of `-o`/`-s` are those that follow (one to three; `v` defaults to
+/// the `u` default: 0 for the offset, 1 for the scale).
+fn map_kd(words: Vec<&str>, line: usize) -> Result<MapKd, String> {
+    let mut map = MapKd {
+        file: String::new(),
+        offset: DVec2::ZERO,
+        scale: DVec2::ONE,
+        clamp: false,
+    };
+    let mut i = 0;
+    while i < words.len() && words[i].starts_with('-') {
+        let opt = words[i];
+        i += 1;
+        let nums: Vec<f64> = words[i..]
+            .iter()
+            .take(3)
+            .map_while(|w| w.parse::<f64>().ok().filter(|x| x.is_finite()))
+            .collect();
+        match opt {
+            "-o" | "-s" | "-t" => {
+                if nums.is_empty() {
+                    return Err(format!("line {line}: map_Kd {opt} needs numbers"));
+                }
+                let uv = DVec2::new(
+                    nums[0],
+                    nums.get(1)
+                        .copied()
+                        .unwrap_or(if opt == "-s" { 1.0 } else { 0.0 }),
+                );
+                match opt {
+                    "-o" => map.offset = uv,
+                    "-s" => map.scale = uv,
+                    _ => {}
+                }
+                i += nums.len();
+            }
+            "-clamp" => {
+                map.clamp = words.get(i) == Some(&"on");
+                i += 1;
+            }
+            // Options with one argument, then `-mm base gain` with two.
+            "-blendu" | "-blendv" | "-bm" | "-boost" | "-cc" | "-imfchan" | "-texres" => i += 1,
+            "-mm" => i += 2,
+            _ => return Err(format!("line {line}: map_Kd option '{opt}' is not known")),
+        }
+    }
+    let file = words.get(i..).unwrap_or_default().join(" ");
+    if file.is_empty() {
+        return Err(format!("line {line}: map_Kd without a file name"));
+    }
+    map.file = file;
+    Ok(map)
 }
 
 #[cfg(test)]
@@ -526,9 +749,13 @@ mod tests {
         assert!(e.message.starts_with("line 2: face vertex index 2"), "{e}");
         let e = parse_str("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 -99999999999999999999\n").unwrap_err();
         assert!(e.message.contains("not an index"), "{e}");
-        // The tobj overflow path: texture index 0 with texture coordinates present.
-        let e = parse_str("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/0 2/0 3/0\n");
-        assert_eq!(e.unwrap().triangles.len(), 1);
+        // The tobj overflow path: texture index 0 with texture coordinates present (now
+        // checked like a normal index, so an error with its line rather than tobj's panic).
+        let e = parse_str("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/0 2/0 3/0\n").unwrap_err();
+        assert_eq!(
+            e.message,
+            "line 5: face vertex '1/0': texture coordinate index 0 is out of range (1 texture coordinates defined so far)"
+        );
     }
 
     #[test]

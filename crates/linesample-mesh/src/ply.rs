@@ -4,8 +4,9 @@
 //! What is read:
 //! - the `vertex` element: `x`, `y`, `z` (any numeric type), and a colour when it has `red`,
 //!   `green` and `blue` (also `r`/`g`/`b` and `diffuse_red`/… as some scanners write);
-//!   `alpha` is ignored; `nx`, `ny`, `nz` are read and checked (finite) but not used, since the
-//!   renderer's triangles are flat;
+//!   `alpha` is ignored; `nx`, `ny`, `nz` (checked finite) are the vertex normals for
+//!   `--shade headlight` when every vertex has them (else normals are computed,
+//!   [`crate::normals`]);
 //! - the `face` element: its `vertex_indices` (or `vertex_index`) list, polygons triangulated
 //!   by ear clipping like OBJ's ([`crate::triangulate`]), and a face colour (`red`, `green`,
 //!   `blue`) when every face has one and the vertices have none;
@@ -103,14 +104,7 @@ fn parse_ply(bytes: &[u8]) -> Result<Mesh, String> {
             vertices.len()
         ));
     }
-    sink.warnings(&mut warnings);
-    Ok(Mesh {
-        triangles: sink.triangles,
-        normals: sink.normals,
-        camera: None,
-        aspect: None,
-        warnings,
-    })
+    Ok(sink.into_mesh(warnings))
 }
 
 /// The file with its header decoded lossily when the header (a comment, an `obj_info`) is
@@ -279,6 +273,7 @@ struct PlyVertex {
     pos: [f64; 3],
     pos_set: [bool; 3],
     normal: [f64; 3],
+    normal_set: [bool; 3],
     color: ColorRead,
 }
 
@@ -294,6 +289,7 @@ impl PropertyAccess for PlyVertex {
             self.pos_set[i] = true;
         } else if let (Some(i), Some(v)) = (axis(name, ["nx", "ny", "nz"]), scalar(&p)) {
             self.normal[i] = v;
+            self.normal_set[i] = true;
         } else {
             self.color.set(name, &p);
         }
@@ -344,6 +340,13 @@ fn build(vertices: &[PlyVertex], faces: &[PlyFace], sink: &mut TriangleSink) -> 
         points.push(DVec3::from_array(v.pos));
     }
     let vertex_colors: Option<Vec<DVec3>> = vertices.iter().map(|v| v.color.linear()).collect();
+    // Normals are used when every vertex has all three components (as OBJ's `vn` are
+    // when every face vertex names one); a zero normal drops its triangle's normals
+    // ([`TriangleSink::push_smooth`]), so they are computed instead.
+    let normals: Option<Vec<DVec3>> = vertices
+        .iter()
+        .map(|v| (v.normal_set == [true; 3]).then(|| DVec3::from_array(v.normal)))
+        .collect();
     let face_colors: Option<Vec<DVec3>> = faces.iter().map(|f| f.color.linear()).collect();
     for (f, face) in faces.iter().enumerate() {
         let ids = face
@@ -377,9 +380,13 @@ fn build(vertices: &[PlyVertex], faces: &[PlyFace], sink: &mut TriangleSink) -> 
             _ => DVec3::ONE,
         };
         for t in triangulate(&pts) {
-            sink.push(t.map(|k| pts[k]), t.map(|k| color_of(ids[k])), &|| {
-                format!("face {f}")
-            })?;
+            let given = normals.as_ref().map(|ns| t.map(|k| ns[ids[k]]));
+            sink.push_smooth(
+                t.map(|k| pts[k]),
+                t.map(|k| color_of(ids[k])),
+                given,
+                &|| format!("face {f}"),
+            )?;
         }
     }
     Ok(())

@@ -123,14 +123,7 @@ fn parse_stl(bytes: &[u8]) -> Result<Mesh, String> {
             .map(|p| DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64));
         sink.push(v, [DVec3::ONE; 3], &|| format!("facet {i}"))?;
     }
-    sink.warnings(&mut warnings);
-    Ok(Mesh {
-        triangles: sink.triangles,
-        normals: sink.normals,
-        camera: None,
-        aspect: None,
-        warnings,
-    })
+    Ok(sink.into_mesh(warnings))
 }
 
 #[cfg(test)]

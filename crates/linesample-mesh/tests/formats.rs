@@ -29,7 +29,11 @@ fn obj_concave_polygons_quads_materials_and_relative_mtl() {
                o quad\nusemtl blue\nf 7//1 8//1 9//1 10//1\n";
     let p = write(dir.path(), "models/shape.obj", obj.as_bytes());
     let m = load_mesh(&p).unwrap();
-    assert!(m.warnings.is_empty(), "{:?}", m.warnings);
+    // The quad's material names a texture, but its faces give no texture coordinates.
+    assert_eq!(
+        m.warnings,
+        ["object 'quad': its material has map_Kd 'tex.png' but not every face vertex of the file has texture coordinates (vt); drawn untextured"]
+    );
     // The L (area 5) becomes 4 triangles, the quad 2; colours from Kd.
     assert_eq!(m.triangles.len(), 6);
     let red: Vec<_> = m
