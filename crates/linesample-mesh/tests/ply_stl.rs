@@ -258,3 +258,21 @@ fn a_latin1_header_comment_loads_with_a_warning() {
         ["line 3: not UTF-8 (byte 0xE9); decoded lossily (bad bytes shown as U+FFFD)"]
     );
 }
+
+/// PLY vertex normals (`nx ny nz` on every vertex) reach the shading as OBJ's `vn` do: one
+/// unit normal per triangle corner, the vertex's own (normalized); a file where they are
+/// zero gets none (computed instead).
+#[test]
+fn ply_vertex_normals_are_passed_to_the_shading() {
+    let header = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nproperty float nx\nproperty float ny\nproperty float nz\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+    let text = format!("{header}0 0 0 0 0 2\n1 0 0 0 1 1\n0 1 0 1 0 0\n3 0 1 2\n");
+    let m = ply::parse(text.as_bytes(), Path::new("n.ply")).unwrap();
+    let yz = DVec3::new(0.0, 1.0, 1.0).normalize();
+    assert_eq!(m.normals, [Some([DVec3::Z, yz, DVec3::X])]);
+    let zero = format!("{header}0 0 0 0 0 0\n1 0 0 0 1 1\n0 1 0 1 0 0\n3 0 1 2\n");
+    let m = ply::parse(zero.as_bytes(), Path::new("z.ply")).unwrap();
+    assert_eq!(m.normals, [None]);
+    // Without the properties, none.
+    let plain = ply::parse(ply_ascii(&icosphere(0)).as_bytes(), Path::new("p.ply")).unwrap();
+    assert!(plain.normals.iter().all(Option::is_none));
+}

@@ -649,3 +649,30 @@ fn image_names_outside_the_models_folder_are_errors() {
     let e = load_mesh(&path).unwrap_err().to_string();
     assert!(e.contains("buffer 0: uri '../b.bin' is not a relative file path or a data: URI ('../b.bin' is not a file inside the model's folder)"), "{e}");
 }
+
+/// An animation's base scene with a textured mesh animates it with its colours and says
+/// so: the core's animations carry no textures yet (a gap, not a silent loss).
+#[test]
+fn an_animated_textured_mesh_warns_that_textures_are_not_drawn() {
+    let dir = tempfile::tempdir().unwrap();
+    write(dir.path(), "c.png", &checker_png());
+    write(dir.path(), "m.mtl", b"newmtl tex\nmap_Kd c.png\n");
+    write(dir.path(), "m.obj", obj_text(&quad(), "m.mtl").as_bytes());
+    let anim = r#"{"frames": 2, "scene": {"width": 8, "height": 8,
+        "camera": {"type": "orthographic", "eye": [1, 0.5, 5], "target": [1, 0.5, 0],
+                   "up": [0, 1, 0], "height": 2},
+        "meshes": [{"path": "m.obj"}]}, "tracks": []}"#;
+    let path = write(dir.path(), "a.json", anim.as_bytes());
+    let spec = path.to_string_lossy().into_owned();
+    let mut warnings = Vec::new();
+    let (a, _) = linesample_mesh::source::load_animation(&spec, &Default::default(), |w| {
+        warnings.push(w.to_string())
+    })
+    .unwrap();
+    assert_eq!(a.frame(0).triangles.len(), 2);
+    assert!(a.frame(0).triangles.iter().all(|t| t.tex.is_none()));
+    assert_eq!(
+        warnings,
+        [format!("{spec}: textures are not drawn in animations yet; 2 textured triangle(s) use their colours alone")]
+    );
+}
