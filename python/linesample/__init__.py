@@ -199,14 +199,16 @@ Scene.from_json = staticmethod(_from_json)
 
 def load(path, width=None, height=None, *, camera=None, eye=None, target=None, up=None,
          fov=None, fit=False, shade="none", cull=False, angle=None, offset=None, count=None,
-         scale=None):
+         scale=None, view=None):
     """Loads a scene as ``linesample render`` does.
 
-    ``path``: a JSON scene, a mesh file (``.obj``, ``.gltf``, ``.glb``) or ``"builtin:NAME"``.
+    ``path``: a JSON scene, a mesh file (``.obj``, ``.gltf``, ``.glb``, ``.ply``, ``.stl``) or ``"builtin:NAME"``.
     ``width``/``height`` override the image size. For world-space sources (a JSON scene with
     a camera or meshes, mesh files): ``camera`` ("perspective" or "orthographic"), ``eye``,
     ``target``, ``up`` (three numbers each), ``fov`` (degrees), ``fit`` (frame the whole
-    scene), ``shade`` ("none" or "headlight"), ``cull`` (drop back faces). For built-ins:
+    scene), ``view`` (the CLI's ``--view``: "front", "back", "left", "right", "top",
+    "bottom" or "iso", framed to the scene with the format's up axis; not with ``eye``),
+    ``shade`` ("none" or "headlight"), ``cull`` (drop back faces). For built-ins:
     ``angle``, ``offset``, ``count``. ``scale`` resizes any source with its content (the
     CLI's ``--scale``: a pixel-space scene's vertices follow the frame, a camera keeps its
     view). The loaders' warnings are issued as ``UserWarning``.
@@ -232,6 +234,7 @@ def load(path, width=None, height=None, *, camera=None, eye=None, target=None, u
         _str("shade", shade, error=SceneError),
         bool(cull),
         _float("scale", scale, error=SceneError, none=True),
+        _str("view", view, error=SceneError, none=True),
     )
     for w in warnings:
         _warnings.warn(w, UserWarning, stacklevel=2)

@@ -141,6 +141,7 @@ def load(
     offset: Optional[float] = ...,
     count: Optional[int] = ...,
     scale: Optional[float] = ...,
+    view: Optional[Literal["front", "back", "left", "right", "top", "bottom", "iso"]] = ...,
 ) -> Scene: ...
 def builtin(
     name: str,

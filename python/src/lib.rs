@@ -23,6 +23,7 @@ use linesample::scene::{SceneDesc, TriangleDesc};
 use linesample::{Engine, Frame as CoreFrame, Image, Method, RenderOptions, Scene as CoreScene};
 use linesample_mesh::source::{self, BuiltinShape, LoadOptions, Shade};
 use linesample_mesh::view::{CameraRequest, Kind};
+use linesample_mesh::view_preset::ViewPreset;
 use numpy::ndarray::Array;
 use numpy::{PyArray1, PyArray2, PyArray3, PyReadonlyArray3, PyUntypedArrayMethods};
 use pyo3::prelude::*;
@@ -82,15 +83,61 @@ impl Scene {
 }
 
 /// Little-endian serialisation of a scene, exact (every `f64` as its bits), for pickling.
+///
+/// Textures travel too (a textured scene pickles whole, so Dask workers render it as the
+/// client would): after the triangles (each with a texture tag, 0 for none or `k + 1`, and
+/// its three uv pairs), the texture count, and per texture its width, height, wrap modes,
+/// magnification filter and level-0 texels as `f32` bits (the mip chain is rebuilt from
+/// them, deterministically). Every count is checked against the bytes left before anything
+/// is allocated, and texture sizes against the core's limits.
 mod wire {
-    use glam::DVec3;
+    use glam::{DVec2, DVec3};
     use linesample::camera::{Camera, Projection};
-    use linesample::scene::{Scene, Triangle};
+    use linesample::scene::{Scene, TexCoords, Triangle};
+    use linesample::texture::{Sampler, TexelFilter, Texture, Wrap};
+    use std::sync::Arc;
 
-    const MAGIC: &[u8; 8] = b"lsscene1";
+    const MAGIC: &[u8; 8] = b"lsscene2";
+
+    /// Bytes per triangle: 18 `f64` (vertices, colours), the texture tag, 6 `f64` (uv).
+    const TRIANGLE_BYTES: usize = 25 * 8;
+
+    fn wrap_code(w: Wrap) -> u64 {
+        match w {
+            Wrap::Repeat => 0,
+            Wrap::ClampToEdge => 1,
+            Wrap::MirroredRepeat => 2,
+        }
+    }
+
+    fn wrap_of(k: u64) -> Option<Wrap> {
+        [Wrap::Repeat, Wrap::ClampToEdge, Wrap::MirroredRepeat]
+            .get(usize::try_from(k).ok()?)
+            .copied()
+    }
+
+    /// Level-0 texels, row-major from the top: each read back exactly by a nearest,
+    /// clamped lookup at its centre (`f32` → `f64` → `f32` is exact).
+    fn texels(t: &Texture) -> Vec<[f32; 3]> {
+        let mut exact = t.clone();
+        exact.sampler = Sampler {
+            wrap_u: Wrap::ClampToEdge,
+            wrap_v: Wrap::ClampToEdge,
+            mag: TexelFilter::Nearest,
+        };
+        let (w, h) = t.size();
+        let (fw, fh) = (f64::from(w), f64::from(h));
+        (0..h)
+            .flat_map(|j| (0..w).map(move |i| (i, j)))
+            .map(|(i, j)| {
+                let c = exact.sample((f64::from(i) + 0.5) / fw, (f64::from(j) + 0.5) / fh);
+                [c.x as f32, c.y as f32, c.z as f32]
+            })
+            .collect()
+    }
 
     pub fn encode(s: &Scene) -> Vec<u8> {
-        let mut b = Vec::with_capacity(64 + s.triangles.len() * 18 * 8);
+        let mut b = Vec::with_capacity(64 + s.triangles.len() * TRIANGLE_BYTES);
         b.extend_from_slice(MAGIC);
         let u = |b: &mut Vec<u8>, x: u64| b.extend_from_slice(&x.to_le_bytes());
         let f = |b: &mut Vec<u8>, x: f64| b.extend_from_slice(&x.to_le_bytes());
@@ -125,6 +172,27 @@ mod wire {
         u(&mut b, s.triangles.len() as u64);
         for t in &s.triangles {
             t.v.iter().chain(&t.colors).for_each(|&x| v(&mut b, x));
+            let (tag, uv) = match &t.tex {
+                None => (0, [DVec2::ZERO; 3]),
+                Some(tc) => (u64::from(tc.texture) + 1, tc.uv),
+            };
+            u(&mut b, tag);
+            uv.iter().for_each(|p| {
+                f(&mut b, p.x);
+                f(&mut b, p.y);
+            });
+        }
+        u(&mut b, s.textures.len() as u64);
+        for t in &s.textures {
+            let (w, h) = t.size();
+            u(&mut b, w.into());
+            u(&mut b, h.into());
+            u(&mut b, wrap_code(t.sampler.wrap_u));
+            u(&mut b, wrap_code(t.sampler.wrap_v));
+            u(&mut b, (t.sampler.mag == TexelFilter::Nearest).into());
+            for c in texels(t).iter().flatten() {
+                b.extend_from_slice(&c.to_bits().to_le_bytes());
+            }
         }
         b
     }
@@ -142,6 +210,34 @@ mod wire {
         }
         fn v(&mut self) -> Option<DVec3> {
             Some(DVec3::new(self.f()?, self.f()?, self.f()?))
+        }
+        fn f32(&mut self) -> Option<f32> {
+            let (head, rest) = self.0.split_first_chunk::<4>()?;
+            self.0 = rest;
+            Some(f32::from_bits(u32::from_le_bytes(*head)))
+        }
+        fn texture(&mut self) -> Option<Texture> {
+            let w = u32::try_from(self.u()?).ok()?;
+            let h = u32::try_from(self.u()?).ok()?;
+            let sampler = Sampler {
+                wrap_u: wrap_of(self.u()?)?,
+                wrap_v: wrap_of(self.u()?)?,
+                mag: if self.u()? == 1 {
+                    TexelFilter::Nearest
+                } else {
+                    TexelFilter::Linear
+                },
+            };
+            linesample::texture::check_size(w, h).ok()?;
+            let n = usize::try_from(u64::from(w) * u64::from(h)).ok()?;
+            if self.0.len() < n.checked_mul(12)? {
+                return None;
+            }
+            let mut texels = Vec::with_capacity(n);
+            for _ in 0..n {
+                texels.push([self.f32()?, self.f32()?, self.f32()?]);
+            }
+            Texture::new(w, h, texels, sampler).ok()
         }
     }
 
@@ -174,16 +270,42 @@ mod wire {
             }
         };
         let n = usize::try_from(r.u()?).ok()?;
-        if r.0.len() != n.checked_mul(18 * 8)? {
+        if r.0.len() < n.checked_mul(TRIANGLE_BYTES)? {
             return None;
         }
         let mut triangles = Vec::with_capacity(n);
         for _ in 0..n {
-            triangles.push(Triangle {
-                v: [r.v()?, r.v()?, r.v()?],
-                colors: [r.v()?, r.v()?, r.v()?],
-                tex: None,
-            });
+            let (v, colors) = ([r.v()?, r.v()?, r.v()?], [r.v()?, r.v()?, r.v()?]);
+            let tag = r.u()?;
+            let mut uv = [DVec2::ZERO; 3];
+            for p in &mut uv {
+                *p = DVec2::new(r.f()?, r.f()?);
+            }
+            let tex = match tag {
+                0 => None,
+                k => Some(TexCoords {
+                    texture: u32::try_from(k - 1).ok()?,
+                    uv,
+                }),
+            };
+            triangles.push(Triangle { v, colors, tex });
+        }
+        let count = usize::try_from(r.u()?).ok()?;
+        // Each texture takes at least its five words and one texel.
+        if r.0.len() < count.checked_mul(5 * 8 + 12)? {
+            return None;
+        }
+        let mut textures = Vec::with_capacity(count);
+        for _ in 0..count {
+            textures.push(Arc::new(r.texture()?));
+        }
+        let refs_ok = triangles.iter().all(|t| {
+            t.tex.is_none_or(|tc| {
+                (tc.texture as usize) < count && tc.uv.iter().all(|p| p.is_finite())
+            })
+        });
+        if !r.0.is_empty() || !refs_ok {
+            return None;
         }
         Some(Scene {
             width,
@@ -192,7 +314,7 @@ mod wire {
             camera,
             cull_backfaces,
             triangles,
-            textures: Vec::new(),
+            textures,
         })
     }
 }
@@ -431,7 +553,7 @@ fn scene_from_json(py: Python<'_>, text: &str) -> PyResult<Scene> {
 #[pyfunction]
 #[pyo3(signature = (spec, width=None, height=None, angle=None, offset=None, count=None,
     camera=None, eye=None, target=None, up=None, fov=None, fit=false, shade="none", cull=false,
-    scale=None))]
+    scale=None, view=None))]
 fn load(
     py: Python<'_>,
     spec: &str,
@@ -449,7 +571,18 @@ fn load(
     shade: &str,
     cull: bool,
     scale: Option<f64>,
+    view: Option<&str>,
 ) -> PyResult<(Scene, Vec<String>)> {
+    // As the CLI's `--view` (which conflicts with `--eye`).
+    let preset = match view {
+        None => None,
+        Some(_) if eye.is_some() => {
+            return Err(scene_error(py, "view: give either view or eye, not both"))
+        }
+        Some(name) => {
+            Some(ViewPreset::parse(name).map_err(|e| scene_error(py, format!("view: {e}")))?)
+        }
+    };
     let kind = match camera {
         None => None,
         Some("perspective") => Some(Kind::Perspective),
@@ -486,7 +619,7 @@ fn load(
             up,
             fov_y_deg: fov,
             fit,
-            preset: None,
+            preset,
         },
         cull,
         shade,
