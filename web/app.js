@@ -3,7 +3,7 @@
 import init, { catalog } from './linesample.js';
 
 const $ = (id) => document.getElementById(id);
-const MESH_FORMATS = { obj: 'obj', gltf: 'gltf', glb: 'glb' };
+const MESH_FORMATS = { obj: 'obj', gltf: 'gltf', glb: 'glb', ply: 'ply', stl: 'stl' };
 const DISPLAY_WIDTH = 384; // small scenes are shown enlarged (pixelated) to about this width
 
 // The compiled module is shared with every worker (a WebAssembly.Module can be posted), so a

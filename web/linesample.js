@@ -5,7 +5,8 @@
 //   const { width, height, rgba, linear } = render('builtin:starburst', { method: 'line' });
 //
 // `scene` is a scene-format JSON string or object, `builtin:NAME`, or a Uint8Array of an
-// OBJ, glTF or GLB file with `options.format` = "json" | "obj" | "gltf" | "glb". The options
+// OBJ, glTF, GLB, PLY or STL file with `options.format` = "json" | "obj" | "gltf" | "glb" |
+// "ply" | "stl". The options
 // are the CLI's `render` options with its names and defaults: method, filter, sigma, radius,
 // spp, sampler, seed, width, height, scale; for built-ins angle, offset, count; for world-space
 // scenes camera, eye, target, up, fov, fit, shade, cull, and orbit: [azimuth, elevation]
@@ -32,7 +33,7 @@ export default function init(module) {
   return ready;
 }
 
-const FORMATS = ['json', 'obj', 'gltf', 'glb'];
+const FORMATS = ['json', 'obj', 'gltf', 'glb', 'ply', 'stl'];
 
 /**
  * Renders a scene. See the header of this file for `scene` and `options`.
@@ -74,7 +75,8 @@ function request(scene, options) {
   if (scene instanceof Uint8Array) {
     kind = format ?? 'json';
     if (!FORMATS.includes(kind)) {
-      throw new Error(`format: unknown format '${kind}' (expected json, obj, gltf or glb)`);
+      throw new Error(
+        `format: unknown format '${kind}' (expected json, obj, gltf, glb, ply or stl)`);
     }
     bytes = scene;
   } else if (typeof scene === 'string') {

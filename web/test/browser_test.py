@@ -38,6 +38,16 @@ from playwright.sync_api import sync_playwright
 
 TETRA_OBJ = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n"
 BROKEN_OBJ = "v 0 0 0\nf 1 2 3\n"  # face indices past the one vertex
+# The same tetrahedron as ASCII PLY and ASCII STL (the wasm side reads both; the JS API
+# once refused their formats before handing the bytes over).
+TETRA_PLY = ("ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+             "property float z\nelement face 4\nproperty list uchar int vertex_indices\n"
+             "end_header\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n")
+TETRA_STL = "solid tetra\n" + "".join(
+    "facet normal 0 0 0\nouter loop\n" + "".join(f"vertex {p}\n" for p in face)
+    + "endloop\nendfacet\n"
+    for face in [("0 0 0", "0 1 0", "1 0 0"), ("0 0 0", "1 0 0", "0 0 1"),
+                 ("0 0 0", "0 0 1", "0 1 0"), ("1 0 0", "0 1 0", "0 0 1")]) + "endsolid tetra\n"
 
 
 def triangle_gltf():
@@ -234,6 +244,10 @@ def main():
                 ("tetra.obj", TETRA_OBJ, "obj", ["--eye", "-2,-1.5,-3", "--fit", "--cull", "--width", "64", "--height", "64"],
                  {"eye": [-2, -1.5, -3], "fit": True, "cull": True, "width": 64, "height": 64}),
                 ("tri.gltf", triangle_gltf(), "gltf", ["--width", "72", "--height", "72"], {"width": 72, "height": 72}),
+                ("tetra.ply", TETRA_PLY, "ply", ["--shade", "headlight", "--width", "64", "--height", "48"],
+                 {"shade": "headlight", "width": 64, "height": 48}),
+                ("tetra.stl", TETRA_STL, "stl", ["--shade", "headlight", "--width", "64", "--height", "48"],
+                 {"shade": "headlight", "width": 64, "height": 48}),
             ]:
                 with open(os.path.join(work, name), "w") as f:
                     f.write(text)
