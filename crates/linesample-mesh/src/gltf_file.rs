@@ -648,8 +648,9 @@ impl Walker<'_> {
         let image = tex.source();
         let (bytes, name) = self.image_bytes(&image)?;
         let what = format!("texture {}, image {}{name}", tex.index(), image.index());
-        let texture = texture_file::decode(&bytes, sampler(&tex.sampler()))
-            .map_err(|e| format!("{what}: {e}"))?;
+        let texture =
+            texture_file::decode_counted(&bytes, sampler(&tex.sampler()), &mut self.sink.texels)
+                .map_err(|e| format!("{what}: {e}"))?;
         let k = self.sink.textures.len() as u32;
         self.sink.textures.push(Arc::new(texture));
         self.texture_ids.insert(tex.index(), k);

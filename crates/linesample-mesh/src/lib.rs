@@ -110,6 +110,8 @@ pub(crate) struct TriangleSink {
     pub(crate) normals: Vec<Option<[DVec3; 3]>>,
     /// The textures the triangles' [`TexCoords::texture`] index.
     pub(crate) textures: Vec<Arc<Texture>>,
+    /// Their level-0 texels, against [`texture_file::MAX_MODEL_TEXELS`].
+    pub(crate) texels: u64,
     pub(crate) degenerate: usize,
 }
 
@@ -509,6 +511,8 @@ struct Placed {
     normals: Vec<Option<[DVec3; 3]>>,
     /// The textures of all the meshes, indexed by the triangles' [`TexCoords::texture`].
     textures: Vec<Arc<Texture>>,
+    /// Their level-0 texels.
+    texels: u64,
     warnings: Vec<String>,
 }
 
@@ -571,6 +575,22 @@ fn place_meshes(desc: &SceneDesc, path: &Path) -> Result<Placed, LoadError> {
                 .iter()
                 .map(|w| format!("{}: {w}", mesh_path.display())),
         );
+        // Each mesh's textures are within the budget (checked before decoding); so are
+        // the scene's together, so that many meshes cannot add up to more.
+        placed.texels += mesh
+            .textures
+            .iter()
+            .map(|t| u64::from(t.size().0) * u64::from(t.size().1))
+            .sum::<u64>();
+        if placed.texels > texture_file::MAX_MODEL_TEXELS {
+            return Err(LoadError::new(
+                path,
+                format!(
+                    "meshes[{i}]: the meshes' textures hold more than {} texels in all",
+                    texture_file::MAX_MODEL_TEXELS
+                ),
+            ));
+        }
         if mesh.triangles.len() > MAX_TRIANGLES - placed.triangles.len().min(MAX_TRIANGLES) {
             return Err(LoadError::new(
                 path,

@@ -240,7 +240,7 @@ impl Textures {
                 None
             }
             Ok(bytes) => {
-                let t = texture_file::decode(&bytes, map.sampler())
+                let t = texture_file::decode_counted(&bytes, map.sampler(), &mut sink.texels)
                     .map_err(|e| format!("{what}: {e}"))?;
                 sink.textures.push(Arc::new(t));
                 Some(sink.textures.len() as u32 - 1)

@@ -6,16 +6,30 @@
 //! is read from the header and checked against [`linesample::texture::check_size`] *before*
 //! decoding, and the decoder runs under `image::Limits` for that size, so a small file that
 //! claims 100000² pixels is an error, not a 30 GB allocation; a truncated or corrupt image is
-//! the decoder's error, named. A file name must stay inside the model's folder
-//! ([`relative_path`]).
+//! the decoder's error, named. The textures of one model share a budget of
+//! [`MAX_MODEL_TEXELS`] (checked from each header before decoding, [`decode_counted`]), so a
+//! small file naming many large, highly compressible images cannot demand unbounded memory
+//! either. A file name must stay inside the model's folder ([`relative_path`]).
 
 use linesample::texture::{check_size, srgb_to_linear, Sampler, Texture};
 use std::io::Cursor;
 use std::path::{Component, Path, PathBuf};
 
+/// The most level-0 texels all the textures of one model (a mesh file, or the meshes of a
+/// JSON scene together) may have: four of the largest texture, 2²⁶ (768 MiB of f32 RGB, a
+/// gigabyte with the mip chains).
+pub const MAX_MODEL_TEXELS: u64 = 4 * linesample::texture::MAX_TEXELS;
+
 /// Decodes a PNG or JPEG image into a texture with `sampler`; the error says what is wrong
 /// (the caller names the image).
 pub fn decode(bytes: &[u8], sampler: Sampler) -> Result<Texture, String> {
+    decode_counted(bytes, sampler, &mut 0)
+}
+
+/// [`decode`] within a model's budget: `used` counts the level-0 texels of the model's
+/// textures decoded so far; an image that would take it past [`MAX_MODEL_TEXELS`] is refused
+/// from its header, before decoding.
+pub fn decode_counted(bytes: &[u8], sampler: Sampler, used: &mut u64) -> Result<Texture, String> {
     let reader = || {
         image::ImageReader::new(Cursor::new(bytes))
             .with_guessed_format()
@@ -34,6 +48,12 @@ pub fn decode(bytes: &[u8], sampler: Sampler) -> Result<Texture, String> {
         .into_dimensions()
         .map_err(|e| format!("cannot read the image header: {e}"))?;
     check_size(width, height).map_err(|e| format!("the image is {width}×{height} pixels: {e}"))?;
+    let count = u64::from(width) * u64::from(height);
+    if *used + count > MAX_MODEL_TEXELS {
+        return Err(format!(
+            "the image is {width}×{height} pixels, which takes the model's textures past {MAX_MODEL_TEXELS} texels in all"
+        ));
+    }
     let mut limits = image::Limits::default();
     limits.max_image_width = Some(width);
     limits.max_image_height = Some(height);
@@ -50,7 +70,9 @@ pub fn decode(bytes: &[u8], sampler: Sampler) -> Result<Texture, String> {
         .pixels()
         .map(|p| p.0.map(|c| table[c as usize]))
         .collect();
-    Texture::new(width, height, texels, sampler).map_err(|e| e.to_string())
+    let texture = Texture::new(width, height, texels, sampler).map_err(|e| e.to_string())?;
+    *used += count;
+    Ok(texture)
 }
 
 /// A whole JPEG ends with the end-of-image marker `FF D9` (ITU T.81 §B.2.1), possibly

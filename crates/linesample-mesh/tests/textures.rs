@@ -73,3 +73,19 @@ fn truncated_images_are_errors_that_say_so() {
     let e = decode(&png, EXACT).map(|_| ()).unwrap_err();
     assert!(e.starts_with("cannot decode the image"), "{e}");
 }
+
+/// A model's textures share one budget, checked from each header before decoding: with
+/// the budget all but used, a 1×1 image fits exactly and a 2×1 one is refused.
+#[test]
+fn a_models_textures_share_a_texel_budget() {
+    use linesample_mesh::texture_file::{decode_counted, MAX_MODEL_TEXELS};
+    let mut used = MAX_MODEL_TEXELS - 1;
+    let e = decode_counted(&png_rgb(2, 1, &[[0; 3]; 2], None), EXACT, &mut used).unwrap_err();
+    assert_eq!(
+        e,
+        format!("the image is 2×1 pixels, which takes the model's textures past {MAX_MODEL_TEXELS} texels in all")
+    );
+    assert_eq!(used, MAX_MODEL_TEXELS - 1, "a refused image counts nothing");
+    decode_counted(&png_rgb(1, 1, &[[0; 3]], None), EXACT, &mut used).unwrap();
+    assert_eq!(used, MAX_MODEL_TEXELS);
+}
