@@ -29,6 +29,10 @@
 //! - Non-finite coordinates are errors; degenerate (zero-area) triangles, common in real
 //!   meshes, are skipped and counted in a warning.
 //! - The triangle total is capped at [`linesample::scene::MAX_TRIANGLES`].
+//! - Texture images ([`texture_file`]) are sized from their headers before decoding, each
+//!   within the core's texture limits and a model's together within
+//!   [`texture_file::MAX_MODEL_TEXELS`]; an image or buffer file named by a model must lie
+//!   inside its folder ([`texture_file::relative_path`]).
 //!
 //! Errors are [`LoadError`]s: the file and what is wrong with it, one line.
 
