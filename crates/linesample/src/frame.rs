@@ -34,6 +34,9 @@ pub struct Frame {
     filter: Filter,
     reach: f64,
     triangles: Vec<ScreenTriangle>,
+    /// Whether any screen triangle is textured (the scanline engine then hands line
+    /// sampling to the per-pixel engine, [`crate::engine`]).
+    textured: bool,
     /// Grids by margin (its bits), built on first use.
     grids: Mutex<Vec<(u64, Arc<TriangleGrid>)>>,
 }
@@ -48,12 +51,14 @@ impl Frame {
     /// Sets `scene` up for `filter`, built from `spec`.
     fn with_filter(scene: &Scene, spec: FilterSpec, filter: Filter) -> Frame {
         let reach = widest_reach(&filter);
+        let triangles = prepare(scene, reach);
         Frame {
             width: scene.width,
             height: scene.height,
             background: scene.background,
             spec,
-            triangles: prepare(scene, reach),
+            textured: triangles.iter().any(|t| t.tex.is_some()),
+            triangles,
             filter,
             reach,
             grids: Mutex::new(Vec::new()),
@@ -93,6 +98,11 @@ impl Frame {
     /// The screen-space triangles, in source order.
     pub fn triangles(&self) -> &[ScreenTriangle] {
         &self.triangles
+    }
+
+    /// Whether any of [`Frame::triangles`] is textured.
+    pub fn is_textured(&self) -> bool {
+        self.textured
     }
 
     /// The triangles binned with bounds expanded by `margin`, built on first use and shared

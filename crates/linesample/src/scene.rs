@@ -543,6 +543,27 @@ impl Scene {
     }
 }
 
+/// Checks that every textured triangle indexes one of `count` textures with finite
+/// coordinates (mesh triangles come from loaders; the message names the first bad one).
+fn check_texture_refs(triangles: &[Triangle], count: usize) -> Result<(), SceneError> {
+    for (i, t) in triangles.iter().enumerate() {
+        let Some(tex) = &t.tex else { continue };
+        if tex.texture as usize >= count {
+            return Err(invalid(
+                "meshes",
+                format!("mesh triangle {i} uses texture {} of {count}", tex.texture),
+            ));
+        }
+        if !tex.uv.iter().all(|p| p.is_finite()) {
+            return Err(invalid(
+                "meshes",
+                format!("mesh triangle {i} has texture coordinates that are not finite"),
+            ));
+        }
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -762,25 +783,4 @@ mod tests {
         let again: SceneDesc = serde_json::from_str(&desc.to_json()).unwrap();
         assert_eq!(desc, again);
     }
-}
-
-/// Checks that every textured triangle indexes one of `count` textures with finite
-/// coordinates (mesh triangles come from loaders; the message names the first bad one).
-fn check_texture_refs(triangles: &[Triangle], count: usize) -> Result<(), SceneError> {
-    for (i, t) in triangles.iter().enumerate() {
-        let Some(tex) = &t.tex else { continue };
-        if tex.texture as usize >= count {
-            return Err(invalid(
-                "meshes",
-                format!("mesh triangle {i} uses texture {} of {count}", tex.texture),
-            ));
-        }
-        if !tex.uv.iter().all(|p| p.is_finite()) {
-            return Err(invalid(
-                "meshes",
-                format!("mesh triangle {i} has texture coordinates that are not finite"),
-            ));
-        }
-    }
-    Ok(())
 }

@@ -8,11 +8,26 @@
 //! in `1/z`, see [`crate::camera`]); vertex colours, which are a ratio of affine functions
 //! there, are made affine to within [`PERSPECTIVE_COLOUR_TOLERANCE`] by subdividing the
 //! triangle (`subdivide_for_colour`).
+//!
+//! **Texture coordinates** ([`ScreenTexture`]) are interpolated perspective-correctly
+//! without subdividing. Let `w` be a vertex's clip-space `w`: its view-space depth `z` under
+//! a perspective camera (the projection divides by it), 1 under an orthographic camera and
+//! in pixel space. A world-space attribute `a` that is affine on the triangle is, at the
+//! image point `(x, y)`, `a = (a/w)(x, y) / (1/w)(x, y)`, where `a/w` and `1/w` are affine
+//! functions of `(x, y)` (a projective map sends the triangle's plane to the image, and
+//! `1/w` and `a/w` are the homogeneous coordinates' ratios; Heckbert & Moreton,
+//! "Interpolation for polygon texture mapping and shading", 1991). So the setup fits the three
+//! screen-space planes of `u/w`, `v/w` and `1/w` through the projected vertices, and a
+//! sample divides. With `w = 1` the `1/w` plane is exactly 1 and the division is exact:
+//! plain affine interpolation. Near-plane clipping interpolates `(u, v)` in view space
+//! (where they are affine) along the clipped edges, before `w` is taken.
 
 use crate::camera::{Camera, Projection};
 use crate::edge::EdgeEquation;
 use crate::scene::Scene;
+use crate::texture::Texture;
 use glam::{DVec2, DVec3};
+use std::sync::Arc;
 
 /// An affine function of pixel position for three channels.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -59,6 +74,89 @@ pub struct ScreenTriangle {
     pub color: ColorPlane,
     /// Axis-aligned bounds `[x_min, y_min, x_max, y_max]`.
     pub bounds: [f64; 4],
+    /// Its texture and perspective-correct texture coordinates, if it is textured: the
+    /// colour seen is then the colour plane's times the texture's ([`Self::shade`]). Boxed,
+    /// so that untextured triangles stay one pointer larger than they were.
+    pub tex: Option<Box<ScreenTexture>>,
+}
+
+/// A screen triangle's texture: the texture and the affine screen-space planes of `u/w`,
+/// `v/w` and `1/w` (see the module docs for the derivation).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ScreenTexture {
+    /// The texture (shared with the scene).
+    pub texture: Arc<Texture>,
+    /// `(u/w, v/w, 1/w)` as affine functions of the pixel position, in the three channels of
+    /// a [`ColorPlane`].
+    pub planes: ColorPlane,
+}
+
+impl ScreenTexture {
+    /// Fits the planes through three projected vertices `p` with texture coordinates `uv`
+    /// and clip-space `w` (each `w > 0`). `None` when the triangle has zero screen area.
+    pub fn new(texture: Arc<Texture>, p: [DVec2; 3], uv: [DVec2; 3], w: [f64; 3]) -> Option<Self> {
+        let values = [0, 1, 2].map(|k| DVec3::new(uv[k].x / w[k], uv[k].y / w[k], 1.0 / w[k]));
+        let mut planes = fit_plane(p, values)?;
+        if w[0] == w[1] && w[1] == w[2] {
+            // Exactly constant `1/w` (pixel space, orthographic, or a face at one depth): no
+            // rounding in its slope, so that the division is by one value everywhere.
+            planes.dx.z = 0.0;
+            planes.dy.z = 0.0;
+        }
+        Some(ScreenTexture { texture, planes })
+    }
+
+    /// The texture coordinates `(u, v)` at the image point `(x, y)`: `(u/w)/(1/w)`, `(v/w)/(1/w)`.
+    #[inline]
+    pub fn uv(&self, x: f64, y: f64) -> DVec2 {
+        let q = self.planes.at(x, y);
+        DVec2::new(q.x / q.z, q.y / q.z)
+    }
+
+    /// The derivative of `(u, v)` along the unit image direction `d` at `(x, y)`, by the
+    /// quotient rule on `a = A/Q`: `∂a = (∂A·Q − A·∂Q)/Q²` with `A = a/w`, `Q = 1/w`.
+    #[inline]
+    pub fn uv_derivative(&self, x: f64, y: f64, d: DVec2) -> DVec2 {
+        let q = self.planes.at(x, y);
+        let dq = self.planes.dx * d.x + self.planes.dy * d.y;
+        let q2 = q.z * q.z;
+        DVec2::new(
+            (dq.x * q.z - q.x * dq.z) / q2,
+            (dq.y * q.z - q.y * dq.z) / q2,
+        )
+    }
+
+    /// The texture at `(x, y)` as a point sample sees it: level 0 with the sampler's
+    /// magnification filter ([`Texture::sample`]).
+    #[inline]
+    pub fn sample(&self, x: f64, y: f64) -> DVec3 {
+        let uv = self.uv(x, y);
+        self.texture.sample(uv.x, uv.y)
+    }
+
+    /// The size of texture level 0 in texels, as a vector `(width, height)`: `uv` times it
+    /// is in texels.
+    pub fn texel_scale(&self) -> DVec2 {
+        let (w, h) = self.texture.size();
+        DVec2::new(f64::from(w), f64::from(h))
+    }
+}
+
+/// The affine function through three points `p` with three-channel values `values`, with its
+/// origin at `p[0]` (the same fit as [`ScreenTriangle::new`]'s planes). `None` for zero area.
+fn fit_plane(p: [DVec2; 3], values: [DVec3; 3]) -> Option<ColorPlane> {
+    let (e1, e2) = (p[1] - p[0], p[2] - p[0]);
+    let area2 = e1.perp_dot(e2);
+    if !area2.is_finite() || area2 == 0.0 {
+        return None;
+    }
+    let (d1, d2) = (values[1] - values[0], values[2] - values[0]);
+    Some(ColorPlane {
+        base: values[0],
+        dx: (d1 * e2.y - d2 * e1.y) / area2,
+        dy: (d2 * e1.x - d1 * e2.x) / area2,
+        origin: p[0],
+    })
 }
 
 impl ScreenTriangle {
@@ -72,6 +170,25 @@ impl ScreenTriangle {
     #[inline]
     pub fn contains(&self, x: f64, y: f64) -> bool {
         self.edges.iter().all(|e| e.contains(x, y))
+    }
+
+    /// The colour seen at `(x, y)`: the colour plane's, times the texture's where the
+    /// triangle is textured ([`ScreenTexture::sample`]). An untextured triangle returns
+    /// `color.at(x, y)` itself, bit for bit.
+    #[inline]
+    pub fn shade(&self, x: f64, y: f64) -> DVec3 {
+        let c = self.color.at(x, y);
+        match &self.tex {
+            None => c,
+            Some(t) => c * t.sample(x, y),
+        }
+    }
+
+    /// The same triangle with a texture: `uv` and clip-space `w` at its vertices `p` (see
+    /// [`ScreenTexture::new`]).
+    pub fn with_texture(mut self, texture: Arc<Texture>, uv: [DVec2; 3], w: [f64; 3]) -> Self {
+        self.tex = ScreenTexture::new(texture, self.p, uv, w).map(Box::new);
+        self
     }
 
     /// The two ends of edge `k`, `p[k]` and `p[(k + 1) % 3]` (the edge of [`Self::edges`]).
@@ -153,20 +270,23 @@ impl ScreenTriangle {
                 origin: p[0],
             },
             bounds,
+            tex: None,
         })
     }
 }
 
-/// A vertex during clipping: view-space position and colour.
+/// A vertex during clipping: view-space position, colour and texture coordinates (zero
+/// for an untextured triangle).
 #[derive(Clone, Copy, Debug)]
 struct ClipVertex {
     pos: DVec3,
     color: DVec3,
+    uv: DVec2,
 }
 
 /// Clips a view-space triangle to `z ≥ near` (Sutherland–Hodgman against one plane).
 /// Returns the 0, 3 or 4 vertices of the kept polygon, in order. Colours are interpolated
-/// linearly in view space, which is where they are linear.
+/// linearly in view space, which is where they are linear; so are texture coordinates.
 fn clip_near(tri: [ClipVertex; 3], near: f64) -> Vec<ClipVertex> {
     let mut out = Vec::with_capacity(4);
     for i in 0..3 {
@@ -182,6 +302,7 @@ fn clip_near(tri: [ClipVertex; 3], near: f64) -> Vec<ClipVertex> {
             out.push(ClipVertex {
                 pos,
                 color: a.color.lerp(b.color, s),
+                uv: a.uv.lerp(b.uv, s),
             });
         }
     }
@@ -250,9 +371,18 @@ fn prepare_range(
     let camera = scene.camera.map(|c| c.resized(scene.width, scene.height));
     for (i, tri) in scene.triangles[range.clone()].iter().enumerate() {
         let source = (range.start + i) as u32;
+        // The texture of a textured triangle (validation checked the index).
+        let texture = tri
+            .tex
+            .and_then(|t| scene.textures.get(t.texture as usize).cloned());
+        let uv = tri.tex.map_or([DVec2::ZERO; 3], |t| t.uv);
         match &camera {
             None => {
                 if let Some(t) = ScreenTriangle::new(source, tri.v, tri.colors) {
+                    let t = match &texture {
+                        Some(tex) => t.with_texture(tex.clone(), uv, [1.0; 3]),
+                        None => t,
+                    };
                     if visible(&t) {
                         out.push(t);
                     }
@@ -262,6 +392,7 @@ fn prepare_range(
                 let verts = [0, 1, 2].map(|k| ClipVertex {
                     pos: cam.to_view(tri.v[k]),
                     color: tri.colors[k],
+                    uv: uv[k],
                 });
                 let poly = clip_near(verts, cam.near());
                 if poly.len() < 3 {
@@ -275,17 +406,19 @@ fn prepare_range(
                     let idx = [0, k, k + 1];
                     let flat = idx.iter().all(|&j| poly[j].color == poly[0].color);
                     let perspective = matches!(cam.projection, Projection::Perspective { .. });
+                    let tex = texture.as_ref();
                     if flat || !perspective {
                         let v = idx.map(|j| proj[j]);
                         let c = idx.map(|j| poly[j].color);
                         if let Some(t) = ScreenTriangle::new(source, v, c) {
+                            let t = textured(t, cam, tex, idx.map(|j| poly[j]));
                             if visible(&t) {
                                 out.push(t);
                             }
                         }
                     } else {
                         let tri = idx.map(|j| poly[j]);
-                        subdivide_for_colour(cam, source, tri, 0, &mut |t| {
+                        subdivide_for_colour(cam, source, tri, tex, 0, &mut |t| {
                             if visible(&t) {
                                 out.push(t);
                             }
@@ -294,6 +427,32 @@ fn prepare_range(
                 }
             }
         }
+    }
+}
+
+/// `t` with `texture` attached (if any), its coordinates those of the view-space vertices
+/// `verts` and `w` their clip-space `w` under `cam` (see the module docs).
+fn textured(
+    t: ScreenTriangle,
+    cam: &Camera,
+    texture: Option<&Arc<Texture>>,
+    verts: [ClipVertex; 3],
+) -> ScreenTriangle {
+    match texture {
+        None => t,
+        Some(tex) => {
+            let w = verts.map(|v| clip_w(cam, v.pos));
+            t.with_texture(tex.clone(), verts.map(|v| v.uv), w)
+        }
+    }
+}
+
+/// The clip-space `w` of a view-space point: the depth `z` that a perspective projection
+/// divides by ([`Camera::project`]), 1 for an orthographic one.
+fn clip_w(cam: &Camera, view: DVec3) -> f64 {
+    match cam.projection {
+        Projection::Perspective { .. } => view.z,
+        Projection::Orthographic { .. } => 1.0,
     }
 }
 
@@ -319,6 +478,7 @@ fn subdivide_for_colour(
     cam: &Camera,
     source: u32,
     tri: [ClipVertex; 3],
+    texture: Option<&Arc<Texture>>,
     depth: u32,
     emit: &mut dyn FnMut(ScreenTriangle),
 ) {
@@ -326,13 +486,16 @@ fn subdivide_for_colour(
     let Some(t) = ScreenTriangle::new(source, proj, tri.map(|v| v.color)) else {
         return;
     };
+    let t = textured(t, cam, texture, tri);
     let mid = |a: ClipVertex, b: ClipVertex| ClipVertex {
         pos: (a.pos + b.pos) * 0.5,
         color: (a.color + b.color) * 0.5,
+        uv: (a.uv + b.uv) * 0.5,
     };
     let centroid = ClipVertex {
         pos: (tri[0].pos + tri[1].pos + tri[2].pos) / 3.0,
         color: (tri[0].color + tri[1].color + tri[2].color) / 3.0,
+        uv: (tri[0].uv + tri[1].uv + tri[2].uv) / 3.0,
     };
     let probes = [
         mid(tri[0], tri[1]),
@@ -354,7 +517,7 @@ fn subdivide_for_colour(
     let [a, b, c] = tri;
     let (ab, bc, ca) = (probes[0], probes[1], probes[2]);
     for sub in [[a, ab, ca], [ab, b, bc], [ca, bc, c], [ab, bc, ca]] {
-        subdivide_for_colour(cam, source, sub, depth + 1, emit);
+        subdivide_for_colour(cam, source, sub, texture, depth + 1, emit);
     }
 }
 
@@ -429,14 +592,17 @@ mod tests {
             ClipVertex {
                 pos: DVec3::new(-1.0, 0.0, -1.0),
                 color: DVec3::ZERO,
+                uv: DVec2::ZERO,
             },
             ClipVertex {
                 pos: DVec3::new(1.0, 0.0, 5.0),
                 color: DVec3::ONE,
+                uv: DVec2::ZERO,
             },
             ClipVertex {
                 pos: DVec3::new(0.0, 1.0, 5.0),
                 color: DVec3::ONE,
+                uv: DVec2::ZERO,
             },
         ];
         let poly = clip_near(verts, 0.1);

@@ -206,6 +206,12 @@ impl Texture {
         self.levels.len()
     }
 
+    /// Width and height of mip level `level` (clamped to the last level), in texels.
+    pub fn level_size(&self, level: usize) -> (u32, u32) {
+        let l = &self.levels[level.min(self.levels.len() - 1)];
+        (l.width, l.height)
+    }
+
     /// The texture at `(u, v)` on level 0 with the sampler's magnification filter: what a
     /// point sample sees (see the module doc for the conventions).
     pub fn sample(&self, u: f64, v: f64) -> DVec3 {

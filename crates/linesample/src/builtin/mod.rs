@@ -5,13 +5,21 @@
 //! All scenes are pixel-space scenes (no camera), white (or one colour) on black, depth 0.
 //! Angles are in degrees, measured from +x towards +y (clockwise on screen, y down).
 //!
+//! The textured built-ins ([`TEXTURED_BUILTINS`], `builtin:texture-checker`) hold texels,
+//! which a [`SceneDesc`] cannot, so [`generate_textured`] makes them as [`crate::scene::Scene`]s.
+//!
 //! This module holds the scene registry ([`BUILTINS`], [`generate`]) and the helpers the
 //! generators share (also used by the built-in animations); the generators are in
 //! `scenes.rs`.
 
 mod scenes;
+mod textured;
 
 pub use scenes::TILES_COLOR;
+pub use textured::{
+    checkerboard, generate_textured, textured_quad, MAGNIFICATION, MINIFICATION, TEXTURED_BUILTINS,
+    TURN_DEG,
+};
 
 use crate::error::BuiltinError;
 use crate::scene::{check_image_size, SceneDesc, TriangleDesc, MAX_TRIANGLES};

@@ -5,7 +5,10 @@
 //! - [`pixel`]: each pixel on its own, from the frame's grid: any [`Estimator`] (line,
 //!   regular, analytic). The reference engine.
 //! - [`scanline`]: whole rows and columns, samples cut out of their visible spans (Jones &
-//!   Perry §3.2): line sampling (both placements) and regular sampling. The fast one.
+//!   Perry §3.2): line sampling (both placements) and regular sampling. The fast one. A
+//!   frame with any textured triangle ([`Frame::is_textured`]) is line sampled (`line`,
+//!   `line:corrected`, `line:hybrid`) by the per-pixel path instead, chosen once per frame:
+//!   the cut does not integrate textures. Regular sampling by scanlines reads textures.
 //! - [`bands`]: bands of rows made from the point samples of their rows and a halo, splatted
 //!   through the filter: point sampling, whose samples serve several pixels.
 //!
@@ -190,7 +193,14 @@ impl<'f> Renderer<'f> {
         let bound = match job {
             Job::ScanlineLine(p) => {
                 check_filter(method, p, frame.filter())?;
-                Bound::ScanlineLine(p)
+                if frame.is_textured() {
+                    // The cut shares flat colour spans along whole rows and knows no
+                    // texture: a textured frame is line sampled pixel by pixel (the same
+                    // estimator, so the same image; `engine::tests`).
+                    Bound::PixelLine(p, frame.grid(p.sample_half_length(r)))
+                } else {
+                    Bound::ScanlineLine(p)
+                }
             }
             Job::ScanlineCentres => Bound::ScanlineCentres,
             Job::PixelLine(p) => {
@@ -318,7 +328,9 @@ impl HybridBound {
         HybridBound {
             mask: HybridMask::new(frame.triangles(), w, h, r),
             grid: frame.grid(r),
-            line_grid: (engine == Engine::Pixel)
+            // A textured frame takes the per-pixel path on either engine (as line sampling
+            // does, see `Renderer::new`).
+            line_grid: (engine == Engine::Pixel || frame.is_textured())
                 .then(|| frame.grid(Placement::Distance.sample_half_length(r))),
         }
     }

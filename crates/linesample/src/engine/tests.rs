@@ -319,3 +319,5 @@ fn a_window_that_splits_a_chunk_is_refused() {
     let r = Renderer::new(&frame, point(4), None, 0).unwrap();
     r.render_rows(3..20, None);
 }
+
+mod textures;

@@ -28,7 +28,7 @@ pub fn shade_point(
         }
     }
     match best {
-        Some((_, _, i)) => tris[i].color.at(x, y),
+        Some((_, _, i)) => tris[i].shade(x, y),
         None => background,
     }
 }

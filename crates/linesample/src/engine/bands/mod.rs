@@ -297,7 +297,7 @@ impl<'a> PointEngine<'a> {
                 }
                 let c = match run.tri[k] {
                     NONE => self.background,
-                    t => self.tris[t as usize].color.at(x, y),
+                    t => self.tris[t as usize].shade(x, y),
                 };
                 if let Some(o) = own {
                     acc[o].own += c;

@@ -141,7 +141,7 @@ fn render_row(
         *px = if k == NONE {
             to_pixel(background)
         } else {
-            to_pixel(tris[k as usize].color.at(i as f64 + 0.5, y))
+            to_pixel(tris[k as usize].shade(i as f64 + 0.5, y))
         };
     }
 }

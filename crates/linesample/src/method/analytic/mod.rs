@@ -20,6 +20,9 @@
 //!    centre, so `∫∫ c f = c₀∫∫f + c_x∫∫x f + c_y∫∫y f` is exact too (first moments are only
 //!    computed for triangles whose colour is not flat). The background fills the rest:
 //!    `background·(1 − Σ ∫∫f)`, the filter integrating to exactly 1 over its footprint.
+//! 4. **Textures.** A textured triangle's `c·T` is not affine: the texture at the pixel
+//!    centre times the exact moments, plus the deviation from it by a quadrature fine in
+//!    level-0 texels ([`textured`]): converged, not exact.
 //!
 //! **Error.** Separable filters: exact up to rounding (~1e-15). Gaussian: at most
 //! [`radial::WEDGE_TOL`] (1e-13) per visible polygon edge plus rounding. The clipping
@@ -34,6 +37,7 @@
 pub mod polygon;
 pub mod radial;
 pub mod separable_integral;
+pub mod textured;
 pub mod visible;
 
 #[cfg(test)]
@@ -84,6 +88,14 @@ impl FilterIntegrator {
         }
     }
 
+    /// The filter's value `f(x, y)` at a pixel-local point (for the textured quadrature).
+    pub fn evaluate(&self, x: f64, y: f64) -> f64 {
+        match self {
+            FilterIntegrator::Radial(g) => g.evaluate(x, y),
+            FilterIntegrator::Separable(s) => s.evaluate(x, y),
+        }
+    }
+
     /// `[∫∫f, ∫∫x f, ∫∫y f]` over the positively oriented convex polygon `p` in
     /// pixel-local coordinates, inside the footprint square; the first moments only when
     /// `first` (else 0).
@@ -112,6 +124,23 @@ pub fn filter_triangles(
     background: DVec3,
     scratch: &mut Scratch,
 ) -> DVec3 {
+    let panels = textured::PANELS_PER_TEXEL;
+    filter_triangles_with(
+        tris, candidates, centre, integrator, background, panels, scratch,
+    )
+}
+
+/// [`filter_triangles`] with textured triangles integrated on `panels_per_texel` panels per
+/// texel ([`textured::PANELS_PER_TEXEL`] there; other values measure its convergence).
+pub fn filter_triangles_with(
+    tris: &[ScreenTriangle],
+    candidates: impl IntoIterator<Item = u32>,
+    centre: DVec2,
+    integrator: &FilterIntegrator,
+    background: DVec3,
+    panels_per_texel: f64,
+    scratch: &mut Scratch,
+) -> DVec3 {
     let mut value = DVec3::ZERO;
     let mut covered = 0.0;
     let radius = integrator.radius();
@@ -132,9 +161,34 @@ pub fn filter_triangles(
                 m[2] += q[2];
             }
             let c0 = t.color.at(centre.x, centre.y);
-            value += c0 * m[0];
-            if first {
-                value += t.color.dx * m[1] + t.color.dy * m[2];
+            match t.tex.as_deref() {
+                None => {
+                    value += c0 * m[0];
+                    if first {
+                        value += t.color.dx * m[1] + t.color.dy * m[2];
+                    }
+                }
+                Some(tex) => {
+                    // The texture at the centre times the exact part, plus the deviation
+                    // from it by quadrature (`textured`).
+                    let anchor = tex.sample(centre.x, centre.y);
+                    value += (c0 * anchor) * m[0];
+                    if first {
+                        value += (t.color.dx * anchor) * m[1] + (t.color.dy * anchor) * m[2];
+                    }
+                    let density = |x: f64, y: f64| integrator.evaluate(x, y);
+                    for p in pieces.iter() {
+                        value += textured::deviation(
+                            p,
+                            centre,
+                            &t.color,
+                            tex,
+                            anchor,
+                            &density,
+                            Some(panels_per_texel),
+                        );
+                    }
+                }
             }
             covered += m[0];
         },

@@ -79,6 +79,16 @@ impl RadialGaussian {
         self.radius
     }
 
+    /// The filter's value at `(x, y)` (as [`Gaussian`]'s: 0 beyond R).
+    pub fn evaluate(&self, x: f64, y: f64) -> f64 {
+        let r2 = x * x + y * y;
+        if r2 > self.radius * self.radius {
+            0.0
+        } else {
+            (-r2 / (2.0 * self.sigma * self.sigma)).exp() * self.inv_z
+        }
+    }
+
     /// `[∫f, ∫x f, ∫y f]` over the positively oriented convex polygon `p` (pixel-local
     /// coordinates); the first moments only when `first`, else 0.
     pub fn moments(&self, p: &[DVec2], first: bool) -> [f64; 3] {

@@ -45,6 +45,11 @@ impl SeparableIntegral {
         self.profile.radius()
     }
 
+    /// The filter's value `k(x)·k(y)` at `(x, y)`.
+    pub fn evaluate(&self, x: f64, y: f64) -> f64 {
+        self.profile.value(x) * self.profile.value(y)
+    }
+
     /// `[∫f, ∫x f, ∫y f]` over the positively oriented polygon `p` (pixel-local
     /// coordinates), inside the square `[−R, R]²`; first moments only when `first`.
     pub fn moments(&self, p: &[DVec2], first: bool) -> [f64; 3] {

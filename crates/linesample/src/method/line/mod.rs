@@ -18,6 +18,12 @@
 //!
 //! **Exactness.** Adjacent visible pieces of the same constant colour are merged before
 //! filtering, so a fully covered footprint evaluates `c·(T(R) − T(−R)) = c·1` exactly.
+//!
+//! **Textures.** A visible piece of a textured triangle is integrated along its stretch of
+//! texture against the marginal, on the mip level of the footprint across the sample
+//! ([`textured`]); it is never merged with its neighbours. The colour jump that decides
+//! whether a boundary is an image edge compares colour × texture (level 0) on both sides.
+//! Untextured pieces take the same arithmetic as before, bit for bit.
 
 use crate::accel::TriangleGrid;
 use crate::blend::cubic_blend;
@@ -32,6 +38,7 @@ use crate::visibility::{self, BoundaryKind, Visible};
 use glam::{DVec2, DVec3};
 
 pub mod directions;
+pub mod textured;
 
 /// Colour change below which a boundary is not an image edge (see the module docs).
 pub const COLOR_JUMP_EPS: f64 = 1e-9;
@@ -233,7 +240,22 @@ impl<'a> LineEstimator<'a> {
                 }
                 None => r,
             };
-            if c1 == DVec3::ZERO {
+            let tex = p
+                .seg
+                .and_then(|q| self.tris[segs[q].tri as usize].tex.as_deref());
+            if let Some(tex) = tex {
+                // A textured piece: integrated along its stretch of texture (`textured`).
+                if let Some((start, c)) = run.take() {
+                    value += c * (f.cdf(t0) - f.cdf(start));
+                }
+                let span = textured::PieceSpan {
+                    center: s.center(),
+                    unit: s.unit(),
+                    places: (t0, t1),
+                    positions: (p.t0, p.t1),
+                };
+                value += textured::filtered(f, tex, &span, (c0, c1), 1);
+            } else if c1 == DVec3::ZERO {
                 match run {
                     Some((_, c)) if c == c0 => {}
                     Some((start, c)) => {
@@ -270,7 +292,15 @@ impl<'a> LineEstimator<'a> {
         let (l, r) = (&vis.pieces[k], &vis.pieces[k + 1]);
         let colour_at = |seg: Option<usize>| {
             let (c0, c1) = self.piece_color(s, seg.map(|q| &segs[q]));
-            c0 + c1 * b.t
+            let c = c0 + c1 * b.t;
+            // A textured surface's colour there includes its texture (level 0).
+            match seg.and_then(|q| self.tris[segs[q].tri as usize].tex.as_deref()) {
+                None => c,
+                Some(tex) => {
+                    let x = s.center() + s.unit() * b.t;
+                    c * tex.sample(x.x, x.y)
+                }
+            }
         };
         let jump = (colour_at(l.seg) - colour_at(r.seg)).abs().max_element();
         if jump <= COLOR_JUMP_EPS {
