@@ -9,6 +9,7 @@ use crate::camera::{CameraDesc, Projection};
 use crate::film::Image;
 use crate::filter::FilterSpec;
 use crate::frame::Frame;
+use crate::method::analytic::{filter_triangles_with, FilterIntegrator, Scratch as AScratch};
 use crate::method::line::textured::{filtered, PieceSpan};
 use crate::render::{render, RenderOptions};
 use crate::scene::{Scene, TexCoords, Triangle};
@@ -378,4 +379,44 @@ fn texture_quadrature_error() {
     println!("texture quadrature error vs 64 panels per stretch: minified {e_min:.2e}, magnified linear {e_lin:.2e}, magnified nearest {e_near:.2e}");
     assert!(e_min < 1e-4 && e_lin < 1e-4, "{e_min} {e_lin}");
     assert!(e_near < 1e-3, "{e_near}");
+}
+/// The analytic reference on textured pixels converges: refining its quadrature four times
+/// changes no pixel of the textured built-in by more than 2e-4 (measured 7.8e-5, from the
+/// magnified quad's linear sampler, where the remainder's panels cross the truncated
+/// Gaussian's edge; the minified quad's nearest sampler is integrated exactly).
+#[test]
+fn the_textured_analytic_reference_converges() {
+    let o = BuiltinOptions {
+        width: Some(16),
+        height: Some(8),
+        ..Default::default()
+    };
+    let s = generate_textured("texture-checker", &o).unwrap();
+    let frame = Frame::new(&s, &FilterSpec::default()).unwrap();
+    let r = frame.filter().radius();
+    let grid = frame.grid(r);
+    let integ = FilterIntegrator::new(frame.filter());
+    let mut scratch = AScratch::default();
+    let mut worst = 0.0f64;
+    for j in 0..8 {
+        for i in 0..16 {
+            let c = DVec2::new(f64::from(i) + 0.5, f64::from(j) + 0.5);
+            let cands = grid.candidates(i, j);
+            let at = |panels, scratch: &mut AScratch| {
+                filter_triangles_with(
+                    frame.triangles(),
+                    cands.iter().copied(),
+                    c,
+                    &integ,
+                    DVec3::ZERO,
+                    panels,
+                    scratch,
+                )
+            };
+            let d = at(1, &mut scratch) - at(4, &mut scratch);
+            worst = worst.max(d.abs().max_element());
+        }
+    }
+    println!("analytic texture quadrature, refinement 1 vs 4: {worst:.2e}");
+    assert!(worst < 2e-4, "{worst}");
 }

@@ -111,6 +111,7 @@ impl FilterIntegrator {
 #[derive(Debug, Default)]
 pub struct Scratch {
     visible: visible::Scratch,
+    cells: textured::CellScratch,
 }
 
 /// The filtered value at `centre` of the scene made of `tris[k]` for `k` in `candidates`
@@ -124,26 +125,24 @@ pub fn filter_triangles(
     background: DVec3,
     scratch: &mut Scratch,
 ) -> DVec3 {
-    let panels = textured::PANELS_PER_TEXEL;
-    filter_triangles_with(
-        tris, candidates, centre, integrator, background, panels, scratch,
-    )
+    filter_triangles_with(tris, candidates, centre, integrator, background, 1, scratch)
 }
 
-/// [`filter_triangles`] with textured triangles integrated on `panels_per_texel` panels per
-/// texel ([`textured::PANELS_PER_TEXEL`] there; other values measure its convergence).
+/// [`filter_triangles`] with the textured quadrature's panels multiplied by `refine` (1
+/// there; more to measure its convergence, [`textured`]).
 pub fn filter_triangles_with(
     tris: &[ScreenTriangle],
     candidates: impl IntoIterator<Item = u32>,
     centre: DVec2,
     integrator: &FilterIntegrator,
     background: DVec3,
-    panels_per_texel: f64,
+    refine: u32,
     scratch: &mut Scratch,
 ) -> DVec3 {
     let mut value = DVec3::ZERO;
     let mut covered = 0.0;
     let radius = integrator.radius();
+    let cells = &mut scratch.cells;
     visible::visible_regions(
         tris,
         candidates,
@@ -176,16 +175,9 @@ pub fn filter_triangles_with(
                     if first {
                         value += (t.color.dx * anchor) * m[1] + (t.color.dy * anchor) * m[2];
                     }
-                    let density = |x: f64, y: f64| integrator.evaluate(x, y);
                     for p in pieces.iter() {
                         value += textured::deviation(
-                            p,
-                            centre,
-                            &t.color,
-                            tex,
-                            anchor,
-                            &density,
-                            Some(panels_per_texel),
+                            p, centre, &t.color, tex, anchor, integrator, refine, cells,
                         );
                     }
                 }
