@@ -119,3 +119,53 @@ fn texture_checker(width: u32, height: u32, angle: f64) -> Scene {
         textures: vec![Arc::new(minified), Arc::new(magnified)],
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The scene validates as a loader's would (texture indices and coordinates), has its
+    /// size, and the two halves are the two textures; bad options are refused by name.
+    #[test]
+    fn the_texture_checker_is_a_valid_textured_scene() {
+        let o = BuiltinOptions {
+            width: Some(40),
+            height: Some(20),
+            ..Default::default()
+        };
+        let s = generate_textured("texture-checker", &o).unwrap();
+        assert_eq!((s.width, s.height), (40, 20));
+        assert_eq!(s.textures.len(), 2);
+        assert_eq!(s.textures[0].size(), (MINIFIED_SIDE, MINIFIED_SIDE));
+        let used: Vec<u32> = s.triangles.iter().map(|t| t.tex.unwrap().texture).collect();
+        assert_eq!(used, [0, 0, 1, 1]);
+        // 8 level-0 texels per pixel on the left, 1/8 on the right.
+        let t = &s.triangles[0];
+        let d = (t.tex.unwrap().uv[1] - t.tex.unwrap().uv[0]) * f64::from(MINIFIED_SIDE);
+        let px = (t.v[1] - t.v[0]).length();
+        assert!((d.length() / px - MINIFICATION).abs() < 1e-12);
+        let default = generate_textured("texture-checker", &BuiltinOptions::default()).unwrap();
+        assert_eq!((default.width, default.height), (128, 64));
+        let e = generate_textured("nope", &o).unwrap_err().to_string();
+        assert!(
+            e.contains("unknown built-in scene 'nope'") && e.contains("texture-checker"),
+            "{e}"
+        );
+        let bad = BuiltinOptions {
+            angle: f64::NAN,
+            ..o
+        };
+        assert!(matches!(
+            generate_textured("texture-checker", &bad),
+            Err(BuiltinError::NotFinite(_))
+        ));
+        let huge = BuiltinOptions {
+            width: Some(1 << 30),
+            ..o
+        };
+        assert!(matches!(
+            generate_textured("texture-checker", &huge),
+            Err(BuiltinError::Size(_))
+        ));
+    }
+}

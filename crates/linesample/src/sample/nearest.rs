@@ -3,8 +3,9 @@
 use crate::setup::ScreenTriangle;
 use glam::DVec3;
 
-/// The colour seen at `(x, y)`: the nearest triangle containing the point (top-left rule on
-/// edges, exact depth ties to the lower source index), or `background`.
+/// The colour seen at `(x, y)`: that of the nearest triangle containing the point (top-left
+/// rule on edges, exact depth ties to the lower source index), times its texture if it has
+/// one ([`ScreenTriangle::shade`]), or `background`.
 #[inline]
 pub fn shade_point(
     tris: &[ScreenTriangle],

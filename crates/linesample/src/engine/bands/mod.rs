@@ -52,7 +52,7 @@
 //! comparison of `(depth, source)` as in [`crate::sample::nearest::shade_point`]; strips and
 //! cell ranges only drop samples that the bounds or the edges reject, and are widened by a
 //! slack (≥ 1e-9 px, plus 1e-12 of the coordinates) far above rounding. Colour: the
-//! winner's `color.at(x, y)`. Sums: the same filter calls and additions, in source-pixel
+//! winner's `shade(x, y)` (colour plane times texture). Sums: the same filter calls and additions, in source-pixel
 //! row-major then sample order. Only samples that reach no pixel of the band may go
 //! unresolved (the reference skipped them too).
 //!

@@ -420,3 +420,59 @@ fn the_textured_analytic_reference_converges() {
     println!("analytic texture quadrature, refinement 1 vs 4: {worst:.2e}");
     assert!(worst < 2e-4, "{worst}");
 }
+
+/// The figures of `docs/results.md` ("Textures"): RMSE against `analytic` and render times
+/// on `builtin:texture-checker`, the whole image and each half (minified, magnified), with
+/// `point:1024` against `analytic` as the check on the reference. Run with
+/// `cargo test --release -p linesample --lib texture_figures -- --ignored --nocapture`.
+#[test]
+#[ignore = "measurement: prints the figures of docs/results.md"]
+fn texture_figures() {
+    use crate::compare::{run, Comparison};
+    use crate::metrics::rmse;
+    let o = BuiltinOptions {
+        width: Some(128),
+        height: Some(64),
+        ..Default::default()
+    };
+    let s = generate_textured("texture-checker", &o).unwrap();
+    let methods = [
+        "line",
+        "line:corrected",
+        "line:hybrid",
+        "point:16",
+        "point:1024",
+        "regular",
+    ];
+    let c = Comparison {
+        scene: &s,
+        methods: methods.iter().map(|m| m.parse().unwrap()).collect(),
+        reference: Method::Analytic,
+        filter: FilterSpec::default(),
+        seed: 1,
+    };
+    let out = run(&c, |_| {}).unwrap();
+    let half = |image: &Image, left: bool| {
+        let mut h = Image::new(64, 64);
+        for j in 0..64 {
+            for i in 0..64 {
+                h.set(i, j, image.get(if left { i } else { i + 64 }, j));
+            }
+        }
+        h
+    };
+    println!("reference analytic: {:.3} s", out.reference_seconds);
+    println!("| method | RMSE | RMSE minified (left) | RMSE magnified (right) | time (s) |");
+    println!("|---|---|---|---|---|");
+    for (row, image) in out.rows.iter().zip(&out.images) {
+        let r = |left| rmse(&half(image, left), &half(&out.reference, left)).unwrap();
+        println!(
+            "| `{}` | {:.5} | {:.5} | {:.5} | {:.3} |",
+            row.method,
+            row.summary.as_ref().unwrap().rmse,
+            r(true),
+            r(false),
+            row.seconds
+        );
+    }
+}

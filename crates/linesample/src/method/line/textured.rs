@@ -24,7 +24,7 @@
 //! between the lines where the texture
 //! is not smooth — the texel edges (nearest) or centres (linear) of level 0 when the
 //! texture is magnified (`λ ≤ 0`), the texel centres of the two levels blended when it is
-//! minified — found exactly on the projective map ([`breaks`]); between them the
+//! minified — found exactly on the projective map (`breaks`); between them the
 //! integrand is smooth (a polynomial of degree 2 in texture space times the filter). A piece
 //! that crosses more than [`MAX_BREAKS`] lines (long, at a grazing angle, where the footprint
 //! across is much smaller than along) takes `n = clamp(⌈PANELS_PER_TEXEL · ℓ⌉, 1,
@@ -33,7 +33,7 @@
 //! deviation is 0 or an ulp). The filter's own non-smooth places are handled too: a
 //! separable profile's knots split the stretches, and the Gaussian's marginal, which goes
 //! like `√(R² − τ²)` at the ends of its support, is integrated in `θ = asin(τ/R)`
-//! ([`panel`]). The error of the rule against the same stretches cut into 64 panels each is
+//! (`panel`). The error of the rule against the same stretches cut into 64 panels each is
 //! measured in `engine::tests::textures::texture_quadrature_error`.
 //!
 //! Under [`Placement::Distance`](crate::method::placement::Placement) a piece's places are
