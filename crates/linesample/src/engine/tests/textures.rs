@@ -298,8 +298,9 @@ fn texture_coordinates_are_perspective_correct() {
         }
     }
     assert!(checked > 300, "{checked}");
-    // Near-plane clipping made more than the two triangles.
-    assert!(frame.triangles().len() >= 2);
+    // Near-plane clipping cut both triangles (the two near corners are behind the eye): one
+    // kept a triangle, the other a quad, set up as two.
+    assert_eq!(frame.triangles().len(), 3);
 }
 
 /// The scanline engine hands textured frames to the per-pixel path for line sampling (and
