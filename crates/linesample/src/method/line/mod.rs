@@ -248,11 +248,15 @@ impl<'a> LineEstimator<'a> {
                 if let Some((start, c)) = run.take() {
                     value += c * (f.cdf(t0) - f.cdf(start));
                 }
+                // The texture is read at the places themselves: under distance placement a
+                // boundary's place is not its position, and one that is no image edge (a
+                // shared edge inside a textured surface) takes the last edge's place, so a
+                // piece's own positions would stretch its texture over the wrong places.
                 let span = textured::PieceSpan {
                     center: s.center(),
                     unit: s.unit(),
                     places: (t0, t1),
-                    positions: (p.t0, p.t1),
+                    positions: (t0, t1),
                 };
                 value += textured::filtered(f, tex, &span, (c0, c1), 1);
             } else if c1 == DVec3::ZERO {

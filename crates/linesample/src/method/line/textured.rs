@@ -36,9 +36,13 @@
 //! (`panel`). The error of the rule against the same stretches cut into 64 panels each is
 //! measured in `engine::tests::textures::texture_quadrature_error`.
 //!
-//! Under [`Placement::Distance`](crate::method::placement::Placement) a piece's places are
-//! not its positions; the places `[τ₀, τ₁]` are mapped linearly onto the positions `[a, b]`
-//! along the sample where the texture is read (the identity for the paper's placement).
+//! Under [`Placement::Distance`](crate::method::placement::Placement) a boundary's place is
+//! not its position (an image edge is placed at its distance from the centre, a boundary
+//! that is none at the last edge's place): the line estimator reads the texture at the places
+//! themselves (`positions = places`), so that a textured surface's texture stays where it is
+//! along the sample whatever its shared edges do. (Mapping each piece's places onto its own
+//! positions instead stretched the magnified texture: RMSE 0.0058 against 0.0027.) [`PieceSpan`]
+//! keeps the general map for other callers.
 
 use crate::filter::{Filter, Support};
 use crate::setup::ScreenTexture;
