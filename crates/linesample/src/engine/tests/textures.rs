@@ -323,9 +323,11 @@ fn the_engines_agree_on_textured_scenes() {
 
 /// The line rule's quadrature against the same stretches cut into 64 times as many panels,
 /// on pieces of the built-in's textures (minified with a nearest sampler, magnified with a
-/// linear one, and the magnified one with a nearest sampler): the largest difference over
-/// 1200 pieces at many offsets. Measured (`--nocapture`): 0 (minified: its level 3 is
-/// constant), 8.1e-6 (linear), 1.4e-4 (nearest); asserted below 1e-4, 1e-4 and 1e-3.
+/// linear one, and the magnified one with a nearest sampler; and hashed noise minified 8×,
+/// whose levels are not constant): the largest difference over 1200 pieces at many offsets.
+/// Measured (`--nocapture`): 0 (minified checker: its level 3 is constant), 7.2e-6
+/// (minified noise), 8.1e-6 (magnified linear), 1.4e-4 (magnified nearest); asserted below
+/// 1e-4, 1e-3, 1e-4 and 1e-3.
 #[test]
 fn texture_quadrature_error() {
     let o = BuiltinOptions {
@@ -372,15 +374,40 @@ fn texture_quadrature_error() {
     let tex_mag = magnified.tex.as_deref().unwrap();
     let mut tex_near = tex_mag.clone();
     tex_near.texture = nearest_mag;
-    let (e_min, e_lin, e_near) = (
+    // A minified texture whose mip levels are not constant: hashed noise, 256², on the
+    // minified quad's coordinates (8 texels per pixel, level 3 and 4 blended).
+    let noise = {
+        let texels = (0..256u32 * 256)
+            .map(|k| {
+                let h = k.wrapping_mul(2_654_435_761).rotate_left(13) ^ k;
+                [
+                    (h % 1000) as f32 / 999.0,
+                    ((h / 1000) % 1000) as f32 / 999.0,
+                    0.5,
+                ]
+            })
+            .collect();
+        Texture::new(256, 256, texels, sampler(TexelFilter::Linear)).unwrap()
+    };
+    let mut tex_noise = tex_min.clone();
+    tex_noise.texture = Arc::new(noise);
+    tex_noise.planes.base *= 2.0;
+    tex_noise.planes.dx *= 2.0;
+    tex_noise.planes.dy *= 2.0;
+    tex_noise.planes.base.z = 1.0;
+    tex_noise.planes.dx.z = 0.0;
+    tex_noise.planes.dy.z = 0.0;
+    let (e_min, e_noise, e_lin, e_near) = (
         piece(minified, tex_min),
+        piece(minified, &tex_noise),
         piece(magnified, tex_mag),
         piece(magnified, &tex_near),
     );
-    println!("texture quadrature error vs 64 panels per stretch: minified {e_min:.2e}, magnified linear {e_lin:.2e}, magnified nearest {e_near:.2e}");
+    println!("texture quadrature error vs 64 panels per stretch: minified checker {e_min:.2e}, minified noise {e_noise:.2e}, magnified linear {e_lin:.2e}, magnified nearest {e_near:.2e}");
     assert!(e_min < 1e-4 && e_lin < 1e-4, "{e_min} {e_lin}");
-    assert!(e_near < 1e-3, "{e_near}");
+    assert!(e_noise < 1e-3 && e_near < 1e-3, "{e_noise} {e_near}");
 }
+
 /// The analytic reference on textured pixels converges: refining its quadrature four times
 /// changes no pixel of the textured built-in by more than 2e-4 (measured 7.8e-5, from the
 /// magnified quad's linear sampler, where the remainder's panels cross the truncated
