@@ -20,7 +20,7 @@ use crate::accel::TriangleGrid;
 use crate::filter::{Filter, FilterError, FilterSpec};
 use crate::method::placement::Placement;
 use crate::scene::Scene;
-use crate::setup::{prepare, ScreenTriangle};
+use crate::setup::{prepare, ScreenTexture, ScreenTriangle};
 use glam::DVec3;
 use std::sync::{Arc, Mutex};
 
@@ -131,7 +131,9 @@ pub struct MemoryEstimate {
     /// The film (linear RGB `f32`) and an 8-bit copy for PNG output.
     pub image: u64,
     /// The screen triangles: one per source triangle (clipping and perspective colour
-    /// subdivision can make more; most scenes make fewer, outside the view).
+    /// subdivision can make more; most scenes make fewer, outside the view), and a textured
+    /// one's texture planes ([`crate::setup::ScreenTexture`], boxed). The textures' texels
+    /// are the scene's, shared, and not counted.
     pub triangles: u64,
     /// The triangle grid: its cell offsets and, per triangle, four cells (a triangle of a
     /// few pixels meets one to four 8-pixel cells).
@@ -144,10 +146,12 @@ impl MemoryEstimate {
     pub fn of(scene: &Scene) -> MemoryEstimate {
         let pixels = scene.width as u64 * scene.height as u64;
         let n = scene.triangles.len() as u64;
+        let textured = scene.triangles.iter().filter(|t| t.tex.is_some()).count() as u64;
         let cells = (scene.width as u64).div_ceil(8) * (scene.height as u64).div_ceil(8);
         MemoryEstimate {
             image: pixels * (12 + 3),
-            triangles: n * std::mem::size_of::<ScreenTriangle>() as u64,
+            triangles: n * std::mem::size_of::<ScreenTriangle>() as u64
+                + textured * std::mem::size_of::<ScreenTexture>() as u64,
             grid: (cells + 1) * 4 + n * 4 * 4,
         }
     }

@@ -504,3 +504,14 @@ fn texture_figures() {
         );
     }
 }
+
+/// The memory estimate counts each textured triangle's texture planes.
+#[test]
+fn the_memory_estimate_counts_texture_planes() {
+    use crate::frame::MemoryEstimate;
+    let (textured, plain) = constant_pair();
+    let (a, b) = (MemoryEstimate::of(&textured), MemoryEstimate::of(&plain));
+    let planes = std::mem::size_of::<crate::setup::ScreenTexture>() as u64;
+    assert_eq!(a.triangles, b.triangles + 2 * planes);
+    assert_eq!((a.image, a.grid), (b.image, b.grid));
+}
