@@ -21,11 +21,11 @@
 //! (c₁·T_a)·(M(τ₁) − M(τ₀))` the filter's tables give exactly (`F` the marginal's cdf, `M`
 //! its first moment, as for untextured pieces), and only the deviation `T − T_a` goes to the
 //! quadrature: 3-point Gauss–Legendre panels at most [`MAX_PANEL_PX`] long on each stretch
-//! between the lines where the texture
-//! is not smooth — the texel edges (nearest) or centres (linear) of level 0 when the
-//! texture is magnified (`λ ≤ 0`), the texel centres of the two levels blended when it is
-//! minified — found exactly on the projective map (`breaks`); between them the
-//! integrand is smooth (a polynomial of degree 2 in texture space times the filter). A piece
+//! between the lines where the texture is not smooth — the texel edges (nearest) or centres
+//! (linear) of level 0 when the texture is magnified (`λ ≤ 0`), the texel centres of the two
+//! levels blended when it is minified — found exactly on the projective map (`breaks`);
+//! between them the integrand is smooth (a polynomial of degree 2 in texture space times
+//! the filter). A piece
 //! that crosses more than [`MAX_BREAKS`] lines (long, at a grazing angle, where the footprint
 //! across is much smaller than along) takes `n = clamp(⌈PANELS_PER_TEXEL · ℓ⌉, 1,
 //! MAX_PANELS)` uniform panels instead, `ℓ` its length in texels of its level. A constant
