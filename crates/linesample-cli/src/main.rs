@@ -394,6 +394,11 @@ fn scene_list() -> String {
     for (name, what) in builtin::BUILTINS {
         s.push_str(&format!("  {name:<10} {what}\n"));
     }
+    for (name, what) in builtin::TEXTURED_BUILTINS {
+        s.push_str(&format!(
+            "  {name} {what} (textured: `scene` cannot print it as JSON)\n"
+        ));
+    }
     s
 }
 

@@ -58,6 +58,61 @@ fn renders_builtin_scenes_to_png_and_exr() {
     }
 }
 
+/// The textured built-in renders from the CLI: the left half (a 1-texel checker minified
+/// eight times) reads its mean 0.5 with `line`; regular sampling there sees single texels
+/// (the "about 0.5" on average, far from it pixel by pixel). EXR, so the values are
+/// linear f32.
+#[test]
+fn the_textured_builtin_renders_and_line_sampling_filters_its_minified_checker() {
+    let dir = tempfile::tempdir().unwrap();
+    let read = |method: &str| {
+        let out = dir.path().join(format!("{}.exr", method.replace(':', "_")));
+        linesample()
+            .args([
+                "render",
+                "builtin:texture-checker",
+                "--method",
+                method,
+                "-q",
+                "-o",
+            ])
+            .arg(&out)
+            .assert()
+            .success();
+        use exr::prelude::*;
+        let img = read_first_rgba_layer_from_file(
+            &out,
+            |size, _| (size.width(), vec![0f32; size.area()]),
+            |px: &mut (usize, Vec<f32>), pos, (r, _g, _b, _a): (f32, f32, f32, f32)| {
+                px.1[pos.y() * px.0 + pos.x()] = r;
+            },
+        )
+        .unwrap();
+        let (w, red) = img.layer_data.channel_data.pixels;
+        // The middle of the left quad, away from its edges.
+        (40..56usize)
+            .flat_map(|x| (24..40usize).map(move |y| (x, y)))
+            .map(|(x, y)| red[y * w + x] as f64)
+            .collect::<Vec<_>>()
+    };
+    let stats = |v: &[f64]| {
+        let mean = v.iter().sum::<f64>() / v.len() as f64;
+        let var = v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / v.len() as f64;
+        (mean, var.sqrt())
+    };
+    let (mean, sd) = stats(&read("line"));
+    assert!(
+        (mean - 0.5).abs() < 0.02 && sd < 0.02,
+        "line: {mean} ± {sd}"
+    );
+    let (_, sd) = stats(&read("regular"));
+    assert!(sd > 0.3, "regular: sd {sd}");
+    linesample()
+        .args(["scene", "texture-checker"])
+        .assert()
+        .failure();
+}
+
 #[test]
 fn png_is_srgb_encoded() {
     let dir = tempfile::tempdir().unwrap();

@@ -169,6 +169,9 @@ pub fn load_with(
         if options.wants_world() {
             return Err(SourceError::BuiltinView(name.to_string()));
         }
+        if builtin::TEXTURED_BUILTINS.iter().any(|b| b.0 == name) {
+            return textured_builtin(name, options);
+        }
         let mut desc = builtin::generate(name, &options.builtin.options(width, height))?;
         if let Some(factor) = options.scale {
             desc.scale(factor).map_err(SourceError::Scale)?;
@@ -182,6 +185,28 @@ pub fn load_with(
     }
     let loaded = crate::load(Path::new(spec))?;
     finish(spec, loaded, options, on_warning)
+}
+
+/// A textured built-in ([`builtin::generate_textured`]: its textures cannot be written as
+/// a [`SceneDesc`]), with `--scale` applied to its size (default 128 × 64), the content
+/// framed as at that size.
+fn textured_builtin(name: &str, options: &LoadOptions) -> Result<Scene, SourceError> {
+    let (mut width, mut height) = (options.width, options.height);
+    if let Some(f) = options.scale {
+        let side = |s: Option<u32>, default: u32| {
+            let v = (f64::from(s.unwrap_or(default)) * f).round();
+            Some(if v.is_finite() && v >= 1.0 {
+                v.min(f64::from(u32::MAX)) as u32
+            } else {
+                1
+            })
+        };
+        (width, height) = (side(width, 128), side(height, 64));
+    }
+    Ok(builtin::generate_textured(
+        name,
+        &options.builtin.options(width, height),
+    )?)
 }
 
 /// [`load_with`] for a file handed over as bytes (see [`crate::load_bytes`] for what it

@@ -20,7 +20,7 @@ use crate::accel::TriangleGrid;
 use crate::filter::{Filter, FilterError, FilterSpec};
 use crate::method::placement::Placement;
 use crate::scene::Scene;
-use crate::setup::{prepare, ScreenTriangle};
+use crate::setup::{prepare, ScreenTexture, ScreenTriangle};
 use glam::DVec3;
 use std::sync::{Arc, Mutex};
 
@@ -34,6 +34,9 @@ pub struct Frame {
     filter: Filter,
     reach: f64,
     triangles: Vec<ScreenTriangle>,
+    /// Whether any screen triangle is textured (the scanline engine then hands line
+    /// sampling to the per-pixel engine, [`crate::engine`]).
+    textured: bool,
     /// Grids by margin (its bits), built on first use.
     grids: Mutex<Vec<(u64, Arc<TriangleGrid>)>>,
 }
@@ -48,12 +51,14 @@ impl Frame {
     /// Sets `scene` up for `filter`, built from `spec`.
     fn with_filter(scene: &Scene, spec: FilterSpec, filter: Filter) -> Frame {
         let reach = widest_reach(&filter);
+        let triangles = prepare(scene, reach);
         Frame {
             width: scene.width,
             height: scene.height,
             background: scene.background,
             spec,
-            triangles: prepare(scene, reach),
+            textured: triangles.iter().any(|t| t.tex.is_some()),
+            triangles,
             filter,
             reach,
             grids: Mutex::new(Vec::new()),
@@ -95,6 +100,11 @@ impl Frame {
         &self.triangles
     }
 
+    /// Whether any of [`Frame::triangles`] is textured.
+    pub fn is_textured(&self) -> bool {
+        self.textured
+    }
+
     /// The triangles binned with bounds expanded by `margin`, built on first use and shared
     /// afterwards (the triangles themselves reach only [`Frame::reach`] beyond the image).
     pub fn grid(&self, margin: f64) -> Arc<TriangleGrid> {
@@ -121,7 +131,9 @@ pub struct MemoryEstimate {
     /// The film (linear RGB `f32`) and an 8-bit copy for PNG output.
     pub image: u64,
     /// The screen triangles: one per source triangle (clipping and perspective colour
-    /// subdivision can make more; most scenes make fewer, outside the view).
+    /// subdivision can make more; most scenes make fewer, outside the view), and a textured
+    /// one's texture planes ([`crate::setup::ScreenTexture`], boxed). The textures' texels
+    /// are the scene's, shared, and not counted.
     pub triangles: u64,
     /// The triangle grid: its cell offsets and, per triangle, four cells (a triangle of a
     /// few pixels meets one to four 8-pixel cells).
@@ -134,10 +146,12 @@ impl MemoryEstimate {
     pub fn of(scene: &Scene) -> MemoryEstimate {
         let pixels = scene.width as u64 * scene.height as u64;
         let n = scene.triangles.len() as u64;
+        let textured = scene.triangles.iter().filter(|t| t.tex.is_some()).count() as u64;
         let cells = (scene.width as u64).div_ceil(8) * (scene.height as u64).div_ceil(8);
         MemoryEstimate {
             image: pixels * (12 + 3),
-            triangles: n * std::mem::size_of::<ScreenTriangle>() as u64,
+            triangles: n * std::mem::size_of::<ScreenTriangle>() as u64
+                + textured * std::mem::size_of::<ScreenTexture>() as u64,
             grid: (cells + 1) * 4 + n * 4 * 4,
         }
     }
