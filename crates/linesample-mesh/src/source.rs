@@ -373,44 +373,23 @@ pub fn load_animation(
     mut on_warning: impl FnMut(&str),
 ) -> Result<(Animation, AnimationDesc), AnimationSourceError> {
     let desc = animation_desc(spec, request)?;
-    let mesh_triangles = match &desc.scene {
+    let (mesh_triangles, textures) = match &desc.scene {
         Some(scene) if !scene.meshes.is_empty() => {
             let placed = crate::resolve_meshes_textured(scene, Path::new(spec))?;
             for w in &placed.warnings {
                 on_warning(w);
             }
-            untextured(spec, placed.triangles, &mut on_warning)
+            (placed.triangles, placed.textures)
         }
-        _ => Vec::new(),
+        _ => (Vec::new(), Vec::new()),
     };
-    let anim =
-        desc.validate_with(mesh_triangles)
-            .map_err(|source| AnimationSourceError::Invalid {
-                path: spec.to_string(),
-                source,
-            })?;
+    let anim = desc
+        .validate_with_textures(mesh_triangles, textures)
+        .map_err(|source| AnimationSourceError::Invalid {
+            path: spec.to_string(),
+            source,
+        })?;
     Ok((anim, desc))
-}
-
-/// `triangles` without their textures, with one warning if any had one: an animation's
-/// base scene is validated by [`AnimationDesc::validate_with`], which takes no textures
-/// (the core's animations do not carry them yet), so the meshes animate with their
-/// colours alone rather than being refused.
-fn untextured(
-    spec: &str,
-    mut triangles: Vec<linesample::scene::Triangle>,
-    on_warning: &mut impl FnMut(&str),
-) -> Vec<linesample::scene::Triangle> {
-    let textured = triangles.iter().filter(|t| t.tex.is_some()).count();
-    if textured > 0 {
-        on_warning(&format!(
-            "{spec}: textures are not drawn in animations yet; {textured} textured triangle(s) use their colours alone"
-        ));
-        for t in &mut triangles {
-            t.tex = None;
-        }
-    }
-    triangles
 }
 
 #[cfg(test)]

@@ -650,10 +650,11 @@ fn image_names_outside_the_models_folder_are_errors() {
     assert!(e.contains("buffer 0: uri '../b.bin' is not a relative file path or a data: URI ('../b.bin' is not a file inside the model's folder)"), "{e}");
 }
 
-/// An animation's base scene with a textured mesh animates it with its colours and says
-/// so: the core's animations carry no textures yet (a gap, not a silent loss).
+/// An animation's base scene with a textured mesh animates it with its texture: every
+/// frame carries the texture, a track moves the vertices with their coordinates attached,
+/// and no warning is given.
 #[test]
-fn an_animated_textured_mesh_warns_that_textures_are_not_drawn() {
+fn an_animated_textured_mesh_keeps_its_texture_in_every_frame() {
     let dir = tempfile::tempdir().unwrap();
     write(dir.path(), "c.png", &checker_png());
     write(dir.path(), "m.mtl", b"newmtl tex\nmap_Kd c.png\n");
@@ -661,7 +662,9 @@ fn an_animated_textured_mesh_warns_that_textures_are_not_drawn() {
     let anim = r#"{"frames": 2, "scene": {"width": 8, "height": 8,
         "camera": {"type": "orthographic", "eye": [1, 0.5, 5], "target": [1, 0.5, 0],
                    "up": [0, 1, 0], "height": 2},
-        "meshes": [{"path": "m.obj"}]}, "tracks": []}"#;
+        "meshes": [{"path": "m.obj"}]},
+        "tracks": [{"keys": [
+            {"frame": 0, "translate": [0, 0, 0]}, {"frame": 1, "translate": [0.25, 0, 0]}]}]}"#;
     let path = write(dir.path(), "a.json", anim.as_bytes());
     let spec = path.to_string_lossy().into_owned();
     let mut warnings = Vec::new();
@@ -669,10 +672,16 @@ fn an_animated_textured_mesh_warns_that_textures_are_not_drawn() {
         warnings.push(w.to_string())
     })
     .unwrap();
-    assert_eq!(a.frame(0).triangles.len(), 2);
-    assert!(a.frame(0).triangles.iter().all(|t| t.tex.is_none()));
-    assert_eq!(
-        warnings,
-        [format!("{spec}: textures are not drawn in animations yet; 2 textured triangle(s) use their colours alone")]
-    );
+    assert!(warnings.is_empty(), "{warnings:?}");
+    let (f0, f1) = (a.frame(0), a.frame(1));
+    for f in [&f0, &f1] {
+        assert_eq!(f.triangles.len(), 2);
+        assert_eq!(f.textures.len(), 1);
+        assert!(f.triangles.iter().all(|t| t.tex.is_some()));
+    }
+    // The track moved the vertices and kept each one's coordinates.
+    for (t0, t1) in f0.triangles.iter().zip(&f1.triangles) {
+        assert_eq!(t0.tex, t1.tex);
+        assert!((t1.v[0].x - t0.v[0].x - 0.25).abs() < 1e-12);
+    }
 }

@@ -8,6 +8,8 @@ use super::{Animation, AnimationError, MAX_FRAMES};
 use crate::builtin::{self, BuiltinOptions};
 use crate::camera::{Camera, CameraDesc};
 use crate::scene::{Scene, SceneDesc, SceneError, Triangle};
+use crate::texture::Texture;
+use std::sync::Arc;
 
 /// An [`AnimationError::Invalid`] at `field`.
 fn invalid(field: impl Into<String>, message: impl Into<String>) -> AnimationError {
@@ -64,6 +66,17 @@ impl AnimationDesc {
         &self,
         mesh_triangles: Vec<Triangle>,
     ) -> Result<Animation, AnimationError> {
+        self.validate_with_textures(mesh_triangles, Vec::new())
+    }
+
+    /// [`AnimationDesc::validate_with`] for mesh triangles that may be textured (as
+    /// [`SceneDesc::validate_with_textures`]): every frame carries the textures, and a
+    /// track moves a triangle's vertices with its texture coordinates attached.
+    pub fn validate_with_textures(
+        &self,
+        mesh_triangles: Vec<Triangle>,
+        textures: Vec<Arc<Texture>>,
+    ) -> Result<Animation, AnimationError> {
         let desc = self.base_desc()?;
         let prefix = if self.scene.is_some() {
             "scene"
@@ -71,7 +84,7 @@ impl AnimationDesc {
             "scene_builtin"
         };
         let base = desc
-            .validate_with(mesh_triangles)
+            .validate_with_textures(mesh_triangles, textures)
             .map_err(|e| nested(prefix, e))?;
         if self.frames == 0 || self.frames > MAX_FRAMES {
             return Err(invalid(
