@@ -142,6 +142,22 @@ impl MemoryEstimate {
         }
     }
 
+    /// The estimate for rendering `scene` in bands of `band_rows` rows streamed to a file
+    /// ([`crate::render::render_bands`]): the image part is the pixels held at once instead
+    /// of the image, `band_rows + 2 · band_unit` rows of 12 bytes a pixel
+    /// ([`crate::Renderer::render_bands`]), where a band's unit is at most `band_rows + 63`
+    /// rows (it is rounded up to whole chunks, and no engine's chunk exceeds 64 rows), plus
+    /// one row of the encoder (12 bytes a pixel). Capped at the in-memory figure.
+    pub fn streamed(scene: &Scene, band_rows: u32) -> MemoryEstimate {
+        let whole = MemoryEstimate::of(scene);
+        let band = band_rows.max(1) as u64;
+        let rows = band + 2 * (band + 63) + 1;
+        MemoryEstimate {
+            image: (rows * scene.width as u64 * 12).min(whole.image),
+            ..whole
+        }
+    }
+
     /// The sum.
     pub fn total(&self) -> u64 {
         self.image + self.triangles + self.grid
@@ -156,5 +172,35 @@ fn widest_reach(filter: &Filter) -> f64 {
         Placement::Distance.sample_half_length(r)
     } else {
         r
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::builtin::{generate, BuiltinOptions};
+
+    /// A streamed render counts the rows it holds, not the image: at 16384² with bands of
+    /// 170 rows (`band_rows_for`), 170 + 2·233 + 1 rows of 12-byte pixels, 125 MiB against
+    /// the image's 3.75 GiB; a band taller than the image counts the image.
+    #[test]
+    fn a_streamed_estimate_counts_the_band_not_the_image() {
+        let o = BuiltinOptions {
+            width: Some(16384),
+            height: Some(16384),
+            ..Default::default()
+        };
+        let scene = generate("starburst", &o).unwrap().validate().unwrap();
+        let band = crate::render::band_rows_for(16384);
+        assert_eq!(band, 170);
+        let whole = MemoryEstimate::of(&scene);
+        let streamed = MemoryEstimate::streamed(&scene, band);
+        assert_eq!(whole.image, 16384 * 16384 * 15);
+        assert_eq!(streamed.image, (170 + 2 * 233 + 1) * 16384 * 12);
+        assert_eq!(
+            (streamed.triangles, streamed.grid),
+            (whole.triangles, whole.grid)
+        );
+        assert_eq!(MemoryEstimate::streamed(&scene, 1 << 20).image, whole.image);
     }
 }

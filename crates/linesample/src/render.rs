@@ -3,6 +3,10 @@
 //! [`render`] is the one-call form: it prepares a [`Frame`] and binds the method to its
 //! engine ([`Renderer`]). To render one scene with several methods, prepare the frame once
 //! and call [`render_frame`] (or [`Renderer`] directly) for each.
+//!
+//! [`render_bands`] renders an image larger than memory: it hands the rows over in bands as
+//! they finish (to a streaming file writer, `linesample_io::write_streamed`), holding
+//! `O(width × band)` pixels instead of the image, with the same pixels as [`render`].
 
 use crate::engine::{Engine, Progress, Renderer};
 use crate::error::RenderError;
@@ -63,4 +67,62 @@ pub fn render_frame(
     }
     let renderer = Renderer::new(frame, options.method, options.engine, options.seed)?;
     Ok(renderer.render(progress))
+}
+
+/// Rows per band of a streamed render ([`render_bands`]) of an image `width` pixels wide:
+/// as many as make [`BAND_BYTES`] of linear pixels (12 bytes each), at least 64 (so that a
+/// band holds several chunks of every engine for the threads to share).
+pub fn band_rows_for(width: u32) -> u32 {
+    let rows = BAND_BYTES / (12 * width.max(1) as u64);
+    rows.clamp(64, u32::MAX as u64) as u32
+}
+
+/// The pixel bytes a band of a streamed render aims at ([`band_rows_for`]): small beside any
+/// image worth streaming, large enough that per-band overheads (each window of rows re-bins
+/// the triangles it meets) stay small.
+pub const BAND_BYTES: u64 = 32 << 20;
+
+/// Why a banded render ([`render_bands`]) stopped.
+#[derive(Debug, thiserror::Error)]
+pub enum BandsError<E> {
+    /// The options were refused before any work.
+    #[error(transparent)]
+    Render(#[from] RenderError),
+    /// The sink failed (the first error it returned; no further rows were computed).
+    #[error(transparent)]
+    Sink(E),
+}
+
+/// Renders `scene` in bands of `band_rows` rows, top to bottom, and hands each finished band
+/// to `sink` (its rows `j0..j1` and its `width × (j1 − j0)` pixels): the same pixels, bit
+/// for bit, as [`render`]'s image, wherever the bands are cut (see
+/// [`Renderer::render_bands`]), with memory for `O(width × band_rows)` pixels instead of the
+/// image. Everything is checked before any work, as for [`render`].
+pub fn render_bands<E>(
+    scene: &Scene,
+    options: &RenderOptions,
+    band_rows: u32,
+    progress: Progress<'_>,
+    sink: impl FnMut(std::ops::Range<u32>, &[[f32; 3]]) -> Result<(), E>,
+) -> Result<(), BandsError<E>> {
+    let frame = Frame::new(scene, &options.filter).map_err(RenderError::from)?;
+    render_frame_bands(&frame, options, band_rows, progress, sink)
+}
+
+/// [`render_bands`] of a prepared frame (whose filter must be `options`' filter).
+pub fn render_frame_bands<E>(
+    frame: &Frame,
+    options: &RenderOptions,
+    band_rows: u32,
+    progress: Progress<'_>,
+    sink: impl FnMut(std::ops::Range<u32>, &[[f32; 3]]) -> Result<(), E>,
+) -> Result<(), BandsError<E>> {
+    if options.filter != *frame.filter_spec() {
+        return Err(RenderError::FilterMismatch.into());
+    }
+    let renderer = Renderer::new(frame, options.method, options.engine, options.seed)
+        .map_err(RenderError::from)?;
+    renderer
+        .render_bands(band_rows, progress, sink)
+        .map_err(BandsError::Sink)
 }

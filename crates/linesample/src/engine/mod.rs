@@ -236,6 +236,56 @@ impl<'f> Renderer<'f> {
         }
     }
 
+    /// The rows an engine renders at once to serve bands of `band_rows` rows
+    /// ([`Renderer::render_bands`]): `band_rows` rounded up to whole chunks
+    /// ([`Renderer::chunk_rows`]), so that every piece starts on a chunk.
+    pub fn band_unit(&self, band_rows: u32) -> u32 {
+        let c = self.chunk_rows();
+        band_rows.max(1).div_ceil(c).saturating_mul(c)
+    }
+
+    /// Renders the frame top to bottom in bands of `band_rows` rows (the last band may be
+    /// shorter) and hands each band to `sink` as soon as it is finished, in order: its rows
+    /// `j0..j1` and its pixels, `width × (j1 − j0)`, row-major. The pixels are bit for bit
+    /// those rows of [`Renderer::render`]'s image, wherever the bands are cut: the engine
+    /// renders whole chunks of [`Renderer::band_unit`] rows through
+    /// [`Renderer::render_rows`] (chunks are independent, so a chunk's pixels do not depend
+    /// on the window it is rendered in), and a band that ends inside a chunk keeps the
+    /// chunk's remaining rows for the next band.
+    ///
+    /// Memory for pixels is at most `width × (band_rows + 2 · band_unit)` pixels at once
+    /// (the band with the rows kept over, and one window being rendered), not the image. The first error of
+    /// `sink` stops the render and is returned; no further rows are computed.
+    pub fn render_bands<E>(
+        &self,
+        band_rows: u32,
+        progress: Progress<'_>,
+        mut sink: impl FnMut(std::ops::Range<u32>, &[[f32; 3]]) -> Result<(), E>,
+    ) -> Result<(), E> {
+        let (w, h) = (self.frame.width() as usize, self.frame.height());
+        let band = band_rows.max(1);
+        let unit = self.band_unit(band);
+        // Rows `done..rendered` of the image, computed and not yet handed over: fewer than
+        // `unit` rows before a band's windows are rendered, fewer than `band + unit` after,
+        // so this capacity is never outgrown (no reallocation holding two copies).
+        let mut kept: Vec<[f32; 3]> = Vec::with_capacity((band + unit) as usize * w);
+        let (mut done, mut rendered) = (0u32, 0u32);
+        while done < h {
+            let end = done.saturating_add(band).min(h);
+            while rendered < end {
+                let next = rendered.saturating_add(unit).min(h);
+                let window = self.render_rows(rendered..next, progress);
+                kept.extend_from_slice(&window.pixels);
+                rendered = next;
+            }
+            let n = (end - done) as usize * w;
+            sink(done..end, &kept[..n])?;
+            kept.drain(..n);
+            done = end;
+        }
+        Ok(())
+    }
+
     /// Renders the rows `rows` of the frame only: an image `width × rows.len()` whose values
     /// are bit for bit those rows of [`Renderer::render`]'s image (the engine computes the
     /// same chunks, and chunks are independent), for tiling one image over several machines.

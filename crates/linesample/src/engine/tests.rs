@@ -319,3 +319,79 @@ fn a_window_that_splits_a_chunk_is_refused() {
     let r = Renderer::new(&frame, point(4), None, 0).unwrap();
     r.render_rows(3..20, None);
 }
+
+/// Bands of any height, handed over by `render_bands`, are the whole render bit for bit, in
+/// order, for every method on every engine that runs it: bands of 1 and 7 rows end inside
+/// the engines' chunks (strips of 64 rows at this width, point bands of 16), 64 matches the
+/// strips, 1000 is one band larger than the image. The image is 100 rows, so the last band
+/// is short. The tolerance is zero: the bands are meant to be the same computation.
+#[test]
+fn bands_of_any_height_are_the_whole_render_bit_for_bit() {
+    let o = BuiltinOptions {
+        width: Some(72),
+        height: Some(100),
+        ..Default::default()
+    };
+    let scene = generate("starburst", &o).unwrap().validate().unwrap();
+    let frame = Frame::new(&scene, &FilterSpec::default()).unwrap();
+    for method in [
+        Method::Line,
+        Method::LineCorrected,
+        Method::LineHybrid,
+        Method::Regular,
+        point(16),
+        Method::Analytic,
+    ] {
+        for engine in Engine::ALL.into_iter().filter(|e| e.runs(method)) {
+            let r = Renderer::new(&frame, method, Some(engine), 5).unwrap();
+            let whole = r.render(None);
+            for band in [1, 7, 64, 1000] {
+                let mut stacked = Vec::new();
+                let mut next = 0;
+                r.render_bands(band, None, |rows, px| {
+                    assert_eq!(rows.start, next, "{method}: bands in order");
+                    assert!(rows.len() as u32 == band || rows.end == 100, "{rows:?}");
+                    assert_eq!(px.len(), 72 * rows.len());
+                    next = rows.end;
+                    stacked.extend_from_slice(px);
+                    Ok::<(), ()>(())
+                })
+                .unwrap();
+                assert_eq!(next, 100);
+                assert!(
+                    stacked
+                        .iter()
+                        .zip(&whole.pixels)
+                        .all(|(a, b)| a.map(f32::to_bits) == b.map(f32::to_bits)),
+                    "{method} on {} in bands of {band} rows",
+                    engine.name()
+                );
+            }
+        }
+    }
+}
+
+/// A sink's error stops a banded render at once: no further band is rendered or handed
+/// over, and the error is returned.
+#[test]
+fn a_sink_error_stops_the_bands() {
+    let frame = Frame::new(&starburst(), &FilterSpec::default()).unwrap();
+    let r = Renderer::new(&frame, Method::Line, None, 0).unwrap();
+    let rows_done = std::sync::atomic::AtomicU64::new(0);
+    let count = |n| {
+        rows_done.fetch_add(n, std::sync::atomic::Ordering::Relaxed);
+    };
+    let mut calls = 0;
+    let e = r.render_bands(4, Some(&count), |rows, _| {
+        calls += 1;
+        if rows.start >= 4 {
+            Err("full disk")
+        } else {
+            Ok(())
+        }
+    });
+    assert_eq!(e, Err("full disk"));
+    assert_eq!(calls, 2);
+    // The image is 24 wide: strips of 64 rows, so the 20 rows are one window, rendered once.
+    assert_eq!(rows_done.load(std::sync::atomic::Ordering::Relaxed), 20);
+}
