@@ -7,9 +7,20 @@
 //! leaves a broken or half-written image, and an existing file is replaced only by a whole
 //! one. The temporary files being written are registered, so that a front end interrupted
 //! by a signal can remove them before it exits ([`remove_temporary_files`]).
+//!
+//! **Images larger than memory.** [`write_streamed`] writes an image whose rows arrive in
+//! order, band by band (from `linesample::render::render_bands`), holding one band at a
+//! time: PNG through the `png` crate's stream writer (the rows are sRGB-encoded as they come,
+//! with [`linesample::film::linear_to_srgb8`], the curve of [`linesample::Image::to_srgb8`]),
+//! OpenEXR as one RLE-compressed scan-line block per row, in increasing order (the `exr`
+//! crate's chunk writer). The same temporary file and rename as [`write_image`]: an image
+//! whose rows stop coming (an error, an interrupt) leaves nothing behind. The files decode to
+//! the same values as [`write_image`]'s (PNG bytes, EXR floats); their bytes differ (the
+//! in-memory EXR is written in 64-pixel tiles, the PNG's compressed stream is cut otherwise).
 
+use linesample::film::linear_to_srgb8;
 use linesample::Image;
-use std::io::BufWriter;
+use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
@@ -253,19 +264,219 @@ pub fn write_with(
     tmp.persist(path)
 }
 
+/// Where a [`RowSink`] sends whole rows: the format's encoder, which reports its errors as text.
+type RowWriter<'a> = &'a mut dyn FnMut(&[[f32; 3]]) -> Result<(), String>;
+
+/// Receives the rows of an image written by [`write_streamed`], top to bottom.
+pub struct RowSink<'a> {
+    path: &'a Path,
+    width: usize,
+    height: u32,
+    rows: u32,
+    write: RowWriter<'a>,
+}
+
+impl RowSink<'_> {
+    /// Writes the next rows of the image: `pixels` is whole rows (a multiple of the width),
+    /// row-major, linear RGB. Refused: a partial row, and rows past the image's height.
+    pub fn write_rows(&mut self, pixels: &[[f32; 3]]) -> Result<(), OutputError> {
+        let w = self.width;
+        if w == 0 || pixels.len() % w != 0 {
+            let message = format!("{} pixels are not whole rows of {w}", pixels.len());
+            return Err(write_error(self.path, &message));
+        }
+        let n = (pixels.len() / w) as u64;
+        if self.rows as u64 + n > self.height as u64 {
+            let message = format!(
+                "{n} more rows after {} would pass the image's {} rows",
+                self.rows, self.height
+            );
+            return Err(write_error(self.path, &message));
+        }
+        (self.write)(pixels).map_err(|m| write_error(self.path, &m))?;
+        self.rows += n as u32;
+        Ok(())
+    }
+
+    /// The rows written so far.
+    pub fn rows_written(&self) -> u32 {
+        self.rows
+    }
+
+    /// Refuses an image whose rows stopped before its last.
+    fn check_complete(&self) -> Result<(), OutputError> {
+        if self.rows == self.height {
+            return Ok(());
+        }
+        let message = format!("only {} of {} rows were written", self.rows, self.height);
+        Err(write_error(self.path, &message))
+    }
+}
+
+/// Why a streamed write ([`write_streamed`]) failed.
+#[derive(Debug, thiserror::Error)]
+pub enum StreamError<E> {
+    /// The file could not be created, encoded, written or renamed.
+    #[error(transparent)]
+    Output(#[from] OutputError),
+    /// The producer of the rows failed (with its own error, which may be an
+    /// [`OutputError`] that [`RowSink::write_rows`] returned to it).
+    #[error(transparent)]
+    Source(E),
+}
+
+/// Writes a `width × height` image to `path` in `format`, atomically, from rows that
+/// `produce` hands to the [`RowSink`] in order, so that only the rows being handed over are
+/// in memory (see the crate docs). The file is renamed into place only if `produce` succeeds
+/// and every row was written; otherwise the temporary file is removed and the target is as
+/// it was. A symbolic link at `path` is written through; a read-only file is refused.
+pub fn write_streamed<E>(
+    path: &Path,
+    format: Format,
+    (width, height): (u32, u32),
+    produce: impl FnOnce(&mut RowSink<'_>) -> Result<(), E>,
+) -> Result<(), StreamError<E>> {
+    let path = &destination(path);
+    check_not_read_only(path)?;
+    let mut tmp = Temporary::new(path, format.extension())?;
+    let file = tmp.file().as_file();
+    match format {
+        Format::Png => stream_png(file, path, (width, height), produce)?,
+        Format::Exr => stream_exr(file, path, (width, height), produce)?,
+    }
+    Ok(tmp.persist(path)?)
+}
+
+/// [`write_streamed`]'s PNG: the header of [`encode_png`], then the rows through the
+/// encoder's stream writer (which filters and compresses them as they come).
+fn stream_png<E>(
+    file: &std::fs::File,
+    path: &Path,
+    (width, height): (u32, u32),
+    produce: impl FnOnce(&mut RowSink<'_>) -> Result<(), E>,
+) -> Result<(), StreamError<E>> {
+    let fail = |e: png::EncodingError| StreamError::Output(write_error(path, &e));
+    let mut writer = png_encoder(BufWriter::new(file), width, height)
+        .write_header()
+        .map_err(fail)?;
+    let mut stream = writer.stream_writer_with_size(1 << 18).map_err(fail)?;
+    let mut bytes = Vec::new();
+    let mut write = |px: &[[f32; 3]]| -> Result<(), String> {
+        bytes.clear();
+        bytes.extend(px.iter().flat_map(|p| p.map(linear_to_srgb8)));
+        stream.write_all(&bytes).map_err(|e| e.to_string())
+    };
+    let mut sink = RowSink {
+        path,
+        width: width as usize,
+        height,
+        rows: 0,
+        write: &mut write,
+    };
+    produce(&mut sink).map_err(StreamError::Source)?;
+    sink.check_complete()?;
+    stream.finish().map_err(fail)?;
+    writer.finish().map_err(fail)
+}
+
+/// [`write_streamed`]'s EXR: linear `f32` B, G, R (the channels in the alphabetical order
+/// the format requires), RLE-compressed scan-line blocks of one row, in increasing order.
+fn stream_exr<E>(
+    file: &std::fs::File,
+    path: &Path,
+    (width, height): (u32, u32),
+    produce: impl FnOnce(&mut RowSink<'_>) -> Result<(), E>,
+) -> Result<(), StreamError<E>> {
+    use exr::block::writer::ChunksWriter;
+    use exr::block::{BlockIndex, UncompressedBlock};
+    use exr::math::Vec2;
+    use exr::meta::attribute::{ChannelDescription, LineOrder, SampleType};
+    use exr::meta::header::{Header, LayerAttributes};
+    use exr::meta::BlockDescription;
+    let w = width as usize;
+    let channels = ["B", "G", "R"].map(|c| ChannelDescription::named(c, SampleType::F32));
+    let channels = exr::prelude::SmallVec::from_vec(channels.to_vec());
+    let header = Header::new("rgb".into(), (w, height as usize), channels)
+        .with_attributes(LayerAttributes::default())
+        .with_encoding(
+            exr::compression::Compression::RLE,
+            BlockDescription::ScanLines,
+            LineOrder::Increasing,
+        );
+    let mut produced = None;
+    let mut out = BufWriter::new(file);
+    let written = exr::block::write(
+        &mut out,
+        exr::prelude::SmallVec::from_vec(vec![header]),
+        true,
+        |meta, chunks| {
+            let mut y = 0usize;
+            let mut write = |px: &[[f32; 3]]| -> Result<(), String> {
+                for row in px.chunks(w) {
+                    // One row: all its B samples, then G, then R, native-endian (the crate
+                    // converts to little-endian when it compresses).
+                    let mut data = Vec::with_capacity(w * 12);
+                    for c in [2, 1, 0] {
+                        data.extend(row.iter().flat_map(|p| p[c].to_ne_bytes()));
+                    }
+                    let block = UncompressedBlock {
+                        index: BlockIndex {
+                            layer: 0,
+                            pixel_position: Vec2(0, y),
+                            pixel_size: Vec2(w, 1),
+                            level: Vec2(0, 0),
+                        },
+                        data,
+                    };
+                    let chunk = block
+                        .compress_to_chunk(&meta.headers)
+                        .map_err(|e| e.to_string())?;
+                    chunks.write_chunk(y, chunk).map_err(|e| e.to_string())?;
+                    y += 1;
+                }
+                Ok(())
+            };
+            let mut sink = RowSink {
+                path,
+                width: w,
+                height,
+                rows: 0,
+                write: &mut write,
+            };
+            let result = produce(&mut sink).map_err(StreamError::Source);
+            let result = result.and_then(|()| Ok(sink.check_complete()?));
+            result.map_err(|e| {
+                produced = Some(e);
+                exr::error::Error::Aborted
+            })
+        },
+    );
+    if let Some(e) = produced {
+        return Err(e);
+    }
+    written.map_err(|e| write_error(path, &e))?;
+    out.flush().map_err(|e| write_error(path, &e))?;
+    Ok(())
+}
+
 fn write_png(image: &Image, file: &std::fs::File) -> Result<(), png::EncodingError> {
     encode_png(image, BufWriter::new(file))
 }
 
 /// PNG, 8-bit RGB, sRGB-encoded and tagged so (rendering intent perceptual).
 fn encode_png(image: &Image, out: impl std::io::Write) -> Result<(), png::EncodingError> {
-    let mut enc = png::Encoder::new(out, image.width, image.height);
+    let mut w = png_encoder(out, image.width, image.height).write_header()?;
+    w.write_image_data(&image.to_srgb8())?;
+    w.finish()
+}
+
+/// The PNG encoder of every PNG written here: 8-bit RGB, tagged sRGB (perceptual).
+fn png_encoder<W: std::io::Write>(out: W, width: u32, height: u32) -> png::Encoder<'static, W> {
+    let mut enc = png::Encoder::new(out, width, height);
     enc.set_color(png::ColorType::Rgb);
     enc.set_depth(png::BitDepth::Eight);
     enc.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
-    let mut w = enc.write_header()?;
-    w.write_image_data(&image.to_srgb8())?;
-    w.finish()
+    enc
 }
 
 fn write_exr(image: &Image, path: &Path) -> Result<(), exr::error::Error> {
@@ -330,6 +541,142 @@ mod tests {
         .unwrap();
         assert_eq!(back.layer_data.channel_data.pixels, image().pixels);
         // Nothing but the two images is left in the folder (no temporary files).
+        let names: Vec<String> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        assert_eq!(names.len(), 2, "{names:?}");
+    }
+
+    /// A small built-in starburst, for the streamed writers.
+    fn starburst(width: u32, height: u32) -> linesample::Scene {
+        let o = linesample::builtin::BuiltinOptions {
+            width: Some(width),
+            height: Some(height),
+            ..Default::default()
+        };
+        let desc = linesample::builtin::generate("starburst", &o).unwrap();
+        desc.validate().unwrap()
+    }
+
+    fn decode_png(path: &Path) -> (u32, u32, Vec<u8>) {
+        let file = std::io::BufReader::new(std::fs::File::open(path).unwrap());
+        let mut reader = png::Decoder::new(file).read_info().unwrap();
+        let mut bytes = vec![0; reader.output_buffer_size()];
+        let info = reader.next_frame(&mut bytes).unwrap();
+        bytes.truncate(info.buffer_size());
+        (info.width, info.height, bytes)
+    }
+
+    fn decode_exr(path: &Path) -> (usize, usize, Vec<[f32; 3]>) {
+        let back = exr::prelude::read_first_rgba_layer_from_file(
+            path,
+            |size, _| (size.width(), vec![[0f32; 3]; size.area()]),
+            |(w, px): &mut (usize, Vec<[f32; 3]>), pos, (r, g, b, _a): (f32, f32, f32, f32)| {
+                px[pos.y() * *w + pos.x()] = [r, g, b];
+            },
+        )
+        .unwrap();
+        let size = back.layer_data.size;
+        (
+            size.width(),
+            size.height(),
+            back.layer_data.channel_data.pixels.1,
+        )
+    }
+
+    /// Rows streamed in bands of 7 (ending inside the render's strips and not dividing the
+    /// 50 rows) make files that decode to exactly what the in-memory writer's files decode
+    /// to: the same sRGB bytes for PNG, the same `f32` bits for EXR. Nothing else is left in
+    /// the folder.
+    #[test]
+    fn streamed_files_decode_to_the_in_memory_images() {
+        let (w, h) = (40, 50);
+        let scene = starburst(w, h);
+        let whole = linesample::render(&scene, &Default::default(), None).unwrap();
+        let dir = tempfile::tempdir().unwrap();
+        for format in [Format::Png, Format::Exr] {
+            let ext = format.extension();
+            let memory = dir.path().join(format!("memory{ext}"));
+            let streamed = dir.path().join(format!("streamed{ext}"));
+            write_image(&whole, &memory, format).unwrap();
+            write_streamed(&streamed, format, (w, h), |sink| {
+                let options = Default::default();
+                linesample::render::render_bands(&scene, &options, 7, None, |_, px| {
+                    sink.write_rows(px)
+                })
+            })
+            .unwrap();
+            match format {
+                Format::Png => {
+                    let (a, b) = (decode_png(&memory), decode_png(&streamed));
+                    assert_eq!((b.0, b.1), (w, h));
+                    assert_eq!(b.2, whole.to_srgb8());
+                    assert_eq!(a, b);
+                }
+                Format::Exr => {
+                    let (a, b) = (decode_exr(&memory), decode_exr(&streamed));
+                    assert_eq!((b.0, b.1), (w as usize, h as usize));
+                    let bits = |px: &[[f32; 3]]| -> Vec<[u32; 3]> {
+                        px.iter().map(|p| p.map(f32::to_bits)).collect()
+                    };
+                    assert_eq!(bits(&b.2), bits(&whole.pixels));
+                    assert_eq!(bits(&a.2), bits(&b.2));
+                }
+            }
+        }
+        let names: Vec<String> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        assert_eq!(names.len(), 4, "{names:?}");
+    }
+
+    /// A producer that fails, stops early or hands over too many rows leaves the target as
+    /// it was and no temporary file; each error says what happened.
+    #[test]
+    fn a_stream_that_fails_or_stops_early_leaves_nothing() {
+        let dir = tempfile::tempdir().unwrap();
+        let row = vec![[0.5f32; 3]; 4];
+        for format in [Format::Png, Format::Exr] {
+            let target = dir.path().join(format!("x{}", format.extension()));
+            std::fs::write(&target, b"old").unwrap();
+            let e = write_streamed(&target, format, (4, 3), |sink| {
+                sink.write_rows(&row)?;
+                Err(OutputError::Write {
+                    path: "producer".into(),
+                    message: "gave up".into(),
+                })
+            })
+            .unwrap_err();
+            assert!(matches!(e, StreamError::Source(_)), "{e}");
+            assert!(e.to_string().ends_with("gave up"), "{e}");
+            let e =
+                write_streamed(&target, format, (4, 3), |sink| sink.write_rows(&row)).unwrap_err();
+            assert!(
+                e.to_string().ends_with("only 1 of 3 rows were written"),
+                "{e}"
+            );
+            let e = write_streamed(&target, format, (4, 3), |sink| {
+                sink.write_rows(&row[..3])?;
+                Ok::<(), OutputError>(())
+            })
+            .unwrap_err();
+            assert!(
+                e.to_string().ends_with("3 pixels are not whole rows of 4"),
+                "{e}"
+            );
+            let e = write_streamed(&target, format, (4, 1), |sink| {
+                sink.write_rows(&[row.clone(), row.clone()].concat())
+            })
+            .unwrap_err();
+            assert!(
+                e.to_string()
+                    .ends_with("2 more rows after 0 would pass the image's 1 rows"),
+                "{e}"
+            );
+            assert_eq!(std::fs::read(&target).unwrap(), b"old");
+        }
         let names: Vec<String> = std::fs::read_dir(dir.path())
             .unwrap()
             .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
