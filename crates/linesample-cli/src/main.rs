@@ -172,10 +172,29 @@ pub fn parse_bytes(s: &str) -> Result<u64, String> {
 }
 
 /// Refuses a render of `scene` whose estimated memory exceeds `budget` bytes, naming the
-/// estimate and its parts.
-fn check_memory(scene: &Scene, budget: u64) -> Result<(), String> {
-    let e = linesample::frame::MemoryEstimate::of(scene);
-    check_budget("the render", &estimate_parts(&e, 1), budget)
+/// estimate and its parts: the whole image in memory, or with `stream` the bands of
+/// `band_rows` rows held at once ([`linesample::frame::MemoryEstimate::streamed`]). A refused
+/// in-memory render that would fit streamed says so.
+fn check_memory(scene: &Scene, budget: u64, stream: bool, band_rows: u32) -> Result<(), String> {
+    use linesample::frame::MemoryEstimate;
+    let streamed = MemoryEstimate::streamed(scene, band_rows);
+    if stream {
+        let parts = [
+            ("bands", streamed.image),
+            ("triangles", streamed.triangles),
+            ("grid", streamed.grid),
+        ];
+        return check_budget("the streamed render", &parts, budget);
+    }
+    let e = MemoryEstimate::of(scene);
+    check_budget("the render", &estimate_parts(&e, 1), budget).map_err(|refusal| {
+        if streamed.total() <= budget {
+            let mib = streamed.total() as f64 / (1u64 << 20) as f64;
+            format!("{refusal}; with --stream it would need about {mib:.0} MiB")
+        } else {
+            refusal
+        }
+    })
 }
 
 /// The parts of `copies` renders' memory at once, for [`check_budget`].
@@ -355,6 +374,14 @@ struct RenderArgs {
     /// Worker threads; 0 or none: all cores. The image is identical for every count.
     #[arg(long)]
     threads: Option<usize>,
+    /// Stream the image to the file in bands of rows as they finish, holding about 32 MiB of
+    /// pixels at a time instead of the image (for images larger than memory; --max-memory
+    /// then counts the bands). The same pixels as without it.
+    #[arg(long)]
+    stream: bool,
+    /// Rows per band of --stream (default: as many as make 32 MiB of pixels, at least 64).
+    #[arg(long, requires = "stream", value_parser = clap::value_parser!(u32).range(1..))]
+    band_rows: Option<u32>,
     /// No progress bar.
     #[arg(short, long)]
     quiet: bool,
@@ -505,7 +532,10 @@ fn render(a: RenderArgs) -> Result<(), String> {
     };
     note_unused_sampling(&a, method);
     let scene = load_scene(&a.scene, &a.size, &a.builtin, &a.view)?;
-    check_memory(&scene, a.max_memory)?;
+    let band_rows = a
+        .band_rows
+        .unwrap_or_else(|| linesample::render::band_rows_for(scene.width));
+    check_memory(&scene, a.max_memory, a.stream, band_rows)?;
     let options = RenderOptions {
         method,
         seed: a.seed.unwrap_or(0),
@@ -518,8 +548,22 @@ fn render(a: RenderArgs) -> Result<(), String> {
             .map_err(|e| e.to_string())?,
     };
     let bar = Progress::new(scene.height as u64, a.quiet);
-    let image = linesample::render(&scene, &options, Some(&|n| bar.advance(n)))
-        .map_err(|e| e.to_string())?;
+    let progress = |n| bar.advance(n);
+    if a.stream {
+        let size = (scene.width, scene.height);
+        let written = linesample_io::write_streamed(&a.output, format, size, |sink| {
+            linesample::render::render_bands(
+                &scene,
+                &options,
+                band_rows,
+                Some(&progress),
+                |_, px| sink.write_rows(px),
+            )
+        });
+        bar.finish();
+        return written.map_err(|e| e.to_string());
+    }
+    let image = linesample::render(&scene, &options, Some(&progress)).map_err(|e| e.to_string())?;
     bar.finish();
     output::write_image(&image, &a.output, format)
 }

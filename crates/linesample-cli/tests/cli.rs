@@ -730,7 +730,17 @@ fn renders_beyond_the_memory_budget_are_refused_up_front() {
     let err = render_fails(dir.path(), &[&big[..], &["--max-memory", "1G"]].concat());
     assert_eq!(
         err.trim_end(),
-        "error: the render would need about 3856 MiB (image 3840, triangles 0, grid 16), more than --max-memory 1024 MiB"
+        "error: the render would need about 3856 MiB (image 3840, triangles 0, grid 16), more than --max-memory 1024 MiB; with --stream it would need about 159 MiB"
+    );
+    // Streamed, the budget counts the bands held at once (here 85 + 2·148 + 1 rows of
+    // 32768 12-byte pixels), not the image.
+    let err = render_fails(
+        dir.path(),
+        &[&big[..], &["--max-memory", "100M", "--stream"]].concat(),
+    );
+    assert_eq!(
+        err.trim_end(),
+        "error: the streamed render would need about 159 MiB (bands 143, triangles 0, grid 16), more than --max-memory 100 MiB"
     );
     let bad = linesample()
         .args(["render", "builtin:edge", "--max-memory", "12Q", "-o"])
@@ -1333,4 +1343,49 @@ fn ply_stl_views_and_asset_messages() {
         err.contains("glTF 1.0 is not supported (only 2.0)"),
         "{err}"
     );
+}
+
+/// Decodes an EXR's RGB as `f32` bits, row-major.
+fn read_exr_bits(path: &Path) -> Vec<[u32; 3]> {
+    let back = exr::prelude::read_first_rgba_layer_from_file(
+        path,
+        |size, _| (size.width(), vec![[0u32; 3]; size.area()]),
+        |(w, px): &mut (usize, Vec<[u32; 3]>), pos, (r, g, b, _a): (f32, f32, f32, f32)| {
+            px[pos.y() * *w + pos.x()] = [r, g, b].map(f32::to_bits);
+        },
+    )
+    .unwrap();
+    back.layer_data.channel_data.pixels.1
+}
+
+/// `render --stream` writes the same pixels as the in-memory render, to PNG and EXR, for a
+/// line method (strips) and point sampling (bands with halos): in one band (the default
+/// band, 32 MiB of pixels, is taller than the image) and in bands of 23 rows, which end
+/// inside the engines' chunks and leave a short last band.
+#[test]
+fn streamed_renders_are_the_in_memory_renders() {
+    let dir = tempfile::tempdir().unwrap();
+    for method in ["line", "point:4"] {
+        let run = |out: &Path, stream: &[&str]| {
+            linesample()
+                .args(["render", "builtin:starburst", "--method", method, "-q"])
+                .args(["--width", "300", "--height", "200", "-o"])
+                .arg(out)
+                .args(stream)
+                .assert()
+                .success();
+        };
+        for stream in [&["--stream"][..], &["--stream", "--band-rows", "23"]] {
+            let (a, b) = (dir.path().join("a.png"), dir.path().join("b.png"));
+            run(&a, &[]);
+            run(&b, stream);
+            assert_eq!(read_png(&a), read_png(&b), "{method} PNG {stream:?}");
+            let (a, b) = (dir.path().join("a.exr"), dir.path().join("b.exr"));
+            run(&a, &[]);
+            run(&b, stream);
+            let bits = read_exr_bits(&b);
+            assert_eq!(bits.len(), 300 * 200);
+            assert_eq!(read_exr_bits(&a), bits, "{method} EXR {stream:?}");
+        }
+    }
 }
