@@ -181,8 +181,9 @@ mod tests {
     use crate::builtin::{generate, BuiltinOptions};
 
     /// A streamed render counts the rows it holds, not the image: at 16384² with bands of
-    /// 170 rows (`band_rows_for`), 170 + 2·233 + 1 rows of 12-byte pixels, 125 MiB against
-    /// the image's 3.75 GiB; a band taller than the image counts the image.
+    /// 128 rows (`band_rows_for`: 32 MiB is 170 rows, rounded down to 64s), 128 + 2·191 + 1
+    /// rows of 12-byte pixels, 96 MiB against the image's 3.75 GiB; a band taller than the
+    /// image counts the image.
     #[test]
     fn a_streamed_estimate_counts_the_band_not_the_image() {
         let o = BuiltinOptions {
@@ -192,11 +193,13 @@ mod tests {
         };
         let scene = generate("starburst", &o).unwrap().validate().unwrap();
         let band = crate::render::band_rows_for(16384);
-        assert_eq!(band, 170);
+        assert_eq!(band, 128);
         let whole = MemoryEstimate::of(&scene);
         let streamed = MemoryEstimate::streamed(&scene, band);
         assert_eq!(whole.image, 16384 * 16384 * 15);
-        assert_eq!(streamed.image, (170 + 2 * 233 + 1) * 16384 * 12);
+        assert_eq!(streamed.image, (128 + 2 * 191 + 1) * 16384 * 12);
+        assert_eq!(crate::render::band_rows_for(300), 9280);
+        assert_eq!(crate::render::band_rows_for(u32::MAX), 64);
         assert_eq!(
             (streamed.triangles, streamed.grid),
             (whole.triangles, whole.grid)

@@ -70,11 +70,13 @@ pub fn render_frame(
 }
 
 /// Rows per band of a streamed render ([`render_bands`]) of an image `width` pixels wide:
-/// as many as make [`BAND_BYTES`] of linear pixels (12 bytes each), at least 64 (so that a
-/// band holds several chunks of every engine for the threads to share).
+/// about [`BAND_BYTES`] of linear pixels (12 bytes each), rounded down to a multiple of 64
+/// rows and at least 64. Every engine's chunk (strips, point bands, rows) divides 64, so each
+/// band is then one window of whole chunks, handed over without a copy, and holds several
+/// chunks for the threads to share.
 pub fn band_rows_for(width: u32) -> u32 {
     let rows = BAND_BYTES / (12 * width.max(1) as u64);
-    rows.clamp(64, u32::MAX as u64) as u32
+    (rows / 64 * 64).clamp(64, u32::MAX as u64 / 64 * 64) as u32
 }
 
 /// The pixel bytes a band of a streamed render aims at ([`band_rows_for`]): small beside any

@@ -265,13 +265,22 @@ impl<'f> Renderer<'f> {
         let (w, h) = (self.frame.width() as usize, self.frame.height());
         let band = band_rows.max(1);
         let unit = self.band_unit(band);
-        // Rows `done..rendered` of the image, computed and not yet handed over: fewer than
-        // `unit` rows before a band's windows are rendered, fewer than `band + unit` after,
-        // so this capacity is never outgrown (no reallocation holding two copies).
-        let mut kept: Vec<[f32; 3]> = Vec::with_capacity((band + unit) as usize * w);
+        // Bands that end inside a chunk: rows `done..rendered` of the image, computed and
+        // not yet handed over: fewer than `unit` rows before a band's windows are rendered,
+        // fewer than `band + unit` after, so the capacity reserved below is never outgrown
+        // (no reallocation holding two copies).
+        let mut kept: Vec<[f32; 3]> = Vec::new();
         let (mut done, mut rendered) = (0u32, 0u32);
         while done < h {
             let end = done.saturating_add(band).min(h);
+            if band == unit {
+                // Bands of whole chunks: each band is one window, handed over as it is.
+                let window = self.render_rows(done..end, progress);
+                sink(done..end, &window.pixels)?;
+                done = end;
+                continue;
+            }
+            kept.reserve_exact(((band + unit) as usize * w).saturating_sub(kept.len()));
             while rendered < end {
                 let next = rendered.saturating_add(unit).min(h);
                 let window = self.render_rows(rendered..next, progress);
