@@ -379,7 +379,7 @@ struct RenderArgs {
     /// then counts the bands). The same pixels as without it.
     #[arg(long)]
     stream: bool,
-    /// Rows per band of --stream (default: as many as make 32 MiB of pixels, at least 64).
+    /// Rows per band of --stream (default: about 32 MiB of pixels, in multiples of 64 rows).
     #[arg(long, requires = "stream", value_parser = clap::value_parser!(u32).range(1..))]
     band_rows: Option<u32>,
     /// No progress bar.
