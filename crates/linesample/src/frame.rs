@@ -144,14 +144,15 @@ impl MemoryEstimate {
 
     /// The estimate for rendering `scene` in bands of `band_rows` rows streamed to a file
     /// ([`crate::render::render_bands`]): the image part is the pixels held at once instead
-    /// of the image, `band_rows + 2 · band_unit` rows of 12 bytes a pixel
-    /// ([`crate::Renderer::render_bands`]), where a band's unit is at most `band_rows + 63`
+    /// of the image, `band_rows + 3 · band_unit` rows of 12 bytes a pixel
+    /// ([`crate::Renderer::render_bands`]: the band and the rows kept over, one window
+    /// waiting, one being rendered), where a band's unit is at most `band_rows + 63`
     /// rows (it is rounded up to whole chunks, and no engine's chunk exceeds 64 rows), plus
     /// one row of the encoder (12 bytes a pixel). Capped at the in-memory figure.
     pub fn streamed(scene: &Scene, band_rows: u32) -> MemoryEstimate {
         let whole = MemoryEstimate::of(scene);
         let band = band_rows.max(1) as u64;
-        let rows = band + 2 * (band + 63) + 1;
+        let rows = band + 3 * (band + 63) + 1;
         MemoryEstimate {
             image: (rows * scene.width as u64 * 12).min(whole.image),
             ..whole
@@ -181,8 +182,8 @@ mod tests {
     use crate::builtin::{generate, BuiltinOptions};
 
     /// A streamed render counts the rows it holds, not the image: at 16384² with bands of
-    /// 128 rows (`band_rows_for`: 32 MiB is 170 rows, rounded down to 64s), 128 + 2·191 + 1
-    /// rows of 12-byte pixels, 96 MiB against the image's 3.75 GiB; a band taller than the
+    /// 128 rows (`band_rows_for`: 32 MiB is 170 rows, rounded down to 64s), 128 + 3·191 + 1
+    /// rows of 12-byte pixels, 132 MiB against the image's 3.75 GiB; a band taller than the
     /// image counts the image.
     #[test]
     fn a_streamed_estimate_counts_the_band_not_the_image() {
@@ -197,7 +198,7 @@ mod tests {
         let whole = MemoryEstimate::of(&scene);
         let streamed = MemoryEstimate::streamed(&scene, band);
         assert_eq!(whole.image, 16384 * 16384 * 15);
-        assert_eq!(streamed.image, (128 + 2 * 191 + 1) * 16384 * 12);
+        assert_eq!(streamed.image, (128 + 3 * 191 + 1) * 16384 * 12);
         assert_eq!(crate::render::band_rows_for(300), 9280);
         assert_eq!(crate::render::band_rows_for(u32::MAX), 64);
         assert_eq!(

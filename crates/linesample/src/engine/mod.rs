@@ -248,51 +248,62 @@ impl<'f> Renderer<'f> {
     /// shorter) and hands each band to `sink` as soon as it is finished, in order: its rows
     /// `j0..j1` and its pixels, `width × (j1 − j0)`, row-major. The pixels are bit for bit
     /// those rows of [`Renderer::render`]'s image, wherever the bands are cut: the engine
-    /// renders whole chunks of [`Renderer::band_unit`] rows through
+    /// renders whole chunks, in windows of [`Renderer::band_unit`] rows, through
     /// [`Renderer::render_rows`] (chunks are independent, so a chunk's pixels do not depend
     /// on the window it is rendered in), and a band that ends inside a chunk keeps the
     /// chunk's remaining rows for the next band.
     ///
-    /// Memory for pixels is at most `width × (band_rows + 2 · band_unit)` pixels at once
-    /// (the band with the rows kept over, and one window being rendered), not the image. The first error of
-    /// `sink` stops the render and is returned; no further rows are computed.
+    /// With the `parallel` feature, called from outside a thread pool, the next window is
+    /// rendered (on a helper thread, through the global pool) while `sink` handles the
+    /// current band on the calling thread, so an encoder in the sink overlaps the render. Memory for pixels is at most
+    /// `width × (band_rows + 3 · band_unit)` pixels at once (the band with the rows kept
+    /// over, one window waiting, one being rendered), not the image. The first error of
+    /// `sink` stops the render and is returned; no window after the one being rendered is
+    /// started. A progress callback that cancels (see [`Progress`]) panics out of this call.
     pub fn render_bands<E>(
         &self,
         band_rows: u32,
         progress: Progress<'_>,
-        mut sink: impl FnMut(std::ops::Range<u32>, &[[f32; 3]]) -> Result<(), E>,
+        sink: impl FnMut(std::ops::Range<u32>, &[[f32; 3]]) -> Result<(), E>,
     ) -> Result<(), E> {
-        let (w, h) = (self.frame.width() as usize, self.frame.height());
+        let h = self.frame.height();
         let band = band_rows.max(1);
         let unit = self.band_unit(band);
-        // Bands that end inside a chunk: rows `done..rendered` of the image, computed and
-        // not yet handed over: fewer than `unit` rows before a band's windows are rendered,
-        // fewer than `band + unit` after, so the capacity reserved below is never outgrown
-        // (no reallocation holding two copies).
-        let mut kept: Vec<[f32; 3]> = Vec::new();
-        let (mut done, mut rendered) = (0u32, 0u32);
-        while done < h {
-            let end = done.saturating_add(band).min(h);
-            if band == unit {
-                // Bands of whole chunks: each band is one window, handed over as it is.
-                let window = self.render_rows(done..end, progress);
-                sink(done..end, &window.pixels)?;
-                done = end;
-                continue;
-            }
-            kept.reserve_exact(((band + unit) as usize * w).saturating_sub(kept.len()));
-            while rendered < end {
-                let next = rendered.saturating_add(unit).min(h);
-                let window = self.render_rows(rendered..next, progress);
-                kept.extend_from_slice(&window.pixels);
-                rendered = next;
-            }
-            let n = (end - done) as usize * w;
-            sink(done..end, &kept[..n])?;
-            kept.drain(..n);
-            done = end;
+        let windows = move || {
+            let starts = (0..h).step_by(unit as usize);
+            starts.map(move |j| j..j.saturating_add(unit).min(h))
+        };
+        let bands = Bands {
+            band,
+            unit,
+            width: self.frame.width() as usize,
+            height: h,
+        };
+        // Overlapped only when called from outside a thread pool, whose work goes to the
+        // global pool from the helper thread as it would from here; inside a pool (one
+        // installed by the caller) the helper would leave it, so the bands are sequential.
+        #[cfg(feature = "parallel")]
+        if rayon::current_thread_index().is_none() {
+            let (tx, rx) = std::sync::mpsc::sync_channel::<Image>(1);
+            return std::thread::scope(|s| {
+                let producer = s.spawn(move || {
+                    for rows in windows() {
+                        // A closed channel: the sink failed, stop.
+                        if tx.send(self.render_rows(rows, progress)).is_err() {
+                            break;
+                        }
+                    }
+                });
+                let handed = bands.hand_over(rx.iter(), sink);
+                drop(rx);
+                if let Err(panic) = producer.join() {
+                    std::panic::resume_unwind(panic);
+                }
+                handed
+            });
         }
-        Ok(())
+        let rendered = windows().map(|rows| self.render_rows(rows, progress));
+        bands.hand_over(rendered, sink)
     }
 
     /// Renders the rows `rows` of the frame only: an image `width × rows.len()` whose values
@@ -358,6 +369,63 @@ impl<'f> Renderer<'f> {
                 e.render_rows(rows, progress)
             }
         }
+    }
+}
+
+/// How [`Renderer::render_bands`] cuts rendered windows into bands.
+struct Bands {
+    band: u32,
+    unit: u32,
+    width: usize,
+    height: u32,
+}
+
+impl Bands {
+    /// Hands the image's bands to `sink` in order, from `windows`: the windows of
+    /// [`Renderer::band_unit`] rows, top to bottom. Stops early, with `Ok`, only if the
+    /// windows stop (their producer panicked; its panic is raised by the caller).
+    fn hand_over<E>(
+        &self,
+        mut windows: impl Iterator<Item = Image>,
+        mut sink: impl FnMut(std::ops::Range<u32>, &[[f32; 3]]) -> Result<(), E>,
+    ) -> Result<(), E> {
+        let &Bands {
+            band,
+            unit,
+            width: w,
+            height: h,
+        } = self;
+        // Bands that end inside a chunk: rows `done..rendered` of the image, computed and
+        // not yet handed over: fewer than `unit` rows before a band's windows are taken,
+        // fewer than `band + unit` after, so the capacity reserved below is never outgrown
+        // (no reallocation holding two copies).
+        let mut kept: Vec<[f32; 3]> = Vec::new();
+        let (mut done, mut rendered) = (0u32, 0u32);
+        while done < h {
+            let end = done.saturating_add(band).min(h);
+            if band == unit {
+                // Bands of whole chunks: each band is one window, handed over as it is.
+                let Some(window) = windows.next() else {
+                    return Ok(());
+                };
+                sink(done..end, &window.pixels)?;
+                done = end;
+                continue;
+            }
+            kept.reserve_exact(((band + unit) as usize * w).saturating_sub(kept.len()));
+            while rendered < end {
+                let Some(window) = windows.next() else {
+                    return Ok(());
+                };
+                kept.extend_from_slice(&window.pixels);
+                rendered += window.height;
+            }
+            let n = (end - done) as usize * w;
+            sink(done..end, &kept[..n])?;
+            kept.drain(..n);
+            done = end;
+        }
+        Ok(())
     }
 }
 

@@ -381,17 +381,65 @@ fn a_sink_error_stops_the_bands() {
     let count = |n| {
         rows_done.fetch_add(n, std::sync::atomic::Ordering::Relaxed);
     };
-    let mut calls = 0;
-    let e = r.render_bands(4, Some(&count), |rows, _| {
-        calls += 1;
-        if rows.start >= 4 {
-            Err("full disk")
+    // From outside a pool (a helper thread renders ahead) and inside one (in turn).
+    for in_pool in [false, true] {
+        rows_done.store(0, std::sync::atomic::Ordering::Relaxed);
+        let run = || {
+            let mut calls = 0;
+            let e = r.render_bands(4, Some(&count), |rows, _| {
+                calls += 1;
+                if rows.start >= 4 {
+                    Err("full disk")
+                } else {
+                    Ok(())
+                }
+            });
+            (e, calls)
+        };
+        let (e, calls) = if in_pool {
+            crate::testutil::on_threads(2, run)
         } else {
-            Ok(())
-        }
-    });
-    assert_eq!(e, Err("full disk"));
-    assert_eq!(calls, 2);
-    // The image is 24 wide: strips of 64 rows, so the 20 rows are one window, rendered once.
-    assert_eq!(rows_done.load(std::sync::atomic::Ordering::Relaxed), 20);
+            run()
+        };
+        assert_eq!(e, Err("full disk"));
+        assert_eq!(calls, 2);
+        // The image is 24 wide: strips of 64 rows, so the 20 rows are one window, rendered
+        // once.
+        assert_eq!(rows_done.load(std::sync::atomic::Ordering::Relaxed), 20);
+    }
+}
+
+/// A progress callback that panics cancels a banded render too, with its own payload, from
+/// outside a pool (the panic crosses from the helper thread that renders ahead) and inside
+/// one; no band is handed over after it.
+#[test]
+fn a_panicking_progress_callback_stops_the_bands() {
+    let o = BuiltinOptions {
+        width: Some(96),
+        height: Some(512),
+        ..Default::default()
+    };
+    let scene = generate("starburst", &o).unwrap().validate().unwrap();
+    let frame = Frame::new(&scene, &FilterSpec::default()).unwrap();
+    let r = Renderer::new(&frame, Method::Line, None, 0).unwrap();
+    let cancel = |_: u64| std::panic::resume_unwind(Box::new("cancelled"));
+    for in_pool in [false, true] {
+        let mut bands = 0;
+        let mut run = || {
+            std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                r.render_bands(64, Some(&cancel), |_, _| {
+                    bands += 1;
+                    Ok::<(), ()>(())
+                })
+            }))
+        };
+        let result = if in_pool {
+            crate::testutil::on_threads(2, run)
+        } else {
+            run()
+        };
+        let payload = result.expect_err("the render must end in the callback's panic");
+        assert_eq!(payload.downcast_ref::<&str>(), Some(&"cancelled"));
+        assert_eq!(bands, 0, "in a pool: {in_pool}");
+    }
 }
