@@ -280,6 +280,30 @@ fn percent_decode(s: &str) -> Result<String, String> {
     String::from_utf8(out).map_err(|_| format!("uri '{s}' is not UTF-8 once decoded"))
 }
 
+/// The bytes of buffer view `view`, bounds-checked against its buffer: `Err(None)` when the
+/// buffer does not exist, `Err(Some(message))` when the view runs past its end.
+fn view_bytes<'b>(
+    view: &gltf::buffer::View,
+    buffers: &'b [Vec<u8>],
+) -> Result<&'b [u8], Option<String>> {
+    let data = buffers.get(view.buffer().index()).ok_or(None)?;
+    let end = view
+        .offset()
+        .checked_add(view.length())
+        .filter(|&e| e <= data.len())
+        .ok_or_else(|| {
+            Some(format!(
+                "buffer view {}: bytes {}..+{} run past buffer {} ({} bytes)",
+                view.index(),
+                view.offset(),
+                view.length(),
+                view.buffer().index(),
+                data.len()
+            ))
+        })?;
+    Ok(&data[view.offset()..end])
+}
+
 /// An accessor's elements as `f64` components, `comps` per element, bounds-checked.
 fn read_accessor(acc: &gltf::Accessor, buffers: &[Vec<u8>]) -> Result<(Vec<f64>, usize), String> {
     let name = format!("accessor {}", acc.index());
@@ -289,24 +313,8 @@ fn read_accessor(acc: &gltf::Accessor, buffers: &[Vec<u8>]) -> Result<(Vec<f64>,
     let view = acc
         .view()
         .ok_or_else(|| format!("{name}: accessors without a buffer view are not supported"))?;
-    let data = buffers
-        .get(view.buffer().index())
-        .ok_or_else(|| format!("{name}: no such buffer"))?;
-    let view_end = view
-        .offset()
-        .checked_add(view.length())
-        .filter(|&e| e <= data.len())
-        .ok_or_else(|| {
-            format!(
-                "buffer view {}: bytes {}..+{} run past buffer {} ({} bytes)",
-                view.index(),
-                view.offset(),
-                view.length(),
-                view.buffer().index(),
-                data.len()
-            )
-        })?;
-    let bytes = &data[view.offset()..view_end];
+    let bytes =
+        view_bytes(&view, buffers).map_err(|e| e.unwrap_or(format!("{name}: no such buffer")))?;
     let comps = acc.dimensions().multiplicity();
     let size = acc.data_type().size();
     let elem = comps * size;
@@ -663,25 +671,11 @@ impl Walker<'_> {
         let what = format!("image {}", image.index());
         match image.source() {
             gltf::image::Source::View { view, .. } => {
-                let data = self
-                    .buffers
-                    .get(view.buffer().index())
-                    .ok_or_else(|| format!("{what}: no such buffer"))?;
-                let end = view
-                    .offset()
-                    .checked_add(view.length())
-                    .filter(|&e| e <= data.len())
-                    .ok_or_else(|| {
-                        format!(
-                            "{what}: buffer view {} (bytes {}..+{}) runs past buffer {} ({} bytes)",
-                            view.index(),
-                            view.offset(),
-                            view.length(),
-                            view.buffer().index(),
-                            data.len()
-                        )
-                    })?;
-                Ok((data[view.offset()..end].to_vec(), String::new()))
+                let bytes = view_bytes(&view, self.buffers).map_err(|e| match e {
+                    Some(e) => format!("{what}: {e}"),
+                    None => format!("{what}: no such buffer"),
+                })?;
+                Ok((bytes.to_vec(), String::new()))
             }
             gltf::image::Source::Uri { uri, .. } if uri.starts_with("data:") => {
                 let bytes = decode_data_uri(uri, 0).map_err(|e| format!("{what}: {e}"))?;
