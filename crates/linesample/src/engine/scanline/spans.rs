@@ -330,18 +330,18 @@ impl LineContext<'_> {
                     _ => None,
                 },
             };
-            // A shared edge of one surface: both segments meet on an edge here at one depth
-            // (the per-pixel engine's `is_shared_edge`).
-            let shared = match (ends, starts) {
-                (Some((a, _)), Some((b, _))) => visibility::depths_meet(a.depth(x), b.depth(x)),
-                _ => false,
-            };
-            let jump = match bound {
-                Some(_) => self.jump_between(line, x, (l, r), &out.flat[k..k + 2], segs),
-                None => 0.0,
-            };
+            let jump = bound.map_or(0.0, |_| {
+                self.jump_between(line, x, (l, r), &out.flat[k..k + 2], segs)
+            });
             let (weight, edge) = match bound {
                 Some(b) if jump > COLOR_JUMP_EPS => {
+                    // A shared edge of one surface: both segments meet on an edge here at one
+                    // depth (the per-pixel engine's `is_shared_edge`); asked of image edges
+                    // only, as there.
+                    let shared = matches!(
+                        (ends, starts),
+                        (Some((a, _)), Some((c, _))) if visibility::depths_meet(a.depth(x), c.depth(x))
+                    );
                     let sin2 = self.sin2(b);
                     let e = self.extent(b, sin2, line, x);
                     (
