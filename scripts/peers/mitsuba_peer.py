@@ -3,7 +3,7 @@
 
     scripts/peers/mitsuba_peer.py [--linesample BIN] [--scenes fig5,fig6,dense]
                              [--spp 1,4,16,64,256] [--methods line,regular,point:16,point:64]
-                             [--threads 1] [--out out/peers]
+                             [--threads 1] [--out out/peers] [--clock wall|cpu]
 
 Needs `pip install mitsuba numpy` (Mitsuba 3 from the package index; its `scalar_rgb`
 variant: `llvm_ad_rgb` aborts inside this machine's LLVM 15).
@@ -63,13 +63,25 @@ def rmse(a, b):
     return float(np.sqrt(np.mean((a - b) ** 2)))
 
 
-def median_time(f, runs):
+def cpu_seconds():
+    """CPU time of this process and its finished children (user + system): with one
+    thread per renderer it equals the wall time of a quiet machine, and it barely moves
+    when other work shares the cores, which wall time does not."""
+    t = os.times()
+    return t.user + t.system + t.children_user + t.children_system
+
+
+CLOCKS = {"wall": time.perf_counter, "cpu": cpu_seconds}
+
+
+def median_time(f, runs, clock="wall"):
+    now = CLOCKS[clock]
     f()  # warm-up
     times = []
     for _ in range(runs):
-        t0 = time.perf_counter()
+        t0 = now()
         f()
-        times.append(time.perf_counter() - t0)
+        times.append(now() - t0)
     return statistics.median(times)
 
 
@@ -149,6 +161,8 @@ def main():
     p.add_argument("--threads", type=int, default=1)
     p.add_argument("--runs", type=int, default=3)
     p.add_argument("--out", default="out/peers")
+    p.add_argument("--clock", choices=sorted(CLOCKS), default="wall",
+                   help="wall time, or CPU seconds (robust on a shared machine; one thread)")
     a = p.parse_args()
 
     import drjit as dr
@@ -178,14 +192,14 @@ def main():
                 nonlocal img
                 img = np.array(mi.render(scene, spp=spp), dtype=np.float64)[..., :3]
 
-            t = median_time(render, a.runs)
+            t = median_time(render, a.runs, a.clock)
             curve.append((spp, t, rmse(img, ref)))
             rows.append((name, f"mitsuba:{spp}spp", t, curve[-1][2], ""))
             print(f"{name} mitsuba {spp} spp: {t:.3f} s, RMSE {curve[-1][2]:.5f}", file=sys.stderr)
         for m in a.methods.split(","):
             out = os.path.join(a.out, f"{name}-{m.replace(':', '_')}.exr")
             cmd = [a.linesample, "render", scene_json, "--method", m, *common, "-o", out]
-            t = median_time(lambda: run(cmd), a.runs)
+            t = median_time(lambda: run(cmd), a.runs, a.clock)
             e = rmse(read_exr(mi, out, a.threads), ref)
             tm = time_at(curve, e)
             rows.append((name, m, t, e, tm))
@@ -197,7 +211,7 @@ def main():
         w.writerows(rows)
     lines = [
         f"# {a.threads} thread(s), box filter, RMSE against linesample analytic; "
-        f"median of {a.runs} after a warm-up",
+        f"median of {a.runs} after a warm-up, {a.clock} seconds",
         "| scene | renderer / method | time (s) | RMSE | Mitsuba's time at this RMSE (s) | ratio |",
         "|---|---|---:|---:|---:|---:|",
     ]

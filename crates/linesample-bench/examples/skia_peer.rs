@@ -4,6 +4,7 @@
 //! ```text
 //! cargo run --release -p linesample-bench --example skia_peer -- \
 //!     [--scenes fig5,fig6,dense] [--scales 1,2,4,8] [--methods line,regular,point:16] [--runs 3]
+//!     [--clock wall|cpu]
 //! ```
 //!
 //! For each scene (the Mitsuba peer's: `scripts/peers/mitsuba_peer.py`):
@@ -19,10 +20,12 @@
 //! - RMSE is over every pixel and channel of the linear image; tiny-skia's 8-bit pixels
 //!   quantize linear values to 1/255, an error floor of about `1/255/√12 ≈ 0.0011`.
 //!
-//! Timing: one warm-up, then the median of `--runs`, wall time, one thread. "tiny-skia at
+//! Timing: one warm-up, then the median of `--runs`, wall time (or `--clock cpu`: the
+//! process's CPU seconds, for a shared machine), one thread. "tiny-skia at
 //! this RMSE" is tiny-skia's time interpolated log–log between the two scales whose RMSEs
 //! bracket the method's (`>` past the largest scale, `<` before the smallest).
 
+use cpu_time::ProcessTime;
 use linesample::builtin::{generate, BuiltinOptions};
 use linesample::{FilterKind, FilterSpec, Image, Method, RenderOptions, Scene};
 use std::time::Instant;
@@ -73,6 +76,7 @@ struct Args {
     scales: Vec<u32>,
     methods: Vec<String>,
     runs: usize,
+    cpu: bool,
 }
 
 fn parse_args() -> Result<Args, String> {
@@ -83,6 +87,7 @@ fn parse_args() -> Result<Args, String> {
             .map(String::from)
             .to_vec(),
         runs: 3,
+        cpu: false,
     };
     let mut it = std::env::args().skip(1);
     while let Some(flag) = it.next() {
@@ -99,6 +104,13 @@ fn parse_args() -> Result<Args, String> {
                     .ok_or("--scales: integers in 1..=16")?
             }
             "--runs" => a.runs = value.parse().ok().filter(|&n| n > 0).ok_or("--runs: ≥ 1")?,
+            "--clock" => {
+                a.cpu = match value.as_str() {
+                    "wall" => false,
+                    "cpu" => true,
+                    _ => return Err("--clock: wall or cpu".into()),
+                }
+            }
             _ => return Err(format!("unknown option {flag} (see the doc comment)")),
         }
     }
@@ -139,7 +151,7 @@ fn run() -> Result<(), String> {
         let mut curve = Vec::new();
         for &s in &args.scales {
             let image = skia_render(&scene, s);
-            let time = median_time(args.runs, || {
+            let time = median_time(args.runs, args.cpu, || {
                 std::hint::black_box(skia_render(&scene, s));
             });
             curve.push((time, rmse(&image, &reference)?));
@@ -156,7 +168,7 @@ fn run() -> Result<(), String> {
         for m in &args.methods {
             let method: Method = m.parse().map_err(|e| format!("{m}: {e}"))?;
             let image = render(method)?;
-            let time = median_time(args.runs, || {
+            let time = median_time(args.runs, args.cpu, || {
                 std::hint::black_box(render(method).ok());
             });
             let error = rmse(&image, &reference)?;
@@ -250,13 +262,22 @@ fn rmse(a: &Image, b: &Image) -> Result<f64, String> {
     linesample::metrics::rmse(a, b).map_err(|e| e.to_string())
 }
 
-fn median_time(runs: usize, mut f: impl FnMut()) -> f64 {
+/// The median of `runs` timings of `f` after a warm-up: wall seconds, or with `cpu` the
+/// process's CPU seconds (one thread renders, so on a quiet machine they are the wall time;
+/// on a shared one they move far less).
+fn median_time(runs: usize, cpu: bool, mut f: impl FnMut()) -> f64 {
     f();
     let mut t: Vec<f64> = (0..runs)
         .map(|_| {
-            let t0 = Instant::now();
-            f();
-            t0.elapsed().as_secs_f64()
+            if cpu {
+                let t0 = ProcessTime::now();
+                f();
+                t0.elapsed().as_secs_f64()
+            } else {
+                let t0 = Instant::now();
+                f();
+                t0.elapsed().as_secs_f64()
+            }
         })
         .collect();
     t.sort_by(f64::total_cmp);
