@@ -368,9 +368,10 @@ def render(scene, method="line", filter="gaussian", *, sigma=None, radius=None, 
     - ``method``: ``line`` (default), ``line:corrected``, ``regular``, ``point``,
       ``point:SPP[:SAMPLER]`` or ``analytic`` (:func:`methods` lists them);
     - ``filter``, ``sigma``, ``radius``: as :func:`prepare`;
-    - ``spp`` (default 16) and ``sampler`` (``stratified``, the default, or ``random``): the
-      samples of ``method="point"``; ``seed`` (default 0): point sampling's samples;
-    - ``engine``: ``scanline``, ``pixel`` or ``bands``; default the fastest that runs the
+    - ``spp`` (default 16) and ``sampler`` (``stratified``, the default, ``random`` or
+      ``grid``): the samples of ``method="point"``; ``seed`` (default 0): point sampling's
+      samples;
+    - ``engine``: ``scanline``, ``pixel``, ``bands`` or ``subrows``; default the fastest that runs the
       method (engines that run a method give the same image);
     - ``threads``: worker threads, ``None`` or 0 for all cores; the image is identical for
       every count.

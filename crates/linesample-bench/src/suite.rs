@@ -256,6 +256,18 @@ pub fn methods() -> Vec<MethodSpec> {
             options: with(point(16, Sampler::Random), None),
             default: false,
         },
+        // The fast supersampler (issue 18): the grid pattern by sub-scanlines, and the same
+        // pattern through the bands engine's per-sample splat (the path it replaces).
+        MethodSpec {
+            name: "point:16:grid",
+            options: with(point(16, Sampler::Grid), None),
+            default: false,
+        },
+        MethodSpec {
+            name: "point:16:grid-bands",
+            options: with(point(16, Sampler::Grid), Some(Engine::Bands)),
+            default: false,
+        },
         // The dense-scene target of `line:hybrid` (issue 16) is against 64 stratified samples.
         MethodSpec {
             name: "point:64",
@@ -295,7 +307,7 @@ pub fn select_methods<'a>(
 }
 
 /// Ratios `a / b` of median times printed when both methods ran.
-pub const RATIOS: [(&str, &str); 8] = [
+pub const RATIOS: [(&str, &str); 11] = [
     ("line", "regular"),
     ("line:corrected", "regular"),
     ("line:hybrid", "regular"),
@@ -304,6 +316,9 @@ pub const RATIOS: [(&str, &str); 8] = [
     ("point:16", "line"),
     ("point:16:random", "line"),
     ("point:256", "line"),
+    ("point:16", "regular"),
+    ("point:16:grid", "regular"),
+    ("point:16:grid-bands", "point:16:grid"),
 ];
 
 #[cfg(test)]

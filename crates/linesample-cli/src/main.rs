@@ -350,15 +350,17 @@ struct RenderArgs {
     method: String,
     /// Engine: scanline (whole rows and columns: the fast one, for line, line:corrected and
     /// regular), pixel (each pixel on its own: the reference; line, line:corrected, regular
-    /// and analytic) or bands (point sampling's). Default: the fastest that runs the method.
+    /// and analytic), bands (point sampling's) or subrows (point sampling on the grid
+    /// pattern, by sub-scanlines). Default: the fastest that runs the method.
     /// Engines that run a method give the same image.
-    #[arg(long, value_parser = ["scanline", "pixel", "bands"])]
+    #[arg(long, value_parser = ["scanline", "pixel", "bands", "subrows"])]
     engine: Option<String>,
     /// Samples per pixel area of `--method point` (default 16).
     #[arg(long)]
     spp: Option<u32>,
-    /// Sample pattern of `--method point`: stratified (jittered grid, the default) or random.
-    #[arg(long, value_parser = ["stratified", "random"])]
+    /// Sample pattern of `--method point`: stratified (jittered grid, the default), random,
+    /// or grid (the cells' centres, the same in every pixel; the fast subrows engine).
+    #[arg(long, value_parser = ["stratified", "random", "grid"])]
     sampler: Option<String>,
     /// Seed of point sampling's samples (default 0); the image is identical for a given seed.
     #[arg(long)]

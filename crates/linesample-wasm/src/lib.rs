@@ -81,7 +81,7 @@ pub struct Options {
     pub method: Option<String>,
     /// Samples per pixel of `method: "point"` (default 16).
     pub spp: Option<u32>,
-    /// Sample pattern of `method: "point"`: `stratified` (default) or `random`.
+    /// Sample pattern of `method: "point"`: `stratified` (default), `random` or `grid`.
     pub sampler: Option<String>,
     /// Seed of point sampling's samples (default 0).
     pub seed: Option<u64>,

@@ -55,6 +55,7 @@ pub mod render;
 pub mod sample;
 pub mod scene;
 pub mod setup;
+pub mod simd;
 pub mod study;
 pub mod temporal;
 pub mod texture;

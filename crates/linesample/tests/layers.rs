@@ -16,7 +16,15 @@ use std::path::{Path, PathBuf};
 /// in its own row only if it is itself listed there (rows are sets of independent modules
 /// that must not import each other).
 const LAYERS: &[&[&str]] = &[
-    &["num", "quadrature", "edge", "film", "blend", "texture"],
+    &[
+        "num",
+        "quadrature",
+        "edge",
+        "film",
+        "blend",
+        "texture",
+        "simd",
+    ],
     &["filter", "metrics"],
     &["error"],
     &["camera"],

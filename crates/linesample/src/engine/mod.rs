@@ -11,6 +11,9 @@
 //!   the cut does not integrate textures. Regular sampling by scanlines reads textures.
 //! - [`bands`]: bands of rows made from the point samples of their rows and a halo, splatted
 //!   through the filter: point sampling, whose samples serve several pixels.
+//! - `subrows` ([`bands::subrows`]): point sampling on the grid pattern (`point:N:grid`), by
+//!   sub-scanlines and a gather through one weight table; the bands engine's image bit for bit,
+//!   faster.
 //!
 //! Which engine runs which method is the closed table of [`Renderer::new`], which refuses any
 //! other pairing with a typed error before anything is computed. Every engine that runs a
@@ -59,11 +62,19 @@ pub enum Engine {
     Pixel,
     /// Bands of rows, each from the point samples of its rows and halo: point sampling's.
     Bands,
+    /// Point sampling on the grid pattern by sub-scanlines, the splat as a gather
+    /// ([`bands::subrows`]).
+    Subrows,
 }
 
 impl Engine {
     /// Every engine, fastest first: a method's default engine is the first that runs it.
-    pub const ALL: [Engine; 3] = [Engine::Scanline, Engine::Bands, Engine::Pixel];
+    pub const ALL: [Engine; 4] = [
+        Engine::Scanline,
+        Engine::Subrows,
+        Engine::Bands,
+        Engine::Pixel,
+    ];
 
     /// The CLI name.
     pub fn name(self) -> &'static str {
@@ -71,6 +82,7 @@ impl Engine {
             Engine::Scanline => "scanline",
             Engine::Pixel => "pixel",
             Engine::Bands => "bands",
+            Engine::Subrows => "subrows",
         }
     }
 
@@ -117,6 +129,8 @@ enum Job {
     Hybrid(Engine),
     /// Point samples splatted into bands.
     Bands { spp: u32, sampler: Sampler },
+    /// Grid point samples by sub-scanlines, gathered through one weight table.
+    Subrows { spp: u32 },
 }
 
 /// The job of `engine` for `method`; `None` where the engine does not run the method.
@@ -140,6 +154,13 @@ fn job(engine: Engine, method: Method) -> Option<Job> {
         (Engine::Pixel, Method::Analytic) => Job::PixelAnalytic,
         (Engine::Scanline | Engine::Pixel, Method::LineHybrid) => Job::Hybrid(engine),
         (Engine::Bands, Method::Point { spp, sampler }) => Job::Bands { spp, sampler },
+        (
+            Engine::Subrows,
+            Method::Point {
+                spp,
+                sampler: Sampler::Grid,
+            },
+        ) => Job::Subrows { spp },
         _ => return None,
     })
 }
@@ -170,6 +191,8 @@ enum Bound {
         sampler: Sampler,
         grid: Arc<TriangleGrid>,
     },
+    /// The sub-row path's plan (boxed: it holds the weight table).
+    Subrows(Box<bands::subrows::Plan>),
 }
 
 impl<'f> Renderer<'f> {
@@ -225,6 +248,22 @@ impl<'f> Renderer<'f> {
                 let grid = frame.grid(bands::grid_margin(r));
                 Bound::Bands { spp, sampler, grid }
             }
+            Job::Subrows { spp } => {
+                if !(1..=MAX_SPP).contains(&spp) {
+                    return Err(MethodError::SamplesPerPixel { spp, max: MAX_SPP });
+                }
+                let size = (frame.width(), frame.height());
+                match bands::subrows::Plan::new(frame.filter(), spp, size) {
+                    Some(plan) => Bound::Subrows(Box::new(plan)),
+                    // Inexact range tests or buffers too large: the bands engine gives
+                    // the same bits (`bands::subrows`, module docs).
+                    None => Bound::Bands {
+                        spp,
+                        sampler: Sampler::Grid,
+                        grid: frame.grid(bands::grid_margin(r)),
+                    },
+                }
+            }
         };
         Ok(Renderer { frame, bound, seed })
     }
@@ -242,6 +281,7 @@ impl<'f> Renderer<'f> {
             Bound::ScanlineLine(_) => scanline::strip_rows(self.frame.width()),
             Bound::Hybrid(h) if h.line_grid.is_none() => scanline::strip_rows(self.frame.width()),
             Bound::Bands { .. } => bands::BAND,
+            Bound::Subrows(_) => bands::subrows::BAND,
             _ => 1,
         }
     }
@@ -375,6 +415,14 @@ impl<'f> Renderer<'f> {
                     spp: *spp,
                     sampler: *sampler,
                     seed: self.seed,
+                };
+                e.render_rows(rows, progress)
+            }
+            Bound::Subrows(plan) => {
+                let e = bands::subrows::Subrows {
+                    tris,
+                    background: bg,
+                    plan,
                 };
                 e.render_rows(rows, progress)
             }

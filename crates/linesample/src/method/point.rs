@@ -12,6 +12,12 @@
 //! A sample serves several pixels, so the estimator is not computed pixel by pixel: its
 //! engine is [`crate::engine::bands`], which states the rules (halo, empty weight,
 //! determinism) in full.
+//!
+//! Patterns ([`Sampler`]): `stratified` (jittered, the default), `random`, and `grid` (the
+//! stratified cells' centres, rounded to `2⁻²⁰`, the same in every pixel: an ordered grid
+//! as rasterizers use). `point:N:grid` runs on the `subrows` engine
+//! ([`crate::engine::bands::subrows`]: sub-scanlines and one weight table, the bands
+//! engine's image bit for bit, much faster); `--engine bands` renders it the slow way.
 
 use super::{Method, MethodInfo};
 use crate::error::MethodError;
@@ -28,7 +34,7 @@ pub const MAX_SPP: u32 = 1 << 20;
 pub const INFO: MethodInfo = MethodInfo {
     name: "point",
     syntax: "point[:SPP[:SAMPLER]]",
-    about: "supersampling: SPP point samples per pixel (stratified or random), splatted through the filter",
+    about: "supersampling: SPP point samples per pixel (stratified, random or grid), splatted through the filter",
     parse,
 };
 

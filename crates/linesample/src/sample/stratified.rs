@@ -13,9 +13,25 @@
 //! factor of about 2 of square (e.g. `N = 8`: rows of 3, 3, 2). Within each cell the
 //! sample is uniform (jitter). Cells are visited row by row, top to bottom.
 //!
+//! **Grid.** The stratified rule's cells (the same rows, the same cells), each sample at its
+//! cell's centre instead of jittered: the same ordered pattern in every pixel, drawing
+//! nothing from the stream. Each offset is rounded to a multiple of `2⁻²⁰` px
+//! ([`GRID_STEP`]): cell `c` of a row of `k` cells has `u = round((2c + 1)·2²⁰ / 2k) / 2²⁰`,
+//! and a row of `k` cells below `top` others has `v = round((2·top + k)·2²⁰ / 2N) / 2²⁰`
+//! (rounding halves up, in integers). The rounding moves a centre by at most `2⁻²¹`, less
+//! than half a cell's width `1/k` or height `k/N` (both at least `2⁻²⁰` for
+//! `N ≤ 2²⁰`), so each sample stays inside its cell. Why round: a sample's position
+//! `i + u` is then exact in `f64` for every pixel index `|i| < 2³²` (it is an integer
+//! multiple of `2⁻²⁰` below `2⁵²·2⁻²⁰`), and so is its offset from any pixel centre,
+//! `(i' + u) − (i + ½)` (a difference of two such multiples): every pixel sees its
+//! neighbours' samples at the same offsets, to the bit, so the filter weights are one table
+//! for the whole image ([`crate::engine::bands::subrows`] relies on it). Not an unbiased
+//! estimator of the filtered image (a fixed ordered grid aliases on patterns at its
+//! frequency), kept beside the others as the supersampler a rasterizer would use.
+//!
 //! **Random.** `N` independent uniform points in the square.
 //!
-//! Both draw from the pixel's own [`SplitMix64`] stream, so a pixel's samples depend on
+//! Stratified and random draw from the pixel's own [`SplitMix64`] stream, so a pixel's samples depend on
 //! `(seed, i, j)` only.
 
 use super::rng::SplitMix64;
@@ -27,6 +43,8 @@ pub enum Sampler {
     Stratified,
     /// Independent uniform.
     Random,
+    /// The stratified cells' centres, the same in every pixel (see the module docs).
+    Grid,
 }
 
 impl Sampler {
@@ -35,6 +53,7 @@ impl Sampler {
         match self {
             Sampler::Stratified => "stratified",
             Sampler::Random => "random",
+            Sampler::Grid => "grid",
         }
     }
 }
@@ -45,6 +64,7 @@ impl std::str::FromStr for Sampler {
         match s {
             "stratified" => Ok(Sampler::Stratified),
             "random" => Ok(Sampler::Random),
+            "grid" => Ok(Sampler::Grid),
             _ => Err(crate::error::MethodError::UnknownSampler(s.to_string())),
         }
     }
@@ -66,6 +86,50 @@ pub fn stratified_rows(n: u32) -> u32 {
     } else {
         r.max(1)
     }
+}
+
+/// The step every [`Sampler::Grid`] offset is a multiple of: `2⁻²⁰` px.
+pub const GRID_STEP: f64 = 1.0 / (1u64 << 20) as f64;
+
+/// One row of the [`Sampler::Grid`] pattern of `n` samples: its offset `v` and its cells'
+/// offsets `u`, left to right (multiples of [`GRID_STEP`], see the module docs).
+#[derive(Clone, Debug, PartialEq)]
+pub struct GridRow {
+    /// Index of the row's first sample in the pixel's sample order.
+    pub first: usize,
+    /// The row's `v`, relative to the pixel's top edge.
+    pub v: f64,
+    /// Its cells' `u`, relative to the pixel's left edge, increasing.
+    pub u: Vec<f64>,
+}
+
+/// `round(num·2²⁰ / den) · 2⁻²⁰`, halves up, in integers (`num ≤ den`, `den ≤ 2²²`).
+fn grid_offset(num: u64, den: u64) -> f64 {
+    ((((num << 20) + den / 2) / den) as f64) * GRID_STEP
+}
+
+/// The rows of the [`Sampler::Grid`] pattern of `n ≥ 1` samples, top to bottom: the
+/// stratified rule's rows and cells, each sample at its cell's centre rounded to
+/// [`GRID_STEP`].
+pub fn grid_rows(n: u32) -> Vec<GridRow> {
+    let n = n.max(1);
+    let rows = stratified_rows(n);
+    let (base, extra) = (n / rows, n % rows);
+    let mut top = 0u32;
+    (0..rows)
+        .map(|r| {
+            let k = base + u32::from(r < extra);
+            let row = GridRow {
+                first: top as usize,
+                v: grid_offset(2 * top as u64 + k as u64, 2 * n as u64),
+                u: (0..k)
+                    .map(|c| grid_offset(2 * c as u64 + 1, 2 * k as u64))
+                    .collect(),
+            };
+            top += k;
+            row
+        })
+        .collect()
 }
 
 /// Calls `emit(u, v)` for each of the `n` samples of one pixel, `(u, v) ∈ [0, 1)²`
@@ -103,6 +167,13 @@ pub fn for_each_sample(
                     );
                 }
                 top += k;
+            }
+        }
+        Sampler::Grid => {
+            for row in grid_rows(n) {
+                for &u in &row.u {
+                    emit(u, row.v);
+                }
             }
         }
     }

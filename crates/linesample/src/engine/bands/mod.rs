@@ -72,6 +72,7 @@
 //! 32 MiB at [`MAX_SPP`](crate::method::point::MAX_SPP). Nothing grows with `N × image`.
 
 mod runs;
+pub mod subrows;
 
 use super::{for_each_chunk_from, Progress};
 use crate::accel::{TriangleGrid, CELL};

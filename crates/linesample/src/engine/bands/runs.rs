@@ -46,7 +46,7 @@ pub(super) fn floor_i64(t: f64) -> i64 {
 }
 
 /// Where each of a pixel's samples can lie, so a triangle visits only the samples its
-/// bounds reach. For the stratified pattern ([`crate::sample::stratified`]) sample `first + c`
+/// bounds reach. For the stratified and grid patterns ([`crate::sample::stratified`]) sample `first + c`
 /// of a row lies in the cell `[c/k, (c+1)/k] × [first/N, (first+k)/N]`; random samples may
 /// lie anywhere.
 pub(super) struct Layout {
@@ -59,7 +59,7 @@ impl Layout {
     /// The layout of `n` samples from `sampler`, mirroring `for_each_sample`'s order.
     pub(super) fn new(sampler: Sampler, n: u32) -> Self {
         let mut rows = Vec::new();
-        if sampler == Sampler::Stratified {
+        if matches!(sampler, Sampler::Stratified | Sampler::Grid) {
             let r = stratified_rows(n);
             let (base, extra) = (n / r, n % r);
             let mut first = 0;

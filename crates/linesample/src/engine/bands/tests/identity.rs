@@ -2,7 +2,7 @@
 //! bit-identical — same samples, same visibility, same floating-point additions in the same
 //! order — on random scenes (overlapping, interpenetrating, exact depth ties, shared edges,
 //! sub-pixel, vertices and edges snapped to pixel and stratum boundaries), every filter
-//! (radius 1.5 gives a two-pixel halo), both samplers, awkward sample counts and image
+//! (radius 1.5 gives a two-pixel halo), all three samplers, awkward sample counts and image
 //! sizes that are not multiples of the grid cell, and on every built-in scene.
 
 use super::per_sample;
@@ -17,7 +17,7 @@ use crate::testutil::scene_2d;
 use proptest::prelude::*;
 
 /// The bits of one pixel's sums, so that `-0.0`, `0.0` and NaNs are told apart.
-fn bits(a: &Accum) -> [u64; 7] {
+pub(super) fn bits(a: &Accum) -> [u64; 7] {
     [
         a.sum.x, a.sum.y, a.sum.z, a.weight, a.own.x, a.own.y, a.own.z,
     ]
@@ -76,7 +76,7 @@ fn assert_identical(
 
 /// A coordinate in `[lo, hi)`, plain or snapped to a multiple of `1/2ᵏ` for k in 0..=4
 /// (pixel edges and centres, and the stratum boundaries of 4, 16 and 256 samples).
-fn coord(lo: f64, hi: f64) -> impl Strategy<Value = f64> {
+pub(super) fn coord(lo: f64, hi: f64) -> impl Strategy<Value = f64> {
     (lo..hi, 0..7u32).prop_map(|(v, k)| match k {
         0..=4 => {
             let s = (1u32 << k) as f64;
@@ -86,7 +86,7 @@ fn coord(lo: f64, hi: f64) -> impl Strategy<Value = f64> {
     })
 }
 
-fn colours() -> impl Strategy<Value = [[f64; 3]; 3]> {
+pub(super) fn colours() -> impl Strategy<Value = [[f64; 3]; 3]> {
     let c = || [0.0..1.0f64, 0.0..1.0f64, 0.0..1.0f64];
     prop_oneof![
         c().prop_map(|c| [c; 3]),
@@ -96,7 +96,7 @@ fn colours() -> impl Strategy<Value = [[f64; 3]; 3]> {
 
 /// One triangle, anywhere or sub-pixel, with constant depth (exact ties between sources)
 /// from a few levels, or tilted (interpenetrating).
-fn triangle(w: f64, h: f64) -> impl Strategy<Value = TriangleDesc> {
+pub(super) fn triangle(w: f64, h: f64) -> impl Strategy<Value = TriangleDesc> {
     let anywhere = [
         (coord(-3.0, w + 3.0), coord(-3.0, h + 3.0)),
         (coord(-3.0, w + 3.0), coord(-3.0, h + 3.0)),
@@ -122,7 +122,7 @@ fn triangle(w: f64, h: f64) -> impl Strategy<Value = TriangleDesc> {
 
 /// A watertight fan of `n` triangles around `c` at one depth: shared edges, where the
 /// top-left rule must give each sample to exactly one triangle.
-fn fan(c: [f64; 2], n: usize, r: f64) -> Vec<TriangleDesc> {
+pub(super) fn fan(c: [f64; 2], n: usize, r: f64) -> Vec<TriangleDesc> {
     let at = |k: usize| {
         let a = std::f64::consts::TAU * (k % n) as f64 / n as f64 + 0.3;
         [c[0] + r * a.cos(), c[1] + r * a.sin()]
@@ -141,7 +141,7 @@ fn fan(c: [f64; 2], n: usize, r: f64) -> Vec<TriangleDesc> {
 
 /// Filters: each family at its default radius, and the Gaussian and tent at radius 1.5
 /// (a two-pixel halo, and splat boxes of 3 × 3 pixels).
-fn filter(k: usize) -> FilterSpec {
+pub(super) fn filter(k: usize) -> FilterSpec {
     let kind = FilterKind::ALL[k % FilterKind::ALL.len()];
     FilterSpec {
         radius: (k >= FilterKind::ALL.len()).then_some(1.5),
@@ -161,7 +161,7 @@ proptest! {
         (w, h) in (1..22u32, 1..20u32),
         k in 0..6usize,
         s in 0..SPP.len(),
-        random in any::<bool>(),
+        sampler in 0..3usize,
         seed in any::<u64>(),
         (j0, rows) in (0..20u32, 1..20u32),
     ) {
@@ -170,7 +170,7 @@ proptest! {
             tris.extend(fan([cx, cy], n, r));
         }
         if let Some(scene) = scene_2d(tris, w, h) {
-            let sampler = if random { Sampler::Random } else { Sampler::Stratified };
+            let sampler = [Sampler::Stratified, Sampler::Random, Sampler::Grid][sampler % 3];
             let j0 = j0 % h;
             let rows = rows.min(h - j0);
             assert_identical(&scene, filter(k), SPP[s], sampler, seed, (j0, rows));
@@ -196,6 +196,8 @@ fn every_builtin_is_bit_identical() {
             (2, 17, Sampler::Stratified),
             (3, 4, Sampler::Stratified),
             (4, 9, Sampler::Stratified),
+            (5, 16, Sampler::Grid),
+            (1, 9, Sampler::Grid),
         ] {
             let lit = assert_identical(&scene, filter(k), spp, sampler, 7, (3, 30));
             assert!(lit > 0, "{name}: the scene should cover some pixels");

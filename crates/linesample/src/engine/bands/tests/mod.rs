@@ -5,6 +5,7 @@
 
 mod identity;
 mod per_sample;
+mod subrows;
 
 use crate::builtin::{generate, BuiltinOptions};
 use crate::filter::{Filter, FilterKind, FilterSpec};

@@ -1,0 +1,94 @@
+//! Runtime dispatch to code compiled for a wider instruction set than the target's baseline:
+//! the one module of the core allowed `unsafe` (the crate denies it everywhere else), for
+//! the single call into a `#[target_feature]` function once the CPU is known to have it.
+//!
+//! **Bit-identical by construction.** [`Isa::run`] compiles the caller's [`Kernel`] (inlined
+//! into the feature function) for AVX2 or AVX-512F but enables no FMA, so the compiler may use wider
+//! registers and no other roundings: each multiply and each add is the same IEEE operation
+//! in the same order as in the baseline build. Callers still test both builds against each
+//! other ([`Isa::Baseline`] can always be forced).
+
+#![allow(unsafe_code)]
+
+/// The instruction sets a hot loop is compiled for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Isa {
+    /// The target's baseline (SSE2 on x86-64).
+    Baseline,
+    /// x86-64 with AVX2, where the CPU has it.
+    Avx2,
+    /// x86-64 with AVX-512F (and AVX2), where the CPU has it.
+    Avx512,
+}
+
+impl Isa {
+    /// The widest set this CPU runs.
+    pub fn detect() -> Isa {
+        Isa::ALL
+            .into_iter()
+            .rev()
+            .find(|isa| isa.available())
+            .unwrap_or(Isa::Baseline)
+    }
+
+    /// Every set, narrowest first.
+    pub const ALL: [Isa; 3] = [Isa::Baseline, Isa::Avx2, Isa::Avx512];
+
+    /// Whether this CPU runs code compiled for `self`.
+    pub fn available(self) -> bool {
+        match self {
+            Isa::Baseline => true,
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx2 => std::arch::is_x86_feature_detected!("avx2"),
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx512 => {
+                std::arch::is_x86_feature_detected!("avx2")
+                    && std::arch::is_x86_feature_detected!("avx512f")
+            }
+            #[cfg(not(target_arch = "x86_64"))]
+            _ => false,
+        }
+    }
+
+    /// Runs `kernel` compiled for `self` (for [`Isa::Baseline`] where the CPU lacks
+    /// `self`'s features). Its [`Kernel::run`] must be `#[inline(always)]`, and so must what
+    /// it calls, to be compiled into the feature function rather than called from it.
+    #[inline(always)]
+    pub fn run<K: Kernel>(self, kernel: K) -> K::Output {
+        match self {
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx2 if self.available() => {
+                // SAFETY: `with_avx2` only requires the CPU to have AVX2, checked just above.
+                unsafe { with_avx2(kernel) }
+            }
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx512 if self.available() => {
+                // SAFETY: `with_avx512` only requires AVX2 and AVX-512F, checked just above.
+                unsafe { with_avx512(kernel) }
+            }
+            _ => kernel.run(),
+        }
+    }
+}
+
+/// A hot loop with its inputs, to be compiled for several instruction sets ([`Isa::run`]).
+pub trait Kernel {
+    /// What it returns.
+    type Output;
+    /// The loop; implementations are `#[inline(always)]`.
+    fn run(self) -> Self::Output;
+}
+
+/// `kernel.run()` compiled with AVX2 enabled.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn with_avx2<K: Kernel>(kernel: K) -> K::Output {
+    kernel.run()
+}
+
+/// `kernel.run()` compiled with AVX2 and AVX-512F enabled.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,avx512f")]
+unsafe fn with_avx512<K: Kernel>(kernel: K) -> K::Output {
+    kernel.run()
+}
