@@ -19,7 +19,9 @@
 //! other pairing with a typed error before anything is computed. Every engine that runs a
 //! method gives the same image (to 1e-5, the scanline engine's tests; bit for bit for
 //! `regular`); they differ in speed. Every engine splits the image into independent chunks of
-//! rows (`for_each_chunk`), so the image does not depend on the thread count.
+//! rows (`for_each_chunk`), so the image does not depend on the thread count; the scanline
+//! engine's strips, few and uneven, are started largest first by an estimate of their work
+//! (`for_each_chunk_weighted`), which changes only the order.
 //!
 //! [`Estimator`]: crate::method::Estimator
 
@@ -581,6 +583,78 @@ pub(crate) fn for_each_chunk_from<T: Send, S: Default + Send>(
             f(first + j, c, &mut s);
         }
     }
+}
+
+/// [`for_each_chunk_from`] with the chunks started in decreasing order of `cost(index)`
+/// (ties in increasing index), each worker taking the next chunk of that order as it becomes
+/// free: the longest-processing-time-first list schedule (Graham 1969, within 4/3 of the best
+/// makespan). For engines whose chunks are few and uneven — the scanline engine's strips of
+/// 32 rows on Fig. 6, where three strips hold two thirds of a render's work — the split in
+/// halves of [`for_each_chunk_from`] can leave two heavy chunks to one thread while the other
+/// waits. `cost` is an estimate of a chunk's work; it decides only when a chunk starts,
+/// never what it computes (chunks are independent), so the image does not depend on it, on
+/// the thread count or on the scheduling. One `scratch` per worker. After a panic in `f` no
+/// further chunk is started.
+pub(crate) fn for_each_chunk_weighted<T: Send, S: Default + Send>(
+    items: &mut [T],
+    len: usize,
+    first: usize,
+    cost: impl Fn(usize) -> u64,
+    f: impl Fn(usize, &mut [T], &mut S) + Sync,
+) {
+    let mut chunks: Vec<(u64, usize, &mut [T])> = items
+        .chunks_mut(len.max(1))
+        .enumerate()
+        .map(|(j, c)| (cost(first + j), first + j, c))
+        .collect();
+    chunks.sort_by(|a, b| b.0.cmp(&a.0).then(a.1.cmp(&b.1)));
+    #[cfg(feature = "parallel")]
+    {
+        use std::sync::atomic::{AtomicBool, Ordering};
+        use std::sync::Mutex;
+        /// Raises the flag when dropped by a panic's unwinding.
+        struct StopOnPanic<'a>(&'a AtomicBool);
+        impl Drop for StopOnPanic<'_> {
+            fn drop(&mut self) {
+                if std::thread::panicking() {
+                    self.0.store(true, Ordering::SeqCst);
+                }
+            }
+        }
+        let queue = Mutex::new(chunks.into_iter());
+        let stop = AtomicBool::new(false);
+        let worker = || {
+            let _fuse = StopOnPanic(&stop);
+            let mut scratch = S::default();
+            while !stop.load(Ordering::SeqCst) {
+                // The lock is held only to take the next chunk (a poisoned lock is still a
+                // valid queue: the panic that poisoned it stops every worker).
+                let next = queue.lock().unwrap_or_else(|e| e.into_inner()).next();
+                let Some((_, j, c)) = next else { break };
+                f(j, c, &mut scratch);
+            }
+        };
+        let workers = rayon::current_num_threads().min(queue_len(&queue)).max(1);
+        rayon::scope(|s| {
+            for _ in 1..workers {
+                s.spawn(|_| worker());
+            }
+            worker();
+        });
+    }
+    #[cfg(not(feature = "parallel"))]
+    {
+        let mut s = S::default();
+        for (_, j, c) in chunks {
+            f(j, c, &mut s);
+        }
+    }
+}
+
+/// The chunks left in a queue of [`for_each_chunk_weighted`].
+#[cfg(feature = "parallel")]
+fn queue_len<I: ExactSizeIterator>(queue: &std::sync::Mutex<I>) -> usize {
+    queue.lock().map_or(1, |q| q.len())
 }
 
 #[cfg(test)]

@@ -24,6 +24,14 @@ fn point(spp: u32) -> Method {
     }
 }
 
+/// The grid pattern, which the `subrows` engine runs.
+fn grid(spp: u32) -> Method {
+    Method::Point {
+        spp,
+        sampler: Sampler::Grid,
+    }
+}
+
 #[test]
 fn every_method_has_a_default_engine_that_runs_it() {
     for m in [
@@ -31,6 +39,7 @@ fn every_method_has_a_default_engine_that_runs_it() {
         Method::LineCorrected,
         Method::Regular,
         point(16),
+        grid(16),
         Method::Analytic,
     ] {
         let e = Engine::default_for(m);
@@ -196,6 +205,7 @@ fn one_frame_renders_every_method_as_a_fresh_setup_does() {
         Method::LineCorrected,
         Method::Regular,
         point(4),
+        grid(4),
         Method::Analytic,
     ] {
         let options = crate::RenderOptions {
@@ -233,7 +243,13 @@ fn a_panicking_progress_callback_stops_the_render() {
     let desc = generate("starburst", &o).unwrap();
     let scene = desc.validate().unwrap();
     let frame = Frame::new(&scene, &FilterSpec::default()).unwrap();
-    for method in [Method::Line, Method::Regular, point(4), Method::Analytic] {
+    for method in [
+        Method::Line,
+        Method::Regular,
+        point(4),
+        grid(4),
+        Method::Analytic,
+    ] {
         for engine in Engine::ALL.into_iter().filter(|e| e.runs(method)) {
             let renderer = Renderer::new(&frame, method, Some(engine), 0).unwrap();
             let calls = AtomicUsize::new(0);
@@ -276,6 +292,7 @@ fn windows_of_rows_stack_into_the_whole_image() {
         Method::LineCorrected,
         Method::Regular,
         point(4),
+        grid(4),
         Method::Analytic,
     ] {
         for engine in Engine::ALL.into_iter().filter(|e| e.runs(method)) {
@@ -340,6 +357,7 @@ fn bands_of_any_height_are_the_whole_render_bit_for_bit() {
         Method::LineHybrid,
         Method::Regular,
         point(16),
+        grid(16),
         Method::Analytic,
     ] {
         for engine in Engine::ALL.into_iter().filter(|e| e.runs(method)) {
@@ -445,3 +463,41 @@ fn a_panicking_progress_callback_stops_the_bands() {
 }
 
 mod textures;
+
+/// The weighted schedule hands every chunk, with its own index and its own slice, to exactly
+/// one call, at any thread count; one thread starts them in decreasing cost (ties by index).
+/// (What it must not change, the image, is the thread-count tests' business.)
+#[test]
+fn weighted_chunks_are_each_visited_once_largest_first() {
+    use std::sync::Mutex;
+    let cost = |j: usize| [3u64, 9, 1, 9, 0, 5, 2][j % 7] + (j / 7) as u64;
+    for threads in [1, 2, 3] {
+        for (len, items) in [(4, 50), (1, 7), (8, 8), (5, 0)] {
+            let mut data: Vec<usize> = (0..items).collect();
+            let order = Mutex::new(Vec::new());
+            crate::testutil::on_threads(threads, || {
+                for_each_chunk_weighted(&mut data, len, 3, cost, |j, c, seen: &mut u32| {
+                    *seen += 1;
+                    order.lock().unwrap().push(j);
+                    for v in c.iter_mut() {
+                        assert_eq!(*v / len, j - 3, "chunk {j} got another chunk's items");
+                        *v += 1000;
+                    }
+                })
+            });
+            assert!(
+                data.iter().enumerate().all(|(i, &v)| v == i + 1000),
+                "every item once"
+            );
+            let mut order = order.into_inner().unwrap();
+            let chunks = items.div_ceil(len);
+            if threads == 1 {
+                let mut want: Vec<usize> = (3..3 + chunks).collect();
+                want.sort_by(|&a, &b| cost(b).cmp(&cost(a)).then(a.cmp(&b)));
+                assert_eq!(order, want, "one thread: largest first");
+            }
+            order.sort();
+            assert_eq!(order, (3..3 + chunks).collect::<Vec<_>>());
+        }
+    }
+}

@@ -38,7 +38,9 @@
 //! Storage is the image, per thread one strip of weights and flat bits and one line's spans,
 //! and the bins (`O(triangles)` for triangles smaller than a strip): `O(width × height +
 //! triangles)`, nothing per pixel that grows with depth complexity. Strips are independent,
-//! so they run in parallel and the output does not depend on the thread count. A span on a
+//! so they run in parallel and the output does not depend on the thread count; they start
+//! largest first by an estimate of their work (`Strips::cost`), so that a few heavy strips
+//! (Fig. 6's teeth fill three of 64) do not end up on one thread. A span on a
 //! piece of column is the span of the whole column cut to the piece: depths along a line are
 //! taken from the triangle's own origin, not from where it is clipped.
 //!
@@ -68,7 +70,7 @@ pub mod cut;
 pub mod sinks;
 pub mod spans;
 
-use super::{for_each_chunk_from, Progress};
+use super::{for_each_chunk_weighted, Progress};
 use crate::accel::TriangleGrid;
 use crate::film::Image;
 use crate::filter::Filter;
@@ -187,6 +189,19 @@ impl Strips<'_> {
             .with_placement(self.placement);
         let result = engine.sample(&sample, &candidates, &mut Default::default());
         (result.value, result.weight)
+    }
+
+    /// An estimate of strip `s`'s work, for the order in which strips start
+    /// ([`for_each_chunk_weighted`], largest first): the triangles listed for each of its
+    /// rows (`height` rows in the image) plus those binned for its pieces of column. It
+    /// decides only when the strip starts, never a pixel. On Fig. 6 at 2048² the three strips
+    /// whose rows all list the 2023 teeth hold two thirds of the work (45–50 ms each of a
+    /// 210 ms one-thread render, docs/benchmarks.md "Threads"); they start first.
+    fn cost(&self, s: u32, height: u32) -> u64 {
+        let y0 = s * self.strip;
+        let y1 = (y0 + self.strip).min(height);
+        let rows: usize = (y0..y1).map(|j| self.rows.candidates(j).len()).sum();
+        (rows + self.columns.strip(s).len()) as u64
     }
 
     /// Renders the strip `s`, whose pixels are `px` (row-major, full rows).
@@ -401,7 +416,8 @@ fn render_strips(
         }
     };
     let first = (rows.start / strip) as usize;
-    for_each_chunk_from(&mut image.pixels, strip as usize * w, first, f);
+    let cost = |s: usize| job.cost(s as u32, height);
+    for_each_chunk_weighted(&mut image.pixels, strip as usize * w, first, cost, f);
     image
 }
 
