@@ -82,7 +82,8 @@ impl Source {
 }
 
 /// The fixed suite: the paper's Fig. 5 and Fig. 6 scenes, random thin triangles, a 3D mesh,
-/// and (not in the default selection) a 4096² case and the scaling series.
+/// and (not in the default selection) the dense random scenes at 1024², a 4096² case and the
+/// scaling series.
 pub fn suite() -> Vec<Case> {
     let mut cases = vec![];
     let sized = |w: u32, count: Option<u32>| BuiltinOptions {
@@ -128,6 +129,20 @@ pub fn suite() -> Vec<Case> {
             default: true,
             rmse: true,
         });
+    }
+    // Dense scenes at 1024² (issue 18: `line` against `regular` from 10⁴ to 10⁶ thin
+    // triangles at 1024² and 2048²), not in the default selection; 10⁴ keeps its reference
+    // as at the other sizes (the rule above), 10⁵ and 10⁶ are timing-only.
+    for count in [10_000u32, 100_000, 1_000_000] {
+        let name = format!("random{}-1024", count_name(count));
+        let rmse = count <= RMSE_MAX_RANDOM;
+        cases.push(builtin(
+            name,
+            "random",
+            sized(1024, Some(count)),
+            false,
+            rmse,
+        ));
     }
     let random = sized(4096, Some(1_000_000));
     cases.push(builtin(
@@ -336,6 +351,31 @@ mod tests {
         assert!(names.contains("random1e4-2048") && names.contains("torus1e5-512"));
     }
 
+    /// Issue 18's dense series: 10⁴ … 10⁶ random triangles at 1024² and 2048², all in the
+    /// suite, the 1024² ones outside the default selection.
+    #[test]
+    fn dense_random_series_is_in_the_suite() {
+        let s = suite();
+        for size in [1024, 2048] {
+            for count in ["1e4", "1e5", "1e6"] {
+                let name = format!("random{count}-{size}");
+                let case = s.iter().find(|c| c.name == name).expect(&name);
+                assert_eq!(case.default, size == 2048, "{name}");
+            }
+        }
+        let case = s.iter().find(|c| c.name == "random1e6-1024").unwrap();
+        match &case.source {
+            Source::Builtin(scene, o) => {
+                assert_eq!(*scene, "random");
+                assert_eq!(
+                    (o.width, o.height, o.count),
+                    (Some(1024), Some(1024), Some(1_000_000))
+                );
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+
     #[test]
     fn default_selection_and_references_follow_the_documented_rule() {
         let s = suite();
@@ -361,9 +401,16 @@ mod tests {
         ] {
             assert!(rmse.contains(n), "{n}");
         }
-        for n in ["random1e5-512", "random1e6-4096", "scale-pixels-256"] {
+        for n in [
+            "random1e5-512",
+            "random1e6-4096",
+            "scale-pixels-256",
+            "random1e5-1024",
+            "random1e6-1024",
+        ] {
             assert!(!rmse.contains(n), "{n}");
         }
+        assert!(rmse.contains("random1e4-1024"));
     }
 
     #[test]

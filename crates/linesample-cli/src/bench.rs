@@ -54,7 +54,8 @@ use linesample_bench::timing::{self, Reference, Row, Speedup};
 #[derive(Args)]
 pub struct BenchArgs {
     /// Cases to run, comma-separated names or prefixes from the suite (default: all but the
-    /// 4096² one and the scaling series). `--scenes list` prints the suite.
+    /// dense 1024² ones, the 4096² one and the scaling series). `--scenes list` prints the
+    /// suite.
     #[arg(long, value_delimiter = ',')]
     scenes: Vec<String>,
     /// Methods to run, comma-separated (default: line, regular). Also: line:corrected (ours:
