@@ -52,6 +52,16 @@ pub struct LineSeg {
     z_slope: f64,
     /// Where `z_base` is taken.
     z_origin: f64,
+    /// `sin²θ` against the line of edge `e0` (0 if none), as [`LineContext::sin2`] computes
+    /// it: taken while the triangle is in cache, so that classifying a boundary does not
+    /// read the triangle again (on dense scenes those reads missed the cache: `sin2` was 3–6 %
+    /// of a render, 93 % of it on the load of the edge).
+    sin2_0: f64,
+    /// `sin²θ` of edge `e1` (0 if none).
+    sin2_1: f64,
+    /// The triangle's colour if its plane is flat ([`crate::setup::ColorPlane::is_flat`]),
+    /// for the same reason (the test was most of `classify`'s time on dense scenes).
+    flat: Option<DVec3>,
 }
 
 impl LineSeg {
@@ -96,6 +106,7 @@ pub fn clip_to_line(
     if x0 >= x1 {
         return None;
     }
+    let sin2 = |e: Option<u8>| e.map_or(0.0, |e| edge_sin2(tri, e, axis));
     let (z_base, z_slope, z_origin) = match axis {
         Axis::Horizontal => (
             tri.depth0 + tri.depth_dy * (line - tri.p[0].y),
@@ -118,7 +129,17 @@ pub fn clip_to_line(
         z_base,
         z_slope,
         z_origin,
+        sin2_0: sin2(e0),
+        sin2_1: sin2(e1),
+        flat: tri.color.is_flat().then_some(tri.color.base),
     })
+}
+
+/// `sin²θ` between a line of `axis` and edge `edge` of `tri` (the per-pixel engine's
+/// `boundary_sin2` for an image edge).
+#[inline]
+fn edge_sin2(tri: &ScreenTriangle, edge: u8, axis: Axis) -> f64 {
+    axis.sin2_from_x(tri.edges[edge as usize].sin2_to_x_axis())
 }
 
 /// What separates two visible spans, with the triangles it refers to.
@@ -173,13 +194,71 @@ pub struct LineSpans {
 pub struct SweepScratch {
     /// The segments of the current line.
     pub segs: Vec<LineSeg>,
-    events: Vec<(f64, u32)>,
-    active: Vec<u32>,
+    /// Interval ends as sort keys ([`event_key`]).
+    events: Vec<u128>,
+    active: Vec<Active>,
     /// Visible pieces before classification: (start, segment index or BACKGROUND).
     pieces: Vec<(f64, u32)>,
 }
 
 const START: u32 = 1 << 31;
+
+/// A segment covering the current interval of the sweep, with the copy of its depth line
+/// that [`envelope`] reads: the segments themselves are scattered over a list that on dense
+/// scenes outgrows the L1 cache (reading their depths was a fifth of `envelope`'s time at
+/// 10⁶ triangles on 1024²).
+#[derive(Clone, Copy, Debug)]
+struct Active {
+    /// Segment index.
+    s: u32,
+    source: u32,
+    z_base: f64,
+    z_slope: f64,
+    z_origin: f64,
+}
+
+impl Active {
+    fn of(segs: &[LineSeg], s: u32) -> Self {
+        let g = &segs[s as usize];
+        Active {
+            s,
+            source: g.source,
+            z_base: g.z_base,
+            z_slope: g.z_slope,
+            z_origin: g.z_origin,
+        }
+    }
+
+    /// [`LineSeg::depth`], the same expression.
+    #[inline]
+    fn depth(&self, x: f64) -> f64 {
+        self.z_base + self.z_slope * (x - self.z_origin)
+    }
+}
+
+/// The sort key of the event `e` at `x`: ordered as `(x.total_cmp, e)` (the bits of `x`
+/// mapped so that unsigned order is `total_cmp`'s, above the event), so that the events
+/// sort as one integer each. The keys are distinct (each event names its segment once), so
+/// any sort gives the one order the comparator gave. Sorting `(f64, u32)` pairs with that
+/// comparator was 4–8 % of a dense render.
+#[inline]
+fn event_key(x: f64, e: u32) -> u128 {
+    let b = x.to_bits();
+    let ordered = if b >> 63 == 1 { !b } else { b | 1 << 63 };
+    (ordered as u128) << 32 | e as u128
+}
+
+/// The event's position and value back from [`event_key`] (bit for bit).
+#[inline]
+fn event_of(key: u128) -> (f64, u32) {
+    let ordered = (key >> 32) as u64;
+    let b = if ordered >> 63 == 1 {
+        ordered & !(1 << 63)
+    } else {
+        !ordered
+    };
+    (f64::from_bits(b), key as u32)
+}
 
 /// Everything a line needs to know about the scene.
 #[derive(Clone, Copy)]
@@ -239,30 +318,31 @@ impl LineContext<'_> {
             return self.classify(line, segs, pieces, hi, out);
         }
         for (i, s) in segs.iter().enumerate() {
-            events.push((s.x0, i as u32 | START));
-            events.push((s.x1, i as u32));
+            events.push(event_key(s.x0, i as u32 | START));
+            events.push(event_key(s.x1, i as u32));
         }
-        events.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        events.sort_unstable();
         let mut pos = lo;
         let mut k = 0;
         while k < events.len() {
-            let x = events[k].0;
+            let x = event_of(events[k]).0;
             if x > pos {
-                envelope(segs, active, pos, x, pieces);
+                envelope(active, pos, x, pieces);
                 pos = x;
             }
-            while k < events.len() && events[k].0 == x {
-                let e = events[k].1;
+            // `==` groups −0 with +0, as it did when the events were pairs.
+            while k < events.len() && event_of(events[k]).0 == x {
+                let e = event_of(events[k]).1;
                 if e & START != 0 {
-                    active.push(e & !START);
-                } else if let Some(p) = active.iter().position(|&a| a == e) {
+                    active.push(Active::of(segs, e & !START));
+                } else if let Some(p) = active.iter().position(|a| a.s == e) {
                     active.swap_remove(p);
                 }
                 k += 1;
             }
         }
         if hi > pos {
-            envelope(segs, active, pos, hi, pieces);
+            envelope(active, pos, hi, pieces);
         }
         self.classify(line, segs, pieces, hi, out);
     }
@@ -284,18 +364,14 @@ impl LineContext<'_> {
         out.flat.clear();
         for &(x, s) in pieces {
             out.x.push(x);
-            let owner = if s == BACKGROUND {
-                BACKGROUND
+            let (owner, flat) = if s == BACKGROUND {
+                (BACKGROUND, Some(self.background))
             } else {
-                segs[s as usize].tri
+                let g = &segs[s as usize];
+                (g.tri, g.flat)
             };
             out.owner.push(owner);
-            out.flat.push(if owner == BACKGROUND {
-                Some(self.background)
-            } else {
-                let plane = &self.tris[owner as usize].color;
-                plane.is_flat().then_some(plane.base)
-            });
+            out.flat.push(flat);
         }
         out.x.push(hi);
         for (k, w) in pieces.windows(2).enumerate() {
@@ -342,7 +418,20 @@ impl LineContext<'_> {
                         (ends, starts),
                         (Some((a, _)), Some((c, _))) if visibility::depths_meet(a.depth(x), c.depth(x))
                     );
-                    let sin2 = self.sin2(b);
+                    // An image edge's `sin²θ` was taken with its segment (the same number).
+                    let sin2 = match (ends, starts, b) {
+                        (Some((a, ea)), _, Bound::Edge { tri, edge })
+                            if a.tri == tri && ea == edge =>
+                        {
+                            a.sin2_1
+                        }
+                        (_, Some((c, ec)), Bound::Edge { tri, edge })
+                            if c.tri == tri && ec == edge =>
+                        {
+                            c.sin2_0
+                        }
+                        _ => self.sin2(b),
+                    };
                     let e = self.extent(b, sin2, line, x);
                     (
                         sin2 * edge_share(shared, jump),
@@ -464,7 +553,7 @@ impl LineContext<'_> {
     pub(crate) fn sin2(&self, b: Bound) -> f64 {
         let to_x = match b {
             Bound::Edge { tri, edge } => {
-                self.tris[tri as usize].edges[edge as usize].sin2_to_x_axis()
+                return edge_sin2(&self.tris[tri as usize], edge, self.axis)
             }
             Bound::Created { a, b } => {
                 self.tris[a as usize].created_edge_sin2_to_x_axis(&self.tris[b as usize])
@@ -483,22 +572,19 @@ fn push(pieces: &mut Vec<(f64, u32)>, x: f64, owner: u32) {
 }
 
 /// The lower envelope of the depth lines of `active` over `[u, v]` (see the module docs).
-fn envelope(segs: &[LineSeg], active: &[u32], u: f64, v: f64, pieces: &mut Vec<(f64, u32)>) {
+fn envelope(active: &[Active], u: f64, v: f64, pieces: &mut Vec<(f64, u32)>) {
     let first = match *active {
         [] => return push(pieces, u, BACKGROUND),
         // One surface is the envelope (most intervals of most lines: a comb's row has two
         // per tooth, and this was a third of the sweep's calls' cost).
-        [only] => return push(pieces, u, only),
+        [only] => return push(pieces, u, only.s),
         [first, ..] => first,
     };
     // Nearest just right of u: depth, then slope, then source, then index. `+ 0.0` turns
     // −0 into +0: `total_cmp` orders them, the per-pixel engine's `<` does not, and a flat
     // triangle's slope is −0 or +0 by the sign of its plane's coefficients (a fan with a
     // vertex on the line gave its sliver to the wrong triangle).
-    let key = |s: u32, x: f64| {
-        let g = &segs[s as usize];
-        (g.depth(x) + 0.0, g.z_slope + 0.0, g.source, s)
-    };
+    let key = |g: &Active, x: f64| (g.depth(x) + 0.0, g.z_slope + 0.0, g.source, g.s);
     let less = |a: (f64, f64, u32, u32), b: (f64, f64, u32, u32)| {
         a.0.total_cmp(&b.0)
             .then(a.1.total_cmp(&b.1))
@@ -506,25 +592,25 @@ fn envelope(segs: &[LineSeg], active: &[u32], u: f64, v: f64, pieces: &mut Vec<(
             .then(a.3.cmp(&b.3))
             .is_lt()
     };
-    let mut owner = first;
-    let mut best = key(first, u);
-    for &s in &active[1..] {
-        let k = key(s, u);
+    // The owner as its place in `active`.
+    let mut owner = 0;
+    let mut best = key(&first, u);
+    for (i, g) in active.iter().enumerate().skip(1) {
+        let k = key(g, u);
         if less(k, best) {
-            owner = s;
+            owner = i;
             best = k;
         }
     }
     let mut cur = u;
     loop {
-        push(pieces, cur, owner);
-        let o = &segs[owner as usize];
+        let o = active[owner];
+        push(pieces, cur, o.s);
         let zo = o.depth(cur);
         // Earliest crossing by a line of smaller slope (it is nearer from there on).
-        let mut next: Option<(f64, f64, u32, u32)> = None;
-        for &s in active {
-            let g = &segs[s as usize];
-            if s == owner || g.z_slope >= o.z_slope {
+        let mut next: Option<(f64, f64, u32, u32, usize)> = None;
+        for (i, g) in active.iter().enumerate() {
+            if i == owner || g.z_slope >= o.z_slope {
                 continue;
             }
             let gap = g.depth(cur) - zo;
@@ -537,24 +623,24 @@ fn envelope(segs: &[LineSeg], active: &[u32], u: f64, v: f64, pieces: &mut Vec<(
             if x >= v {
                 continue;
             }
-            let cand = (x + 0.0, g.z_slope + 0.0, g.source, s);
-            if next.is_none_or(|n| less(cand, n)) {
-                next = Some(cand);
+            let cand = (x + 0.0, g.z_slope + 0.0, g.source, g.s);
+            if next.is_none_or(|n| less(cand, (n.0, n.1, n.2, n.3))) {
+                next = Some((cand.0, cand.1, cand.2, cand.3, i));
             }
         }
         match next {
             None => return,
-            Some((x, _, _, s)) => {
+            Some((x, _, _, _, i)) => {
                 let x = x.max(cur);
                 if x > cur {
                     cur = x;
                 } else if let Some(last) = pieces.last_mut() {
                     // Zero-length piece: the new owner takes over at the same point.
-                    if last.0 == cur && last.1 == owner {
+                    if last.0 == cur && last.1 == o.s {
                         pieces.pop();
                     }
                 }
-                owner = s;
+                owner = i;
             }
         }
     }
