@@ -62,7 +62,9 @@ pub struct BenchArgs {
     /// edges placed at their distance from the pixel centre), line:hybrid (line:corrected
     /// with the exact integral at vertices and crossings), line-pixel and regular-pixel (the
     /// per-pixel engines, slow on the large cases), point:16, point:64 and point:256
-    /// (stratified supersampling), point:16:random (the random sampler) and analytic.
+    /// (stratified supersampling), point:16:random (the random sampler), point:16:grid (the
+    /// fast supersampler: an ordered grid by sub-scanlines), point:16:grid-bands (the same
+    /// pattern through the bands engine: the same image, the slow way) and analytic.
     #[arg(long, value_delimiter = ',')]
     methods: Vec<String>,
     /// Timed runs per measurement, after one warm-up (median reported).

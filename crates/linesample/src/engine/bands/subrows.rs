@@ -373,8 +373,13 @@ impl Subrows<'_> {
                 // Source columns `t0 − ⌈R⌉ .. t1 + ⌈R⌉`, buffer indices `t0 .. t1 + 2⌈R⌉`.
                 let columns = tile.start..tile.end + 2 * h as usize;
                 let ts = columns.len();
+                let stride = w + 2 * h as usize;
+                if let Some(c) = self.uniform_tile(&s.tri, stride, columns.clone()) {
+                    gather_uniform(&mut rows, c, tile);
+                    continue;
+                }
                 for (g, xs) in p.rows.iter().zip(&p.xs) {
-                    let tri = &s.tri[g.first * (w + 2 * h as usize)..];
+                    let tri = &s.tri[g.first * stride..];
                     let y = sj as f64 + g.v;
                     self.shade_tile(tri, xs, g, y, &mut s.colour, columns.clone());
                 }
@@ -404,6 +409,30 @@ impl Subrows<'_> {
             let y = sj as f64 + g.v;
             let tri = &mut s.tri[g.first * stride..(g.first + k) * stride];
             self.resolve(candidates, xs, y, k, tri, (&mut s.depth, &mut s.source));
+        }
+    }
+
+    /// The colour of every sample of the source columns `columns` of the resolved row
+    /// (`tri`, pattern row `g` at `g.first·stride`) when they all have one triangle, or all
+    /// none, whose colour is a constant that `shade` returns to the bit
+    /// ([`constant_colour`], or the background): then every pixel of the tile adds the same
+    /// products `c·w` in the same order, and the tile needs neither shading nor loads.
+    fn uniform_tile(&self, tri: &[u32], stride: usize, columns: Range<usize>) -> Option<DVec3> {
+        // The first sample of the tile (pattern row 0 starts the row's winners).
+        let t = tri[columns.start * self.plan.rows[0].u.len()];
+        let same = self.plan.rows.iter().all(|g| {
+            let k = g.u.len();
+            let at = g.first * stride;
+            tri[at + columns.start * k..at + columns.end * k]
+                .iter()
+                .all(|&q| q == t)
+        });
+        if !same {
+            return None;
+        }
+        match t {
+            NONE => Some(self.background),
+            t => constant_colour(&self.tris[t as usize]),
         }
     }
 
@@ -558,10 +587,13 @@ fn constant_colour(t: &ScreenTriangle) -> Option<DVec3> {
 const LANES: usize = 16;
 
 /// Pixels per tile: a source row is shaded and gathered tile by tile, so that the colours of
-/// a tile (`3·N` planes of `TILE + 2⌈R⌉` values, 25 KiB for `N = 16`, `R = 1`) are written
-/// and read by every output row the source row reaches within the L1 cache. Shading a
-/// whole row first (0.8 MB at 2048 px, in L2) cost about half of the render more.
-const TILE: usize = 64;
+/// a tile (`3·N` planes of `TILE + 2⌈R⌉` values, 13 KiB for `N = 16`, `R = 1`) are written
+/// and read by every output row the source row reaches within the L1 cache (shading a whole
+/// row first, 0.8 MB at 2048 px in L2, cost a sixth of the render more), and a tile whose
+/// samples are all one flat colour is neither shaded nor loaded ([`gather_uniform`]: 30 %
+/// of Fig. 5's render, 40 % of Fig. 6's). 32 pixels: 64 found fewer uniform tiles, 16 paid
+/// more in per-tile work (Fig. 5, 6 and 10⁴ triangles at 2048², docs/benchmarks.md).
+const TILE: usize = 32;
 
 /// Adds the terms of one source row to the sums of the output rows it reaches (`rows`:
 /// each its terms and its planar sums `acc[ch·W + i]`): the reference's `sum += c · w` for
@@ -613,6 +645,67 @@ impl Kernel for Gather<'_, '_> {
         for (terms, acc) in self.rows.iter_mut() {
             let layout = (self.stride, self.plane, acc.len() / 3);
             gather_blocked(terms, self.colour, acc, layout, self.tile.clone());
+        }
+    }
+}
+
+/// [`gather`] for a tile whose samples all have the colour `c` ([`Subrows::uniform_tile`]):
+/// each term adds `c·w` (the product [`gather_blocked`] would form from every sample, the
+/// same bits) to every pixel, in the plan's order; no colour is read.
+fn gather_uniform<'r>(rows: &mut [(&'r [Term], &'r mut [f64])], c: DVec3, tile: Range<usize>) {
+    gather_uniform_with(Isa::detect(), rows, c, tile);
+}
+
+/// [`gather_uniform`] on `isa`.
+fn gather_uniform_with<'r>(
+    isa: Isa,
+    rows: &mut [(&'r [Term], &'r mut [f64])],
+    c: DVec3,
+    tile: Range<usize>,
+) {
+    isa.run(GatherUniform { rows, c, tile });
+}
+
+/// [`gather_uniform`]'s inputs, as a [`Kernel`].
+struct GatherUniform<'a, 'r> {
+    rows: &'a mut [(&'r [Term], &'r mut [f64])],
+    c: DVec3,
+    tile: Range<usize>,
+}
+
+impl Kernel for GatherUniform<'_, '_> {
+    type Output = ();
+    #[inline(always)]
+    fn run(self) {
+        let c = self.c.to_array();
+        for (terms, acc) in self.rows.iter_mut() {
+            let w = acc.len() / 3;
+            let tile = self.tile.clone();
+            let full = tile.start + (tile.len() - tile.len() % LANES);
+            for i0 in (tile.start..full).step_by(LANES) {
+                let mut a = [[0.0f64; LANES]; 3];
+                for (ch, block) in a.iter_mut().enumerate() {
+                    block.copy_from_slice(&acc[ch * w + i0..ch * w + i0 + LANES]);
+                }
+                for t in terms.iter() {
+                    for (ch, block) in a.iter_mut().enumerate() {
+                        let product = c[ch] * t.w;
+                        for s in block.iter_mut() {
+                            *s += product;
+                        }
+                    }
+                }
+                for (ch, block) in a.iter().enumerate() {
+                    acc[ch * w + i0..ch * w + i0 + LANES].copy_from_slice(block);
+                }
+            }
+            for i in full..tile.end {
+                for t in terms.iter() {
+                    for (ch, &v) in c.iter().enumerate() {
+                        acc[ch * w + i] += v * t.w;
+                    }
+                }
+            }
         }
     }
 }
@@ -733,12 +826,13 @@ fn settle(lo: i64, hi: i64, guess: f64, rising: bool, pred: impl Fn(usize) -> bo
 mod tests {
     use super::*;
 
-    /// Both builds of the gather give the same bits, on sums and colours spread over many
-    /// binades (with signed zeros) and awkward widths: a test that fails if the AVX2 build
-    /// contracted a multiply and an add, or reordered the terms. Where the CPU has no AVX2
-    /// it compares the baseline with itself (and says so).
+    /// Every build of the gathers the CPU runs gives the baseline's bits, on sums and
+    /// colours spread over many binades (with signed zeros) and awkward widths, in one tile
+    /// and in two, and the uniform gather the blocked one's: a test that fails if a wider
+    /// build contracted a multiply and an add, or reordered the terms. Where the CPU has
+    /// only the baseline it compares the baseline with itself (and says so).
     #[test]
-    fn the_avx2_gather_has_the_baseline_bits() {
+    fn every_build_of_the_gathers_has_the_baseline_bits() {
         let isas: Vec<Isa> = Isa::ALL.into_iter().filter(|i| i.available()).collect();
         if isas.len() < Isa::ALL.len() {
             eprintln!("this CPU runs only {isas:?}: the others are not compared");
@@ -785,6 +879,28 @@ mod tests {
             let want = run(Isa::Baseline);
             for &isa in &isas {
                 assert_eq!(run(isa), want, "{isa:?}, n {n}, width {w}");
+            }
+            // A tile of one colour: the uniform gather has the bits of the blocked one on
+            // colours that are all that colour, on every instruction set.
+            let c = DVec3::new(next(), next(), next());
+            let flat: Vec<f64> = (0..3 * plane).map(|q| c[q / plane]).collect();
+            let both = |isa, uniform: bool| {
+                let mut acc = start.clone();
+                let mut rows = [(&terms[..], &mut acc[..])];
+                if uniform {
+                    gather_uniform_with(isa, &mut rows, c, 0..w);
+                } else {
+                    gather_with(isa, &mut rows, &flat, (stride, plane), 0..w);
+                }
+                acc.iter().map(|v| v.to_bits()).collect::<Vec<_>>()
+            };
+            let blocked = both(Isa::Baseline, false);
+            for &isa in &isas {
+                assert_eq!(
+                    both(isa, true),
+                    blocked,
+                    "uniform, {isa:?}, n {n}, width {w}"
+                );
             }
             // And the baseline is the plain per-pixel sum in term order, for each row.
             let mut bits = Vec::new();
