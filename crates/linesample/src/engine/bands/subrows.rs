@@ -41,7 +41,7 @@
 //! tested, so each sample's colour is the reference's.
 //!
 //! **Order of work.** Bands of [`BAND`] rows are the unit of parallel work
-//! (`for_each_chunk_from`, as every engine); within a band, source rows go top to bottom,
+//! (`for_each_chunk_weighted`, largest first by the triangles they list); within a band, source rows go top to bottom,
 //! each shaded once into planar buffers (`L[channel][k][si]`) and gathered into the `2⌈R⌉+1`
 //! output rows it reaches (a ring of sums, each row finished when its last source row has
 //! been added). The halo rows of a band are shaded twice: `2⌈R⌉/BAND` more shading (3 % for
@@ -55,7 +55,7 @@
 
 use super::runs::{ceil_i64, floor_i64};
 use crate::engine::scanline::bands::bin;
-use crate::engine::{for_each_chunk_from, Progress};
+use crate::engine::{for_each_chunk_weighted, Progress};
 use crate::film::{to_pixel, Image};
 use crate::filter::Filter;
 use crate::sample::line::{line_crossing, Axis, LineCrossing};
@@ -314,8 +314,22 @@ impl Subrows<'_> {
         let work = |b: usize, out: &mut [[f32; 3]], s: &mut Scratch| {
             self.band(&bins, b as u32 * BAND, out, s, progress);
         };
+        // Bands start largest first by the triangles their rows list (what makes a tile
+        // other than uniform): on Fig. 6 the teeth fill two of 32 bands. Only the order
+        // changes, never a pixel.
+        let cost = |b: usize| {
+            let j0 = (b as u32 * BAND).max(rows.start) as i64;
+            let j1 = ((b as u32 + 1) * BAND).min(rows.end) as i64;
+            (j0..j1).map(|j| bins.candidates(j).len() as u64).sum()
+        };
         let first = (rows.start / BAND) as usize;
-        for_each_chunk_from(&mut image.pixels, BAND as usize * p.width, first, work);
+        for_each_chunk_weighted(
+            &mut image.pixels,
+            BAND as usize * p.width,
+            first,
+            cost,
+            work,
+        );
         image
     }
 
