@@ -55,6 +55,7 @@
 
 use super::runs::{ceil_i64, floor_i64};
 use crate::engine::scanline::bands::bin;
+use crate::engine::scanline::centres::settle;
 use crate::engine::{for_each_chunk_weighted, Progress};
 use crate::film::{to_pixel, Image};
 use crate::filter::Filter;
@@ -552,13 +553,13 @@ impl Subrows<'_> {
             if y < b[1] || y > b[3] {
                 continue;
             }
-            let mut lo = settle(0, hi_m, guess(b[0]), true, |m| xs[m] >= b[0]);
-            let mut hi = settle(0, hi_m, guess(b[2]), false, |m| xs[m] <= b[2]);
+            let mut lo = settle(0, hi_m, guess(b[0]), true, |m| xs[m as usize] >= b[0]);
+            let mut hi = settle(0, hi_m, guess(b[2]), false, |m| xs[m as usize] <= b[2]);
             for e in &t.edges {
                 if lo > hi {
                     continue 'tris;
                 }
-                let inside = |m: usize| e.contains(xs[m], y);
+                let inside = |m: i64| e.contains(xs[m as usize], y);
                 match line_crossing(e, Axis::Horizontal, y) {
                     LineCrossing::Enter(x) => lo = lo.max(settle(lo, hi, guess(x), true, inside)),
                     LineCrossing::Leave(x) => hi = hi.min(settle(lo, hi, guess(x), false, inside)),
@@ -797,43 +798,6 @@ fn finish<T: Value>(acc: &[f64], norm: Norm, out: &mut [T]) {
         };
         *px = T::from_value(value);
     }
-}
-
-/// The first index in `[lo, hi]` where the monotone `pred` holds (`hi + 1` if none) when
-/// `rising`, else the last (`lo − 1` if none), stepping from the estimate `guess` (as
-/// [`crate::engine::scanline::centres`] does over pixel centres).
-#[inline]
-fn settle(lo: i64, hi: i64, guess: f64, rising: bool, pred: impl Fn(usize) -> bool) -> i64 {
-    if lo > hi {
-        return if rising { hi + 1 } else { lo - 1 };
-    }
-    let g = if guess.is_finite() {
-        guess.clamp(lo as f64 - 1.0, hi as f64 + 1.0) as i64
-    } else {
-        lo
-    };
-    let mut i = g.clamp(lo, hi);
-    let at = |i: i64| pred(i as usize);
-    if rising {
-        if at(i) {
-            while i > lo && at(i - 1) {
-                i -= 1;
-            }
-        } else {
-            while i <= hi && !at(i) {
-                i += 1;
-            }
-        }
-    } else if at(i) {
-        while i < hi && at(i + 1) {
-            i += 1;
-        }
-    } else {
-        while i >= lo && !at(i) {
-            i -= 1;
-        }
-    }
-    i
 }
 
 #[cfg(test)]

@@ -57,9 +57,16 @@ pub fn render_regular_rows(
 
 /// The inclusive range of pixels `i` whose centre `i + 0.5` satisfies `pred`, which must be
 /// monotone in `i` (true then false if `!rising`, false then true if `rising`), searched in
-/// `[lo, hi]` starting from the estimate `guess`.
+/// `[lo, hi]` (`lo ≤ hi`) starting from the estimate `guess`. Any monotone sequence will do:
+/// [`crate::engine::bands::subrows`] settles grid samples along a sub-row with it.
 #[inline]
-fn settle(lo: i64, hi: i64, guess: f64, rising: bool, pred: impl Fn(i64) -> bool) -> i64 {
+pub(crate) fn settle(
+    lo: i64,
+    hi: i64,
+    guess: f64,
+    rising: bool,
+    pred: impl Fn(i64) -> bool,
+) -> i64 {
     // For rising predicates return the first true index (hi + 1 if none); otherwise the
     // last true index (lo − 1 if none).
     let g = if guess.is_finite() {

@@ -178,18 +178,24 @@ proptest! {
     }
 }
 
+/// Built-in `name` at `width × 37`, turned and shifted off the pixel grid (300 triangles for
+/// `random`): the scenes of the built-in identity tests.
+pub(super) fn builtin(name: &str, width: u32) -> Scene {
+    let o = BuiltinOptions {
+        width: Some(width),
+        height: Some(37),
+        angle: 17.0,
+        offset: 0.25,
+        count: (name == "random").then_some(300),
+    };
+    generate(name, &o).unwrap().validate().unwrap()
+}
+
 #[test]
 fn every_builtin_is_bit_identical() {
     // Wider than one grid cell and one band, not a multiple of either, for every filter.
     for (name, _) in BUILTINS {
-        let o = BuiltinOptions {
-            width: Some(45),
-            height: Some(37),
-            angle: 17.0,
-            offset: 0.25,
-            count: (name == "random").then_some(300),
-        };
-        let scene = generate(name, &o).unwrap().validate().unwrap();
+        let scene = builtin(name, 45);
         for (k, spp, sampler) in [
             (0, 16, Sampler::Stratified),
             (1, 5, Sampler::Random),

@@ -7,7 +7,7 @@
 //! textured one; and through the `Renderer`: the bands engine's image, windows of rows, any
 //! thread count.
 
-use super::identity::{fan, filter, triangle};
+use super::identity::{builtin, fan, filter, triangle};
 use super::per_sample;
 use crate::accel::TriangleGrid;
 use crate::builtin::{generate, generate_textured, BuiltinOptions, BUILTINS};
@@ -101,14 +101,7 @@ fn every_builtin_is_bit_identical_to_the_per_sample_loop() {
     // and not a multiple of the register block); N = 1, 4, 9, 16, 64 and a non-square 8,
     // across the filters (k ≥ 4: radius 1.5).
     for (name, _) in BUILTINS {
-        let o = BuiltinOptions {
-            width: Some(141),
-            height: Some(37),
-            angle: 17.0,
-            offset: 0.25,
-            count: (name == "random").then_some(300),
-        };
-        let scene = generate(name, &o).unwrap().validate().unwrap();
+        let scene = builtin(name, 141);
         for (k, spp) in [(0, 16), (1, 1), (2, 9), (3, 4), (4, 64), (5, 8)] {
             let lit = assert_identical(&scene, filter(k), spp, (0, 37));
             assert!(lit > 0, "{name}: the scene should cover some pixels");
