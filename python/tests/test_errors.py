@@ -48,7 +48,7 @@ def test_an_unknown_sampler_has_the_library_s_message():
     # (The CLI's argument parser refuses it before the library sees it.)
     with pytest.raises(ls.MethodError) as e:
         ls.render(SCENE, "point", sampler="sobol")
-    assert str(e.value) == "sampler: unknown sampler 'sobol' (expected stratified or random)"
+    assert str(e.value) == "sampler: unknown sampler 'sobol' (expected stratified, random or grid)"
 
 
 def test_a_non_string_method_is_a_method_error():

@@ -1,5 +1,5 @@
 """Images from Python equal the CLI's, bit for bit: several scenes (built-ins, a JSON
-camera scene, an OBJ mesh under several views, a glTF and a GLB file), every method, both samplers, other filters
+camera scene, an OBJ mesh under several views, a glTF and a GLB file), every method, the three samplers, other filters
 and engines. The CLI writes 32-bit float EXR (the rendered values exactly); Python renders
 to arrays, compared with np.array_equal on the float32 bits. Also save() writes the same
 file bytes as the CLI for EXR and PNG."""
@@ -23,6 +23,8 @@ METHODS = [
     ("point", {}),
     ("point", {"spp": 9, "sampler": "random", "seed": 7}),
     ("point:4:random", {}),
+    ("point", {"spp": 16, "sampler": "grid"}),
+    ("point:4:grid", {}),
     ("analytic", {}),
 ]
 

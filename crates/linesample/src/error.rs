@@ -54,7 +54,7 @@ pub enum MethodError {
         max: u32,
     },
     /// No point pattern has this name.
-    #[error("unknown sampler '{0}' (expected stratified or random)")]
+    #[error("unknown sampler '{0}' (expected stratified, random or grid)")]
     UnknownSampler(String),
     /// No engine has this name.
     #[error("unknown engine '{0}' (expected scanline, pixel or bands)")]
