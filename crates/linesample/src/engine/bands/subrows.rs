@@ -1,6 +1,7 @@
-//! The fast supersampler for the grid pattern (`point:N:grid`, [`Sampler::Grid`]): visibility
-//! by sub-scanlines, the filter splat as a gather through one weight table. Bit-identical to
-//! the bands engine's per-sample splat on the same pattern (`tests/subrows.rs`).
+//! The fast supersampler for the grid pattern (`point:N:grid`,
+//! [`Sampler::Grid`](crate::sample::stratified::Sampler::Grid)): visibility by sub-scanlines,
+//! the filter splat as a gather through one weight table. Bit-identical to the bands
+//! engine's per-sample splat on the same pattern (`tests/subrows.rs`).
 //!
 //! **Why one weight table.** The grid pattern puts the same offsets `(u, v)` in every pixel,
 //! multiples of `2⁻²⁰` ([`crate::sample::stratified`], "Grid"), so a sample's position
@@ -41,11 +42,14 @@
 //! tested, so each sample's colour is the reference's.
 //!
 //! **Order of work.** Bands of [`BAND`] rows are the unit of parallel work
-//! (`for_each_chunk_weighted`, largest first by the triangles they list); within a band, source rows go top to bottom,
-//! each shaded once into planar buffers (`L[channel][k][si]`) and gathered into the `2⌈R⌉+1`
-//! output rows it reaches (a ring of sums, each row finished when its last source row has
-//! been added). The halo rows of a band are shaded twice: `2⌈R⌉/BAND` more shading (3 % for
-//! the paper's filter).
+//! (`for_each_chunk_weighted`, largest first by the triangles they list); within a band,
+//! source rows go top to bottom. Each is resolved once (every sample's winner), then taken
+//! in tiles of 32 pixels: a tile's samples are shaded into planar buffers
+//! (`L[channel][k][si]`, small enough for L1) and gathered into the `2⌈R⌉+1` output rows the
+//! row reaches (a ring of sums, each row finished when its last source row has been added);
+//! a tile whose samples all have one flat colour is not shaded, and each of its terms adds
+//! the one product `c·w` (the same bits). The halo rows of a band are resolved and shaded
+//! twice: `2⌈R⌉/BAND` more (3 % for the paper's filter).
 //!
 //! **Memory**, per worker: the samples' x (in the plan) and winners of one source row,
 //! `N·(W + 2⌈R⌉)` `f64` and `u32`; the z-buffer of one sub-row; the colours of one tile,
