@@ -365,7 +365,7 @@ impl Subrows<'_> {
         let (j0, j1) = (j0 as i64, j0 as i64 + (out.len() / w) as i64);
         let slots = (2 * h + 1) as usize;
         s.acc.resize(slots * 3 * w, 0.0);
-        let widest = TILE + 2 * h as usize;
+        let (widest, stride) = (TILE + 2 * h as usize, w + 2 * h as usize);
         s.colour.resize(3 * p.n * widest, 0.0);
         for sj in j0 - h..j1 + h {
             self.resolve_row(bins, sj, s);
@@ -392,7 +392,6 @@ impl Subrows<'_> {
                 // Source columns `t0 − ⌈R⌉ .. t1 + ⌈R⌉`, buffer indices `t0 .. t1 + 2⌈R⌉`.
                 let columns = tile.start..tile.end + 2 * h as usize;
                 let ts = columns.len();
-                let stride = w + 2 * h as usize;
                 if let Some(c) = self.uniform_tile(&s.tri, stride, columns.clone()) {
                     gather_uniform(&mut rows, c, tile);
                     continue;
@@ -449,6 +448,13 @@ impl Subrows<'_> {
         if !same {
             return None;
         }
+        self.flat_colour(t)
+    }
+
+    /// The colour of winner `t` when it is one constant that `shade` returns to the bit: the
+    /// background for no triangle, else [`constant_colour`].
+    #[inline]
+    fn flat_colour(&self, t: u32) -> Option<DVec3> {
         match t {
             NONE => Some(self.background),
             t => constant_colour(&self.tris[t as usize]),
@@ -474,10 +480,7 @@ impl Subrows<'_> {
         let k = g.u.len();
         let (c0, ts) = (columns.start, columns.len());
         let plane = self.plan.n * ts;
-        let colour_of = |t: u32| match t {
-            NONE => Some(self.background),
-            t => constant_colour(&self.tris[t as usize]),
-        };
+        let colour_of = |t: u32| self.flat_colour(t);
         let put = |colour: &mut [f64], col: usize, c: usize, v: DVec3| {
             let at = (g.first + c) * ts + col - c0;
             colour[at] = v.x;

@@ -6,13 +6,11 @@
 //! sizes that are not multiples of the grid cell, and on every built-in scene.
 
 use super::per_sample;
-use crate::accel::TriangleGrid;
 use crate::builtin::{generate, BuiltinOptions, BUILTINS};
-use crate::engine::bands::{grid_margin, Accum, PointEngine, Supersampler, BAND};
+use crate::engine::bands::{Accum, PointEngine, BAND};
 use crate::filter::{FilterKind, FilterSpec};
 use crate::sample::stratified::Sampler;
 use crate::scene::{Scene, TriangleDesc};
-use crate::setup::prepare;
 use crate::testutil::scene_2d;
 use proptest::prelude::*;
 
@@ -36,19 +34,21 @@ fn assert_identical(
     (j0, rows): (u32, u32),
 ) -> usize {
     let f = filter.build().unwrap();
-    let tris = prepare(scene, f.radius());
+    let samples = (spp, sampler, seed);
+    per_sample::with_engine(scene, &f, samples, |e, _| {
+        sums_are_identical(e, scene, filter, samples, (j0, rows))
+    })
+}
+
+/// [`assert_identical`] on the engine `e` of `scene`.
+fn sums_are_identical(
+    e: &PointEngine<'_>,
+    scene: &Scene,
+    filter: FilterSpec,
+    (spp, sampler, seed): (u32, Sampler, u64),
+    (j0, rows): (u32, u32),
+) -> usize {
     let (w, h) = (scene.width, scene.height);
-    let grid = TriangleGrid::new(&tris, w, h, grid_margin(f.radius()));
-    let e = PointEngine::new(&Supersampler {
-        tris: &tris,
-        grid: &grid,
-        filter: &f,
-        background: scene.background,
-        size: (w, h),
-        spp,
-        sampler,
-        seed,
-    });
     let what = format!("{w}×{h}, {spp} {sampler:?} seed {seed}, {filter:?}");
     let mut spans: Vec<(u32, u32)> = (0..h)
         .step_by(BAND as usize)
@@ -58,7 +58,7 @@ fn assert_identical(
     let mut lit = 0;
     for (j0, rows) in spans {
         let fast = e.accumulate(j0, rows);
-        let slow = per_sample::accumulate(&e, j0, rows);
+        let slow = per_sample::accumulate(e, j0, rows);
         assert_eq!(fast.len(), slow.len());
         for (k, (a, b)) in fast.iter().zip(&slow).enumerate() {
             let (i, j) = (k as u32 % w, j0 + k as u32 / w);

@@ -2,10 +2,39 @@
 //! bit: each sample on its own, shaded by [`shade_point`] against its source pixel's grid
 //! cell, then splatted. Used by the tests only.
 
-use crate::engine::bands::{Accum, PointEngine};
+use crate::accel::TriangleGrid;
+use crate::engine::bands::{grid_margin, Accum, PointEngine, Supersampler};
+use crate::filter::Filter;
 use crate::sample::nearest::shade_point;
 use crate::sample::rng::pixel_stream;
-use crate::sample::stratified::for_each_sample;
+use crate::sample::stratified::{for_each_sample, Sampler};
+use crate::scene::Scene;
+use crate::setup::{prepare, ScreenTriangle};
+
+/// Runs `f` with the bands engine of `scene` under `filter` (`spp` samples of `sampler`,
+/// `seed`) and the screen triangles it renders: the setup every identity test starts from
+/// (the engine borrows the triangles and its grid, hence the callback).
+pub(super) fn with_engine<R>(
+    scene: &Scene,
+    filter: &Filter,
+    (spp, sampler, seed): (u32, Sampler, u64),
+    f: impl FnOnce(&PointEngine<'_>, &[ScreenTriangle]) -> R,
+) -> R {
+    let tris = prepare(scene, filter.radius());
+    let (w, h) = (scene.width, scene.height);
+    let grid = TriangleGrid::new(&tris, w, h, grid_margin(filter.radius()));
+    let engine = PointEngine::new(&Supersampler {
+        tris: &tris,
+        grid: &grid,
+        filter,
+        background: scene.background,
+        size: (w, h),
+        spp,
+        sampler,
+        seed,
+    });
+    f(&engine, &tris)
+}
 
 /// The sums of rows `j0 .. j0 + rows`, one sample at a time (the engine before tiling).
 pub(super) fn accumulate(e: &PointEngine<'_>, j0: u32, rows: u32) -> Vec<Accum> {

@@ -9,17 +9,14 @@
 
 use super::identity::{builtin, fan, filter, triangle};
 use super::per_sample;
-use crate::accel::TriangleGrid;
 use crate::builtin::{generate, generate_textured, BuiltinOptions, BUILTINS};
 use crate::engine::bands::subrows::{Plan, Subrows, MAX_BUFFER_BYTES};
-use crate::engine::bands::{grid_margin, PointEngine, Supersampler};
 use crate::engine::{Engine, Renderer};
 use crate::filter::{FilterKind, FilterSpec};
 use crate::frame::Frame;
 use crate::method::Method;
 use crate::sample::stratified::Sampler;
 use crate::scene::Scene;
-use crate::setup::prepare;
 use crate::testutil::{on_threads, scene_2d};
 use proptest::prelude::*;
 
@@ -28,27 +25,19 @@ use proptest::prelude::*;
 /// the bands engine finishes a pixel); returns how many differ from the background.
 fn assert_identical(scene: &Scene, spec: FilterSpec, spp: u32, (j0, rows): (u32, u32)) -> usize {
     let f = spec.build().unwrap();
-    let tris = prepare(scene, f.radius());
     let (w, h) = (scene.width, scene.height);
-    let grid = TriangleGrid::new(&tris, w, h, grid_margin(f.radius()));
-    let reference = PointEngine::new(&Supersampler {
-        tris: &tris,
-        grid: &grid,
-        filter: &f,
-        background: scene.background,
-        size: (w, h),
-        spp,
-        sampler: Sampler::Grid,
-        seed: 3,
-    });
     let plan = Plan::new(&f, spp, (w, h)).expect("an exact plan for the built-in filters");
-    let fast = Subrows {
-        tris: &tris,
-        background: scene.background,
-        plan: &plan,
-    };
-    let got = fast.values(j0..j0 + rows);
-    let slow = per_sample::accumulate(&reference, j0, rows);
+    let (got, slow) = per_sample::with_engine(scene, &f, (spp, Sampler::Grid, 3), |e, tris| {
+        let fast = Subrows {
+            tris,
+            background: scene.background,
+            plan: &plan,
+        };
+        (
+            fast.values(j0..j0 + rows),
+            per_sample::accumulate(e, j0, rows),
+        )
+    });
     assert_eq!(got.len(), slow.len());
     let what = format!("{w}×{h}, point:{spp}:grid, {spec:?}");
     let mut lit = 0;
