@@ -18,11 +18,19 @@ use crate::setup::ScreenTriangle;
 pub const BAND: u32 = 16;
 
 /// Triangle lists per band of lines `(j + 0.5)`, `j` in `0..lines`.
+///
+/// Each entry keeps its triangle's across-the-line bounds beside it (`across`, parallel to
+/// `items`), so that the per-line test of [`Self::active`] reads the band's list front to
+/// back instead of loading each triangle. On dense scenes a band's triangles are scattered
+/// over the triangle list and that load missed the cache: 36 % of `regular`'s row loop on
+/// 10⁶ triangles at 1024², and, before the line engine read a copy of the bounds, two thirds
+/// of its `sweep_line` (`perf`).
 #[derive(Clone, Debug)]
 pub struct LineBands {
-    axis: Axis,
     offsets: Vec<u32>,
     items: Vec<u32>,
+    /// Per entry its triangle's [`across_bounds`] `[lo, hi]`.
+    across: Vec<[f64; 2]>,
 }
 
 /// The across-the-line bounds `[lo, hi]` of a triangle for lines of `axis`.
@@ -56,11 +64,7 @@ impl LineBands {
         let bands = lines.div_ceil(BAND).max(1);
         let range = |k: u32| band_range(&tris[k as usize], axis, lines);
         let (offsets, items) = bin(indices, bands as usize, range, |_, _| true);
-        LineBands {
-            axis,
-            offsets,
-            items,
-        }
+        Self::with_bounds(tris, axis, offsets, items)
     }
 
     /// [`Self::from_indices`] for pieces of line that run only over `along` (the lines'
@@ -86,32 +90,55 @@ impl LineBands {
             meets_rectangle(&tris[k as usize], x, y)
         };
         let (offsets, items) = bin(indices, count, range, meets);
+        Self::with_bounds(tris, axis, offsets, items)
+    }
+
+    /// The lists `offsets`, `items` of [`bin`] with each entry's bounds copied beside it.
+    fn with_bounds(
+        tris: &[ScreenTriangle],
+        axis: Axis,
+        offsets: Vec<u32>,
+        items: Vec<u32>,
+    ) -> Self {
+        let across = items
+            .iter()
+            .map(|&k| {
+                let (lo, hi) = across_bounds(&tris[k as usize], axis);
+                [lo, hi]
+            })
+            .collect();
         LineBands {
-            axis,
             offsets,
             items,
+            across,
         }
+    }
+
+    /// The entries of the band holding line `j`.
+    #[inline]
+    fn band(&self, j: u32) -> std::ops::Range<usize> {
+        let b = ((j / BAND) as usize).min(self.offsets.len() - 2);
+        self.offsets[b] as usize..self.offsets[b + 1] as usize
     }
 
     /// The triangles that may reach line `j`, in increasing order.
     #[inline]
     pub fn candidates(&self, j: u32) -> &[u32] {
-        let b = ((j / BAND) as usize).min(self.offsets.len() - 2);
-        &self.items[self.offsets[b] as usize..self.offsets[b + 1] as usize]
+        &self.items[self.band(j)]
     }
 
-    /// The triangles active on line `j` (the line `j + 0.5` lies within their bounds).
-    pub fn active<'a>(
-        &'a self,
-        tris: &'a [ScreenTriangle],
-        j: u32,
-    ) -> impl Iterator<Item = u32> + 'a {
+    /// The triangles active on line `j` (the line `j + 0.5` lies within their bounds), in
+    /// increasing order.
+    #[inline]
+    pub fn active(&self, j: u32) -> impl Iterator<Item = u32> + '_ {
         let line = j as f64 + 0.5;
-        let axis = self.axis;
-        self.candidates(j).iter().copied().filter(move |&k| {
-            let (lo, hi) = across_bounds(&tris[k as usize], axis);
-            line >= lo && line <= hi
-        })
+        let band = self.band(j);
+        let (items, across) = (&self.items[band.clone()], &self.across[band]);
+        items
+            .iter()
+            .zip(across)
+            .filter(move |(_, &[lo, hi])| line >= lo && line <= hi)
+            .map(|(&k, _)| k)
     }
 
     /// Number of stored (triangle, band) entries, for memory reports.

@@ -117,7 +117,7 @@ fn render_row(
     z.clear();
     z.resize(out.len(), (f64::INFINITY, NONE, NONE));
     let centre = |i: i64| i as f64 + 0.5;
-    'tris: for k in bands.active(tris, j) {
+    'tris: for k in bands.active(j) {
         let t = &tris[k as usize];
         // Pixels whose centre is inside the bounding box along x (shade_point's test).
         let (b0, b2) = (t.bounds[0], t.bounds[2]);

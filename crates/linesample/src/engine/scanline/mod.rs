@@ -156,8 +156,6 @@ struct Strips<'a> {
     placement: Placement,
     rows: LineBands,
     columns: StripColumns,
-    /// Per triangle its across-the-line bounds for rows and for columns ([`Across`]).
-    across: [Across; 2],
     /// An empty grid: the per-pixel engine of [`Self::exact_sample`] is given its triangles.
     no_grid: TriangleGrid,
     /// Rows per strip.
@@ -238,7 +236,7 @@ impl Strips<'_> {
         let (lo, hi) = (-r - 1.0, self.width as f64 + r + 1.0);
         for (k, (row, wt)) in px.chunks_mut(w).zip(weights.chunks_mut(w)).enumerate() {
             let j = y0 + k as u32;
-            let active = self.across[0].active(&self.rows, j);
+            let active = self.rows.active(j);
             let mut store = sinks::Row {
                 values: row,
                 weights: wt,
@@ -263,7 +261,7 @@ impl Strips<'_> {
         let bands =
             LineBands::from_indices_within(self.tris, subset, Axis::Vertical, self.width, (lo, hi));
         for (i, &flat_rows) in flat.iter().enumerate() {
-            let active = self.across[1].active(&bands, i as u32);
+            let active = bands.active(i as u32);
             let mut sink = sinks::BlendColumn {
                 px,
                 horizontal_weights: weights,
@@ -280,34 +278,6 @@ impl Strips<'_> {
             let (spans, line_at) = (&line.spans, i as f64 + 0.5);
             cut::filter_line(&ctx, self.filter, line_at, spans, y0, &mut sink, &mut exact);
         }
-    }
-}
-
-/// Every triangle's across-the-line bounds for lines of one axis
-/// ([`bands::across_bounds`]), side by side: the test of which of a band's candidates a line
-/// meets reads them instead of the triangles. On dense scenes a band's candidates are
-/// scattered over the triangle list, and that test's load of each (328-byte) triangle
-/// missed the cache: two thirds of `sweep_line`'s time, 7–23 % of a render (`perf`).
-struct Across(Vec<[f64; 2]>);
-
-impl Across {
-    fn new(tris: &[ScreenTriangle], axis: Axis) -> Self {
-        let bounds = |t| {
-            let (lo, hi) = bands::across_bounds(t, axis);
-            [lo, hi]
-        };
-        Across(tris.iter().map(bounds).collect())
-    }
-
-    /// [`LineBands::active`] with the bounds read from here: the same test, so the same
-    /// triangles.
-    #[inline]
-    fn active<'a>(&'a self, bands: &'a LineBands, j: u32) -> impl Iterator<Item = u32> + 'a {
-        let line = j as f64 + 0.5;
-        bands.candidates(j).iter().copied().filter(move |&k| {
-            let [lo, hi] = self.0[k as usize];
-            line >= lo && line <= hi
-        })
     }
 }
 
@@ -435,10 +405,6 @@ fn render_strips(
         placement,
         rows: LineBands::new(tris, Axis::Horizontal, height),
         columns: StripColumns::new(tris, strip, strips, half_length + 2.0),
-        across: [
-            Across::new(tris, Axis::Horizontal),
-            Across::new(tris, Axis::Vertical),
-        ],
         no_grid: TriangleGrid::new(&[], 1, 1, half_length),
         strip,
         width,

@@ -262,7 +262,7 @@ proptest! {
             let subset = columns.strip(s).iter().copied();
             let bands = LineBands::from_indices_within(&st, subset, Axis::Vertical, 40, (lo, hi));
             for i in 0..40u32 {
-                let listed: Vec<u32> = bands.active(&st, i).collect();
+                let listed: Vec<u32> = bands.active(i).collect();
                 for (k, t) in st.iter().enumerate() {
                     let k = k as u32;
                     if clip_to_line(t, k, Axis::Vertical, i as f64 + 0.5, lo, hi).is_some() {
