@@ -194,14 +194,12 @@ pub struct LineSpans {
 pub struct SweepScratch {
     /// The segments of the current line.
     pub segs: Vec<LineSeg>,
-    /// Interval ends as sort keys ([`event_key`]).
+    /// Segment starts as sort keys ([`event_key`]).
     events: Vec<u128>,
     active: Vec<Active>,
     /// Visible pieces before classification: (start, segment index or BACKGROUND).
     pieces: Vec<(f64, u32)>,
 }
-
-const START: u32 = 1 << 31;
 
 /// A segment covering the current interval of the sweep, with the copy of its depth line
 /// that [`envelope`] reads: the segments themselves are scattered over a list that on dense
@@ -212,6 +210,8 @@ struct Active {
     /// Segment index.
     s: u32,
     source: u32,
+    /// Where the segment ends.
+    x1: f64,
     z_base: f64,
     z_slope: f64,
     z_origin: f64,
@@ -223,6 +223,7 @@ impl Active {
         Active {
             s,
             source: g.source,
+            x1: g.x1,
             z_base: g.z_base,
             z_slope: g.z_slope,
             z_origin: g.z_origin,
@@ -317,27 +318,35 @@ impl LineContext<'_> {
             }
             return self.classify(line, segs, pieces, hi, out);
         }
+        // Only the starts are sorted: the next end is the nearest end of the few active
+        // segments, found by a scan. Positions are taken in `total_cmp` order and grouped by
+        // `==` (−0 with +0), and every event at a position is handled before the envelope
+        // that follows it, whose result does not depend on the order of `active`; so this
+        // gives the pieces of sorting the ends with the starts (as an earlier version did),
+        // with half the keys to sort (the sort was 15 % of a row's instructions at 10⁵
+        // triangles on 1024², `callgrind`).
         for (i, s) in segs.iter().enumerate() {
-            events.push(event_key(s.x0, i as u32 | START));
-            events.push(event_key(s.x1, i as u32));
+            events.push(event_key(s.x0, i as u32));
         }
         events.sort_unstable();
+        let nearer = |a: f64, b: f64| if b.total_cmp(&a).is_lt() { b } else { a };
         let mut pos = lo;
         let mut k = 0;
-        while k < events.len() {
-            let x = event_of(events[k]).0;
+        loop {
+            let start = events.get(k).map(|&e| event_of(e).0);
+            let end = active.iter().map(|a| a.x1).reduce(nearer);
+            let x = match (start, end) {
+                (Some(s), Some(e)) => nearer(s, e),
+                (Some(x), None) | (None, Some(x)) => x,
+                (None, None) => break,
+            };
             if x > pos {
                 envelope(active, pos, x, pieces);
                 pos = x;
             }
-            // `==` groups −0 with +0, as it did when the events were pairs.
+            active.retain(|a| a.x1 != x);
             while k < events.len() && event_of(events[k]).0 == x {
-                let e = event_of(events[k]).1;
-                if e & START != 0 {
-                    active.push(Active::of(segs, e & !START));
-                } else if let Some(p) = active.iter().position(|a| a.s == e) {
-                    active.swap_remove(p);
-                }
+                active.push(Active::of(segs, event_of(events[k]).1));
                 k += 1;
             }
         }
@@ -673,6 +682,76 @@ mod tests {
         let mut out = LineSpans::default();
         c.sweep(line, -10.0, 30.0, &mut s, &mut out);
         out
+    }
+
+    /// The pieces of the sweep as it was before only the starts were sorted: every start and
+    /// end as one sorted key, the events at one position (grouped by `==`) taken together,
+    /// ends found in `active` by index.
+    fn pieces_sorting_every_event(segs: &[LineSeg], lo: f64, hi: f64) -> Vec<(f64, u32)> {
+        const START: u32 = 1 << 31;
+        let mut events: Vec<u128> = segs
+            .iter()
+            .enumerate()
+            .flat_map(|(i, s)| [event_key(s.x0, i as u32 | START), event_key(s.x1, i as u32)])
+            .collect();
+        events.sort_unstable();
+        let (mut active, mut pieces) = (Vec::new(), Vec::new());
+        let (mut pos, mut k) = (lo, 0);
+        while k < events.len() {
+            let x = event_of(events[k]).0;
+            if x > pos {
+                envelope(&active, pos, x, &mut pieces);
+                pos = x;
+            }
+            while k < events.len() && event_of(events[k]).0 == x {
+                let e = event_of(events[k]).1;
+                if e & START != 0 {
+                    active.push(Active::of(segs, e & !START));
+                } else if let Some(p) = active.iter().position(|a: &Active| a.s == e) {
+                    active.swap_remove(p);
+                }
+                k += 1;
+            }
+        }
+        if hi > pos {
+            envelope(&active, pos, hi, &mut pieces);
+        }
+        pieces
+    }
+
+    proptest::proptest! {
+        /// Sorting only the starts and scanning the active segments for the next end gives
+        /// the pieces of sorting every event, bit for bit: overlapping triangles with
+        /// vertices on a small integer grid (so that ends meet starts and each other exactly,
+        /// and triangles share vertices), at random and often equal depths (ties broken by
+        /// source and index), on lines through grid vertices and between them. (A mutant
+        /// that took the first of two active segments without the envelope failed it.)
+        #[test]
+        fn sorting_only_the_starts_gives_the_pieces_of_sorting_every_event(
+            tris in proptest::collection::vec(
+                (proptest::array::uniform3((0i32..12, 0i32..6, 1i32..5)), 0u32..4),
+                1..40,
+            ),
+            line in proptest::sample::select(vec![2.0, 2.5, 3.0]),
+        ) {
+            let tris: Vec<ScreenTriangle> = tris
+                .iter()
+                .enumerate()
+                .filter_map(|(i, (v, src))| {
+                    let v = v.map(|(x, y, z)| [x as f64 - 1.0, y as f64, z as f64]);
+                    flat_triangle(*src + i as u32 % 2, v, [0.1 * i as f64, 0.5, 0.0])
+                })
+                .collect();
+            let (lo, hi) = (0.0, 10.0);
+            let mut s = SweepScratch::default();
+            for (i, t) in tris.iter().enumerate() {
+                s.segs.extend(clip_to_line(t, i as u32, Axis::Horizontal, line, lo, hi));
+            }
+            let expected = pieces_sorting_every_event(&s.segs, lo, hi);
+            ctx(&tris).sweep(line, lo, hi, &mut s, &mut LineSpans::default());
+            let bits = |p: &[(f64, u32)]| p.iter().map(|&(x, s)| (x.to_bits(), s)).collect::<Vec<_>>();
+            proptest::prop_assert_eq!(bits(&s.pieces), bits(&expected));
+        }
     }
 
     /// The sweep's shortcut for segments that follow one another gives the spans of the full
