@@ -329,16 +329,13 @@ impl LineContext<'_> {
             events.push(event_key(s.x0, i as u32));
         }
         events.sort_unstable();
-        let nearer = |a: f64, b: f64| if b.total_cmp(&a).is_lt() { b } else { a };
         let mut pos = lo;
         let mut k = 0;
         loop {
             let start = events.get(k).map(|&e| event_of(e).0);
-            let end = active.iter().map(|a| a.x1).reduce(nearer);
-            let x = match (start, end) {
-                (Some(s), Some(e)) => nearer(s, e),
-                (Some(x), None) | (None, Some(x)) => x,
-                (None, None) => break,
+            let ends = active.iter().map(|a| a.x1);
+            let Some(x) = start.into_iter().chain(ends).min_by(f64::total_cmp) else {
+                break;
             };
             if x > pos {
                 envelope(active, pos, x, pieces);
