@@ -315,33 +315,38 @@ fn clip_near(tri: [ClipVertex; 3], near: f64) -> Vec<ClipVertex> {
 ///
 /// The output is in source order. With the `parallel` feature, consecutive chunks of
 /// [`PREPARE_CHUNK`] source triangles are set up on the threads, a few chunks per thread at a
-/// time, and appended in order as each group finishes: the same output as one pass, and at
-/// most a few chunks' worth of memory beyond it (a parallel map collected into one vector and
-/// then concatenated held the whole scene twice: 10⁶ triangles peaked at 754 MiB instead of
-/// 607, `docs/benchmarks.md`).
+/// time, each into a buffer of its own, and the buffers are then moved onto the end of the
+/// output in order, on the threads too: the same output as one pass, and at most a few chunks'
+/// worth of memory beyond it (a parallel map collected into one vector and then concatenated
+/// held the whole scene twice: 10⁶ triangles peaked at 754 MiB instead of 607,
+/// `docs/benchmarks.md`).
+///
+/// The move is parallel and the buffers are reused from group to group because of page
+/// faults, not copying: the first write to each page of a fresh allocation faults it in,
+/// about 2.5 µs a 4 KiB page on the development VM, so 10⁵ triangles (33 MB) cost 22 ms to
+/// append one thread, 3 ms into pages already mapped. Appended on one thread, as before,
+/// that kept the whole setup at one thread's speed (`docs/benchmarks.md`, "Issue 18,
+/// item 5").
 pub fn prepare(scene: &Scene, margin: f64) -> Vec<ScreenTriangle> {
     let n = scene.triangles.len();
     let mut out = Vec::with_capacity(n);
     #[cfg(feature = "parallel")]
     {
         use rayon::prelude::*;
-        let group = PREPARE_CHUNK * 2 * rayon::current_num_threads();
-        let mut start = 0;
-        while start < n {
+        let mut parts: Vec<Vec<ScreenTriangle>> = (0..2 * rayon::current_num_threads())
+            .map(|_| Vec::new())
+            .collect();
+        let group = PREPARE_CHUNK * parts.len();
+        for start in (0..n).step_by(group) {
             let end = (start + group).min(n);
-            let chunks: Vec<usize> = (start..end).step_by(PREPARE_CHUNK).collect();
-            let parts: Vec<Vec<ScreenTriangle>> = chunks
-                .into_par_iter()
-                .map(|s| {
-                    let mut part = Vec::new();
-                    prepare_range(scene, margin, s..(s + PREPARE_CHUNK).min(end), &mut part);
-                    part
-                })
-                .collect();
-            for part in parts {
-                out.extend(part);
+            parts.par_iter_mut().enumerate().for_each(|(c, part)| {
+                let s = (start + c * PREPARE_CHUNK).min(end);
+                prepare_range(scene, margin, s..(s + PREPARE_CHUNK).min(end), part);
+            });
+            for part in &mut parts {
+                // Drained, so the buffer keeps its capacity (and its pages) for the next group.
+                out.par_extend(part.par_drain(..));
             }
-            start = end;
         }
     }
     #[cfg(not(feature = "parallel"))]
@@ -637,7 +642,9 @@ mod tests {
                 .wrapping_add(1442695040888963407);
             (state >> 11) as f64 / (1u64 << 53) as f64
         };
-        let n = 3 * PREPARE_CHUNK + 17;
+        // Enough chunks for several groups at two threads (groups of four chunks), so the
+        // reused buffers are tested as well as the order of the parts.
+        let n = 9 * PREPARE_CHUNK + 17;
         let triangles = (0..n)
             .map(|k| {
                 let c = [next() * 8.0 - 4.0, next() * 6.0 - 3.0, next() * 12.0 - 10.0];
@@ -667,11 +674,18 @@ mod tests {
             meshes: Vec::new(),
         };
         let scene = desc.validate().unwrap();
-        let one = crate::testutil::on_threads(1, || prepare(&scene, 1.0));
-        let three = crate::testutil::on_threads(3, || prepare(&scene, 1.0));
-        assert!(one.len() > n / 4 && one.len() != n, "{} of {n}", one.len());
-        assert!(one.windows(2).all(|w| w[0].source <= w[1].source));
-        assert!(one == three, "the thread count changed the setup");
+        let mut serial = Vec::new();
+        prepare_range(&scene, 1.0, 0..n, &mut serial);
+        assert!(
+            serial.len() > n / 4 && serial.len() != n,
+            "{} of {n}",
+            serial.len()
+        );
+        assert!(serial.windows(2).all(|w| w[0].source <= w[1].source));
+        for threads in [1, 2, 3] {
+            let parallel = crate::testutil::on_threads(threads, || prepare(&scene, 1.0));
+            assert!(parallel == serial, "{threads} threads changed the setup");
+        }
     }
 
     #[test]

@@ -58,7 +58,7 @@
 //! engine renders instead.
 
 use super::runs::{ceil_i64, floor_i64};
-use crate::engine::scanline::bands::bin;
+use crate::engine::scanline::bands::bin_all;
 use crate::engine::scanline::centres::settle;
 use crate::engine::{for_each_chunk_weighted, Progress};
 use crate::film::{to_pixel, Image};
@@ -290,7 +290,7 @@ impl RowBins {
                 )
             })
         };
-        let (offsets, items) = bin(0..tris.len() as u32, bins as usize, range, |_, _| true);
+        let (offsets, items) = bin_all(tris.len() as u32, bins as usize, range);
         RowBins {
             first,
             offsets,

@@ -50,8 +50,29 @@ pub fn along_bounds(t: &ScreenTriangle, axis: Axis) -> (f64, f64) {
 
 impl LineBands {
     /// Bins `tris` for `lines` lines along `axis` (rows for horizontal lines).
+    ///
+    /// With the `parallel` feature this is set up on the threads ([`bin_all`]): the same
+    /// lists as [`Self::from_indices`] of every triangle.
     pub fn new(tris: &[ScreenTriangle], axis: Axis, lines: u32) -> Self {
-        Self::from_indices(tris, 0..tris.len() as u32, axis, lines)
+        let bands = lines.div_ceil(BAND).max(1);
+        let range = |k: u32| band_range(&tris[k as usize], axis, lines);
+        let (offsets, items) = bin_all(tris.len() as u32, bands as usize, range);
+        let bounds = |k: &u32| {
+            let (lo, hi) = across_bounds(&tris[*k as usize], axis);
+            [lo, hi]
+        };
+        #[cfg(feature = "parallel")]
+        let across = {
+            use rayon::prelude::*;
+            items.par_iter().map(bounds).collect()
+        };
+        #[cfg(not(feature = "parallel"))]
+        let across = items.iter().map(bounds).collect();
+        LineBands {
+            offsets,
+            items,
+            across,
+        }
     }
 
     /// Bins the triangles `indices` (increasing) of `tris` for `lines` lines along `axis`.
@@ -165,6 +186,97 @@ fn meets_rectangle(t: &ScreenTriangle, x: (f64, f64), y: (f64, f64)) -> bool {
         .all(|e| corners.iter().any(|&(cx, cy)| e.eval(cx, cy) >= 0.0))
 }
 
+/// [`bin`] of the items `0..count`, none filtered out; with the `parallel` feature, on the
+/// threads, with the same lists.
+///
+/// The serial [`bin`] reads each item's range twice, and for triangles each read is a cache
+/// miss into a 328-byte struct: 8–11 ms of a 190 ms `regular` render of 10⁵ triangles at
+/// 2048², and 100–125 ms at 10⁶, all of it on one thread. Here the ranges are taken once in
+/// parallel into 8 bytes an item; the counts are one pass over those; and the lists are
+/// filled by groups of consecutive bins, each group its own slice of the output, scanning
+/// all the ranges in item order and keeping the bins it owns, so every list is in item order
+/// as in [`bin`].
+pub fn bin_all(
+    count: u32,
+    bins: usize,
+    range: impl Fn(u32) -> Option<(u32, u32)> + Sync,
+) -> (Vec<u32>, Vec<u32>) {
+    #[cfg(feature = "parallel")]
+    if rayon::current_num_threads() > 1 && count >= BIN_ALL_PARALLEL_MIN {
+        return bin_all_parallel(count, bins, range);
+    }
+    bin(0..count, bins, range, |_, _| true)
+}
+
+/// Fewest items for which [`bin_all`] goes parallel (below it the threads' start costs more
+/// than the pass).
+#[cfg_attr(not(feature = "parallel"), allow(dead_code))]
+const BIN_ALL_PARALLEL_MIN: u32 = 4096;
+
+/// [`bin_all`] on the threads.
+#[cfg(feature = "parallel")]
+fn bin_all_parallel(
+    count: u32,
+    bins: usize,
+    range: impl Fn(u32) -> Option<(u32, u32)> + Sync,
+) -> (Vec<u32>, Vec<u32>) {
+    use rayon::prelude::*;
+    // An item in no bin as the empty range (1, 0).
+    let ranges: Vec<(u32, u32)> = (0..count)
+        .into_par_iter()
+        .map(|k| range(k).unwrap_or((1, 0)))
+        .collect();
+    // Entries per bin by differences (+1 at the first bin, −1 after the last), then their
+    // running sums as the offsets.
+    let mut starts = vec![0i64; bins + 1];
+    for &(b0, b1) in ranges.iter().filter(|(b0, b1)| b0 <= b1) {
+        starts[b0 as usize] += 1;
+        starts[b1 as usize + 1] -= 1;
+    }
+    let mut offsets = vec![0u32; bins + 1];
+    let mut in_bin = 0i64;
+    for b in 0..bins {
+        in_bin += starts[b];
+        offsets[b + 1] = offsets[b] + in_bin as u32;
+    }
+    // Groups of consecutive bins with about equal entries, a few per thread for balance.
+    let total = offsets[bins] as u64;
+    let groups = (4 * rayon::current_num_threads()) as u64;
+    let mut cuts = vec![0usize];
+    for g in 1..groups {
+        let target = (total * g / groups) as u32;
+        let b = offsets.partition_point(|&o| o < target).min(bins);
+        if b > *cuts.last().unwrap() {
+            cuts.push(b);
+        }
+    }
+    if *cuts.last().unwrap() < bins {
+        cuts.push(bins);
+    }
+    let mut items = vec![0u32; total as usize];
+    let mut slices = Vec::with_capacity(cuts.len());
+    let mut rest = items.as_mut_slice();
+    for w in cuts.windows(2) {
+        let len = (offsets[w[1]] - offsets[w[0]]) as usize;
+        let (group, tail) = rest.split_at_mut(len);
+        slices.push((w[0]..w[1], group));
+        rest = tail;
+    }
+    slices.into_par_iter().for_each(|(owned, out)| {
+        let base = offsets[owned.start];
+        let mut fill: Vec<u32> = offsets[owned.clone()].iter().map(|o| o - base).collect();
+        let (first, last) = (owned.start as u32, owned.end as u32 - 1);
+        for (k, &(b0, b1)) in ranges.iter().enumerate() {
+            for b in b0.max(first)..=b1.min(last) {
+                let f = &mut fill[(b - first) as usize];
+                out[*f as usize] = k as u32;
+                *f += 1;
+            }
+        }
+    });
+    (offsets, items)
+}
+
 /// Lists `items` (in their order) in every bin `b` of the inclusive range `range(item)` gives
 /// for which `keep(item, b)`: compressed rows, `offsets[b]..offsets[b + 1]` indexing bin `b`'s
 /// part of the items.
@@ -196,4 +308,45 @@ pub fn bin(
         }
     }
     (offsets, out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::testutil::on_threads;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(24))]
+
+        /// The parallel binning gives [`bin`]'s lists exactly, on any thread count: items
+        /// above the parallel threshold, some in no bin, spans from one bin to all of them.
+        #[test]
+        fn bin_all_on_threads_lists_what_bin_lists(
+            seed in any::<u64>(),
+            bins in 1..48usize,
+            extra in 0..3000u32,
+            span in 1..48u32,
+        ) {
+            let count = BIN_ALL_PARALLEL_MIN + extra;
+            let mut state = seed;
+            let ranges: Vec<Option<(u32, u32)>> = (0..count)
+                .map(|_| {
+                    state = state
+                        .wrapping_mul(6364136223846793005)
+                        .wrapping_add(1442695040888963407);
+                    let r = state >> 16;
+                    let b0 = (r % bins as u64) as u32;
+                    let b1 = (b0 + ((r >> 20) % span as u64) as u32).min(bins as u32 - 1);
+                    (r >> 40 & 7 != 0).then_some((b0, b1))
+                })
+                .collect();
+            let range = |k: u32| ranges[k as usize];
+            let serial = bin(0..count, bins, range, |_, _| true);
+            for threads in [1, 2, 3] {
+                let parallel = on_threads(threads, || bin_all(count, bins, range));
+                prop_assert_eq!(&parallel, &serial, "{} threads", threads);
+            }
+        }
+    }
 }

@@ -135,8 +135,7 @@ impl StripColumns {
             let (s0, s1) = (s0.max(0.0), s1.min(strips as f64 - 1.0));
             (s0 <= s1).then_some((s0 as u32, s1 as u32))
         };
-        let (offsets, items) =
-            bands::bin(0..tris.len() as u32, strips as usize, range, |_, _| true);
+        let (offsets, items) = bands::bin_all(tris.len() as u32, strips as usize, range);
         StripColumns { offsets, items }
     }
 
