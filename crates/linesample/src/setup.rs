@@ -323,10 +323,10 @@ fn clip_near(tri: [ClipVertex; 3], near: f64) -> Vec<ClipVertex> {
 ///
 /// The move is parallel and the buffers are reused from group to group because of page
 /// faults, not copying: the first write to each page of a fresh allocation faults it in,
-/// about 2.5 µs a 4 KiB page on the development VM, so 10⁵ triangles (33 MB) cost 22 ms to
-/// append one thread, 3 ms into pages already mapped. Appended on one thread, as before,
-/// that kept the whole setup at one thread's speed (`docs/benchmarks.md`, "Issue 18,
-/// item 5").
+/// 2.5–3.3 µs a 4 KiB page on the development VM, so 10⁵ triangles (33 MB) took 22 ms to
+/// append on one thread into fresh pages and 3 ms into mapped ones. Appended on one thread,
+/// as before, that kept the whole setup at one thread's speed (`docs/benchmarks.md`,
+/// "Issue 18, item 5 again").
 pub fn prepare(scene: &Scene, margin: f64) -> Vec<ScreenTriangle> {
     let n = scene.triangles.len();
     let mut out = Vec::with_capacity(n);

@@ -190,8 +190,8 @@ fn meets_rectangle(t: &ScreenTriangle, x: (f64, f64), y: (f64, f64)) -> bool {
 /// threads, with the same lists.
 ///
 /// The serial [`bin`] reads each item's range twice, and for triangles each read is a cache
-/// miss into a 328-byte struct: 8–11 ms of a 190 ms `regular` render of 10⁵ triangles at
-/// 2048², and 100–125 ms at 10⁶, all of it on one thread. Here the ranges are taken once in
+/// miss into a 328-byte struct: 7.6–11 ms of a 190 ms `regular` render of 10⁵ triangles at
+/// 2048², and 103–127 ms of 10⁶ at 1024², all of it on one thread. Here the ranges are taken once in
 /// parallel into 8 bytes an item; the counts are one pass over those; and the lists are
 /// filled by groups of consecutive bins, each group its own slice of the output, scanning
 /// all the ranges in item order and keeping the bins it owns, so every list is in item order
