@@ -78,7 +78,7 @@ impl LineBands {
     /// Bins the triangles `indices` (increasing) of `tris` for `lines` lines along `axis`.
     pub fn from_indices(
         tris: &[ScreenTriangle],
-        indices: impl Iterator<Item = u32> + Clone,
+        indices: impl Iterator<Item = u32>,
         axis: Axis,
         lines: u32,
     ) -> Self {
@@ -95,7 +95,7 @@ impl LineBands {
     /// matters when the pieces are short.
     pub fn from_indices_within(
         tris: &[ScreenTriangle],
-        indices: impl Iterator<Item = u32> + Clone,
+        indices: impl Iterator<Item = u32>,
         axis: Axis,
         lines: u32,
         along: (f64, f64),
@@ -280,17 +280,24 @@ fn bin_all_parallel(
 /// Lists `items` (in their order) in every bin `b` of the inclusive range `range(item)` gives
 /// for which `keep(item, b)`: compressed rows, `offsets[b]..offsets[b + 1]` indexing bin `b`'s
 /// part of the items.
+///
+/// One pass over the items evaluates `range` and `keep` once per item and pair and keeps the
+/// pairs; a counting sort by bin, stable, then lists each bin's items in their order. (Two
+/// passes, one to count and one to fill, evaluated both twice: for the line engine's column
+/// bins `keep` is a triangle's rectangle test, and `range` a load from its 328-byte struct.)
 pub fn bin(
-    items: impl Iterator<Item = u32> + Clone,
+    items: impl Iterator<Item = u32>,
     bins: usize,
     range: impl Fn(u32) -> Option<(u32, u32)>,
     keep: impl Fn(u32, u32) -> bool,
 ) -> (Vec<u32>, Vec<u32>) {
     let mut offsets = vec![0u32; bins + 1];
-    for k in items.clone() {
+    let mut pairs: Vec<(u32, u32)> = Vec::new();
+    for k in items {
         if let Some((b0, b1)) = range(k) {
             for b in (b0..=b1).filter(|&b| keep(k, b)) {
                 offsets[b as usize + 1] += 1;
+                pairs.push((b, k));
             }
         }
     }
@@ -298,14 +305,10 @@ pub fn bin(
         offsets[b] += offsets[b - 1];
     }
     let mut fill = offsets.clone();
-    let mut out = vec![0u32; offsets[bins] as usize];
-    for k in items {
-        if let Some((b0, b1)) = range(k) {
-            for b in (b0..=b1).filter(|&b| keep(k, b)) {
-                out[fill[b as usize] as usize] = k;
-                fill[b as usize] += 1;
-            }
-        }
+    let mut out = vec![0u32; pairs.len()];
+    for (b, k) in pairs {
+        out[fill[b as usize] as usize] = k;
+        fill[b as usize] += 1;
     }
     (offsets, out)
 }
@@ -316,8 +319,77 @@ mod tests {
     use crate::testutil::on_threads;
     use proptest::prelude::*;
 
+    /// The binning as it was before the pairs were kept, for reference: one pass to count each
+    /// bin's items, a second to fill them in, `range` and `keep` evaluated in both.
+    fn bin_in_two_passes(
+        items: impl Iterator<Item = u32> + Clone,
+        bins: usize,
+        range: impl Fn(u32) -> Option<(u32, u32)>,
+        keep: impl Fn(u32, u32) -> bool,
+    ) -> (Vec<u32>, Vec<u32>) {
+        let mut offsets = vec![0u32; bins + 1];
+        for k in items.clone() {
+            if let Some((b0, b1)) = range(k) {
+                for b in (b0..=b1).filter(|&b| keep(k, b)) {
+                    offsets[b as usize + 1] += 1;
+                }
+            }
+        }
+        for b in 1..offsets.len() {
+            offsets[b] += offsets[b - 1];
+        }
+        let mut fill = offsets.clone();
+        let mut out = vec![0u32; offsets[bins] as usize];
+        for k in items {
+            if let Some((b0, b1)) = range(k) {
+                for b in (b0..=b1).filter(|&b| keep(k, b)) {
+                    out[fill[b as usize] as usize] = k;
+                    fill[b as usize] += 1;
+                }
+            }
+        }
+        (offsets, out)
+    }
+
+    /// `count` pseudo-random ranges over `bins` bins from `seed`, spans up to `span` bins, one in
+    /// eight items in none.
+    fn random_ranges(seed: u64, count: u32, bins: usize, span: u32) -> Vec<Option<(u32, u32)>> {
+        let mut state = seed;
+        (0..count)
+            .map(|_| {
+                state = state
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                let r = state >> 16;
+                let b0 = (r % bins as u64) as u32;
+                let b1 = (b0 + ((r >> 20) % span as u64) as u32).min(bins as u32 - 1);
+                (r >> 40 & 7 != 0).then_some((b0, b1))
+            })
+            .collect()
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(24))]
+
+        /// One pass keeping the pairs lists what counting and filling in two passes did, with
+        /// a `keep` that drops pairs, over a subset of the items.
+        #[test]
+        fn binning_in_one_pass_lists_what_two_passes_listed(
+            seed in any::<u64>(),
+            bins in 1..48usize,
+            count in 1..600u32,
+            span in 1..48u32,
+            drop_one_in in 2..6u32,
+        ) {
+            let ranges = random_ranges(seed, count, bins, span);
+            let range = |k: u32| ranges[k as usize];
+            let keep = |k: u32, b: u32| (k.wrapping_mul(31) ^ b) % drop_one_in != 0;
+            let items = (0..count).filter(|k| k % 3 != 1);
+            prop_assert_eq!(
+                bin(items.clone(), bins, range, keep),
+                bin_in_two_passes(items, bins, range, keep)
+            );
+        }
 
         /// The parallel binning gives [`bin`]'s lists exactly, on any thread count: items
         /// above the parallel threshold, some in no bin, spans from one bin to all of them.
@@ -329,18 +401,7 @@ mod tests {
             span in 1..48u32,
         ) {
             let count = BIN_ALL_PARALLEL_MIN + extra;
-            let mut state = seed;
-            let ranges: Vec<Option<(u32, u32)>> = (0..count)
-                .map(|_| {
-                    state = state
-                        .wrapping_mul(6364136223846793005)
-                        .wrapping_add(1442695040888963407);
-                    let r = state >> 16;
-                    let b0 = (r % bins as u64) as u32;
-                    let b1 = (b0 + ((r >> 20) % span as u64) as u32).min(bins as u32 - 1);
-                    (r >> 40 & 7 != 0).then_some((b0, b1))
-                })
-                .collect();
+            let ranges = random_ranges(seed, count, bins, span);
             let range = |k: u32| ranges[k as usize];
             let serial = bin(0..count, bins, range, |_, _| true);
             for threads in [1, 2, 3] {
