@@ -182,7 +182,7 @@ fn check_memory(scene: &Scene, budget: u64, stream: bool, band_rows: u32) -> Res
         let parts = [
             ("bands", streamed.image),
             ("triangles", streamed.triangles),
-            ("grid", streamed.grid),
+            ("lists", streamed.lists),
         ];
         return check_budget("the streamed render", &parts, budget);
     }
@@ -205,7 +205,7 @@ pub fn estimate_parts(
     vec![
         ("image", e.image * copies),
         ("triangles", e.triangles * copies),
-        ("grid", e.grid * copies),
+        ("lists", e.lists * copies),
     ]
 }
 
@@ -369,8 +369,9 @@ struct RenderArgs {
     filter: FilterArgs,
     #[command(flatten)]
     size: SizeArgs,
-    /// Memory the render may use, estimated before it starts (image, screen triangles, grid),
-    /// e.g. 512M, 8G, or bytes; a larger render is refused with the estimate.
+    /// Memory the render may use, estimated before it starts (image, screen triangles, the
+    /// lists that find them: grid or scanline bands), e.g. 512M, 8G, or bytes; a larger
+    /// render is refused with the estimate.
     #[arg(long, default_value = "8G", value_parser = parse_bytes)]
     max_memory: u64,
     /// Worker threads; 0 or none: all cores. The image is identical for every count.

@@ -785,7 +785,7 @@ fn renders_beyond_the_memory_budget_are_refused_up_front() {
     let err = render_fails(dir.path(), &[&big[..], &["--max-memory", "1G"]].concat());
     assert_eq!(
         err.trim_end(),
-        "error: the render would need about 3856 MiB (image 3840, triangles 0, grid 16), more than --max-memory 1024 MiB; with --stream it would need about 183 MiB"
+        "error: the render would need about 3856 MiB (image 3840, triangles 0, lists 16), more than --max-memory 1024 MiB; with --stream it would need about 183 MiB"
     );
     // Streamed, the budget counts the bands held at once (here 64 + 3·127 + 1 rows of
     // 32768 12-byte pixels), not the image.
@@ -795,7 +795,7 @@ fn renders_beyond_the_memory_budget_are_refused_up_front() {
     );
     assert_eq!(
         err.trim_end(),
-        "error: the streamed render would need about 183 MiB (bands 167, triangles 0, grid 16), more than --max-memory 100 MiB"
+        "error: the streamed render would need about 183 MiB (bands 167, triangles 0, lists 16), more than --max-memory 100 MiB"
     );
     let bad = linesample()
         .args(["render", "builtin:edge", "--max-memory", "12Q", "-o"])

@@ -135,10 +135,19 @@ pub struct MemoryEstimate {
     /// one's texture planes ([`crate::setup::ScreenTexture`], boxed). The textures' texels
     /// are the scene's, shared, and not counted.
     pub triangles: u64,
-    /// The triangle grid: its cell offsets and, per triangle, four cells (a triangle of a
-    /// few pixels meets one to four 8-pixel cells).
-    pub grid: u64,
+    /// The lists that find a pixel's or a line's triangles, whichever an engine builds: the
+    /// triangle grid of the per-pixel engines (its cell offsets and, per triangle, four cells:
+    /// a triangle of a few pixels meets one to four 8-pixel cells) or the scanline engines'
+    /// band lists ([`LIST_BYTES_PER_TRIANGLE`] a triangle), the larger.
+    pub lists: u64,
 }
+
+/// The scanline engines' band lists per triangle of a few pixels, in bytes: the row bands'
+/// entries (an index and the across-the-line bounds, 20 bytes; 1.62 entries a triangle on the
+/// dense random scenes at 1024² and 2048², counted as 2), the line engine's strip lists (4
+/// bytes; 3.1–3.5 entries there, counted as 4), and while they are built each triangle's band
+/// range (8 bytes) and the binning's (bin, item) pairs (8 bytes an entry).
+pub const LIST_BYTES_PER_TRIANGLE: u64 = 2 * 20 + 4 * 4 + 8 + 2 * 8;
 
 impl MemoryEstimate {
     /// The estimate for rendering `scene` (the per-thread buffers of every engine are
@@ -152,7 +161,7 @@ impl MemoryEstimate {
             image: pixels * (12 + 3),
             triangles: n * std::mem::size_of::<ScreenTriangle>() as u64
                 + textured * std::mem::size_of::<ScreenTexture>() as u64,
-            grid: (cells + 1) * 4 + n * 4 * 4,
+            lists: (cells + 1) * 4 + n * (4 * 4).max(LIST_BYTES_PER_TRIANGLE),
         }
     }
 
@@ -175,7 +184,7 @@ impl MemoryEstimate {
 
     /// The sum.
     pub fn total(&self) -> u64 {
-        self.image + self.triangles + self.grid
+        self.image + self.triangles + self.lists
     }
 }
 
@@ -216,8 +225,8 @@ mod tests {
         assert_eq!(crate::render::band_rows_for(300), 9280);
         assert_eq!(crate::render::band_rows_for(u32::MAX), 64);
         assert_eq!(
-            (streamed.triangles, streamed.grid),
-            (whole.triangles, whole.grid)
+            (streamed.triangles, streamed.lists),
+            (whole.triangles, whole.lists)
         );
         assert_eq!(MemoryEstimate::streamed(&scene, 1 << 20).image, whole.image);
     }

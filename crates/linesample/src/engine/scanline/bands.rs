@@ -368,6 +368,38 @@ mod tests {
             .collect()
     }
 
+    /// The memory estimate's allowance for the scanline lists
+    /// ([`crate::frame::LIST_BYTES_PER_TRIANGLE`]) covers what they hold, and what binning
+    /// holds while they are built, on the dense random scenes it was taken from.
+    #[test]
+    fn the_memory_estimate_covers_the_band_lists_of_dense_scenes() {
+        use crate::builtin::{generate, BuiltinOptions};
+        use crate::engine::scanline::{strip_rows, StripColumns};
+        use std::mem::size_of;
+        for size in [1024, 2048] {
+            let o = BuiltinOptions {
+                width: Some(size),
+                height: Some(size),
+                angle: 0.0,
+                offset: 0.0,
+                count: Some(20_000),
+            };
+            let scene = generate("random", &o).unwrap().validate().unwrap();
+            let tris = crate::setup::prepare(&scene, 3.0);
+            let rows = LineBands::new(&tris, Axis::Horizontal, size);
+            let strip = strip_rows(size);
+            let strips = StripColumns::new(&tris, strip, size.div_ceil(strip), 4.0);
+            let entry = size_of::<u32>() + size_of::<[f64; 2]>();
+            let held = rows.entries() * entry + strips.items.len() * size_of::<u32>();
+            let building = tris.len() * size_of::<(u32, u32)>() + rows.entries() * 8;
+            let allowed = tris.len() as u64 * crate::frame::LIST_BYTES_PER_TRIANGLE;
+            assert!(
+                ((held + building) as u64) <= allowed,
+                "{size}²: {held} + {building} bytes, {allowed} allowed"
+            );
+        }
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(24))]
 

@@ -513,5 +513,5 @@ fn the_memory_estimate_counts_texture_planes() {
     let (a, b) = (MemoryEstimate::of(&textured), MemoryEstimate::of(&plain));
     let planes = std::mem::size_of::<crate::setup::ScreenTexture>() as u64;
     assert_eq!(a.triangles, b.triangles + 2 * planes);
-    assert_eq!((a.image, a.grid), (b.image, b.grid));
+    assert_eq!((a.image, a.lists), (b.image, b.lists));
 }
