@@ -430,9 +430,28 @@ impl Scene {
         PyArray3::from_owned_array(py, a)
     }
 
-    /// The scene as JSON in the scene format.
-    fn to_json(&self) -> String {
-        describe(&self.inner).to_json()
+    /// The scene as JSON in the scene format. A scene with textured triangles is refused with
+    /// a `SceneError`: the format has no textures (a JSON scene takes them from its mesh
+    /// files), and written without them the scene would render differently.
+    fn to_json(&self, py: Python<'_>) -> PyResult<String> {
+        let textured = self
+            .inner
+            .triangles
+            .iter()
+            .filter(|t| t.tex.is_some())
+            .count();
+        if textured > 0 {
+            return Err(scene_error(
+                py,
+                format!(
+                    "to_json: {textured} of the scene's {} triangles are textured, and the JSON \
+                     scene format has no textures (a JSON scene takes them from its mesh \
+                     files, under \"meshes\"); pickle the Scene to keep it whole",
+                    self.inner.triangles.len()
+                ),
+            ));
+        }
+        Ok(describe(&self.inner).to_json())
     }
 
     /// The same scene at another size (a camera keeps its view).

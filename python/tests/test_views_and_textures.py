@@ -89,3 +89,14 @@ def test_a_textured_scene_pickles_with_its_textures(tmp_path):
     # Truncated bytes (a texture cut short) are refused, not read past.
     with pytest.raises(ls.SceneError, match="not the bytes of a linesample scene"):
         ls.Scene.from_bytes(data[:-5])
+
+
+def test_a_textured_scene_is_not_written_as_json_without_its_textures(tmp_path):
+    # The JSON scene format has no textures: to_json refuses rather than drop them (the
+    # scene read back would render flat), and says what keeps the scene whole.
+    scene = ls.load(textured_obj(tmp_path), 24, 16)
+    with pytest.raises(ls.SceneError, match=r"2 of the scene's 2 triangles are textured.*pickle"):
+        scene.to_json()
+    # An untextured scene still round-trips.
+    plain = ls.load("builtin:edge", 24, 16)
+    assert ls.Scene.from_json(plain.to_json()) == plain
