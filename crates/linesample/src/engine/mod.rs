@@ -42,8 +42,9 @@ use crate::method::placement::Placement;
 use crate::method::point::MAX_SPP;
 use crate::method::regular::Regular;
 use crate::method::Method;
+use crate::sample::line::Axis;
 use crate::sample::stratified::Sampler;
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 /// A progress callback: called with the number of rows finished since its last call, from
 /// any thread.
@@ -181,8 +182,10 @@ pub struct Renderer<'f> {
 /// scanline engine bins the triangles by lines itself.
 #[derive(Debug)]
 enum Bound {
-    ScanlineLine(Placement),
-    ScanlineCentres,
+    /// The lists are built on the first call of [`Renderer::render_rows`] and kept for the
+    /// next windows.
+    ScanlineLine(Placement, OnceLock<scanline::LineLists>),
+    ScanlineCentres(OnceLock<scanline::bands::LineBands>),
     PixelLine(Placement, Arc<TriangleGrid>),
     PixelDirected(Placement, Directions, Arc<TriangleGrid>),
     PixelRegular(Arc<TriangleGrid>),
@@ -224,10 +227,10 @@ impl<'f> Renderer<'f> {
                     // estimator, so the same image; `engine::tests`).
                     Bound::PixelLine(p, frame.grid(p.sample_half_length(r)))
                 } else {
-                    Bound::ScanlineLine(p)
+                    Bound::ScanlineLine(p, OnceLock::new())
                 }
             }
-            Job::ScanlineCentres => Bound::ScanlineCentres,
+            Job::ScanlineCentres => Bound::ScanlineCentres(OnceLock::new()),
             Job::PixelLine(p) => {
                 check_filter(method, p, frame.filter())?;
                 Bound::PixelLine(p, frame.grid(p.sample_half_length(r)))
@@ -280,7 +283,7 @@ impl<'f> Renderer<'f> {
     /// image do ([`Renderer::render_rows`]).
     pub fn chunk_rows(&self) -> u32 {
         match &self.bound {
-            Bound::ScanlineLine(_) => scanline::strip_rows(self.frame.width()),
+            Bound::ScanlineLine(..) => scanline::strip_rows(self.frame.width()),
             Bound::Hybrid(h) if h.line_grid.is_none() => scanline::strip_rows(self.frame.width()),
             Bound::Bands { .. } => bands::BAND,
             Bound::Subrows(_) => bands::subrows::BAND,
@@ -380,11 +383,25 @@ impl<'f> Renderer<'f> {
             size.1
         );
         match &self.bound {
-            Bound::ScanlineLine(placement) => {
-                scanline::render_line_rows(tris, filter, *placement, size, rows, bg, progress)
+            Bound::ScanlineLine(placement, lists) => {
+                let lists = lists.get_or_init(|| {
+                    let setup = scanline::LineSetup {
+                        tris,
+                        filter,
+                        placement: *placement,
+                        background: bg,
+                    };
+                    scanline::LineLists::new(&setup, size, scanline::strip_rows(size.0))
+                });
+                scanline::render_line_rows_with(
+                    lists, tris, filter, *placement, size, rows, bg, progress,
+                )
             }
-            Bound::ScanlineCentres => {
-                scanline::centres::render_regular_rows(tris, size, rows, bg, progress)
+            Bound::ScanlineCentres(bands) => {
+                let bands = bands.get_or_init(|| {
+                    scanline::bands::LineBands::new(tris, Axis::Horizontal, size.1)
+                });
+                scanline::centres::render_regular_rows_with(bands, tris, size, rows, bg, progress)
             }
             Bound::PixelLine(placement, grid) => {
                 let e = LineEstimator::new(tris, grid, filter, bg).with_placement(*placement);

@@ -40,13 +40,27 @@ pub fn render_regular_rows(
     background: DVec3,
     progress: Progress<'_>,
 ) -> Image {
+    let bands = LineBands::new(tris, Axis::Horizontal, height);
+    render_regular_rows_with(&bands, tris, (width, height), rows, background, progress)
+}
+
+/// [`render_regular_rows`] with the row bands already built for the whole image
+/// (`LineBands::new(tris, Axis::Horizontal, height)`), as a renderer asked for window after
+/// window of rows keeps them: the same image.
+pub fn render_regular_rows_with(
+    bands: &LineBands,
+    tris: &[ScreenTriangle],
+    (width, _): (u32, u32),
+    rows: std::ops::Range<u32>,
+    background: DVec3,
+    progress: Progress<'_>,
+) -> Image {
     let mut image = Image::new(width, rows.len() as u32);
     if width == 0 || rows.is_empty() {
         return image;
     }
-    let bands = LineBands::new(tris, Axis::Horizontal, height);
     let row = |j: usize, out: &mut [[f32; 3]], z: &mut ZRow| {
-        render_row(tris, &bands, j as u32, background, out, z);
+        render_row(tris, bands, j as u32, background, out, z);
         if let Some(p) = progress {
             p(1);
         }

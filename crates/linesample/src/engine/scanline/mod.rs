@@ -116,6 +116,7 @@ struct StripScratch {
 
 /// For each strip, the triangles that can reach its pieces of column, binned by bands of
 /// columns.
+#[derive(Debug)]
 pub struct StripColumns {
     /// Triangles per strip (compressed rows over strips).
     offsets: Vec<u32>,
@@ -153,8 +154,8 @@ struct Strips<'a> {
     half_length: f64,
     background: DVec3,
     placement: Placement,
-    rows: LineBands,
-    columns: StripColumns,
+    rows: &'a LineBands,
+    columns: &'a StripColumns,
     /// An empty grid: the per-pixel engine of [`Self::exact_sample`] is given its triangles.
     no_grid: TriangleGrid,
     /// Rows per strip.
@@ -338,14 +339,65 @@ pub fn render_line_rows(
     background: DVec3,
     progress: Progress<'_>,
 ) -> Image {
-    let strip = strip_rows(width);
     let setup = LineSetup {
         tris,
         filter,
         placement,
         background,
     };
-    render_strips(&setup, (width, height), strip, rows, progress)
+    let lists = LineLists::new(&setup, (width, height), strip_rows(width));
+    render_strips(&setup, &lists, (width, height), rows, progress)
+}
+
+/// [`render_line_rows`] with the lists already built for the whole image
+/// ([`LineLists::new`] of the same triangles, filter, placement and size, with
+/// [`strip_rows`]): what a renderer asked for window after window of rows uses, so that the
+/// triangles are binned once, not once a window (128 windows in a streamed render at
+/// 16384²). The image is the same: the lists are.
+#[allow(clippy::too_many_arguments)]
+pub fn render_line_rows_with(
+    lists: &LineLists,
+    tris: &[ScreenTriangle],
+    filter: &Filter,
+    placement: Placement,
+    size: (u32, u32),
+    rows: std::ops::Range<u32>,
+    background: DVec3,
+    progress: Progress<'_>,
+) -> Image {
+    let setup = LineSetup {
+        tris,
+        filter,
+        placement,
+        background,
+    };
+    render_strips(&setup, lists, size, rows, progress)
+}
+
+/// The lists a line-sampling render reads, for the whole image: the triangles by bands of
+/// rows, and for each strip of rows the triangles its pieces of column can meet.
+#[derive(Debug)]
+pub struct LineLists {
+    rows: LineBands,
+    columns: StripColumns,
+    /// Rows per strip (at most [`sinks::MAX_ROWS`]).
+    strip: u32,
+}
+
+impl LineLists {
+    /// Bins `setup`'s triangles for an image of `size` in strips of `strip` rows (clamped to
+    /// what the per-column flat masks hold).
+    pub fn new(setup: &LineSetup<'_>, (_, height): (u32, u32), strip: u32) -> Self {
+        // At most 64 rows, one bit each in the per-column flat masks.
+        let strip = strip.clamp(1, sinks::MAX_ROWS);
+        let strips = height.div_ceil(strip);
+        let half_length = setup.placement.sample_half_length(setup.filter.radius());
+        LineLists {
+            rows: LineBands::new(setup.tris, Axis::Horizontal, height),
+            columns: StripColumns::new(setup.tris, strip, strips, half_length + 2.0),
+            strip,
+        }
+    }
 }
 
 /// The scene and the estimator of a line-sampling render.
@@ -369,15 +421,16 @@ pub fn render_line_in_strips(
     strip: u32,
     progress: Progress<'_>,
 ) -> Image {
-    render_strips(setup, (width, height), strip, 0..height, progress)
+    let lists = LineLists::new(setup, (width, height), strip);
+    render_strips(setup, &lists, (width, height), 0..height, progress)
 }
 
-/// [`render_line_in_strips`] of the rows `rows` only, which start on a strip (a multiple of
-/// `strip`) and end on one or at the last row.
+/// [`render_line_in_strips`] of the rows `rows` only, which start on a strip of `lists` (a
+/// multiple of its rows) and end on one or at the last row.
 fn render_strips(
     setup: &LineSetup<'_>,
+    lists: &LineLists,
     (width, height): (u32, u32),
-    strip: u32,
     rows: std::ops::Range<u32>,
     progress: Progress<'_>,
 ) -> Image {
@@ -392,9 +445,7 @@ fn render_strips(
     if w == 0 || rows.is_empty() {
         return image;
     }
-    // At most 64 rows, one bit each in the per-column flat masks.
-    let strip = strip.clamp(1, sinks::MAX_ROWS);
-    let strips = height.div_ceil(strip);
+    let strip = lists.strip;
     let half_length = placement.sample_half_length(filter.radius());
     let job = Strips {
         tris,
@@ -402,8 +453,8 @@ fn render_strips(
         half_length,
         background,
         placement,
-        rows: LineBands::new(tris, Axis::Horizontal, height),
-        columns: StripColumns::new(tris, strip, strips, half_length + 2.0),
+        rows: &lists.rows,
+        columns: &lists.columns,
         no_grid: TriangleGrid::new(&[], 1, 1, half_length),
         strip,
         width,
