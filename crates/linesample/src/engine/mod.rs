@@ -385,13 +385,8 @@ impl<'f> Renderer<'f> {
         match &self.bound {
             Bound::ScanlineLine(placement, lists) => {
                 let lists = lists.get_or_init(|| {
-                    let setup = scanline::LineSetup {
-                        tris,
-                        filter,
-                        placement: *placement,
-                        background: bg,
-                    };
-                    scanline::LineLists::new(&setup, size, scanline::strip_rows(size.0))
+                    let strip = scanline::strip_rows(size.0);
+                    scanline::LineLists::new(tris, filter, *placement, size, strip)
                 });
                 scanline::render_line_rows_with(
                     lists, tris, filter, *placement, size, rows, bg, progress,

@@ -339,14 +339,11 @@ pub fn render_line_rows(
     background: DVec3,
     progress: Progress<'_>,
 ) -> Image {
-    let setup = LineSetup {
-        tris,
-        filter,
-        placement,
-        background,
-    };
-    let lists = LineLists::new(&setup, (width, height), strip_rows(width));
-    render_strips(&setup, &lists, (width, height), rows, progress)
+    let size = (width, height);
+    let lists = LineLists::new(tris, filter, placement, size, strip_rows(width));
+    render_line_rows_with(
+        &lists, tris, filter, placement, size, rows, background, progress,
+    )
 }
 
 /// [`render_line_rows`] with the lists already built for the whole image
@@ -385,16 +382,22 @@ pub struct LineLists {
 }
 
 impl LineLists {
-    /// Bins `setup`'s triangles for an image of `size` in strips of `strip` rows (clamped to
-    /// what the per-column flat masks hold).
-    pub fn new(setup: &LineSetup<'_>, (_, height): (u32, u32), strip: u32) -> Self {
+    /// Bins `tris` for line samples of `filter` under `placement` on an image of `size`, in
+    /// strips of `strip` rows (clamped to what the per-column flat masks hold).
+    pub fn new(
+        tris: &[ScreenTriangle],
+        filter: &Filter,
+        placement: Placement,
+        (_, height): (u32, u32),
+        strip: u32,
+    ) -> Self {
         // At most 64 rows, one bit each in the per-column flat masks.
         let strip = strip.clamp(1, sinks::MAX_ROWS);
         let strips = height.div_ceil(strip);
-        let half_length = setup.placement.sample_half_length(setup.filter.radius());
+        let half_length = placement.sample_half_length(filter.radius());
         LineLists {
-            rows: LineBands::new(setup.tris, Axis::Horizontal, height),
-            columns: StripColumns::new(setup.tris, strip, strips, half_length + 2.0),
+            rows: LineBands::new(tris, Axis::Horizontal, height),
+            columns: StripColumns::new(tris, strip, strips, half_length + 2.0),
             strip,
         }
     }
@@ -421,8 +424,9 @@ pub fn render_line_in_strips(
     strip: u32,
     progress: Progress<'_>,
 ) -> Image {
-    let lists = LineLists::new(setup, (width, height), strip);
-    render_strips(setup, &lists, (width, height), 0..height, progress)
+    let size = (width, height);
+    let lists = LineLists::new(setup.tris, setup.filter, setup.placement, size, strip);
+    render_strips(setup, &lists, size, 0..height, progress)
 }
 
 /// [`render_line_in_strips`] of the rows `rows` only, which start on a strip of `lists` (a
