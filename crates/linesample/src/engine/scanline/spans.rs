@@ -354,6 +354,11 @@ impl LineContext<'_> {
     }
 
     /// Turns pieces into spans and classifies and weighs each boundary.
+    ///
+    /// One pass over the pieces: each piece's segment and colour are read once and carried
+    /// to the boundary after it, where it is the left piece (an earlier version read the
+    /// pieces again for the boundaries, looking each segment up three times and each colour
+    /// back out of the spans: a fifth of a dense line's instructions were in `classify`).
     fn classify(
         &self,
         line: f64,
@@ -368,89 +373,103 @@ impl LineContext<'_> {
         out.weight.clear();
         out.edges.clear();
         out.flat.clear();
-        for &(x, s) in pieces {
-            out.x.push(x);
-            let (owner, flat) = if s == BACKGROUND {
-                (BACKGROUND, Some(self.background))
+        let piece = |s: u32| -> (Option<&LineSeg>, u32, Option<DVec3>) {
+            if s == BACKGROUND {
+                (None, BACKGROUND, Some(self.background))
             } else {
                 let g = &segs[s as usize];
-                (g.tri, g.flat)
-            };
+                (Some(g), g.tri, g.flat)
+            }
+        };
+        let Some((&(x0, s0), rest)) = pieces.split_first() else {
+            out.x.push(hi);
+            return self.flat_ranges(out);
+        };
+        let (mut left, owner, mut left_flat) = piece(s0);
+        out.x.push(x0);
+        out.owner.push(owner);
+        out.flat.push(left_flat);
+        for &(x, s) in rest {
+            let (right, owner, right_flat) = piece(s);
+            out.x.push(x);
             out.owner.push(owner);
-            out.flat.push(flat);
-        }
-        out.x.push(hi);
-        for (k, w) in pieces.windows(2).enumerate() {
-            let ((_, l), (x, r)) = (w[0], w[1]);
-            let seg = |s: u32| (s != BACKGROUND).then(|| &segs[s as usize]);
-            let ends = seg(l).and_then(|a| (a.x1 == x).then_some(()).and(a.e1.map(|e| (a, e))));
-            let starts = seg(r).and_then(|b| (b.x0 == x).then_some(()).and(b.e0.map(|e| (b, e))));
-            let bound = match (ends, starts) {
-                (Some((a, ea)), Some((b, eb))) => {
-                    if a.depth(x) <= b.depth(x) {
-                        Some(Bound::Edge {
-                            tri: a.tri,
-                            edge: ea,
-                        })
-                    } else {
-                        Some(Bound::Edge {
-                            tri: b.tri,
-                            edge: eb,
-                        })
-                    }
-                }
-                (Some((a, ea)), None) => Some(Bound::Edge {
-                    tri: a.tri,
-                    edge: ea,
-                }),
-                (None, Some((b, eb))) => Some(Bound::Edge {
-                    tri: b.tri,
-                    edge: eb,
-                }),
-                (None, None) => match (seg(l), seg(r)) {
-                    (Some(a), Some(b)) => Some(Bound::Created { a: a.tri, b: b.tri }),
-                    _ => None,
-                },
-            };
-            let jump = bound.map_or(0.0, |_| {
-                self.jump_between(line, x, (l, r), &out.flat[k..k + 2], segs)
-            });
-            let (weight, edge) = match bound {
-                Some(b) if jump > COLOR_JUMP_EPS => {
-                    // A shared edge of one surface: both segments meet on an edge here at one
-                    // depth (the per-pixel engine's `is_shared_edge`); asked of image edges
-                    // only, as there.
-                    let shared = matches!(
-                        (ends, starts),
-                        (Some((a, _)), Some((c, _))) if visibility::depths_meet(a.depth(x), c.depth(x))
-                    );
-                    // An image edge's `sin²θ` was taken with its segment (the same number).
-                    let sin2 = match (ends, starts, b) {
-                        (Some((a, ea)), _, Bound::Edge { tri, edge })
-                            if a.tri == tri && ea == edge =>
-                        {
-                            a.sin2_1
-                        }
-                        (_, Some((c, ec)), Bound::Edge { tri, edge })
-                            if c.tri == tri && ec == edge =>
-                        {
-                            c.sin2_0
-                        }
-                        _ => self.sin2(b),
-                    };
-                    let e = self.extent(b, sin2, line, x);
-                    (
-                        sin2 * edge_share(shared, jump),
-                        e.covering_within(self.sample_radius, self.footprint),
-                    )
-                }
-                _ => (0.0, EdgeExtent::NOT_AN_EDGE),
-            };
+            out.flat.push(right_flat);
+            let (bound, weight, edge) =
+                self.boundary(line, x, (left, right), (left_flat, right_flat));
             out.bound.push(bound);
             out.weight.push(weight);
             out.edges.push(edge);
+            (left, left_flat) = (right, right_flat);
         }
+        out.x.push(hi);
         self.flat_ranges(out);
+    }
+
+    /// The boundary at `x` between the visible pieces of segments `l` and `r` (`None`: the
+    /// background), whose constant colours, if any, are `flat`: what separates them, its edge
+    /// weight and what placing it needs.
+    #[inline(always)]
+    fn boundary(
+        &self,
+        line: f64,
+        x: f64,
+        (l, r): (Option<&LineSeg>, Option<&LineSeg>),
+        flat: (Option<DVec3>, Option<DVec3>),
+    ) -> (Option<Bound>, f64, EdgeExtent) {
+        let ends = l.and_then(|a| (a.x1 == x).then_some(()).and(a.e1.map(|e| (a, e))));
+        let starts = r.and_then(|b| (b.x0 == x).then_some(()).and(b.e0.map(|e| (b, e))));
+        let bound = match (ends, starts) {
+            (Some((a, ea)), Some((b, eb))) => {
+                if a.depth(x) <= b.depth(x) {
+                    Some(Bound::Edge {
+                        tri: a.tri,
+                        edge: ea,
+                    })
+                } else {
+                    Some(Bound::Edge {
+                        tri: b.tri,
+                        edge: eb,
+                    })
+                }
+            }
+            (Some((a, ea)), None) => Some(Bound::Edge {
+                tri: a.tri,
+                edge: ea,
+            }),
+            (None, Some((b, eb))) => Some(Bound::Edge {
+                tri: b.tri,
+                edge: eb,
+            }),
+            (None, None) => match (l, r) {
+                (Some(a), Some(b)) => Some(Bound::Created { a: a.tri, b: b.tri }),
+                _ => None,
+            },
+        };
+        let Some(b) = bound else {
+            return (None, 0.0, EdgeExtent::NOT_AN_EDGE);
+        };
+        let jump = self.jump_between(line, x, (l.map(|g| g.tri), r.map(|g| g.tri)), flat);
+        if jump <= COLOR_JUMP_EPS || jump.is_nan() {
+            return (bound, 0.0, EdgeExtent::NOT_AN_EDGE);
+        }
+        // A shared edge of one surface: both segments meet on an edge here at one depth (the
+        // per-pixel engine's `is_shared_edge`); asked of image edges only, as there.
+        let shared = matches!(
+            (ends, starts),
+            (Some((a, _)), Some((c, _))) if visibility::depths_meet(a.depth(x), c.depth(x))
+        );
+        // An image edge's `sin²θ` was taken with its segment (the same number).
+        let sin2 = match (ends, starts, b) {
+            (Some((a, ea)), _, Bound::Edge { tri, edge }) if a.tri == tri && ea == edge => a.sin2_1,
+            (_, Some((c, ec)), Bound::Edge { tri, edge }) if c.tri == tri && ec == edge => c.sin2_0,
+            _ => self.sin2(b),
+        };
+        let e = self.extent(b, sin2, line, x);
+        (
+            bound,
+            sin2 * edge_share(shared, jump),
+            e.covering_within(self.sample_radius, self.footprint),
+        )
     }
 
     /// [`LineSpans::flat_lo`] and [`LineSpans::flat_hi`]. A boundary at `x` with `sin θ = s`
@@ -518,25 +537,23 @@ impl LineContext<'_> {
             .max_element()
     }
 
-    /// [`Self::colour_jump`] between the pieces `l` and `r` (segment indices or
-    /// [`BACKGROUND`]) meeting at `x`, whose constant colours, if any, are `flat`. Between
-    /// two flat colours the jump is read from them: a flat plane's `at` is its base exactly
-    /// (it adds `0·(x − o)`), so the answer is the same (a fifth of the sweep's instructions
-    /// on the comb went to evaluating the two planes).
+    /// [`Self::colour_jump`] between the triangles `l` and `r` (`None`: the background)
+    /// meeting at `x`, whose constant colours, if any, are `flat`. Between two flat colours
+    /// the jump is read from them: a flat plane's `at` is its base exactly (it adds
+    /// `0·(x − o)`), so the answer is the same (a fifth of the sweep's instructions on the
+    /// comb went to evaluating the two planes).
     #[inline]
     fn jump_between(
         &self,
         line: f64,
         x: f64,
-        (l, r): (u32, u32),
-        flat: &[Option<DVec3>],
-        segs: &[LineSeg],
+        (l, r): (Option<u32>, Option<u32>),
+        flat: (Option<DVec3>, Option<DVec3>),
     ) -> f64 {
-        if let [Some(a), Some(b)] = flat {
-            return (*a - *b).abs().max_element();
+        if let (Some(a), Some(b)) = flat {
+            return (a - b).abs().max_element();
         }
-        let tri = |s: u32| (s != BACKGROUND).then(|| segs[s as usize].tri);
-        self.colour_jump(line, x, tri(l), tri(r))
+        self.colour_jump(line, x, l, r)
     }
 
     /// What placement needs of the image edge `b` crossing the line `line` at `x` (the
