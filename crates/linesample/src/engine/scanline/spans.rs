@@ -330,9 +330,11 @@ impl LineContext<'_> {
         }
         events.sort_unstable();
         let mut pos = lo;
-        let mut k = 0;
+        // The next start, decoded once (decoding each key for the test and again for the
+        // push was a tenth of the sweep's own instructions).
+        let mut starts = events.iter().map(|&e| event_of(e)).peekable();
         loop {
-            let start = events.get(k).map(|&e| event_of(e).0);
+            let start = starts.peek().map(|&(x, _)| x);
             let ends = active.iter().map(|a| a.x1);
             let Some(x) = start.into_iter().chain(ends).min_by(f64::total_cmp) else {
                 break;
@@ -342,9 +344,8 @@ impl LineContext<'_> {
                 pos = x;
             }
             active.retain(|a| a.x1 != x);
-            while k < events.len() && event_of(events[k]).0 == x {
-                active.push(Active::of(segs, event_of(events[k]).1));
-                k += 1;
+            while let Some((_, s)) = starts.next_if(|&(at, _)| at == x) {
+                active.push(Active::of(segs, s));
             }
         }
         if hi > pos {
