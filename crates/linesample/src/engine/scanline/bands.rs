@@ -57,22 +57,7 @@ impl LineBands {
         let bands = lines.div_ceil(BAND).max(1);
         let range = |k: u32| band_range(&tris[k as usize], axis, lines);
         let (offsets, items) = bin_all(tris.len() as u32, bands as usize, range);
-        let bounds = |k: &u32| {
-            let (lo, hi) = across_bounds(&tris[*k as usize], axis);
-            [lo, hi]
-        };
-        #[cfg(feature = "parallel")]
-        let across = {
-            use rayon::prelude::*;
-            items.par_iter().map(bounds).collect()
-        };
-        #[cfg(not(feature = "parallel"))]
-        let across = items.iter().map(bounds).collect();
-        LineBands {
-            offsets,
-            items,
-            across,
-        }
+        Self::with_bounds(tris, axis, offsets, items, true)
     }
 
     /// Bins the triangles `indices` (increasing) of `tris` for `lines` lines along `axis`.
@@ -85,7 +70,7 @@ impl LineBands {
         let bands = lines.div_ceil(BAND).max(1);
         let range = |k: u32| band_range(&tris[k as usize], axis, lines);
         let (offsets, items) = bin(indices, bands as usize, range, |_, _| true);
-        Self::with_bounds(tris, axis, offsets, items)
+        Self::with_bounds(tris, axis, offsets, items, false)
     }
 
     /// [`Self::from_indices`] for pieces of line that run only over `along` (the lines'
@@ -111,23 +96,35 @@ impl LineBands {
             meets_rectangle(&tris[k as usize], x, y)
         };
         let (offsets, items) = bin(indices, count, range, meets);
-        Self::with_bounds(tris, axis, offsets, items)
+        Self::with_bounds(tris, axis, offsets, items, false)
     }
 
-    /// The lists `offsets`, `items` of [`bin`] with each entry's bounds copied beside it.
+    /// The lists `offsets`, `items` of [`bin`] with each entry's bounds copied beside it;
+    /// `on_threads` (with the `parallel` feature) copies them on the threads, for the lists of
+    /// a whole image (the per-strip lists are made on a worker already).
     fn with_bounds(
         tris: &[ScreenTriangle],
         axis: Axis,
         offsets: Vec<u32>,
         items: Vec<u32>,
+        on_threads: bool,
     ) -> Self {
-        let across = items
-            .iter()
-            .map(|&k| {
-                let (lo, hi) = across_bounds(&tris[k as usize], axis);
-                [lo, hi]
-            })
-            .collect();
+        let bounds = |&k: &u32| {
+            let (lo, hi) = across_bounds(&tris[k as usize], axis);
+            [lo, hi]
+        };
+        #[cfg(feature = "parallel")]
+        let across = if on_threads {
+            use rayon::prelude::*;
+            items.par_iter().map(bounds).collect()
+        } else {
+            items.iter().map(bounds).collect()
+        };
+        #[cfg(not(feature = "parallel"))]
+        let across = {
+            let _ = on_threads;
+            items.iter().map(bounds).collect()
+        };
         LineBands {
             offsets,
             items,
