@@ -1,6 +1,7 @@
 //! Runtime dispatch to code compiled for a wider instruction set than the target's baseline:
 //! the one module of the core allowed `unsafe` (the crate denies it everywhere else), for
-//! the single call into a `#[target_feature]` function once the CPU is known to have it.
+//! the single call into a `#[target_feature]` function once the CPU is known to have it, and
+//! for the cache hint of [`prefetch`].
 //!
 //! **Bit-identical by construction.** [`Isa::run`] compiles the caller's [`Kernel`] (inlined
 //! into the feature function) for AVX2 or AVX-512F but enables no FMA, so the compiler may use wider
@@ -91,4 +92,36 @@ unsafe fn with_avx2<K: Kernel>(kernel: K) -> K::Output {
 #[target_feature(enable = "avx2,avx512f")]
 unsafe fn with_avx512<K: Kernel>(kernel: K) -> K::Output {
     kernel.run()
+}
+
+/// Asks the CPU to bring `value`'s bytes into the cache, for a read soon: a hint that changes
+/// no value (nothing is loaded into a register, and a prefetch never faults). The scanline
+/// engines visit a line's triangles in index order, scattered over a list that outgrows the
+/// caches on dense scenes, and ask for the triangle a few places ahead
+/// ([`crate::engine::scanline::bands::prefetching`]). Elsewhere than on x86-64 it does
+/// nothing.
+#[inline(always)]
+pub fn prefetch<T>(value: &T) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
+        let start = (value as *const T).cast::<i8>();
+        let len = std::mem::size_of::<T>();
+        let mut offset = 0;
+        while offset < len {
+            // SAFETY: `_mm_prefetch` needs SSE, part of the x86-64 baseline; the address is
+            // inside `value`, which the reference keeps alive, and a prefetch reads nothing
+            // into the program and cannot fault.
+            unsafe { _mm_prefetch::<_MM_HINT_T0>(start.wrapping_add(offset)) };
+            offset += 64;
+        }
+        // The last byte, whose cache line the steps of 64 miss when `value` is not aligned
+        // to one.
+        if len > 0 {
+            // SAFETY: as above.
+            unsafe { _mm_prefetch::<_MM_HINT_T0>(start.wrapping_add(len - 1)) };
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = value;
 }

@@ -33,6 +33,31 @@ pub struct LineBands {
     across: Vec<[f64; 2]>,
 }
 
+/// How many places ahead [`prefetching`] asks for a triangle: enough for a load from memory
+/// to arrive while the triangles between are visited (not tuned).
+const PREFETCH_AHEAD: usize = 8;
+
+/// The triangles `list` of `tris`, in order, each visit asking for the triangle eight places
+/// on ([`crate::simd::prefetch`]). A line's triangles are scattered over `tris` in index
+/// order, and on dense scenes their loads missed the caches: asking ahead took about 14 % off
+/// a one-thread `line` render of 10⁶ triangles at 1024² (whole processes) and about 27 % off
+/// `regular`'s (`bench`, docs/benchmarks.md). The same triangles in the same order: nothing
+/// computed depends on it.
+#[inline]
+pub fn prefetching<'a>(
+    tris: &'a [ScreenTriangle],
+    list: &'a [u32],
+) -> impl Iterator<Item = u32> + 'a {
+    list.iter().enumerate().map(move |(n, &k)| {
+        if let Some(&ahead) = list.get(n + PREFETCH_AHEAD) {
+            if let Some(t) = tris.get(ahead as usize) {
+                crate::simd::prefetch(t);
+            }
+        }
+        k
+    })
+}
+
 /// The across-the-line bounds `[lo, hi]` of a triangle for lines of `axis`.
 #[inline]
 pub fn across_bounds(t: &ScreenTriangle, axis: Axis) -> (f64, f64) {

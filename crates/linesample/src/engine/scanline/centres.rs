@@ -17,8 +17,14 @@ use crate::sample::line::{line_crossing, Axis, LineCrossing};
 use crate::setup::ScreenTriangle;
 use glam::DVec3;
 
-/// Per-thread z-buffer row: (depth, source, triangle) per pixel.
-type ZRow = Vec<(f64, u32, u32)>;
+/// Per-thread buffers of a row: the z-buffer, (depth, source, triangle) per pixel, and the
+/// row's triangles, listed before they are visited so that each can be asked for ahead of its
+/// turn ([`super::bands::prefetching`], as the line engine does).
+#[derive(Debug, Default)]
+struct ZRow {
+    z: Vec<(f64, u32, u32)>,
+    active: Vec<u32>,
+}
 
 const NONE: u32 = u32::MAX;
 
@@ -128,10 +134,13 @@ fn render_row(
 ) {
     let w = out.len() as i64;
     let y = j as f64 + 0.5;
+    let ZRow { z, active } = z;
     z.clear();
     z.resize(out.len(), (f64::INFINITY, NONE, NONE));
+    active.clear();
+    active.extend(bands.active(j));
     let centre = |i: i64| i as f64 + 0.5;
-    'tris: for k in bands.active(j) {
+    'tris: for k in super::bands::prefetching(tris, active) {
         let t = &tris[k as usize];
         // Pixels whose centre is inside the bounding box along x (shade_point's test).
         let (b0, b2) = (t.bounds[0], t.bounds[2]);

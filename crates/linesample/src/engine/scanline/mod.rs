@@ -100,6 +100,9 @@ pub fn strip_rows(width: u32) -> u32 {
 #[derive(Debug, Default)]
 pub struct LineScratch {
     sweep: SweepScratch,
+    /// The line's triangles, listed before they are clipped so that each can be asked for
+    /// ahead of its turn ([`bands::prefetching`]).
+    active: Vec<u32>,
     spans: LineSpans,
 }
 
@@ -293,7 +296,9 @@ fn sweep_line(
 ) -> bool {
     let line = j as f64 + 0.5;
     s.sweep.segs.clear();
-    for k in active {
+    s.active.clear();
+    s.active.extend(active);
+    for k in bands::prefetching(ctx.tris, &s.active) {
         if let Some(g) = clip_to_line(&ctx.tris[k as usize], k, ctx.axis, line, lo, hi) {
             s.sweep.segs.push(g);
         }

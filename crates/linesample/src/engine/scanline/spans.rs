@@ -333,23 +333,35 @@ impl LineContext<'_> {
         // The next start, decoded once (decoding each key for the test and again for the
         // push was a tenth of the sweep's own instructions).
         let mut starts = events.iter().map(|&e| event_of(e)).peekable();
+        // The nearest end of the active segments (`total_cmp` order), kept as segments come
+        // and go instead of scanned for at every event: the events between two ends are
+        // starts, which remove nothing. (Scanning `active` for the nearest end and again to
+        // remove it at every event were a third of a line's instructions outside `envelope`
+        // at 10⁶ triangles on 1024², where a line crosses some seventeen surfaces at a time.
+        // Keeping `active` sorted by its ends saved more there and cost more on shallower
+        // lines, where most of the events are.)
+        let mut next_end: Option<f64> = None;
         loop {
             let start = starts.peek().map(|&(x, _)| x);
-            let ends = active.iter().map(|a| a.x1);
-            let Some(x) = start.into_iter().chain(ends).min_by(f64::total_cmp) else {
+            let Some(x) = start.into_iter().chain(next_end).min_by(f64::total_cmp) else {
                 break;
             };
             if x > pos {
-                envelope(active, pos, x, pieces);
+                envelope(active, segs, pos, x, pieces);
                 pos = x;
             }
-            active.retain(|a| a.x1 != x);
+            if next_end.is_some_and(|e| e == x) {
+                active.retain(|a| a.x1 != x);
+                next_end = active.iter().map(|a| a.x1).min_by(f64::total_cmp);
+            }
             while let Some((_, s)) = starts.next_if(|&(at, _)| at == x) {
-                active.push(Active::of(segs, s));
+                let a = Active::of(segs, s);
+                next_end = Some(next_end.map_or(a.x1, |e| min_total(e, a.x1)));
+                active.push(a);
             }
         }
         if hi > pos {
-            envelope(active, pos, hi, pieces);
+            envelope(active, segs, pos, hi, pieces);
         }
         self.classify(line, segs, pieces, hi, out);
     }
@@ -595,8 +607,91 @@ fn push(pieces: &mut Vec<(f64, u32)>, x: f64, owner: u32) {
     }
 }
 
+/// The smaller of `a` and `b` in `total_cmp` order (the one `min_by(f64::total_cmp)` keeps).
+#[inline]
+fn min_total(a: f64, b: f64) -> f64 {
+    if b.total_cmp(&a).is_lt() {
+        b
+    } else {
+        a
+    }
+}
+
+/// The surface of the last piece, if it is still active at `pos` (it is unless it ended
+/// there): [`envelope`]'s guess of the owner just right of `pos`. Only the cost depends on it.
+#[inline]
+fn guess(segs: &[LineSeg], pieces: &[(f64, u32)], pos: f64) -> Option<Active> {
+    let &(_, s) = pieces.last()?;
+    (s != BACKGROUND && segs[s as usize].x1 != pos).then(|| Active::of(segs, s))
+}
+
+/// A line's key for the choice of the nearest surface just right of a point: depth there,
+/// then slope (`+ 0.0` turns −0 into +0: `total_cmp` orders them, the per-pixel engine's `<`
+/// does not, and a flat triangle's slope is −0 or +0 by the sign of its plane's
+/// coefficients; a fan with a vertex on the line gave its sliver to the wrong triangle), then
+/// source, then index. A crossing candidate has the same shape with the crossing's position
+/// in place of the depth.
+type Key = (f64, f64, u32, u32);
+
+/// `a` before `b` in the lexicographic `total_cmp` order of [`Key`]s. The first components
+/// have had `+ 0.0` added, so neither is −0, and for two such numbers that are not NaN `<` and
+/// `>` say what `total_cmp` says: the plain comparisons decide unless the first components are
+/// equal or one is NaN, and then the whole chain does (on dense lines `total_cmp`'s chain was
+/// a fifth of `envelope`'s instructions).
+#[inline(always)]
+fn less(a: Key, b: Key) -> bool {
+    if a.0 < b.0 {
+        return true;
+    }
+    if a.0 > b.0 {
+        return false;
+    }
+    a.0.total_cmp(&b.0)
+        .then(a.1.total_cmp(&b.1))
+        .then(a.2.cmp(&b.2))
+        .then(a.3.cmp(&b.3))
+        .is_lt()
+}
+
+/// The owner's next rival: where it is first overtaken, as a [`Key`], and its place in
+/// `active`.
+type Rival = Option<(Key, usize)>;
+
+/// Offers `g` (at place `i` in `active`) as the rival of the owner `o` (whose depth at `cur`
+/// is `zo`) within `[cur, v)`: the earliest crossing by a line of smaller slope, which is
+/// nearer from there on.
+#[inline(always)]
+fn offer(g: &Active, i: usize, o: &Active, (cur, zo, v): (f64, f64, f64), next: &mut Rival) {
+    if g.s == o.s || g.z_slope >= o.z_slope {
+        return;
+    }
+    let gap = g.depth(cur) - zo;
+    // A line already level or nearer at `cur` (rounding) takes over at once.
+    let x = if gap <= 0.0 {
+        cur
+    } else {
+        cur + gap / (o.z_slope - g.z_slope)
+    };
+    if x >= v {
+        return;
+    }
+    let cand = (x + 0.0, g.z_slope + 0.0, g.source, g.s);
+    if next.is_none_or(|(n, _)| less(cand, n)) {
+        *next = Some((cand, i));
+    }
+}
+
 /// The lower envelope of the depth lines of `active` over `[u, v]` (see the module docs).
-fn envelope(active: &[Active], u: f64, v: f64, pieces: &mut Vec<(f64, u32)>) {
+///
+/// The guess is the owner just left of `u` if it is still active (the last piece's surface):
+/// most intervals of a deep line start where another surface starts behind the one seen, or
+/// one ends that was not seen, and their owner is the one before. Its first rival is then
+/// offered in the same pass over `active` as the choice of the owner, the very numbers the
+/// separate pass would compute (the same expressions of the same copies); when the owner
+/// turns out to be another, that pass's rival is dropped and the owner's own is sought. (Two
+/// passes of every interval were most of a line's instructions at 10⁶ triangles on 1024²,
+/// seventeen surfaces deep.)
+fn envelope(active: &[Active], segs: &[LineSeg], u: f64, v: f64, pieces: &mut Vec<(f64, u32)>) {
     let first = match *active {
         [] => return push(pieces, u, BACKGROUND),
         // One surface is the envelope (most intervals of most lines: a comb's row has two
@@ -604,69 +699,67 @@ fn envelope(active: &[Active], u: f64, v: f64, pieces: &mut Vec<(f64, u32)>) {
         [only] => return push(pieces, u, only.s),
         [first, ..] => first,
     };
-    // Nearest just right of u: depth, then slope, then source, then index. `+ 0.0` turns
-    // −0 into +0: `total_cmp` orders them, the per-pixel engine's `<` does not, and a flat
-    // triangle's slope is −0 or +0 by the sign of its plane's coefficients (a fan with a
-    // vertex on the line gave its sliver to the wrong triangle).
+    let guess = guess(segs, pieces, u);
     let key = |g: &Active, x: f64| (g.depth(x) + 0.0, g.z_slope + 0.0, g.source, g.s);
-    let less = |a: (f64, f64, u32, u32), b: (f64, f64, u32, u32)| {
-        a.0.total_cmp(&b.0)
-            .then(a.1.total_cmp(&b.1))
-            .then(a.2.cmp(&b.2))
-            .then(a.3.cmp(&b.3))
-            .is_lt()
-    };
-    // The owner as its place in `active`.
+    // The owner as its place in `active`, and the guessed owner's first rival.
     let mut owner = 0;
     let mut best = key(&first, u);
-    for (i, g) in active.iter().enumerate().skip(1) {
-        let k = key(g, u);
-        if less(k, best) {
-            owner = i;
-            best = k;
+    let mut ahead: Rival = None;
+    match guess {
+        Some(o) => {
+            let at = (u, o.depth(u), v);
+            offer(&first, 0, &o, at, &mut ahead);
+            for (i, g) in active.iter().enumerate().skip(1) {
+                let k = key(g, u);
+                if less(k, best) {
+                    owner = i;
+                    best = k;
+                }
+                offer(g, i, &o, at, &mut ahead);
+            }
+            if active[owner].s != o.s {
+                ahead = None;
+            }
+        }
+        None => {
+            for (i, g) in active.iter().enumerate().skip(1) {
+                let k = key(g, u);
+                if less(k, best) {
+                    owner = i;
+                    best = k;
+                }
+            }
         }
     }
+    let mut known = guess.is_some_and(|o| active[owner].s == o.s);
     let mut cur = u;
     loop {
         let o = active[owner];
         push(pieces, cur, o.s);
-        let zo = o.depth(cur);
-        // Earliest crossing by a line of smaller slope (it is nearer from there on).
-        let mut next: Option<(f64, f64, u32, u32, usize)> = None;
-        for (i, g) in active.iter().enumerate() {
-            if i == owner || g.z_slope >= o.z_slope {
-                continue;
+        let next = if known {
+            known = false;
+            ahead
+        } else {
+            let at = (cur, o.depth(cur), v);
+            let mut next: Rival = None;
+            for (i, g) in active.iter().enumerate() {
+                offer(g, i, &o, at, &mut next);
             }
-            let gap = g.depth(cur) - zo;
-            // A line already level or nearer at `cur` (rounding) takes over at once.
-            let x = if gap <= 0.0 {
-                cur
-            } else {
-                cur + gap / (o.z_slope - g.z_slope)
-            };
-            if x >= v {
-                continue;
-            }
-            let cand = (x + 0.0, g.z_slope + 0.0, g.source, g.s);
-            if next.is_none_or(|n| less(cand, (n.0, n.1, n.2, n.3))) {
-                next = Some((cand.0, cand.1, cand.2, cand.3, i));
-            }
-        }
-        match next {
-            None => return,
-            Some((x, _, _, _, i)) => {
-                let x = x.max(cur);
-                if x > cur {
-                    cur = x;
-                } else if let Some(last) = pieces.last_mut() {
-                    // Zero-length piece: the new owner takes over at the same point.
-                    if last.0 == cur && last.1 == o.s {
-                        pieces.pop();
-                    }
-                }
-                owner = i;
+            next
+        };
+        let Some(((x, ..), i)) = next else {
+            return;
+        };
+        let x = x.max(cur);
+        if x > cur {
+            cur = x;
+        } else if let Some(last) = pieces.last_mut() {
+            // Zero-length piece: the new owner takes over at the same point.
+            if last.0 == cur && last.1 == o.s {
+                pieces.pop();
             }
         }
+        owner = i;
     }
 }
 
@@ -699,6 +792,82 @@ mod tests {
         out
     }
 
+    /// The envelope as it was before its passes were fused and its comparisons took the plain
+    /// floating-point path first: the reference of the property test below.
+    fn envelope_reference(active: &[Active], u: f64, v: f64, pieces: &mut Vec<(f64, u32)>) {
+        let first = match *active {
+            [] => return push(pieces, u, BACKGROUND),
+            // One surface is the envelope (most intervals of most lines: a comb's row has two
+            // per tooth, and this was a third of the sweep's calls' cost).
+            [only] => return push(pieces, u, only.s),
+            [first, ..] => first,
+        };
+        // Nearest just right of u: depth, then slope, then source, then index. `+ 0.0` turns
+        // −0 into +0: `total_cmp` orders them, the per-pixel engine's `<` does not, and a flat
+        // triangle's slope is −0 or +0 by the sign of its plane's coefficients (a fan with a
+        // vertex on the line gave its sliver to the wrong triangle).
+        let key = |g: &Active, x: f64| (g.depth(x) + 0.0, g.z_slope + 0.0, g.source, g.s);
+        let less = |a: (f64, f64, u32, u32), b: (f64, f64, u32, u32)| {
+            a.0.total_cmp(&b.0)
+                .then(a.1.total_cmp(&b.1))
+                .then(a.2.cmp(&b.2))
+                .then(a.3.cmp(&b.3))
+                .is_lt()
+        };
+        // The owner as its place in `active`.
+        let mut owner = 0;
+        let mut best = key(&first, u);
+        for (i, g) in active.iter().enumerate().skip(1) {
+            let k = key(g, u);
+            if less(k, best) {
+                owner = i;
+                best = k;
+            }
+        }
+        let mut cur = u;
+        loop {
+            let o = active[owner];
+            push(pieces, cur, o.s);
+            let zo = o.depth(cur);
+            // Earliest crossing by a line of smaller slope (it is nearer from there on).
+            let mut next: Option<(f64, f64, u32, u32, usize)> = None;
+            for (i, g) in active.iter().enumerate() {
+                if i == owner || g.z_slope >= o.z_slope {
+                    continue;
+                }
+                let gap = g.depth(cur) - zo;
+                // A line already level or nearer at `cur` (rounding) takes over at once.
+                let x = if gap <= 0.0 {
+                    cur
+                } else {
+                    cur + gap / (o.z_slope - g.z_slope)
+                };
+                if x >= v {
+                    continue;
+                }
+                let cand = (x + 0.0, g.z_slope + 0.0, g.source, g.s);
+                if next.is_none_or(|n| less(cand, (n.0, n.1, n.2, n.3))) {
+                    next = Some((cand.0, cand.1, cand.2, cand.3, i));
+                }
+            }
+            match next {
+                None => return,
+                Some((x, _, _, _, i)) => {
+                    let x = x.max(cur);
+                    if x > cur {
+                        cur = x;
+                    } else if let Some(last) = pieces.last_mut() {
+                        // Zero-length piece: the new owner takes over at the same point.
+                        if last.0 == cur && last.1 == o.s {
+                            pieces.pop();
+                        }
+                    }
+                    owner = i;
+                }
+            }
+        }
+    }
+
     /// The pieces of the sweep as it was before only the starts were sorted: every start and
     /// end as one sorted key, the events at one position (grouped by `==`) taken together,
     /// ends found in `active` by index.
@@ -715,7 +884,7 @@ mod tests {
         while k < events.len() {
             let x = event_of(events[k]).0;
             if x > pos {
-                envelope(&active, pos, x, &mut pieces);
+                envelope_reference(&active, pos, x, &mut pieces);
                 pos = x;
             }
             while k < events.len() && event_of(events[k]).0 == x {
@@ -729,7 +898,7 @@ mod tests {
             }
         }
         if hi > pos {
-            envelope(&active, pos, hi, &mut pieces);
+            envelope_reference(&active, pos, hi, &mut pieces);
         }
         pieces
     }
@@ -739,8 +908,11 @@ mod tests {
         /// the pieces of sorting every event, bit for bit: overlapping triangles with
         /// vertices on a small integer grid (so that ends meet starts and each other exactly,
         /// and triangles share vertices), at random and often equal depths (ties broken by
-        /// source and index), on lines through grid vertices and between them. (A mutant
-        /// that took the first of two active segments without the envelope failed it.)
+        /// source and index), on lines through grid vertices and between them. The reference
+        /// also keeps the envelope as it was before its passes were fused and its nearest end
+        /// was kept instead of scanned for ([`envelope_reference`]). (A mutant that took the
+        /// first of two active segments without the envelope failed it, and so did one that
+        /// kept the guessed owner's rival when the owner was another.)
         #[test]
         fn sorting_only_the_starts_gives_the_pieces_of_sorting_every_event(
             tris in proptest::collection::vec(
