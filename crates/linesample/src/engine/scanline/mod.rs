@@ -260,7 +260,8 @@ impl Strips<'_> {
             ..ctx
         };
         let (lo, hi) = (y0 as f64 - r - 1.0, (y0 as usize + n) as f64 + r + 1.0);
-        let subset = self.columns.strip(s).iter().copied();
+        // The strip's triangles are scattered over the list too (read for their bounds).
+        let subset = bands::prefetching(self.tris, self.columns.strip(s));
         let bands =
             LineBands::from_indices_within(self.tris, subset, Axis::Vertical, self.width, (lo, hi));
         for (i, &flat_rows) in flat.iter().enumerate() {

@@ -351,8 +351,17 @@ impl LineContext<'_> {
                 pos = x;
             }
             if next_end.is_some_and(|e| e == x) {
-                active.retain(|a| a.x1 != x);
-                next_end = active.iter().map(|a| a.x1).min_by(f64::total_cmp);
+                // The segments ending here go, and the nearest end of the rest is found in
+                // the same pass.
+                let mut nearest: Option<f64> = None;
+                active.retain(|a| {
+                    let stays = a.x1 != x;
+                    if stays {
+                        nearest = Some(nearest.map_or(a.x1, |e| min_total(e, a.x1)));
+                    }
+                    stays
+                });
+                next_end = nearest;
             }
             while let Some((_, s)) = starts.next_if(|&(at, _)| at == x) {
                 let a = Active::of(segs, s);
