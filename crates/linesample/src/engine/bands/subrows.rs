@@ -58,7 +58,7 @@
 //! engine renders instead.
 
 use super::runs::{ceil_i64, floor_i64};
-use crate::engine::scanline::bands::bin_all;
+use crate::engine::scanline::bands::{bin_all, prefetching};
 use crate::engine::scanline::centres::settle;
 use crate::engine::{for_each_chunk_weighted, Progress};
 use crate::film::{to_pixel, Image};
@@ -554,7 +554,11 @@ impl Subrows<'_> {
         let h = self.plan.halo as f64;
         // The sample index near x (the samples are about 1/k apart, from −⌈R⌉).
         let guess = |x: f64| (x + h) * k as f64;
-        'tris: for &idx in candidates {
+        // The candidates are scattered over the triangle list: each is asked for ahead of its
+        // turn, as the scanline engines do (asking on the first sub-row of a source row only,
+        // when the others should find them in the cache, was slower at 10⁵ triangles on
+        // 1024²: 0.74 → 0.84 s).
+        'tris: for idx in prefetching(self.tris, candidates) {
             let t = &self.tris[idx as usize];
             let b = t.bounds;
             if y < b[1] || y > b[3] {
