@@ -41,8 +41,8 @@ const PREFETCH_AHEAD: usize = 8;
 /// on ([`crate::simd::prefetch`]). A line's triangles are scattered over `tris` in index
 /// order, and on dense scenes their loads missed the caches: asking ahead took about 14 % off
 /// a one-thread `line` render of 10⁶ triangles at 1024² (whole processes) and 20–27 % off
-/// `regular`'s at 10⁵ and 10⁶ (`bench`; docs/benchmarks.md). The same triangles in the same order: nothing
-/// computed depends on it.
+/// `regular`'s at 10⁵ and 10⁶ (`bench`; docs/benchmarks.md). The same triangles in the same
+/// order: nothing computed depends on it.
 #[inline]
 pub fn prefetching<'a>(
     tris: &'a [ScreenTriangle],
