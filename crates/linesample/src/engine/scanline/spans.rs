@@ -357,7 +357,7 @@ impl LineContext<'_> {
                 active.retain(|a| {
                     let stays = a.x1 != x;
                     if stays {
-                        nearest = Some(nearest.map_or(a.x1, |e| min_total(e, a.x1)));
+                        nearest = nearer(nearest, a.x1);
                     }
                     stays
                 });
@@ -365,7 +365,7 @@ impl LineContext<'_> {
             }
             while let Some((_, s)) = starts.next_if(|&(at, _)| at == x) {
                 let a = Active::of(segs, s);
-                next_end = Some(next_end.map_or(a.x1, |e| min_total(e, a.x1)));
+                next_end = nearer(next_end, a.x1);
                 active.push(a);
             }
         }
@@ -616,14 +616,11 @@ fn push(pieces: &mut Vec<(f64, u32)>, x: f64, owner: u32) {
     }
 }
 
-/// The smaller of `a` and `b` in `total_cmp` order (the one `min_by(f64::total_cmp)` keeps).
+/// The nearer of the end `end` (if any) and `x`, in `total_cmp` order (the one
+/// `min_by(f64::total_cmp)` keeps).
 #[inline]
-fn min_total(a: f64, b: f64) -> f64 {
-    if b.total_cmp(&a).is_lt() {
-        b
-    } else {
-        a
-    }
+fn nearer(end: Option<f64>, x: f64) -> Option<f64> {
+    Some(end.map_or(x, |e| if x.total_cmp(&e).is_lt() { x } else { e }))
 }
 
 /// The surface of the last piece, if it is still active at `pos` (it is unless it ended
@@ -713,33 +710,32 @@ fn envelope(active: &[Active], segs: &[LineSeg], u: f64, v: f64, pieces: &mut Ve
     // The owner as its place in `active`, and the guessed owner's first rival.
     let mut owner = 0;
     let mut best = key(&first, u);
+    let mut choose = |i: usize, g: &Active| {
+        let k = key(g, u);
+        if less(k, best) {
+            owner = i;
+            best = k;
+        }
+    };
     let mut ahead: Rival = None;
+    // Two loops, so that the pass without a guess does not test for one (one loop that did
+    // took 2 % more instructions on 2.5·10⁵ triangles at 512²).
     match guess {
         Some(o) => {
             let at = (u, o.depth(u), v);
             offer(&first, 0, &o, at, &mut ahead);
             for (i, g) in active.iter().enumerate().skip(1) {
-                let k = key(g, u);
-                if less(k, best) {
-                    owner = i;
-                    best = k;
-                }
+                choose(i, g);
                 offer(g, i, &o, at, &mut ahead);
             }
-            if active[owner].s != o.s {
-                ahead = None;
-            }
         }
-        None => {
-            for (i, g) in active.iter().enumerate().skip(1) {
-                let k = key(g, u);
-                if less(k, best) {
-                    owner = i;
-                    best = k;
-                }
-            }
-        }
+        None => active
+            .iter()
+            .enumerate()
+            .skip(1)
+            .for_each(|(i, g)| choose(i, g)),
     }
+    // The rival found is the owner's only if the guess was right.
     let mut known = guess.is_some_and(|o| active[owner].s == o.s);
     let mut cur = u;
     loop {
@@ -918,8 +914,9 @@ mod tests {
         /// vertices on a small integer grid (so that ends meet starts and each other exactly,
         /// and triangles share vertices), at random and often equal depths (ties broken by
         /// source and index), on lines through grid vertices and between them. The reference
-        /// also keeps the envelope as it was before its passes were fused and its nearest end
-        /// was kept instead of scanned for ([`envelope_reference`]). (A mutant that took the
+        /// also keeps the envelope as it was before its two passes were fused
+        /// ([`envelope_reference`]), and finds ends by scanning `active`, as the sweep did
+        /// before it kept the nearest end. (A mutant that took the
         /// first of two active segments without the envelope failed it, and so did one that
         /// kept the guessed owner's rival when the owner was another.)
         #[test]
