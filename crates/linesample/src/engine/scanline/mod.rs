@@ -164,6 +164,8 @@ struct Strips<'a> {
     /// Rows per strip.
     strip: u32,
     width: u32,
+    /// How much of the render to do.
+    stages: Stages,
 }
 
 impl Strips<'_> {
@@ -250,9 +252,15 @@ impl Strips<'_> {
                 store.flat(0, w, background);
                 continue;
             }
+            if !self.stages.cuts() {
+                continue;
+            }
             let mut exact = |c| self.exact_sample(&ctx, j, c, &line.sweep.segs);
             let (spans, line_at) = (&line.spans, j as f64 + 0.5);
             cut::filter_line(&ctx, self.filter, line_at, spans, 0, &mut store, &mut exact);
+        }
+        if !self.stages.columns() {
+            return;
         }
         // Columns over the strip, blended into it as they are cut.
         let ctx = LineContext {
@@ -276,6 +284,9 @@ impl Strips<'_> {
             };
             if !sweep_line(&ctx, active, i as u32, (lo, hi), line) {
                 sink.flat(0, n, background);
+                continue;
+            }
+            if !self.stages.cuts() {
                 continue;
             }
             let mut exact = |c| self.exact_sample(&ctx, i as u32, c, &line.sweep.segs);
@@ -374,7 +385,60 @@ pub fn render_line_rows_with(
         placement,
         background,
     };
-    render_strips(&setup, lists, size, rows, progress)
+    render_strips(&setup, lists, size, rows, Stages::All, progress)
+}
+
+/// How much of a line render to do. Renders do all of it; the other stages are there to
+/// measure what each part of the engine costs (`cargo bench -p linesample-bench --bench
+/// stages`, docs/benchmarks.md "Issue 18, item 2: where line's time goes"). Their images are
+/// not line-sampled images: a stage that does not cut writes only the lines that met no
+/// triangle (background runs), and [`Stages::Rows`] is the horizontal samples alone.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Stages {
+    /// Rows and columns swept, cut, filtered and blended: the render.
+    #[default]
+    All,
+    /// Every row swept, cut and filtered, no columns: one image antialiased along the rows
+    /// only, the "scanline render" of which line sampling is "equivalent to generating
+    /// two" and costs "not much more than twice" (the paper's §3.2).
+    Rows,
+    /// The visible spans of every row and of every strip's pieces of column (the bands, the
+    /// clip, the sweep with its boundary kinds and weights), nothing cut or filtered.
+    Spans,
+    /// The visible spans of every row only: the visibility work of one span-based scanline
+    /// render.
+    RowSpans,
+}
+
+impl Stages {
+    /// The samples are cut, filtered and written.
+    fn cuts(self) -> bool {
+        matches!(self, Stages::All | Stages::Rows)
+    }
+
+    /// The pieces of column are swept.
+    fn columns(self) -> bool {
+        matches!(self, Stages::All | Stages::Spans)
+    }
+}
+
+/// [`render_line`] up to `stages` (see [`Stages`]); with [`Stages::All`] the same image.
+/// Every stage builds the whole [`LineLists`], the strips' column bins too (a few percent
+/// of a dense render), since the strips' order is decided from them.
+pub fn render_line_stages(
+    setup: &LineSetup<'_>,
+    (width, height): (u32, u32),
+    stages: Stages,
+) -> Image {
+    let size = (width, height);
+    let lists = LineLists::new(
+        setup.tris,
+        setup.filter,
+        setup.placement,
+        size,
+        strip_rows(width),
+    );
+    render_strips(setup, &lists, size, 0..height, stages, None)
 }
 
 /// The lists a line-sampling render reads, for the whole image: the triangles by bands of
@@ -432,7 +496,7 @@ pub fn render_line_in_strips(
 ) -> Image {
     let size = (width, height);
     let lists = LineLists::new(setup.tris, setup.filter, setup.placement, size, strip);
-    render_strips(setup, &lists, size, 0..height, progress)
+    render_strips(setup, &lists, size, 0..height, Stages::All, progress)
 }
 
 /// [`render_line_in_strips`] of the rows `rows` only, which start on a strip of `lists` (a
@@ -442,6 +506,7 @@ fn render_strips(
     lists: &LineLists,
     (width, height): (u32, u32),
     rows: std::ops::Range<u32>,
+    stages: Stages,
     progress: Progress<'_>,
 ) -> Image {
     let &LineSetup {
@@ -468,6 +533,7 @@ fn render_strips(
         no_grid: TriangleGrid::new(&[], 1, 1, half_length),
         strip,
         width,
+        stages,
     };
     let f = |s: usize, px: &mut [[f32; 3]], scratch: &mut StripScratch| {
         job.render(s as u32, px, scratch);

@@ -449,3 +449,67 @@ fn an_edge_at_exactly_the_filter_radius_is_placed_the_same_by_both_engines() {
         "an edge at the filter radius",
     );
 }
+
+/// The stages the `stages` benchmark times: all of them is the render, bit for bit; the
+/// span stages stop before any sample is cut, so only the lines that meet no triangle are
+/// written (background), and the rows' spans leave the columns alone (a column that meets no
+/// triangle would have blended its background into the rows' values); the rows stage is
+/// the render's horizontal samples, unblended.
+#[test]
+fn partial_stages_stop_where_they_say_and_all_stages_are_the_render() {
+    let tri = TriangleDesc {
+        v: [[10.2, 8.7, 1.0], [30.9, 12.1, 1.0], [14.4, 21.3, 1.0]],
+        color: [0.9, 0.6, 0.2],
+        colors: None,
+    };
+    let scene = scene_2d(vec![tri], 40, 30).unwrap();
+    let f = FilterSpec::default().build().unwrap();
+    let placement = Placement::AlongSample;
+    let tris = crate::setup::prepare(&scene, placement.sample_half_length(f.radius()));
+    let setup = super::LineSetup {
+        tris: &tris,
+        filter: &f,
+        placement,
+        background: scene.background,
+    };
+    let size = (scene.width, scene.height);
+    let stage = |s| super::render_line_stages(&setup, size, s);
+    let whole = super::render_line(&tris, &f, placement, size, scene.background, None);
+    assert_eq!(stage(super::Stages::All), whole);
+    let bg = scene.background.as_vec3().to_array();
+    // Rows 9..=20 meet the triangle (their lines y = j + 0.5 cross its y range 8.7..21.3);
+    // the others are background runs.
+    let met = |j: u32| (9..=20).contains(&j);
+    for s in [super::Stages::Spans, super::Stages::RowSpans] {
+        let img = stage(s);
+        for j in 0..scene.height {
+            let row = &img.pixels[(j * scene.width) as usize..][..scene.width as usize];
+            if !met(j) {
+                assert!(row.iter().all(|p| *p == bg), "{s:?}: row {j} is background");
+            } else if s == super::Stages::RowSpans {
+                assert!(
+                    row.iter().all(|p| *p == [0.0; 3]),
+                    "{s:?}: row {j} unwritten"
+                );
+            }
+        }
+        assert_ne!(img, whole, "{s:?} is not the render");
+    }
+    // With the columns, the rows that met the triangle get the background blended in by
+    // the columns that meet none (left of x = 9, right of x = 32).
+    let spans = stage(super::Stages::Spans);
+    assert_ne!(spans.get(0, 15), [0.0; 3]);
+    assert_eq!(spans.get(20, 15), [0.0; 3]);
+    // The rows alone are the render's horizontal samples: where the triangle covers a
+    // horizontal sample and the vertical one (its interior), the render's blend keeps that
+    // value; at the edges the columns' samples change it.
+    let rows = stage(super::Stages::Rows);
+    assert_eq!(rows.get(15, 14), whole.get(15, 14));
+    assert_eq!(rows.get(15, 14), [0.9, 0.6, 0.2]);
+    assert_ne!(rows, whole, "the columns change the edge pixels");
+    assert!(
+        (0..scene.height).all(|j| (j * scene.width..(j + 1) * scene.width)
+            .all(|k| rows.pixels[k as usize] != [0.0; 3])),
+        "every row written"
+    );
+}
