@@ -4,6 +4,7 @@
 //!
 //! - `setup`: the frame both share (`Frame::new`: the triangles projected and set up), which
 //!   `linesample bench` times with every render and the parts below leave out;
+//! - `regular`: one point sample per pixel by scanlines, the baseline of item 2;
 //! - `row-spans`: the visible spans of every row, nothing filtered: the visibility work of
 //!   one span-based scanline render;
 //! - `rows`: every row's spans and its samples cut and filtered, no columns: one image
@@ -14,7 +15,7 @@
 //!
 //! `line / regular ≤ 2.0` as `linesample bench` times it (issue 18, item 2) is
 //! `setup + line ≤ 2·(setup + regular)`: it needs `setup + spans`, the two scanline
-//! visibility passes, below that with room left for the filtering.
+//! visibility passes, below `2·(setup + regular)` with room left for the filtering.
 //! docs/benchmarks.md, "Issue 18, item 2: where line's time goes", has the measured table.
 //!
 //! `cargo bench -p linesample-bench --bench stages -- --noplot` (all six cases; the 10⁶
