@@ -56,7 +56,8 @@ fn stages(c: &mut Criterion) {
             .find(|c| c.name == name)
             .unwrap_or_else(|| panic!("{name} is a bench case"));
         let scene = case.scene().unwrap_or_else(|e| panic!("{name}: {e}"));
-        let frame = Frame::new(&scene, &FilterSpec::default()).expect("the default filter");
+        let spec = FilterSpec::default();
+        let frame = Frame::new(&scene, &spec).expect("the default filter");
         let size = (frame.width(), frame.height());
         let setup = LineSetup {
             tris: frame.triangles(),
@@ -68,7 +69,7 @@ fn stages(c: &mut Criterion) {
         // The setup every method shares, which `linesample bench` times with each render
         // (`linesample::render` prepares the frame first).
         group.bench_function(id("setup"), |b| {
-            b.iter(|| one.install(|| black_box(Frame::new(&scene, &FilterSpec::default()))))
+            b.iter(|| one.install(|| black_box(Frame::new(&scene, &spec))))
         });
         group.bench_function(id("regular"), |b| {
             b.iter(|| {

@@ -425,20 +425,8 @@ impl Stages {
 /// [`render_line`] up to `stages` (see [`Stages`]); with [`Stages::All`] the same image.
 /// Every stage builds the whole [`LineLists`], the strips' column bins too (a few percent
 /// of a dense render), since the strips' order is decided from them.
-pub fn render_line_stages(
-    setup: &LineSetup<'_>,
-    (width, height): (u32, u32),
-    stages: Stages,
-) -> Image {
-    let size = (width, height);
-    let lists = LineLists::new(
-        setup.tris,
-        setup.filter,
-        setup.placement,
-        size,
-        strip_rows(width),
-    );
-    render_strips(setup, &lists, size, 0..height, stages, None)
+pub fn render_line_stages(setup: &LineSetup<'_>, size: (u32, u32), stages: Stages) -> Image {
+    render_whole(setup, size, strip_rows(size.0), stages, None)
 }
 
 /// The lists a line-sampling render reads, for the whole image: the triangles by bands of
@@ -490,13 +478,23 @@ pub struct LineSetup<'a> {
 /// through the rounding of depth crossings).
 pub fn render_line_in_strips(
     setup: &LineSetup<'_>,
-    (width, height): (u32, u32),
+    size: (u32, u32),
     strip: u32,
     progress: Progress<'_>,
 ) -> Image {
-    let size = (width, height);
+    render_whole(setup, size, strip, Stages::All, progress)
+}
+
+/// The whole image up to `stages`, in strips of `strip` rows, its lists built here.
+fn render_whole(
+    setup: &LineSetup<'_>,
+    size: (u32, u32),
+    strip: u32,
+    stages: Stages,
+    progress: Progress<'_>,
+) -> Image {
     let lists = LineLists::new(setup.tris, setup.filter, setup.placement, size, strip);
-    render_strips(setup, &lists, size, 0..height, Stages::All, progress)
+    render_strips(setup, &lists, size, 0..size.1, stages, progress)
 }
 
 /// [`render_line_in_strips`] of the rows `rows` only, which start on a strip of `lists` (a

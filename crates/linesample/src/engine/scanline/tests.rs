@@ -508,8 +508,7 @@ fn partial_stages_stop_where_they_say_and_all_stages_are_the_render() {
     assert_eq!(rows.get(15, 14), [0.9, 0.6, 0.2]);
     assert_ne!(rows, whole, "the columns change the edge pixels");
     assert!(
-        (0..scene.height).all(|j| (j * scene.width..(j + 1) * scene.width)
-            .all(|k| rows.pixels[k as usize] != [0.0; 3])),
+        rows.pixels.iter().all(|p| *p != [0.0; 3]),
         "every row written"
     );
 }
