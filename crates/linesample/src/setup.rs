@@ -40,9 +40,44 @@ pub struct ColorPlane {
     pub dy: DVec3,
     /// Origin.
     pub origin: DVec2,
+    /// The least of the three vertex values, channel by channel: inside the triangle the
+    /// plane is a convex combination of them, so it never goes below (see [`Self::clamp`]).
+    pub lo: DVec3,
+    /// The greatest of the three vertex values, channel by channel.
+    pub hi: DVec3,
 }
 
 impl ColorPlane {
+    /// The plane through `values` at `p`'s first vertex `origin` with slopes `dx`, `dy`,
+    /// with its box `[lo, hi]` taken from `values`.
+    fn new(base: DVec3, dx: DVec3, dy: DVec3, origin: DVec2, values: [DVec3; 3]) -> Self {
+        ColorPlane {
+            base,
+            dx,
+            dy,
+            origin,
+            lo: values[0].min(values[1]).min(values[2]),
+            hi: values[0].max(values[1]).max(values[2]),
+        }
+    }
+
+    /// `c` clamped to the box of the vertex values `[lo, hi]`. Inside the triangle the plane
+    /// lies in that box exactly, so this changes only rounding there (which a sliver's steep
+    /// gradient makes large: its plane at a far pixel centre is huge, and a value near the
+    /// triangle is the difference of huge numbers); it is for values the plane gives
+    /// *outside* the triangle, which no filtered value may take (issue 29: a line sample's
+    /// piece read at places that are not its positions, `crate::method::placement`).
+    #[inline]
+    pub fn clamp(&self, c: DVec3) -> DVec3 {
+        c.max(self.lo).min(self.hi)
+    }
+
+    /// The value at `(x, y)` clamped to the vertex values' box ([`Self::clamp`]).
+    #[inline]
+    pub fn at_clamped(&self, x: f64, y: f64) -> DVec3 {
+        self.clamp(self.at(x, y))
+    }
+
     /// Value at `(x, y)`.
     #[inline]
     pub fn at(&self, x: f64, y: f64) -> DVec3 {
@@ -151,12 +186,13 @@ fn fit_plane(p: [DVec2; 3], values: [DVec3; 3]) -> Option<ColorPlane> {
         return None;
     }
     let (d1, d2) = (values[1] - values[0], values[2] - values[0]);
-    Some(ColorPlane {
-        base: values[0],
-        dx: (d1 * e2.y - d2 * e1.y) / area2,
-        dy: (d2 * e1.x - d1 * e2.x) / area2,
-        origin: p[0],
-    })
+    Some(ColorPlane::new(
+        values[0],
+        (d1 * e2.y - d2 * e1.y) / area2,
+        (d2 * e1.x - d1 * e2.x) / area2,
+        p[0],
+        values,
+    ))
 }
 
 impl ScreenTriangle {
@@ -172,12 +208,14 @@ impl ScreenTriangle {
         self.edges.iter().all(|e| e.contains(x, y))
     }
 
-    /// The colour seen at `(x, y)`: the colour plane's, times the texture's where the
-    /// triangle is textured ([`ScreenTexture::sample`]). An untextured triangle returns
-    /// `color.at(x, y)` itself, bit for bit.
+    /// The colour seen at `(x, y)`: the colour plane's, clamped to its vertex colours
+    /// ([`ColorPlane::at_clamped`]: rounding only, at a point inside), times the texture's
+    /// where the triangle is textured ([`ScreenTexture::sample`]). A flat untextured
+    /// triangle returns `color.at(x, y)` itself, bit for bit (the box is one point, the
+    /// base, and `at` gives the base: see `engine::bands::subrows::constant_colour`).
     #[inline]
     pub fn shade(&self, x: f64, y: f64) -> DVec3 {
-        let c = self.color.at(x, y);
+        let c = self.color.at_clamped(x, y);
         match &self.tex {
             None => c,
             Some(t) => c * t.sample(x, y),
@@ -263,12 +301,7 @@ impl ScreenTriangle {
             depth0: v[0].z,
             depth_dx,
             depth_dy,
-            color: ColorPlane {
-                base: colors[0],
-                dx,
-                dy,
-                origin: p[0],
-            },
+            color: ColorPlane::new(colors[0], dx, dy, p[0], colors),
             bounds,
             tex: None,
         })

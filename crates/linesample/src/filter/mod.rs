@@ -87,6 +87,17 @@ impl Filter {
         }
     }
 
+    /// Whether the filter is `≥ 0` everywhere: the Gaussian (truncated, never shifted below
+    /// 0), the box and the tent; not Mitchell's. Only then is a filtered value a weighted
+    /// mean of the colours in the footprint, which must stay in their range (issue 29's
+    /// invariant, `tests/colour_range.rs`) and which estimators may clamp to it.
+    pub fn is_non_negative(&self) -> bool {
+        match self {
+            Filter::Gaussian(_) => true,
+            Filter::Separable(s) => s.profile().is_non_negative(),
+        }
+    }
+
     /// For a separable filter `f(x, y) = k(x)·k(y)`, its profile `k`.
     pub fn profile(&self) -> Option<&PiecewisePolynomial> {
         match self {

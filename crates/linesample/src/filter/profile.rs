@@ -16,6 +16,8 @@ pub struct PiecewisePolynomial {
     cum_moment: Vec<f64>,
     /// `1 / K(R)`, so that the profile integrates to exactly the same 1 everywhere.
     inv_total: f64,
+    /// Whether `k ≥ 0` everywhere ([`PiecewisePolynomial::is_non_negative`]).
+    non_negative: bool,
 }
 
 fn eval_poly(c: &[f64], x: f64) -> f64 {
@@ -31,6 +33,40 @@ fn eval_antiderivative(c: &[f64], x: f64, shift: i32) -> f64 {
             cj * x.powi(p) / p as f64
         })
         .sum()
+}
+
+/// The least value of the polynomial `c` (ascending powers) on `[a, b]`: at an end or, for
+/// degree ≤ 3, at a root of its derivative inside (the quadratic formula, exact to rounding);
+/// a higher degree is sampled at 1024 points as well (this crate builds none).
+fn piece_minimum(c: &[f64], a: f64, b: f64) -> f64 {
+    let mut candidates = vec![a, b];
+    let d: Vec<f64> = c
+        .iter()
+        .enumerate()
+        .skip(1)
+        .map(|(j, v)| v * j as f64)
+        .collect();
+    match d.len() {
+        0 | 1 => {}
+        2 if d[1] != 0.0 => candidates.push(-d[0] / d[1]),
+        2 => {}
+        3 if d[2] == 0.0 && d[1] != 0.0 => candidates.push(-d[0] / d[1]),
+        3 if d[2] != 0.0 => {
+            let disc = d[1] * d[1] - 4.0 * d[2] * d[0];
+            if disc >= 0.0 {
+                let s = disc.sqrt();
+                candidates.push((-d[1] + s) / (2.0 * d[2]));
+                candidates.push((-d[1] - s) / (2.0 * d[2]));
+            }
+        }
+        3 => {}
+        _ => candidates.extend((1..1024).map(|i| a + (b - a) * f64::from(i) / 1024.0)),
+    }
+    candidates
+        .into_iter()
+        .filter(|x| (a..=b).contains(x))
+        .map(|x| eval_poly(c, x))
+        .fold(f64::INFINITY, f64::min)
 }
 
 impl PiecewisePolynomial {
@@ -53,6 +89,7 @@ impl PiecewisePolynomial {
             cum: vec![],
             cum_moment: vec![],
             inv_total: 1.0,
+            non_negative: true,
         };
         let (mut acc, mut acc_m) = (0.0, 0.0);
         p.cum.push(0.0);
@@ -65,7 +102,19 @@ impl PiecewisePolynomial {
             p.cum_moment.push(acc_m);
         }
         p.inv_total = 1.0 / acc;
+        p.non_negative = acc > 0.0
+            && p.pieces
+                .iter()
+                .enumerate()
+                .all(|(i, c)| piece_minimum(c, p.knots[i], p.knots[i + 1]) >= 0.0);
         p
+    }
+
+    /// Whether the profile is `≥ 0` everywhere (box, tent; not Mitchell's negative lobes).
+    /// A filtered value is then a weighted mean with non-negative weights, which is what
+    /// lets an estimator clamp a colour to the range of the colours it averages.
+    pub fn is_non_negative(&self) -> bool {
+        self.non_negative
     }
 
     /// The box `k(x) = 1` on `[-1/2, 1/2]`.

@@ -190,3 +190,24 @@ fn checked_requests_are_refused_as_build_refuses_them() {
         }
     }
 }
+
+#[test]
+fn non_negativity_matches_a_dense_scan_of_the_marginal() {
+    // `is_non_negative` finds each piece's minimum in closed form; a scan of the marginal at
+    // 4001 points must agree (Mitchell's negative lobe is −0.035 near |x| = 1.4, far above
+    // the scan's spacing).
+    for f in all_filters() {
+        let r = f.radius();
+        let least = (0..=4000)
+            .map(|i| f.marginal(-r + 2.0 * r * f64::from(i) / 4000.0))
+            .fold(f64::INFINITY, f64::min);
+        assert_eq!(
+            f.is_non_negative(),
+            least >= 0.0,
+            "{} {least}",
+            f.describe()
+        );
+    }
+    let kinds = FilterKind::ALL.map(|k| FilterSpec::of(k).build().unwrap().is_non_negative());
+    assert_eq!(kinds, [true, true, true, false]);
+}

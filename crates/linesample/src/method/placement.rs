@@ -51,13 +51,30 @@
 //!   0.00215 / 0.00195 (paper 0.00188), `checker-45` 0.00838 / 0.00894 / 0.00944 (paper
 //!   0.01021), `starburst-rotate` 0.00623 / 0.00622 / 0.00628 (paper 0.00788), Fig. 5
 //!   0.00574 / 0.00615 / 0.00647 (paper 0.02037): 4 is the middle of that trade.
+//! - **Inside a surface** (boundaries across which the colour does not jump: the shared
+//!   edges of a smooth mesh), a boundary is placed on the affine map from the surface's
+//!   positions `[a, b]` between the image edges (or sample ends) around it onto their places
+//!   `[p_a, p_b]` ([`surface_place`]), so that each piece of the surface keeps its share of
+//!   the surface's filter mass and a piece's places stand for its own positions. Placing
+//!   them all at the last image edge's place (as this crate first did) gave the surface's
+//!   whole mass to its last piece, whose colour plane was then read over the positions of
+//!   all the others: across a smooth surface the planes nearly agree, but a sliver at the
+//!   surface's silhouette extrapolated its steep plane over the surface (issue 29: 856 on a
+//!   scanned sphere of colours below 0.9). With the map, `line:corrected` on a smooth torus
+//!   went from max error 0.96 / RMSE 0.0099 against `analytic` to 0.040 / 0.0012.
 //! - Places are kept non-decreasing along the sample (`max` with the previous place). Two
 //!   edges at different angles can otherwise swap order (a near-perpendicular edge at
 //!   `t = 0.5` and a shallow one at `t = 1` but distance 0.3), and the piece between would get
 //!   a negative weight; with the `max` it gets weight 0, and weights stay in `[0, 1]`.
-//! - A colour that varies linearly along a piece is integrated with the first moment at the
-//!   places too. This is exact for a gradient across the edge, and an approximation otherwise
-//!   (a sample cannot see a gradient along the edge's direction).
+//! - A colour that varies linearly along a piece is read where the piece **is**
+//!   ([`gradient_piece`]): the piece adds `ΔT·c(p)`, its filter mass times its colour at one
+//!   position `p` of the piece, the centroid of the filter's mass over its places (`ΔM/ΔT`)
+//!   clamped to its positions. Under the paper's placement places are positions and this is
+//!   the exact `c₀·ΔT + c₁·ΔM`. Distance placement moves places away from positions, and
+//!   the plane read at a place is the plane where the triangle is not: a sliver seen edge-on
+//!   at a silhouette, whose colour gradient is steep, read 0.96 past a torus of colours in
+//!   `[0, 0.9]`, and 22 on a scanned mesh of colours `≤ 1` (issue 29). Read inside the
+//!   piece, every filtered value is a mean of the colours of its footprint.
 //! - Only radially symmetric filters (support [`Disk`](crate::filter::Support::Disk): the
 //!   paper's Gaussian) are accepted: a separable filter's half-plane integral depends on the
 //!   edge's angle as well as its distance, so there is nothing exact to place the boundary at.
@@ -67,7 +84,50 @@
 
 use crate::filter::{Filter, Support};
 use crate::num;
-use glam::DVec2;
+use crate::setup::ColorPlane;
+use glam::{DVec2, DVec3};
+
+/// The filtered value of a visible piece of a triangle whose colour along the sample is
+/// `c0 + c1·t` at position `t` (`c0` the plane at the sample's centre, `c1` its slope along
+/// the sample), between the places `(τ₀, τ₁)` and at the positions `(a, b)` of `piece`, with
+/// `(dt, dm) = (T(τ₁) − T(τ₀), M(τ₁) − M(τ₀))` the filter table's mass and first moment
+/// between the places (see the module docs).
+///
+/// The piece's places stand for its positions on the affine map `[τ₀, τ₁] → [a, b]`, so
+/// `∫_{τ₀}^{τ₁} c(a + (τ − τ₀)·k)·m(τ) dτ` with `k = (b − a)/(τ₁ − τ₀)`, which is
+/// `dt·c(p)` with `p = a + (ū − τ₀)·k` and `ū = dm/dt`, the centroid of the filter's mass
+/// between the places (the integrand is affine in `τ`). For a non-negative filter
+/// (`non_negative`) `ū` lies in `[τ₀, τ₁]`, so `p` in `[a, b]`: `p` is clamped there and
+/// `c(p)` to the plane's vertex colours ([`ColorPlane::clamp`]), which changes only
+/// rounding (which a sliver's steep plane, read from the sample's centre, makes large).
+/// Where places are positions (the paper's placement) `p = ū` and the value is
+/// `c0·dt + c1·dm`, Jones & Perry §2 with the first moment for the gradient. A signed
+/// filter, never distance-placed ([`Placement::accepts`]), takes `c0·dt + c1·dm` as it is:
+/// its centroid may leave the piece.
+#[inline]
+pub fn gradient_piece(
+    (c0, c1): (DVec3, DVec3),
+    (dt, dm): (f64, f64),
+    ((t0, t1), (a, b)): ((f64, f64), (f64, f64)),
+    plane: &ColorPlane,
+    non_negative: bool,
+) -> DVec3 {
+    if !non_negative {
+        return c0 * dt + c1 * dm;
+    }
+    if dt <= 0.0 {
+        return DVec3::ZERO;
+    }
+    let centroid = dm / dt;
+    let p = if (t0, t1) == (a, b) {
+        centroid
+    } else if t1 > t0 {
+        a + (centroid - t0) * ((b - a) / (t1 - t0))
+    } else {
+        0.5 * (a + b)
+    };
+    plane.clamp(c0 + c1 * num::min(num::max(p, a), b)) * dt
+}
 
 /// Where a line sample's boundaries are looked up in the filter table (see the module docs).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -178,6 +238,42 @@ impl EdgeExtent {
     }
 }
 
+/// The place of a boundary at position `t` inside one surface of continuous colour, between
+/// the image edges (or sample ends) at positions `a < t < b` placed at `pa ≤ pb`: the affine
+/// map from `[a, b]` onto `[pa, pb]`, clamped into `[pa, pb]` (see the module docs).
+/// Degenerate `a = b` gives `pa`.
+#[inline]
+pub fn surface_place(t: f64, (a, pa): (f64, f64), (b, pb): (f64, f64)) -> f64 {
+    let span = b - a;
+    if span <= 0.0 {
+        return pa;
+    }
+    num::min(num::max(pa + (t - a) * ((pb - pa) / span), pa), pb)
+}
+
+/// Places the boundaries marked `NaN` in `places` (those inside a surface of continuous
+/// colour, under [`Placement::Distance`]) by [`surface_place`] between the unmarked places
+/// around them; `position(k)` is the position of the boundary of `places[k]`. The first and
+/// last entries (the sample's ends) are never marked.
+pub fn fill_surface_places(places: &mut [f64], position: impl Fn(usize) -> f64) {
+    let mut k = 1;
+    while k < places.len() {
+        if !places[k].is_nan() {
+            k += 1;
+            continue;
+        }
+        let a = k - 1;
+        let b = (k..places.len())
+            .find(|&m| !places[m].is_nan())
+            .expect("the sample's end is placed");
+        let (from, to) = ((position(a), places[a]), (position(b), places[b]));
+        for (m, place) in places[k..b].iter_mut().enumerate() {
+            *place = surface_place(position(k + m), from, to);
+        }
+        k = b + 1;
+    }
+}
+
 /// The last image edge placed along a sample: its position and its place (the sample's start
 /// `(−r, −r)` before the first).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -199,6 +295,13 @@ impl Chain {
     #[inline]
     pub fn place(&self) -> f64 {
         self.place
+    }
+
+    /// The last image edge's position and place (the sample's start before the first): where
+    /// the surface after it begins, for [`surface_place`].
+    #[inline]
+    pub fn last(&self) -> (f64, f64) {
+        (self.t, self.place)
     }
 
     /// The chain of a sample of half-length `r`.
@@ -251,9 +354,10 @@ impl Placement {
     ///   two edges at different angles (the seam of two tiles at a corner on the sample)
     ///   keeps its few ulps instead of the filter mass between the two edges' distances.
     ///   Places before `−R` are `−R` (the table is 0 there either way);
-    /// - [`Placement::Distance`], not an image edge: the last image edge's place. The colour
-    ///   is continuous across it, so where it splits the footprint hardly matters, and
-    ///   placing it anywhere else would make it a floor or a cap for the image edges after it.
+    /// - [`Placement::Distance`], not an image edge: the last image edge's place, without
+    ///   moving the chain (so that it is neither a floor nor a cap for the image edges after
+    ///   it). The estimators replace it by its place on its surface's affine map
+    ///   ([`surface_place`]) once the image edge after it is placed.
     #[inline]
     pub fn place(self, t: f64, e: &EdgeExtent, footprint: f64, chain: &mut Chain) -> f64 {
         match self {

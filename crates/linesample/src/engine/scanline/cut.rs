@@ -13,7 +13,7 @@
 
 use super::spans::{LineContext, LineSpans};
 use crate::filter::{Filter, Kernel};
-use crate::method::placement::{Chain, Placement};
+use crate::method::placement::{gradient_piece, surface_place, Chain, EdgeExtent, Placement};
 use crate::num;
 use crate::sample::line::Axis;
 use glam::DVec3;
@@ -202,6 +202,33 @@ impl Memo {
     }
 }
 
+/// The surface that a boundary inside it (no image edge) at the end of span `from − 1`
+/// belongs to: where it starts, the last image edge placed (`chain`), and where it ends, the
+/// next image edge after span `from − 1` with the place [`Placement::place`] will give it
+/// (the chain is a copy: boundaries inside a surface do not move it) or the sample's end
+/// `(r, r)`. The per-pixel estimator's `fill_surface_places` finds the same two ends.
+#[inline]
+fn surface_end(
+    ctx: &LineContext<'_>,
+    (xs, edges): (&[f64], &[EdgeExtent]),
+    (c, r, footprint): (f64, f64, f64),
+    from: usize,
+    mut chain: Chain,
+) -> ((f64, f64), (f64, f64)) {
+    let start = chain.last();
+    for k in from..edges.len() {
+        let t = xs[k + 1] - c;
+        if t >= r {
+            break;
+        }
+        if edges[k].scale >= 0.0 {
+            let place = ctx.placement.place(t, &edges[k], footprint, &mut chain);
+            return (start, (t, place));
+        }
+    }
+    (start, (r, r))
+}
+
 /// One sample centred at `c`, starting the scan of spans at `first`; `None` if it contains
 /// a piece of at most one ulp (see the module docs).
 #[inline(always)]
@@ -264,20 +291,23 @@ fn sample<F: Kernel>(
     // `−R` (the chord's easing only moves a place outwards there, and the chain's place is
     // `−R` or the sample's start); a boundary that is not an image edge takes the chain's
     // place. The chain records each passed image edge as `place` would.
+    // A boundary inside a surface is placed on the surface's affine map, which can reach
+    // past `−R` however far back it is, so the pass stops at the first one.
     if distance {
         let skip = -footprint * (1.0 + 1e-9);
         while k + 1 < n {
             let (t, e) = (xs[k + 1] - c, &edges[k]);
-            if t >= r || (e.scale >= 0.0 && t * e.scale > skip) {
+            if t >= r || e.scale < 0.0 || t * e.scale > skip {
                 break;
             }
-            if e.scale >= 0.0 {
-                chain.pass_outside(t, footprint);
-            }
+            chain.pass_outside(t, footprint);
             k += 1;
         }
         p0 = chain.place();
     }
+    // The surface the current span is in, under distance placement, once a boundary inside
+    // it has been met: its start (position, place) and its end's, for `surface_place`.
+    let mut surface: Option<((f64, f64), (f64, f64))> = None;
     while k < n {
         let t0 = num::max(xs[k] - c, -r);
         if t0 >= r {
@@ -291,10 +321,16 @@ fn sample<F: Kernel>(
         weight += pending;
         // The boundary at the span's end, if it is strictly inside the sample, and its place.
         let inside = t1 < r && k + 1 < n;
-        let p1 = if inside {
-            ctx.placement.place(t1, &edges[k], footprint, &mut chain)
-        } else {
+        let p1 = if !inside {
             r
+        } else if distance && edges[k].scale < 0.0 {
+            let ends = *surface.get_or_insert_with(|| {
+                surface_end(ctx, (xs, edges), (c, r, footprint), k + 1, chain)
+            });
+            surface_place(t1, ends.0, ends.1)
+        } else {
+            surface = None;
+            ctx.placement.place(t1, &edges[k], footprint, &mut chain)
         };
         match flats[k] {
             Some(c0) => {
@@ -311,7 +347,10 @@ fn sample<F: Kernel>(
                 value += run_colour * (f0 - run_start);
                 run_colour = DVec3::ZERO;
                 let m0 = moment(p0);
-                value += c0 * (cdf(p1) - f0) + c1 * (moment(p1) - m0);
+                let mass = (cdf(p1) - f0, moment(p1) - m0);
+                let plane = &ctx.tris[owners[k] as usize].color;
+                let piece = ((p0, p1), (t0, t1));
+                value += gradient_piece((c0, c1), mass, piece, plane, ctx.non_negative);
             }
         }
         pending = if inside && ctx.placement.counts(p1, footprint) {

@@ -237,6 +237,7 @@ impl Strips<'_> {
             placement: self.placement,
             sample_radius: r,
             footprint: self.filter.radius(),
+            non_negative: self.filter.is_non_negative(),
         };
         let (lo, hi) = (-r - 1.0, self.width as f64 + r + 1.0);
         for (k, (row, wt)) in px.chunks_mut(w).zip(weights.chunks_mut(w)).enumerate() {

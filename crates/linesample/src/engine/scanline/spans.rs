@@ -276,6 +276,10 @@ pub struct LineContext<'a> {
     pub sample_radius: f64,
     /// Radius of the filter's support.
     pub footprint: f64,
+    /// Whether the filter is non-negative ([`crate::filter::Filter::is_non_negative`]):
+    /// gradient pieces are then read inside themselves
+    /// ([`crate::method::placement::gradient_piece`]).
+    pub non_negative: bool,
 }
 
 impl LineContext<'_> {
@@ -781,6 +785,7 @@ mod tests {
             placement: Placement::AlongSample,
             sample_radius: 1.0,
             footprint: 1.0,
+            non_negative: true,
         }
     }
 

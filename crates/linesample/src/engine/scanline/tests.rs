@@ -236,6 +236,55 @@ fn fan(c: [f64; 2], n: usize, r: f64, one_colour: bool) -> Vec<TriangleDesc> {
         .collect()
 }
 
+/// A smooth-shaded patch: an `n × m` grid of cells over `[x0, x0 + w] × [y0, y0 + h]`, its
+/// inner vertices jittered by `jitter` of a cell (within ±0.2 each way, every cell stays
+/// convex: no corner moves across the diagonal of its neighbours, 0.8 of its distance to it
+/// at most, so the triangles never overlap, and their depths never tie), each cell two triangles sharing
+/// their vertices' colours, a smooth function of position with gradient `g` per pixel
+/// (channel by channel, a sine along each axis). Every shared edge inside is continuous in
+/// colour but not in slope: under distance placement those boundaries are placed on the
+/// surface's affine map (`method::placement::surface_place`), which both engines must
+/// find alike, and the patch's border is a silhouette over the background.
+fn smooth_patch(
+    (x0, y0, w, h): (f64, f64, f64, f64),
+    (n, m): (usize, usize),
+    jitter: &[f64],
+    g: [f64; 3],
+) -> Vec<TriangleDesc> {
+    let vertex = |i: usize, j: usize| {
+        let inner = i > 0 && i < n && j > 0 && j < m;
+        let k = (j * (n + 1) + i) % jitter.len();
+        let (dx, dy) = if inner {
+            (jitter[k], jitter[(k + 7) % jitter.len()])
+        } else {
+            (0.0, 0.0)
+        };
+        let x = x0 + w * (i as f64 + dx) / n as f64;
+        let y = y0 + h * (j as f64 + dy) / m as f64;
+        let colour = [0, 1, 2].map(|c| 0.5 + 0.45 * (g[c] * x + 0.7 * (c as f64 + 1.0) * y).sin());
+        ([x, y, 0.5 + 0.01 * x], colour)
+    };
+    let mut tris = Vec::new();
+    for j in 0..m {
+        for i in 0..n {
+            let q = [
+                vertex(i, j),
+                vertex(i + 1, j),
+                vertex(i + 1, j + 1),
+                vertex(i, j + 1),
+            ];
+            for idx in [[0, 1, 2], [0, 2, 3]] {
+                tris.push(TriangleDesc {
+                    v: idx.map(|k| q[k].0),
+                    color: q[idx[0]].1,
+                    colors: Some(idx.map(|k| q[k].1)),
+                });
+            }
+        }
+    }
+    tris
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(96))]
 
@@ -297,6 +346,24 @@ proptest! {
         tris.extend(extra);
         if let Some(scene) = scene_2d(tris, 20, 16) {
             assert_agree(&scene, filters()[filter], "fan");
+        }
+    }
+
+    #[test]
+    fn smooth_shaded_meshes_agree(
+        x0 in -4.0..6.0f64,
+        y0 in -4.0..5.0f64,
+        size in (6.0..20.0f64, 5.0..16.0f64),
+        cells in (1..9usize, 1..8usize),
+        jitter in prop::collection::vec(-0.2..0.2f64, 13),
+        g in [0.05..2.0f64, 0.05..2.0f64, 0.05..2.0f64],
+        extra in prop::collection::vec(triangle(20.0, 16.0, false), 0..3),
+        filter in 0..4usize,
+    ) {
+        let mut tris = smooth_patch((x0, y0, size.0, size.1), cells, &jitter, g);
+        tris.extend(extra);
+        if let Some(scene) = scene_2d(tris, 20, 16) {
+            assert_agree(&scene, filters()[filter], "smooth patch");
         }
     }
 

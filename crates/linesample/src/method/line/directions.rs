@@ -246,7 +246,7 @@ impl<'a> DirectedEstimator<'a> {
             }
         }
         crate::visibility::resolve(&segs, s.radius, &mut scratch.vis, &mut scratch.visible);
-        let result = e.filter_visible(&s, &segs, &scratch.visible);
+        let result = e.filter_visible(&s, &segs, &scratch.visible, &mut scratch.places);
         scratch.segments = segs;
         result
     }

@@ -49,7 +49,7 @@ use crate::accel::TriangleGrid;
 use crate::blend::cubic_blend;
 use crate::error::MethodError;
 use crate::filter::Filter;
-use crate::method::placement::{Chain, EdgeExtent, Placement};
+use crate::method::placement::{fill_surface_places, gradient_piece, Chain, EdgeExtent, Placement};
 use crate::method::{Estimator, Method, MethodInfo};
 use crate::sample::directed::SampleLine;
 use crate::sample::line::{intersect, Axis, LineSample, Segment};
@@ -105,6 +105,8 @@ pub struct Scratch {
     segments: Vec<Segment>,
     visible: Visible,
     vis: visibility::Scratch,
+    /// The boundaries' places ([`LineEstimator::filter_visible`]).
+    places: Vec<f64>,
 }
 
 /// Whether the boundary at `t` between segment `a` (on its left) and `b` (on its right) is
@@ -233,7 +235,7 @@ impl<'a> LineEstimator<'a> {
         let mut segs = std::mem::take(&mut scratch.segments);
         self.segments(s, candidates, &mut segs);
         visibility::resolve(&segs, s.radius, &mut scratch.vis, &mut scratch.visible);
-        let result = self.filter_visible(s, &segs, &scratch.visible);
+        let result = self.filter_visible(s, &segs, &scratch.visible, &mut scratch.places);
         scratch.segments = segs;
         result
     }
@@ -254,52 +256,94 @@ impl<'a> LineEstimator<'a> {
     ///
     /// Each boundary between pieces is looked up in the filter table at its place
     /// ([`crate::method::placement`]): its position along the sample, or under
-    /// [`Placement::Distance`] its distance from the pixel centre. The scanline engine's cut
-    /// ([`crate::engine::scanline`]) repeats this loop number for number. Any
-    /// [`SampleLine`] is filtered so: the axis samples, and the directed samples of
-    /// [`directions`].
+    /// [`Placement::Distance`] its distance from the pixel centre for an image edge, and for
+    /// a boundary inside one surface of continuous colour the place its position has on the
+    /// affine map between the places of the image edges (or sample ends) around it
+    /// ([`fill_surface_places`]). The scanline engine's cut ([`crate::engine::scanline`])
+    /// repeats this number for number. Any [`SampleLine`] is filtered so: the axis
+    /// samples, and the directed samples of [`directions`]. `places` is a buffer.
     pub fn filter_visible(
         &self,
         s: &impl SampleLine,
         segs: &[Segment],
         vis: &Visible,
+        places: &mut Vec<f64>,
     ) -> SampleResult {
-        let f = self.filter;
+        let weight = self.place_boundaries(s, segs, vis, places);
+        SampleResult {
+            value: self.integrate_pieces(s, segs, vis, places),
+            weight,
+        }
+    }
+
+    /// Places every boundary (`places[k]` after piece `k`, with the sample's ends: `places`
+    /// has one more entry than there are pieces) and sums the weights of the image edges
+    /// placed inside the support.
+    fn place_boundaries(
+        &self,
+        s: &impl SampleLine,
+        segs: &[Segment],
+        vis: &Visible,
+        places: &mut Vec<f64>,
+    ) -> f64 {
         let r = s.radius();
-        let mut value = DVec3::ZERO;
         let mut weight = 0.0;
+        let mut chain = Chain::new(r);
+        places.clear();
+        places.push(-r);
+        let mut surface = false;
+        for k in 0..vis.pieces.len() {
+            let Some(b) = vis.boundaries.get(k) else {
+                places.push(r);
+                break;
+            };
+            let (sin2, share, jumps) = self.boundary_edge(s, segs, k, b.as_ref(), vis);
+            let e = self.boundary_extent(s, segs, b.as_ref(), sin2, jumps);
+            let place = self
+                .placement
+                .place(vis.pieces[k].t1, &e, self.footprint, &mut chain);
+            if jumps && self.placement.counts(place, self.footprint) {
+                weight += sin2 * share;
+            }
+            // Under distance placement a boundary that is no image edge is marked, to be
+            // placed on its surface's map once the image edge after it is placed.
+            let inside_surface = !jumps && self.placement == Placement::Distance;
+            surface |= inside_surface;
+            places.push(if inside_surface { f64::NAN } else { place });
+        }
+        if surface {
+            let position = |k: usize| if k == 0 { -r } else { vis.pieces[k - 1].t1 };
+            fill_surface_places(places, position);
+        }
+        weight
+    }
+
+    /// The pieces' filtered colours between the places of [`Self::place_boundaries`].
+    fn integrate_pieces(
+        &self,
+        s: &impl SampleLine,
+        segs: &[Segment],
+        vis: &Visible,
+        places: &[f64],
+    ) -> DVec3 {
+        let f = self.filter;
+        let non_negative = f.is_non_negative();
+        let mut value = DVec3::ZERO;
         // A run of merged pieces of one constant colour: (start place, colour).
         let mut run: Option<(f64, DVec3)> = None;
-        // The place of the current piece's start, and the last image edge placed.
-        let mut t0 = -r;
-        let mut chain = Chain::new(r);
         for (k, p) in vis.pieces.iter().enumerate() {
             let (c0, c1) = self.piece_color(s, p.seg.map(|q| &segs[q]));
-            // The piece's end: the sample's end, or the boundary with the next piece.
-            let t1 = match vis.boundaries.get(k) {
-                Some(b) => {
-                    let (sin2, share, jumps) = self.boundary_edge(s, segs, k, b.as_ref(), vis);
-                    let e = self.boundary_extent(s, segs, b.as_ref(), sin2, jumps);
-                    let place = self.placement.place(p.t1, &e, self.footprint, &mut chain);
-                    if jumps && self.placement.counts(place, self.footprint) {
-                        weight += sin2 * share;
-                    }
-                    place
-                }
-                None => r,
-            };
-            let tex = p
-                .seg
-                .and_then(|q| self.tris[segs[q].tri as usize].tex.as_deref());
-            if let Some(tex) = tex {
+            let (t0, t1) = (places[k], places[k + 1]);
+            let tri = p.seg.map(|q| &self.tris[segs[q].tri as usize]);
+            if let Some(tex) = tri.and_then(|t| t.tex.as_deref()) {
                 // A textured piece: integrated along its stretch of texture (`textured`).
                 if let Some((start, c)) = run.take() {
                     value += c * (f.cdf(t0) - f.cdf(start));
                 }
                 // The texture is read at the places themselves: under distance placement a
-                // boundary's place is not its position, and one that is no image edge (a
-                // shared edge inside a textured surface) takes the last edge's place, so a
-                // piece's own positions would stretch its texture over the wrong places.
+                // boundary's place is not its position, and the places of one surface
+                // follow its positions on one affine map, so the texture stays where it is
+                // along the sample, compressed as the surface is.
                 let span = textured::PieceSpan {
                     center: s.center(),
                     unit: s.unit(),
@@ -320,14 +364,16 @@ impl<'a> LineEstimator<'a> {
                 if let Some((start, c)) = run.take() {
                     value += c * (f.cdf(t0) - f.cdf(start));
                 }
-                value += c0 * (f.cdf(t1) - f.cdf(t0)) + c1 * (f.moment(t1) - f.moment(t0));
+                let plane = &tri.expect("a gradient is a triangle's").color;
+                let mass = (f.cdf(t1) - f.cdf(t0), f.moment(t1) - f.moment(t0));
+                let piece = ((t0, t1), (p.t0, p.t1));
+                value += gradient_piece((c0, c1), mass, piece, plane, non_negative);
             }
-            t0 = t1;
         }
         if let Some((start, c)) = run {
-            value += c * (f.cdf(r) - f.cdf(start));
+            value += c * (f.cdf(s.radius()) - f.cdf(start));
         }
-        SampleResult { value, weight }
+        value
     }
 
     /// The boundary after piece `k`: `sin²θ` against the sample (0 when it has no edge),

@@ -155,7 +155,7 @@ fn overlapping_triangles_give_the_hand_worked_segments() {
     let pieces: Vec<_> = vis.pieces.iter().map(|p| (p.t0, p.t1, p.seg)).collect();
     // A's entering edge at −0.5 is hidden behind B.
     assert_eq!(pieces, vec![(-1.0, 0.5, Some(1)), (0.5, 1.0, Some(0))]);
-    let r = e.filter_visible(&s, &segs, &vis);
+    let r = e.filter_visible(&s, &segs, &vis, &mut Vec::new());
     let f = &fx.filter;
     assert!((r.value.z - f.cdf(0.5)).abs() < 1e-15);
     assert!((r.value.x - (1.0 - f.cdf(0.5))).abs() < 1e-15);

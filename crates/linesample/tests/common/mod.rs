@@ -1,0 +1,144 @@
+//! Meshes the integration tests share: the real-mesh cases of issue 29 (a smooth-shaded
+//! torus, a fan seen edge-on, a scanned-looking sphere full of slivers), built here so that
+//! no test reads a file.
+
+#![allow(dead_code)] // each test file uses some of them
+
+use glam::DVec3;
+use linesample::camera::CameraDesc;
+use linesample::scene::TriangleDesc;
+use linesample::{Scene, SceneDesc};
+use std::f64::consts::PI;
+
+/// `tint·max(0, n·l)`: the colour `--shade headlight` gives a vertex of normal `n` at `p`
+/// for a light at the eye.
+fn headlight(n: DVec3, p: DVec3, eye: DVec3) -> DVec3 {
+    DVec3::new(0.9, 0.8, 0.7) * n.dot((eye - p).normalize()).max(0.0)
+}
+
+/// A torus about the `z` axis seen by a perspective camera, smooth-shaded as `--shade
+/// headlight` shades: each vertex's colour is `tint·max(0, n·l)` with `n` its analytic
+/// normal and `l` the unit direction to the eye, back faces kept.
+pub fn smooth_torus(size: u32, major: u32, minor: u32, eye: [f64; 3]) -> Scene {
+    let (big, small) = (1.0, 0.35);
+    let eye_v = DVec3::from_array(eye);
+    let vertex = |a: u32, b: u32| {
+        let u = 2.0 * PI * f64::from(a % major) / f64::from(major);
+        let v = 2.0 * PI * f64::from(b % minor) / f64::from(minor);
+        let n = DVec3::new(v.cos() * u.cos(), v.cos() * u.sin(), v.sin());
+        let centre = DVec3::new(big * u.cos(), big * u.sin(), 0.0);
+        let p = centre + n * small;
+        (p, headlight(n, p, eye_v))
+    };
+    let mut triangles = Vec::new();
+    for a in 0..major {
+        for b in 0..minor {
+            let q = [
+                vertex(a, b),
+                vertex(a + 1, b),
+                vertex(a + 1, b + 1),
+                vertex(a, b + 1),
+            ];
+            for idx in [[0, 1, 2], [0, 2, 3]] {
+                triangles.push(TriangleDesc {
+                    v: idx.map(|k| q[k].0.to_array()),
+                    color: [1.0; 3],
+                    colors: Some(idx.map(|k| q[k].1.to_array())),
+                });
+            }
+        }
+    }
+    camera_scene(size, eye, [0.0, 0.0, 1.0], triangles)
+}
+
+/// A fan of `n` triangles about the `y` axis (each from the axis out to radius 1, at angles
+/// spread over a half turn), seen along `z`: the ones near 90° are seen edge-on, as slivers
+/// whose vertex colours differ strongly across a width of a fraction of a pixel.
+pub fn edge_on_fan(size: u32, n: u32) -> Scene {
+    let mut triangles = Vec::new();
+    for k in 0..n {
+        let a = PI * (f64::from(k) + 0.5) / f64::from(n);
+        let out = [a.cos(), 0.0, a.sin()];
+        let colors = [
+            [1.0, 0.0, 0.2],
+            [0.0, 1.0, 0.9],
+            [f64::from(k % 2), 0.5, 1.0 - f64::from(k % 2)],
+        ];
+        triangles.push(TriangleDesc {
+            v: [[0.0, -1.0, 0.0], [0.0, 1.0, 0.0], [out[0], 0.2, out[2]]],
+            color: [1.0; 3],
+            colors: Some(colors),
+        });
+    }
+    camera_scene(size, [0.3, 0.2, 4.0], [0.0, 1.0, 0.0], triangles)
+}
+
+pub fn camera_scene(size: u32, eye: [f64; 3], up: [f64; 3], triangles: Vec<TriangleDesc>) -> Scene {
+    SceneDesc {
+        width: size,
+        height: size,
+        background: [0.05, 0.1, 0.2],
+        camera: Some(CameraDesc::Perspective {
+            eye,
+            target: [0.0; 3],
+            up,
+            fov_y_deg: 45.0,
+            near: None,
+        }),
+        cull_backfaces: false,
+        triangles,
+        meshes: Vec::new(),
+    }
+    .validate()
+    .unwrap()
+}
+
+/// A sphere of radius about 1 (a gentle bump on it), `major × minor` quads of two triangles,
+/// each triangle split into three at a point a fraction `1e-4`, `1e-3` or `0.02` of the way
+/// from a point of one edge to the opposite vertex, as old scanners' exporters left them:
+/// two of the three are slivers, which the silhouette shows edge-on. Smooth-shaded by the
+/// headlight with the sphere's analytic normals at the vertices, so that a sliver's colours
+/// differ across a width far below a pixel (the colour gradient is steep).
+pub fn scanned_sphere(size: u32, major: u32, minor: u32, eye: [f64; 3]) -> Scene {
+    let eye_v = DVec3::from_array(eye);
+    let point = |a: f64, b: f64| {
+        let (u, v) = (2.0 * PI * a / f64::from(major), PI * b / f64::from(minor));
+        let r = 1.0 + 0.05 * (5.0 * u).sin() * (3.0 * v).sin();
+        DVec3::new(v.sin() * u.cos(), v.cos(), v.sin() * u.sin()) * r
+    };
+    // The sphere's normal (the bump's is left out: it only has to be smooth).
+    let shade = |p: DVec3| headlight(p.normalize(), p, eye_v);
+    let fractions = [1e-4, 1e-3, 0.02];
+    let mut triangles = Vec::new();
+    let mut k = 0usize;
+    for a in 0..major {
+        for b in 0..minor {
+            let (a, b) = (f64::from(a), f64::from(b));
+            let q = [
+                point(a, b),
+                point(a + 1.0, b),
+                point(a + 1.0, b + 1.0),
+                point(a, b + 1.0),
+            ];
+            for idx in [[0, 1, 2], [0, 2, 3]] {
+                let [p, r, s] = idx.map(|i| q[i]);
+                k += 1;
+                let along = 0.2 + 0.6 * ((k * 7) % 11) as f64 / 10.0;
+                let m = p.lerp(r, along);
+                let split = m.lerp(s, fractions[k % 3]);
+                for tri in [[p, r, split], [r, s, split], [s, p, split]] {
+                    // The poles' quads have a side of zero length.
+                    if (tri[1] - tri[0]).cross(tri[2] - tri[0]).length() < 1e-12 {
+                        continue;
+                    }
+                    triangles.push(TriangleDesc {
+                        v: tri.map(|v| v.to_array()),
+                        color: [1.0; 3],
+                        colors: Some(tri.map(|v| shade(v).to_array())),
+                    });
+                }
+            }
+        }
+    }
+    camera_scene(size, eye, [0.0, 1.0, 0.0], triangles)
+}
