@@ -18,13 +18,15 @@
 
 mod common;
 
-use common::{edge_on_fan, smooth_torus};
+use common::{edge_on_fan, smooth_torus, textured};
 use glam::{DVec2, DVec3};
 use linesample::scene::TriangleDesc;
+use linesample::texture::{Sampler, TexelFilter, Texture};
 use linesample::{Engine, Frame, Method, Renderer, Scene, SceneDesc};
 use linesample::{FilterKind, FilterSpec};
 use proptest::prelude::*;
 use std::f64::consts::PI;
+use std::sync::Arc;
 
 /// Slack above the `f32` rounding of the bounds (see the module docs).
 const TOLERANCE: f32 = 1e-9;
@@ -69,6 +71,17 @@ fn footprint_ranges(scene: &Scene, reach: f64) -> Vec<(DVec3, DVec3)> {
             t.colors[0].min(t.colors[1]).min(t.colors[2]),
             t.colors[0].max(t.colors[1]).max(t.colors[2]),
         );
+        // A textured triangle's colour is its vertex colour times a texel (every filtered
+        // texel is a mean of texels): both non-negative here, so the products' range is
+        // the product of the ranges.
+        let (cmin, cmax) = match &t.tex {
+            None => (cmin, cmax),
+            Some(tex) => {
+                let (lo, hi) = texel_range(&scene.textures[tex.texture as usize]);
+                assert!(cmin.min_element() >= 0.0 && lo.min_element() >= 0.0);
+                (cmin * lo, cmax * hi)
+            }
+        };
         // Pixel centres `i + 0.5` within `[lo, hi]`.
         let first = |x: f64| (x - 0.5).ceil().max(0.0) as usize;
         let last = |x: f64, n: usize| ((x - 0.5).floor()).min(n as f64 - 1.0);
@@ -84,6 +97,22 @@ fn footprint_ranges(scene: &Scene, reach: f64) -> Vec<(DVec3, DVec3)> {
         }
     }
     ranges
+}
+
+/// The channel-wise range of a texture's level-0 texels (each read at its centre, where
+/// either sampler gives the texel itself).
+fn texel_range(texture: &Texture) -> (DVec3, DVec3) {
+    let (w, h) = texture.size();
+    let mut range = (DVec3::INFINITY, DVec3::NEG_INFINITY);
+    for j in 0..h {
+        for i in 0..w {
+            let u = (f64::from(i) + 0.5) / f64::from(w);
+            let v = (f64::from(j) + 0.5) / f64::from(h);
+            let c = texture.sample(u, v);
+            range = (range.0.min(c), range.1.max(c));
+        }
+    }
+    range
 }
 
 /// The first pixel of any method, engine and non-negative filter outside its range, as a
@@ -194,6 +223,96 @@ fn a_smooth_torus_stays_in_its_colours_at_its_silhouette() {
     assert_in_range(&smooth_torus(40, 24, 12, [0.0, -3.2, 1.6]));
 }
 
+/// A `size²` texture of hashed texels in `[0.1, 1]`, sampled by `mag`.
+fn noise_texture(size: u32, mag: TexelFilter) -> Arc<Texture> {
+    let texels = (0..size * size)
+        .map(|k| {
+            let h = k.wrapping_mul(2_654_435_761);
+            [0, 8, 16].map(|s| 0.1 + 0.9 * ((h >> s) & 255) as f32 / 255.0)
+        })
+        .collect();
+    let sampler = Sampler {
+        mag,
+        ..Sampler::default()
+    };
+    Arc::new(Texture::new(size, size, texels, sampler).unwrap())
+}
+
+#[test]
+fn a_textured_torus_stays_in_its_colours_at_its_silhouette() {
+    // Magnified (a 4² texture over the torus) and minified (64²), each sampler.
+    for (size, mag) in [(4, TexelFilter::Nearest), (64, TexelFilter::Linear)] {
+        let scene = textured(
+            smooth_torus(24, 16, 8, [0.0, -3.2, 1.6]),
+            noise_texture(size, mag),
+        );
+        assert_in_range(&scene);
+    }
+}
+
+/// A triangle textured from one island of an atlas: its texture coordinates reach the
+/// island's border exactly along its hypotenuse (at 45°, where `line:corrected` places the
+/// edge nearest the pixel centre, at `sin 45°` of its position), and the texel past the
+/// border is black. A texture read at the places of the triangle's piece instead of its
+/// positions reads the black neighbour before the edge, and darkens the pixels along it:
+/// `line:hybrid` was off by 0.044 against `analytic` so, and is within 0.0032 when the
+/// texture is read inside the piece (asserted below 0.01: what is left is the corners,
+/// which no line sample sees exactly). Not a range check: the error stays inside the range.
+#[test]
+fn an_atlas_island_is_read_only_inside_its_triangle() {
+    let texture = Texture::new(
+        2,
+        1,
+        vec![[0.5; 3], [0.0; 3]],
+        Sampler {
+            mag: TexelFilter::Nearest,
+            ..Sampler::default()
+        },
+    )
+    .unwrap();
+    let mut scene = SceneDesc {
+        width: 32,
+        height: 32,
+        background: [0.25; 3],
+        camera: None,
+        cull_backfaces: false,
+        triangles: vec![TriangleDesc::flat(
+            [[28.0, 28.0, 0.5], [28.2, 3.7, 0.5], [3.3, 28.1, 0.5]],
+            [1.0; 3],
+        )],
+        meshes: Vec::new(),
+    }
+    .validate()
+    .unwrap();
+    // u = 0 at the right angle, just inside the island's border (u = 1/2) on the hypotenuse.
+    let border = 0.5 - 1e-12;
+    scene.triangles[0].tex = Some(linesample::scene::TexCoords {
+        texture: 0,
+        uv: [
+            DVec2::new(0.0, 0.5),
+            DVec2::new(border, 0.5),
+            DVec2::new(border, 0.5),
+        ],
+    });
+    scene.textures = vec![Arc::new(texture)];
+    let frame = Frame::new(&scene, &FilterSpec::default()).unwrap();
+    let reference = Renderer::new(&frame, Method::Analytic, None, 7)
+        .unwrap()
+        .render(None);
+    for engine in [Engine::Scanline, Engine::Pixel] {
+        let img = Renderer::new(&frame, Method::LineHybrid, Some(engine), 7)
+            .unwrap()
+            .render(None);
+        let worst = img
+            .pixels
+            .iter()
+            .zip(&reference.pixels)
+            .map(|(p, q)| (p[0] - q[0]).abs())
+            .fold(0.0f32, f32::max);
+        assert!(worst < 0.01, "line:hybrid on {}: {worst}", engine.name());
+    }
+}
+
 #[test]
 fn a_fan_seen_edge_on_stays_in_its_colours() {
     assert_in_range(&edge_on_fan(40, 17));
@@ -265,13 +384,18 @@ proptest! {
         pitch in -1.4..1.4f64,
         distance in 2.6..5.0f64,
         minor in 6u32..14,
+        texture in prop::option::of((1u32..6, any::<bool>())),
     ) {
         let eye = [
             distance * pitch.cos() * yaw.cos(),
             distance * pitch.cos() * yaw.sin(),
             distance * pitch.sin(),
         ];
-        let scene = smooth_torus(24, 2 * minor, minor, eye);
+        let mut scene = smooth_torus(24, 2 * minor, minor, eye);
+        if let Some((log_size, nearest)) = texture {
+            let mag = if nearest { TexelFilter::Nearest } else { TexelFilter::Linear };
+            scene = textured(scene, noise_texture(1 << log_size, mag));
+        }
         if let Some(message) = first_violation(&scene) {
             prop_assert!(false, "{}", message);
         }

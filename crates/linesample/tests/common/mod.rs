@@ -4,11 +4,14 @@
 
 #![allow(dead_code)] // each test file uses some of them
 
+use glam::DVec2;
 use glam::DVec3;
 use linesample::camera::CameraDesc;
-use linesample::scene::TriangleDesc;
+use linesample::scene::{TexCoords, TriangleDesc};
+use linesample::texture::Texture;
 use linesample::{Scene, SceneDesc};
 use std::f64::consts::PI;
+use std::sync::Arc;
 
 /// `tint·max(0, n·l)`: the colour `--shade headlight` gives a vertex of normal `n` at `p`
 /// for a light at the eye.
@@ -141,4 +144,24 @@ pub fn scanned_sphere(size: u32, major: u32, minor: u32, eye: [f64; 3]) -> Scene
         }
     }
     camera_scene(size, eye, [0.0, 1.0, 0.0], triangles)
+}
+
+/// `scene` with every triangle textured by `texture`, its texture coordinates those of a
+/// torus about `z` (the angle about `z` and the angle about the tube's centre line, each a
+/// turn per unit; the seam's triangles run back across the texture, which is still only
+/// its texels).
+pub fn textured(mut scene: Scene, texture: Arc<Texture>) -> Scene {
+    let uv = |p: DVec3| {
+        let around = p.y.atan2(p.x);
+        let tube = p.z.atan2(p.truncate().length() - 1.0);
+        DVec2::new(around / (2.0 * PI), tube / (2.0 * PI))
+    };
+    for t in &mut scene.triangles {
+        t.tex = Some(TexCoords {
+            texture: 0,
+            uv: t.v.map(uv),
+        });
+    }
+    scene.textures = vec![texture];
+    scene
 }

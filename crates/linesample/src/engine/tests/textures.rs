@@ -358,7 +358,13 @@ fn texture_quadrature_error() {
                         places: (a, b),
                         positions: (a, b),
                     };
-                    let colour = (DVec3::ONE, DVec3::splat(0.1));
+                    // A colour gradient along the piece, with a box that never clamps it.
+                    let plane = crate::setup::ColorPlane {
+                        lo: DVec3::splat(-1e9),
+                        hi: DVec3::splat(1e9),
+                        ..tri.color
+                    };
+                    let colour = (&plane, (DVec3::ONE, DVec3::splat(0.1)));
                     let d =
                         filtered(f, tex, &span, colour, 1) - filtered(f, tex, &span, colour, 64);
                     worst = worst.max(d.abs().max_element());

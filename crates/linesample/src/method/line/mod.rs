@@ -340,17 +340,16 @@ impl<'a> LineEstimator<'a> {
                 if let Some((start, c)) = run.take() {
                     value += c * (f.cdf(t0) - f.cdf(start));
                 }
-                // The texture is read at the places themselves: under distance placement a
-                // boundary's place is not its position, and the places of one surface
-                // follow its positions on one affine map, so the texture stays where it is
-                // along the sample, compressed as the surface is.
+                // The texture and colour are read at the piece's positions, its places
+                // mapped onto them (`textured`'s module docs).
                 let span = textured::PieceSpan {
                     center: s.center(),
                     unit: s.unit(),
                     places: (t0, t1),
-                    positions: (t0, t1),
+                    positions: (p.t0, p.t1),
                 };
-                value += textured::filtered(f, tex, &span, (c0, c1), 1);
+                let plane = &tri.expect("a texture is a triangle's").color;
+                value += textured::filtered(f, tex, &span, (plane, (c0, c1)), 1);
             } else if c1 == DVec3::ZERO {
                 match run {
                     Some((_, c)) if c == c0 => {}

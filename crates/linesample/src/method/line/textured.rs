@@ -38,14 +38,17 @@
 //!
 //! Under [`Placement::Distance`](crate::method::placement::Placement) a boundary's place is
 //! not its position (an image edge is placed at its distance from the centre, a boundary
-//! that is none at the last edge's place): the line estimator reads the texture at the places
-//! themselves (`positions = places`), so that a textured surface's texture stays where it is
-//! along the sample whatever its shared edges do. (Mapping each piece's places onto its own
-//! positions instead stretched the magnified texture: RMSE 0.0058 against 0.0027.) [`PieceSpan`]
-//! keeps the general map for other callers.
+//! inside a surface on the surface's affine map between them): a piece's places stand for
+//! its positions on the affine map between them ([`PieceSpan`]), and the texture and the
+//! colour are read at those positions, inside the piece, never where its triangle is not
+//! (issue 29). (When a boundary inside a surface was placed at the last image edge's place,
+//! the map stretched the last piece over the surface, and the texture was read at the
+//! places themselves instead; since the surface map, the two give the same RMSE on
+//! `builtin:texture-checker`.)
 
 use crate::filter::{Filter, Support};
-use crate::setup::ScreenTexture;
+use crate::method::placement::gradient_piece;
+use crate::setup::{ColorPlane, ScreenTexture};
 use crate::texture::{TexelFilter, Texture};
 use glam::{DVec2, DVec3};
 
@@ -78,12 +81,21 @@ pub struct PieceSpan {
 }
 
 impl PieceSpan {
-    /// The image point at place `tau`.
-    fn point(&self, tau: f64) -> DVec2 {
+    /// The position along the sample of place `tau`: the affine map from the places onto
+    /// the positions (the identity where they are the same).
+    fn position(&self, tau: f64) -> f64 {
         let (t0, t1) = self.places;
         let (a, b) = self.positions;
+        if (t0, t1) == (a, b) {
+            return tau;
+        }
         let s = if t1 > t0 { (tau - t0) / (t1 - t0) } else { 0.5 };
-        self.center + self.unit * (a + (b - a) * s)
+        a + (b - a) * s
+    }
+
+    /// The image point at place `tau`.
+    fn point(&self, tau: f64) -> DVec2 {
+        self.center + self.unit * self.position(tau)
     }
 }
 
@@ -253,7 +265,7 @@ pub fn filtered(
     filter: &Filter,
     tex: &ScreenTexture,
     span: &PieceSpan,
-    (c0, c1): (DVec3, DVec3),
+    (colour, (c0, c1)): (&ColorPlane, (DVec3, DVec3)),
     refine: u32,
 ) -> DVec3 {
     let (t0, t1) = span.places;
@@ -263,8 +275,14 @@ pub fn filtered(
     let across = DVec2::new(-span.unit.y, span.unit.x);
     let mid = span.point(0.5 * (t0 + t1));
     let anchor = texel_at(tex, mid, across);
-    let exact = (c0 * anchor) * (filter.cdf(t1) - filter.cdf(t0))
-        + (c1 * anchor) * (filter.moment(t1) - filter.moment(t0));
+    // The colour's part, as an untextured piece has it (read inside the piece), times the
+    // anchor texel.
+    let mass = (
+        filter.cdf(t1) - filter.cdf(t0),
+        filter.moment(t1) - filter.moment(t0),
+    );
+    let pieces = (span.places, span.positions);
+    let exact = anchor * gradient_piece((c0, c1), mass, pieces, colour, filter.is_non_negative());
     let lod = lod_at(tex, mid, across);
     let integrand = |tau: f64| {
         let density = filter.marginal(tau);
@@ -272,7 +290,7 @@ pub fn filtered(
             return DVec3::ZERO;
         }
         let t = texel_at(tex, span.point(tau), across) - anchor;
-        (c0 + c1 * tau) * t * density
+        colour.clamp(c0 + c1 * span.position(tau)) * t * density
     };
     let mut edges = [0.0; MAX_BREAKS + 2];
     let mut deviation = DVec3::ZERO;
