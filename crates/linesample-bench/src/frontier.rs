@@ -2,8 +2,12 @@
 //! render time, on a few scenes, in one run (`linesample frontier`).
 //!
 //! **Cases** ([`cases`]): the paper's Fig. 5 (starburst, 256²) and Fig. 6 (comb, 128×112),
-//! a dense random scene (`builtin:random`, 2·10⁴ thin triangles at 1024²) and the
-//! tessellated torus of [`crate::torus`] (256²); each size is scaled by `scale`. Sized so
+//! a dense random scene (`builtin:random`, 2·10⁴ thin triangles at 1024²), the
+//! tessellated torus of [`crate::torus`] (256²), and three real meshes of [`crate::meshes`]
+//! at 256² (issue 29): `smooth-torus` (Gouraud-shaded by a headlight, 4 096 triangles),
+//! `scanned` (a sphere of about 4 700 triangles, most of them slivers, smooth-shaded) and
+//! `textured-torus` (the smooth torus times a bilinear noise texture); each size is scaled
+//! by `scale`. Sized so
 //! that `analytic`, the reference, renders each in at most about 20 s on one thread of the
 //! bench machine (measured on a shared 2-core machine, release build: 1.1 s, 1.0 s, 21 s).
 //!
@@ -19,7 +23,7 @@
 //! its RMSE ([`linesample::metrics::rmse`], linear light) that of its last image (the image
 //! does not change from round to round: stochastic methods are seeded, seed 0).
 
-use crate::suite::Source;
+use crate::suite::{RealMesh, Source};
 use crate::timing::median;
 use crate::torus;
 use crate::BenchError;
@@ -74,6 +78,18 @@ pub fn cases(scale: f64) -> Vec<FrontierCase> {
                 major: torus::MAJOR,
                 minor: torus::MINOR,
             },
+        },
+        FrontierCase {
+            name: "smooth-torus",
+            source: Source::Mesh(RealMesh::SmoothTorus, px(256)),
+        },
+        FrontierCase {
+            name: "scanned",
+            source: Source::Mesh(RealMesh::ScannedSphere, px(256)),
+        },
+        FrontierCase {
+            name: "textured-torus",
+            source: Source::Mesh(RealMesh::TexturedTorus, px(256)),
         },
     ]
 }

@@ -9,9 +9,11 @@
 //!
 //! The suite of the `linesample bench` command lives here too, so that any front end can run
 //! it: its cases and methods ([`suite`]), the torus scene of its mesh cases ([`torus`]), and
-//! its timing rounds and statistics ([`timing`]).
+//! its timing rounds and statistics ([`timing`]); and the frontier's ([`frontier`]), with
+//! its real-mesh cases ([`meshes`]: smooth-shaded, slivered, textured).
 
 pub mod frontier;
+pub mod meshes;
 pub mod suite;
 pub mod timing;
 pub mod torus;

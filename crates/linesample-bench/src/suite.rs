@@ -14,8 +14,8 @@
 //!
 //! Methods added to the library join the suite by adding an entry to [`methods`].
 
-use crate::torus;
 use crate::BenchError;
+use crate::{meshes, torus};
 use linesample::builtin::{self, BuiltinOptions};
 use linesample::method::METHODS;
 use linesample::sample::stratified::Sampler;
@@ -51,6 +51,38 @@ pub enum Source {
         /// Segments around the tube.
         minor: u32,
     },
+    /// One of the real meshes of [`crate::meshes`], square, `size` pixels a side.
+    Mesh(RealMesh, u32),
+}
+
+/// The real-mesh cases of the frontier (issue 29), each built by [`crate::meshes`] and seen
+/// from its own eye.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RealMesh {
+    /// A smooth-shaded torus of 64 × 32 quads ([`crate::meshes::smooth_torus`]).
+    SmoothTorus,
+    /// A sphere of 40 × 20 quads, each triangle split into three, two of them slivers
+    /// ([`crate::meshes::scanned_sphere`], about 4 700 triangles).
+    ScannedSphere,
+    /// The smooth torus textured with 32² hashed noise, bilinear
+    /// ([`crate::meshes::textured`]).
+    TexturedTorus,
+}
+
+impl RealMesh {
+    fn scene(self, size: u32) -> Result<Scene, linesample::SceneError> {
+        let torus = || meshes::smooth_torus(size, 64, 32, [0.0, -3.2, 1.6]).validate();
+        Ok(match self {
+            RealMesh::SmoothTorus => torus()?,
+            RealMesh::ScannedSphere => {
+                meshes::scanned_sphere(size, 40, 20, [0.4, 0.9, 3.2]).validate()?
+            }
+            RealMesh::TexturedTorus => meshes::textured(
+                torus()?,
+                meshes::noise_texture(32, linesample::texture::TexelFilter::Linear),
+            ),
+        })
+    }
 }
 
 impl Case {
@@ -63,7 +95,12 @@ impl Case {
 impl Source {
     /// The scene, validated (errors name `case`).
     pub fn scene(&self, case: &str) -> Result<Scene, BenchError> {
+        let invalid = |source| BenchError::InvalidScene {
+            case: case.to_string(),
+            source,
+        };
         let desc = match self {
+            Source::Mesh(mesh, size) => return mesh.scene(*size).map_err(invalid),
             Source::Builtin(name, options) => {
                 builtin::generate(name, options).map_err(BenchError::Scene)?
             }
@@ -74,10 +111,7 @@ impl Source {
                 minor,
             } => torus::torus(*width, *height, *major, *minor),
         };
-        desc.validate().map_err(|source| BenchError::InvalidScene {
-            case: case.to_string(),
-            source,
-        })
+        desc.validate().map_err(invalid)
     }
 }
 

@@ -1,20 +1,22 @@
-//! Meshes the integration tests share: the real-mesh cases of issue 29 (a smooth-shaded
-//! torus, a fan seen edge-on, a scanned-looking sphere full of slivers), built here so that
-//! no test reads a file.
+//! Real meshes in code (issue 29): a smooth-shaded torus, a fan seen edge-on, a sphere
+//! full of slivers as old scanners' exporters leave them, and a texture to put on them, so
+//! that the frontier's mesh cases and the tests need no files. Each is shaded as `--shade
+//! headlight` shades a mesh with normals, Gouraud: a vertex's colour is a tint times
+//! `max(0, n·l)`, `n` its analytic normal and `l` the unit direction to the eye, so that
+//! the colour planes of slivers seen edge-on at the silhouette are steep (the case that
+//! made `line:corrected` overshoot). Back faces are kept.
 
-#![allow(dead_code)] // each test file uses some of them
-
-use glam::DVec2;
-use glam::DVec3;
+use glam::{DVec2, DVec3};
 use linesample::camera::CameraDesc;
 use linesample::scene::{TexCoords, TriangleDesc};
-use linesample::texture::Texture;
+use linesample::texture::{Sampler, TexelFilter, Texture};
 use linesample::{Scene, SceneDesc};
 use std::f64::consts::PI;
 use std::sync::Arc;
 
-/// `tint·max(0, n·l)`: the colour `--shade headlight` gives a vertex of normal `n` at `p`
-/// for a light at the eye.
+/// `tint·max(0, n·l)` with `l` the unit direction from `p` to the eye: Lambert for a point
+/// light at the eye (the headlight before it was raised off the view axis; the steepest
+/// gradients at a silhouette, where `n·l` goes to 0).
 fn headlight(n: DVec3, p: DVec3, eye: DVec3) -> DVec3 {
     DVec3::new(0.9, 0.8, 0.7) * n.dot((eye - p).normalize()).max(0.0)
 }
@@ -22,7 +24,7 @@ fn headlight(n: DVec3, p: DVec3, eye: DVec3) -> DVec3 {
 /// A torus about the `z` axis seen by a perspective camera, smooth-shaded as `--shade
 /// headlight` shades: each vertex's colour is `tint·max(0, n·l)` with `n` its analytic
 /// normal and `l` the unit direction to the eye, back faces kept.
-pub fn smooth_torus(size: u32, major: u32, minor: u32, eye: [f64; 3]) -> Scene {
+pub fn smooth_torus(size: u32, major: u32, minor: u32, eye: [f64; 3]) -> SceneDesc {
     let (big, small) = (1.0, 0.35);
     let eye_v = DVec3::from_array(eye);
     let vertex = |a: u32, b: u32| {
@@ -57,7 +59,7 @@ pub fn smooth_torus(size: u32, major: u32, minor: u32, eye: [f64; 3]) -> Scene {
 /// A fan of `n` triangles about the `y` axis (each from the axis out to radius 1, at angles
 /// spread over a half turn), seen along `z`: the ones near 90° are seen edge-on, as slivers
 /// whose vertex colours differ strongly across a width of a fraction of a pixel.
-pub fn edge_on_fan(size: u32, n: u32) -> Scene {
+pub fn edge_on_fan(size: u32, n: u32) -> SceneDesc {
     let mut triangles = Vec::new();
     for k in 0..n {
         let a = PI * (f64::from(k) + 0.5) / f64::from(n);
@@ -76,7 +78,14 @@ pub fn edge_on_fan(size: u32, n: u32) -> Scene {
     camera_scene(size, [0.3, 0.2, 4.0], [0.0, 1.0, 0.0], triangles)
 }
 
-pub fn camera_scene(size: u32, eye: [f64; 3], up: [f64; 3], triangles: Vec<TriangleDesc>) -> Scene {
+/// A square `size²` scene of `triangles` seen from `eye` towards the origin with the `up`
+/// hint, 45° vertical field of view, on a dark blue background.
+pub fn camera_scene(
+    size: u32,
+    eye: [f64; 3],
+    up: [f64; 3],
+    triangles: Vec<TriangleDesc>,
+) -> SceneDesc {
     SceneDesc {
         width: size,
         height: size,
@@ -92,8 +101,6 @@ pub fn camera_scene(size: u32, eye: [f64; 3], up: [f64; 3], triangles: Vec<Trian
         triangles,
         meshes: Vec::new(),
     }
-    .validate()
-    .unwrap()
 }
 
 /// A sphere of radius about 1 (a gentle bump on it), `major × minor` quads of two triangles,
@@ -102,7 +109,7 @@ pub fn camera_scene(size: u32, eye: [f64; 3], up: [f64; 3], triangles: Vec<Trian
 /// two of the three are slivers, which the silhouette shows edge-on. Smooth-shaded by the
 /// headlight with the sphere's analytic normals at the vertices, so that a sliver's colours
 /// differ across a width far below a pixel (the colour gradient is steep).
-pub fn scanned_sphere(size: u32, major: u32, minor: u32, eye: [f64; 3]) -> Scene {
+pub fn scanned_sphere(size: u32, major: u32, minor: u32, eye: [f64; 3]) -> SceneDesc {
     let eye_v = DVec3::from_array(eye);
     let point = |a: f64, b: f64| {
         let (u, v) = (2.0 * PI * a / f64::from(major), PI * b / f64::from(minor));
@@ -164,4 +171,51 @@ pub fn textured(mut scene: Scene, texture: Arc<Texture>) -> Scene {
     }
     scene.textures = vec![texture];
     scene
+}
+
+/// A `size²` texture of hashed texels in `[0.1, 1]` (each channel its own byte of a
+/// multiplicative hash of the texel's index), sampled by `mag`, repeating.
+pub fn noise_texture(size: u32, mag: TexelFilter) -> Arc<Texture> {
+    let texels = (0..size * size)
+        .map(|k| {
+            let h = k.wrapping_mul(2_654_435_761);
+            [0, 8, 16].map(|s| 0.1 + 0.9 * ((h >> s) & 255) as f32 / 255.0)
+        })
+        .collect();
+    let sampler = Sampler {
+        mag,
+        ..Sampler::default()
+    };
+    Arc::new(Texture::new(size, size, texels, sampler).expect("a valid texture"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_meshes_are_valid_scenes_of_the_sizes_asked() {
+        let torus = smooth_torus(32, 12, 6, [0.0, -3.2, 1.6])
+            .validate()
+            .unwrap();
+        assert_eq!(torus.triangles.len(), 2 * 12 * 6);
+        let fan = edge_on_fan(32, 5).validate().unwrap();
+        assert_eq!(fan.triangles.len(), 5);
+        // Two quads a row at each pole lose one of their three triangles' worth of area:
+        // the triangles there with a side of zero length are left out.
+        let sphere = scanned_sphere(32, 8, 4, [0.4, 0.9, 3.2])
+            .validate()
+            .unwrap();
+        assert!(sphere.triangles.len() < 3 * 2 * 8 * 4);
+        assert!(sphere.triangles.len() >= 3 * 2 * 8 * 2);
+        // Headlight colours: the tint times a cosine, never above the tint.
+        for t in &torus.triangles {
+            for c in t.colors {
+                assert!(c.x >= 0.0 && c.x <= 0.9 && c.y <= 0.8 && c.z <= 0.7, "{c}");
+            }
+        }
+        let textured = textured(torus, noise_texture(8, TexelFilter::Linear));
+        assert!(textured.triangles.iter().all(|t| t.tex.is_some()));
+        assert_eq!(textured.textures.len(), 1);
+    }
 }

@@ -9,11 +9,9 @@
 //! their vertices, which no one edge describes; `line:corrected` errs by 0.11 there, by its
 //! placement's rule, not by reading a plane outside its triangle, and `point:16` by 0.09.)
 
-mod common;
-
-use common::{scanned_sphere, smooth_torus};
 use linesample::metrics::{max_abs_error, rmse};
-use linesample::{render, Image, Method, RenderOptions, Scene};
+use linesample::{render, Image, Method, RenderOptions, Scene, SceneDesc};
+use linesample_bench::meshes::{scanned_sphere, smooth_torus};
 
 fn image(scene: &Scene, method: &str) -> Image {
     let opts = RenderOptions {
@@ -36,8 +34,8 @@ fn errors(scene: &Scene) -> Vec<(&'static str, f64, f64)> {
         .collect()
 }
 
-fn assert_issue_bounds(what: &str, scene: &Scene) {
-    let e = errors(scene);
+fn assert_issue_bounds(what: &str, desc: SceneDesc) {
+    let e = errors(&desc.validate().expect("the meshes are valid"));
     let of = |m: &str| *e.iter().find(|r| r.0 == m).unwrap();
     let report = format!("{what}: {e:?}");
     assert!(of("line").1 < 0.25, "{report}");
@@ -48,13 +46,13 @@ fn assert_issue_bounds(what: &str, scene: &Scene) {
 
 #[test]
 fn a_smooth_torus_has_no_bright_rim_at_its_silhouette() {
-    assert_issue_bounds("torus", &smooth_torus(96, 48, 24, [0.0, -3.2, 1.6]));
+    assert_issue_bounds("torus", smooth_torus(96, 48, 24, [0.0, -3.2, 1.6]));
 }
 
 #[test]
 fn a_sphere_of_slivers_has_no_bright_rim_at_its_silhouette() {
     assert_issue_bounds(
         "scanned sphere",
-        &scanned_sphere(96, 24, 12, [0.4, 0.9, 3.2]),
+        scanned_sphere(96, 24, 12, [0.4, 0.9, 3.2]),
     );
 }

@@ -16,14 +16,12 @@
 //! The scenes are the ones that broke it — a smooth-shaded torus under a camera, a fan of
 //! triangles seen edge-on, slivers with steep colour gradients — and random ones (proptest).
 
-mod common;
-
-use common::{edge_on_fan, smooth_torus, textured};
 use glam::{DVec2, DVec3};
 use linesample::scene::TriangleDesc;
 use linesample::texture::{Sampler, TexelFilter, Texture};
 use linesample::{Engine, Frame, Method, Renderer, Scene, SceneDesc};
 use linesample::{FilterKind, FilterSpec};
+use linesample_bench::meshes::{edge_on_fan, noise_texture, smooth_torus, textured};
 use proptest::prelude::*;
 use std::f64::consts::PI;
 use std::sync::Arc;
@@ -212,6 +210,10 @@ impl Lenient for SceneDesc {
     }
 }
 
+fn valid(desc: SceneDesc) -> Scene {
+    desc.validate().expect("the meshes are valid")
+}
+
 fn assert_in_range(scene: &Scene) {
     if let Some(message) = first_violation(scene) {
         panic!("{message}");
@@ -220,22 +222,7 @@ fn assert_in_range(scene: &Scene) {
 
 #[test]
 fn a_smooth_torus_stays_in_its_colours_at_its_silhouette() {
-    assert_in_range(&smooth_torus(40, 24, 12, [0.0, -3.2, 1.6]));
-}
-
-/// A `size²` texture of hashed texels in `[0.1, 1]`, sampled by `mag`.
-fn noise_texture(size: u32, mag: TexelFilter) -> Arc<Texture> {
-    let texels = (0..size * size)
-        .map(|k| {
-            let h = k.wrapping_mul(2_654_435_761);
-            [0, 8, 16].map(|s| 0.1 + 0.9 * ((h >> s) & 255) as f32 / 255.0)
-        })
-        .collect();
-    let sampler = Sampler {
-        mag,
-        ..Sampler::default()
-    };
-    Arc::new(Texture::new(size, size, texels, sampler).unwrap())
+    assert_in_range(&valid(smooth_torus(40, 24, 12, [0.0, -3.2, 1.6])));
 }
 
 #[test]
@@ -243,7 +230,7 @@ fn a_textured_torus_stays_in_its_colours_at_its_silhouette() {
     // Magnified (a 4² texture over the torus) and minified (64²), each sampler.
     for (size, mag) in [(4, TexelFilter::Nearest), (64, TexelFilter::Linear)] {
         let scene = textured(
-            smooth_torus(24, 16, 8, [0.0, -3.2, 1.6]),
+            valid(smooth_torus(24, 16, 8, [0.0, -3.2, 1.6])),
             noise_texture(size, mag),
         );
         assert_in_range(&scene);
@@ -315,7 +302,7 @@ fn an_atlas_island_is_read_only_inside_its_triangle() {
 
 #[test]
 fn a_fan_seen_edge_on_stays_in_its_colours() {
-    assert_in_range(&edge_on_fan(40, 17));
+    assert_in_range(&valid(edge_on_fan(40, 17)));
 }
 
 #[test]
@@ -391,7 +378,7 @@ proptest! {
             distance * pitch.cos() * yaw.sin(),
             distance * pitch.sin(),
         ];
-        let mut scene = smooth_torus(24, 2 * minor, minor, eye);
+        let mut scene = valid(smooth_torus(24, 2 * minor, minor, eye));
         if let Some((log_size, nearest)) = texture {
             let mag = if nearest { TexelFilter::Nearest } else { TexelFilter::Linear };
             scene = textured(scene, noise_texture(1 << log_size, mag));
