@@ -134,13 +134,15 @@ pub struct ViewArgs {
     /// Vertical field of view in degrees (perspective; default: the scene's, else 45).
     #[arg(long)]
     fov: Option<f64>,
-    /// Frame the whole scene (its bounding sphere), keeping the view direction.
+    /// Frame the whole scene (its bounding sphere, with a 10% margin), keeping the view
+    /// direction.
     #[arg(long)]
     fit: bool,
-    /// Shading: `headlight` multiplies each vertex colour by a Lambert term for a light
-    /// along the view direction (smooth, from the file's vertex normals or normals computed
-    /// with a 30° crease angle; flat faces shade evenly), so uncoloured meshes show their
-    /// shape.
+    /// Shading: `headlight` multiplies each vertex colour by a Lambert term for a distant
+    /// light behind the eye, raised and to the left of the view axis by about 27° (so that
+    /// faces at one angle to the eye still differ), smooth, from the file's vertex normals
+    /// or normals computed with a 30° crease angle; flat faces shade evenly. Uncoloured
+    /// meshes show their shape.
     #[arg(long, value_parser = ["none", "headlight"], default_value = "none")]
     shade: String,
     /// Drop back faces (counter-clockwise is front, as in OBJ and glTF).

@@ -63,8 +63,9 @@ pub enum Shade {
     /// The scene's own colours.
     #[default]
     None,
-    /// [`view::shade_headlight`]: a Lambert term for a light at the eye, per vertex (the
-    /// files' normals, or normals computed with a crease angle).
+    /// [`view::shade_headlight`]: a Lambert term for a light behind the eye, raised and to
+    /// the left ([`view::headlight_direction`]), per vertex (the files' normals, or normals
+    /// computed with a crease angle).
     Headlight,
 }
 

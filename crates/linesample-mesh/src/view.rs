@@ -5,8 +5,9 @@
 //! vertex from it: not the smallest sphere, but within a factor √3 of it and stable), keeps
 //! the view direction and up vector, and places the eye so the sphere fits the narrower of
 //! the two fields of view: distance `d = r / sin(θ/2)` for the half-angle θ/2 of the narrower
-//! field (a sphere seen from distance `d` subtends the half-angle `asin(r/d)`). The near plane
-//! goes to half the distance to the sphere, so nothing in the scene is clipped.
+//! field (a sphere seen from distance `d` subtends the half-angle `asin(r/d)`), with `r` the
+//! sphere's radius times [`FRAME_MARGIN`] so that the model keeps a margin from the border.
+//! The near plane goes to half the distance to the sphere, so nothing in the scene is clipped.
 
 use crate::normals;
 use glam::DVec3;
@@ -104,12 +105,18 @@ fn parts(c: &CameraDesc) -> (DVec3, DVec3, DVec3) {
     }
 }
 
-/// `camera` moved (same direction, up and field of view) to frame `sphere` at `aspect`
-/// (width / height).
+/// How much larger than the bounding sphere the framing is: the sphere fills 1/1.1 of the
+/// narrower field, so that a model framed by default, by `--fit` or by `--view` keeps a
+/// small margin from the image border (a box seen along its diagonal touched it: its
+/// corners lie on the sphere).
+pub const FRAME_MARGIN: f64 = 1.1;
+
+/// `camera` moved (same direction, up and field of view) to frame `sphere`, widened by
+/// [`FRAME_MARGIN`], at `aspect` (width / height).
 pub fn fit(camera: &CameraDesc, sphere: &Sphere, aspect: f64) -> CameraDesc {
     let (eye, target, up) = parts(camera);
     let dir = (target - eye).try_normalize().unwrap_or(DVec3::NEG_Z);
-    let (c, r) = (sphere.center, sphere.radius);
+    let (c, r) = (sphere.center, sphere.radius * FRAME_MARGIN);
     match camera {
         CameraDesc::Perspective { fov_y_deg, .. } => {
             let half_y = fov_y_deg.to_radians() / 2.0;
@@ -215,10 +222,25 @@ pub fn resolve(
 /// Ambient term of headlight shading, so faces seen edge-on stay visible.
 pub const HEADLIGHT_AMBIENT: f64 = 0.1;
 
+/// Where the headlight sits, in the camera's frame: `l ∝ back + UP·up − SIDE·right`, a
+/// distant light behind the eye, raised and to the left of the view axis by
+/// `atan(√(UP² + SIDE²)) ≈ 27°`, as viewers and studio lights place it. At the eye itself
+/// (`l = back`) the three faces of a box seen along its diagonal, the default view of
+/// many models, are at one angle to the light and shade alike: a flat grey hexagon
+/// (issue 29). Raised and to the side, they take three shades (tested).
+pub const HEADLIGHT_UP: f64 = 0.4;
+/// See [`HEADLIGHT_UP`].
+pub const HEADLIGHT_SIDE: f64 = 0.3;
+
+/// The unit direction towards the headlight for camera `cam` (see [`HEADLIGHT_UP`]).
+pub fn headlight_direction(cam: &linesample::camera::Camera) -> DVec3 {
+    (-cam.forward + cam.up * HEADLIGHT_UP - cam.right * HEADLIGHT_SIDE).normalize()
+}
+
 /// Headlight shading: every vertex colour is multiplied by
 /// `HEADLIGHT_AMBIENT + (1 − HEADLIGHT_AMBIENT)·max(0, n·l)`, with `n` the vertex's unit
-/// normal and `l = −forward`, the direction back along the view axis: Lambert's cosine law
-/// for a distant light behind the eye, evaluated per vertex. The engines integrate vertex
+/// normal and `l` the [`headlight_direction`], back along the view axis, raised and to the
+/// left: Lambert's cosine law for a distant light behind the eye, evaluated per vertex. The engines integrate vertex
 /// colours exactly as affine colour planes (perspective-correct through
 /// `linesample::setup`), so curved meshes shade smoothly (Gouraud). Normals are
 /// `given[i]` for triangle `i` where it is `Some` (the file's), else computed with
@@ -235,7 +257,7 @@ pub const HEADLIGHT_AMBIENT: f64 = 0.1;
 /// Does nothing to a pixel-space scene.
 pub fn shade_headlight(scene: &mut Scene, given: &[Option<[DVec3; 3]>]) {
     let Some(cam) = scene.camera else { return };
-    let l = -cam.forward;
+    let l = headlight_direction(&cam);
     let normals = normals::vertex_normals(&scene.triangles, given, normals::DEFAULT_CREASE_DEG);
     for (t, n) in scene.triangles.iter_mut().zip(normals) {
         let face = normals::face_normal(&t.v);
@@ -281,11 +303,12 @@ mod tests {
                     "{q}"
                 );
             }
-            // And the sphere touches the narrower side: the eye is at r / sin(half fov).
+            // And the sphere, widened by the margin, touches the narrower side: the eye is
+            // at 1.1·r / sin(half fov).
             let d = c.eye.length();
             let half_y = 22.5f64.to_radians();
             let half = half_y.min((half_y.tan() * aspect).atan());
-            assert!((d - s.radius / half.sin()).abs() < 1e-12);
+            assert!((d - FRAME_MARGIN * s.radius / half.sin()).abs() < 1e-12);
         }
     }
 
@@ -318,8 +341,9 @@ mod tests {
             panic!()
         };
         assert_eq!(target, [5.0, 0.0, 0.0]);
+        // r·1.1 / sin 30° = 2.2 from the centre.
         assert!(
-            (eye[0] - 3.0).abs() < 1e-12 && eye[1] == 0.0 && eye[2] == 0.0,
+            (eye[0] - (5.0 - 2.0 * FRAME_MARGIN)).abs() < 1e-12 && eye[1] == 0.0 && eye[2] == 0.0,
             "{eye:?}"
         );
         assert_eq!((up, fov_y_deg), ([0.0, 0.0, 1.0], 60.0));
@@ -387,10 +411,19 @@ mod tests {
             tex: None,
         };
         let mut scene = desc.validate_with(vec![facing, tilted]).unwrap();
+        let l = headlight_direction(&scene.camera.unwrap());
         shade_headlight(&mut scene, &[]);
-        assert_eq!(scene.triangles[0].colors[0], DVec3::ONE);
-        let k = HEADLIGHT_AMBIENT + (1.0 - HEADLIGHT_AMBIENT) * 0.5;
-        assert!((scene.triangles[1].colors[2] - DVec3::new(0.5, 1.0, 0.0) * k).length() < 1e-12);
+        // The light is raised and to the left of the view axis (+z here): `l` in the camera
+        // frame is (−SIDE, UP, 1), normalized, and the camera frame is the world's.
+        let want = DVec3::new(-HEADLIGHT_SIDE, HEADLIGHT_UP, 1.0).normalize();
+        assert!((l - want).length() < 1e-15, "{l}");
+        let k = |n: DVec3| HEADLIGHT_AMBIENT + (1.0 - HEADLIGHT_AMBIENT) * n.dot(l).max(0.0);
+        let facing_k = k(DVec3::Z);
+        assert!((scene.triangles[0].colors[0] - DVec3::splat(facing_k)).length() < 1e-12);
+        // The tilted face's normal: (sin 60°, 0, cos 60°), facing the eye.
+        let n = DVec3::new(tilt.sin(), 0.0, tilt.cos());
+        let want = DVec3::new(0.5, 1.0, 0.0) * k(n);
+        assert!((scene.triangles[1].colors[2] - want).length() < 1e-12);
     }
 
     /// A unit cube's six faces as quads `[a, b, c, d]` (counter-clockwise seen from outside),
@@ -472,6 +505,40 @@ mod tests {
         shade_headlight(&mut b, &[]);
         let worst = largest_difference(&a, &b, linesample::Method::Analytic);
         assert!(worst < 1e-6, "analytic with hidden faces: {worst}");
+    }
+
+    /// Regression (issue 29): a box seen along its diagonal, lit from the eye, showed its
+    /// three faces at one angle to the light, one flat grey hexagon. With the light raised
+    /// and to the side, each visible face takes its own shade, apart by at least 0.05.
+    #[test]
+    fn a_box_seen_along_its_diagonal_shows_three_shades() {
+        let mut scene = cube(false, true);
+        scene.camera = Some(
+            CameraDesc::Perspective {
+                eye: [3.0, 3.0, 3.0],
+                target: [0.5, 0.5, 0.5],
+                up: [0.0, 1.0, 0.0],
+                fov_y_deg: 40.0,
+                near: None,
+            }
+            .validate(48, 40)
+            .unwrap(),
+        );
+        shade_headlight(&mut scene, &[]);
+        let cam = scene.camera.unwrap();
+        let mut visible: Vec<f64> = scene
+            .triangles
+            .iter()
+            .step_by(2)
+            .filter(|t| normals::face_normal(&t.v).dot(cam.eye - t.v[0]) > 0.0)
+            .map(|t| t.colors[0].x)
+            .collect();
+        visible.sort_by(f64::total_cmp);
+        assert_eq!(visible.len(), 3, "{visible:?}");
+        assert!(
+            visible[1] - visible[0] > 0.05 && visible[2] - visible[1] > 0.05,
+            "{visible:?}"
+        );
     }
 
     /// The largest channel difference between the renders of `a` and `b` by `method`.

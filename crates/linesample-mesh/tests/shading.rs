@@ -7,7 +7,7 @@ mod common;
 use common::*;
 use linesample::{render, Image, Method, RenderOptions};
 use linesample_mesh::source::{load, LoadOptions, Shade};
-use linesample_mesh::view::HEADLIGHT_AMBIENT;
+use linesample_mesh::view::{HEADLIGHT_AMBIENT, HEADLIGHT_SIDE, HEADLIGHT_UP};
 use std::path::Path;
 
 /// Image size, and the orthographic view's height in world units (the sphere has radius 1).
@@ -40,17 +40,21 @@ fn render_shaded(scene: &str, method: Method) -> Image {
 }
 
 /// The unit sphere ray-cast at the centre of pixel (i, j) (+0.5, y down): the headlight's
-/// factor `a + (1 − a)·n·l` with `n` the true normal at the hit, `l = +z`; `None` off the
-/// sphere or within 0.15 of its silhouette, where the polygon's outline differs from the
-/// circle's.
+/// factor `a + (1 − a)·max(0, n·l)` with `n` the true normal at the hit and `l` the light's
+/// direction, raised and to the left of the view axis `+z` (`view::headlight_direction`:
+/// the camera's frame is the world's here); `None` off the sphere or within 0.15 of its
+/// silhouette, where the polygon's outline differs from the circle's.
 fn ray_cast(i: u32, j: u32) -> Option<f64> {
     let s = VIEW / SIZE as f64;
     let x = (i as f64 + 0.5) * s - VIEW / 2.0;
     let y = VIEW / 2.0 - (j as f64 + 0.5) * s;
     let r2 = x * x + y * y;
+    let l = [-HEADLIGHT_SIDE, HEADLIGHT_UP, 1.0];
+    let norm = (l[0] * l[0] + l[1] * l[1] + l[2] * l[2]).sqrt();
     (r2 < 0.85f64.powi(2)).then(|| {
         let z = (1.0 - r2).sqrt();
-        HEADLIGHT_AMBIENT + (1.0 - HEADLIGHT_AMBIENT) * z
+        let cos = (x * l[0] + y * l[1] + z * l[2]) / norm;
+        HEADLIGHT_AMBIENT + (1.0 - HEADLIGHT_AMBIENT) * cos.max(0.0)
     })
 }
 
