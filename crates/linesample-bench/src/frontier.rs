@@ -21,7 +21,8 @@
 //! `runs` rounds each render every method once, the order turning by one method a round
 //! (as [`crate::timing::time_rounds`] does); a method's time is the median of its rounds and
 //! its RMSE ([`linesample::metrics::rmse`], linear light) that of its last image (the image
-//! does not change from round to round: stochastic methods are seeded, seed 0).
+//! does not change from round to round: stochastic methods are seeded, seed 0), and so its
+//! largest absolute error.
 
 use crate::suite::{RealMesh, Source};
 use crate::timing::median;
@@ -171,6 +172,9 @@ pub struct Point {
     pub seconds: f64,
     /// RMSE against the analytic reference.
     pub rmse: f64,
+    /// The largest absolute error of a channel against the reference
+    /// ([`linesample::metrics::max_abs_error`]).
+    pub max_abs: f64,
 }
 
 /// Measures `methods` on `case` (see the module docs) on the current thread pool; also
@@ -191,7 +195,7 @@ pub fn measure(
     let reference_s = start.elapsed().as_secs_f64();
     let runs = runs.max(1);
     let mut times = vec![Vec::with_capacity(runs); methods.len()];
-    let mut rmse = vec![f64::NAN; methods.len()];
+    let mut rmse = vec![(f64::NAN, f64::NAN); methods.len()];
     for round in 0..runs {
         for i in (0..methods.len()).map(|i| (i + round) % methods.len()) {
             let (name, method) = &methods[i];
@@ -208,21 +212,26 @@ pub fn measure(
             })?;
             times[i].push(start.elapsed().as_secs_f64());
             if round + 1 == runs {
-                rmse[i] = metrics::rmse(&image, &reference).map_err(|source| BenchError::Rmse {
+                let error = |source| BenchError::Rmse {
                     method: name.clone(),
                     source,
-                })?;
+                };
+                rmse[i] = (
+                    metrics::rmse(&image, &reference).map_err(error)?,
+                    metrics::max_abs_error(&image, &reference).map_err(error)?,
+                );
             }
         }
     }
     let points = methods
         .iter()
         .zip(times.into_iter().zip(rmse))
-        .map(|((name, _), (t, rmse))| Point {
+        .map(|((name, _), (t, (rmse, max_abs)))| Point {
             case: case.name,
             method: name.clone(),
             seconds: median(t),
             rmse,
+            max_abs,
         })
         .collect();
     Ok((reference_s, points))
@@ -312,6 +321,7 @@ mod tests {
             method: m.into(),
             seconds,
             rmse,
+            max_abs: 2.0 * rmse,
         };
         let pts = [p("a", 1.0, 0.1), p("b", 2.0, 0.2), p("c", 3.0, 0.05)];
         let front: Vec<&str> = pareto(&pts).iter().map(|p| p.method.as_str()).collect();

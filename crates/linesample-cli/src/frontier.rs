@@ -93,7 +93,7 @@ fn markdown(points: &[Point], threads: usize) -> String {
     for case in cases {
         let _ = writeln!(
             s,
-            "\n**{case}** ({threads} thread{})\n\n| method | time (s) | RMSE | front |\n|---|---:|---:|:-:|",
+            "\n**{case}** ({threads} thread{})\n\n| method | time (s) | RMSE | max abs | front |\n|---|---:|---:|---:|:-:|",
             if threads == 1 { "" } else { "s" }
         );
         let mut rows: Vec<&Point> = points.iter().filter(|p| p.case == case).collect();
@@ -102,10 +102,11 @@ fn markdown(points: &[Point], threads: usize) -> String {
             let on = front.iter().any(|q| std::ptr::eq(*q, p));
             let _ = writeln!(
                 s,
-                "| {} | {:.4} | {:.5} | {} |",
+                "| {} | {:.4} | {:.5} | {:.4} | {} |",
                 p.method,
                 p.seconds,
                 p.rmse,
+                p.max_abs,
                 if on { "*" } else { "" }
             );
         }
@@ -114,9 +115,10 @@ fn markdown(points: &[Point], threads: usize) -> String {
 }
 
 fn csv(points: &[Point]) -> String {
-    let mut s = String::from("scene,method,seconds,rmse\n");
+    let mut s = String::from("scene,method,seconds,rmse,max_abs\n");
     for p in points {
-        let _ = writeln!(s, "{},{},{:.6},{:.9}", p.case, p.method, p.seconds, p.rmse);
+        let (case, method, t, rmse, max) = (p.case, &p.method, p.seconds, p.rmse, p.max_abs);
+        let _ = writeln!(s, "{case},{method},{t:.6},{rmse:.9},{max:.9}");
     }
     s
 }
