@@ -744,6 +744,14 @@ fn run_released<T: Send>(
     threads: Option<usize>,
     job: impl FnOnce(Progress<'_>) -> T + Send,
 ) -> PyResult<T> {
+    // More threads than cores are not started (`useful_threads`): the image is the same.
+    let threads = threads.map(|n| {
+        if n == 0 {
+            0
+        } else {
+            linesample::render::useful_threads(n)
+        }
+    });
     let pool = match threads.filter(|&n| n > 0) {
         Some(n) => Some(pool(n).map_err(|e| error(py, "ArgumentError", format!("threads: {e}")))?),
         None => None,

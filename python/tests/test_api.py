@@ -136,6 +136,15 @@ def test_two_threads_render_as_one_after_the_other():
         assert np.array_equal(bits(a), bits(b))
 
 
+def test_more_threads_than_cores_render_the_same_image():
+    """threads=4096 took 20 s (issue 33): no more threads than cores are started, and the
+    image is the one of any count."""
+    scene = ls.builtin("starburst", 48, 40)
+    one = ls.render(scene, "line", threads=1)
+    many = ls.render(scene, "line", threads=4096)
+    assert np.array_equal(bits(one), bits(many))
+
+
 # ---- Ctrl-C
 
 

@@ -80,7 +80,14 @@ impl AnimationSource {
 /// Sets the global thread count (before any parallel work).
 /// `0` means all cores, as in `bench --threads` (and as no `--threads` at all).
 pub fn set_threads(threads: Option<usize>) -> Result<(), String> {
-    if let Some(n) = threads.filter(|&n| n > 0) {
+    if let Some(asked) = threads.filter(|&n| n > 0) {
+        let n = linesample::render::useful_threads(asked);
+        if n < asked {
+            eprintln!(
+                "warning: --threads {asked}: using {n}, the machine's cores (the image is the \
+                 same at any count)"
+            );
+        }
         rayon::ThreadPoolBuilder::new()
             .num_threads(n)
             .build_global()
@@ -116,8 +123,8 @@ pub struct AnimateArgs {
     method: String,
     #[command(flatten)]
     filter: FilterArgs,
-    /// Frames per second of animation.png and animation.mp4.
-    #[arg(long, default_value_t = 24)]
+    /// Frames per second of animation.png and animation.mp4, 1 to 1000.
+    #[arg(long, default_value_t = 24, value_parser = clap::value_parser!(u16).range(1..=1000))]
     fps: u16,
     /// Frame file format: png (8-bit sRGB) or exr (linear f32).
     #[arg(long, default_value = "png", value_parser = ["png", "exr"])]

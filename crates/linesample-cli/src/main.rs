@@ -376,7 +376,8 @@ struct RenderArgs {
     /// render is refused with the estimate.
     #[arg(long, default_value = "8G", value_parser = parse_bytes)]
     max_memory: u64,
-    /// Worker threads; 0 or none: all cores. The image is identical for every count.
+    /// Worker threads; 0 or none: all cores, and never more than the cores (a warning says
+    /// so). The image is identical for every count.
     #[arg(long)]
     threads: Option<usize>,
     /// Stream the image to the file in bands of rows as they finish, holding about 32 MiB of

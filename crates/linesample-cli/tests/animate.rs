@@ -147,6 +147,20 @@ fn animate_errors_are_one_clear_line() {
         .assert()
         .failure();
     assert!(stderr_of(&a).contains("unknown built-in animation 'nope'"));
+    // Issue 33: `--fps 0` was accepted and wrote 1000 ms frames.
+    for fps in ["0", "1001"] {
+        let a = linesample()
+            .args(["animate", "builtin:edge-creep", "--fps", fps, "-o"])
+            .arg(dir.path().join("o"))
+            .assert()
+            .failure();
+        let e = stderr_of(&a);
+        assert!(e.contains("--fps") && e.contains("1..=1000"), "{e}");
+        assert!(
+            !dir.path().join("o").exists(),
+            "output made for --fps {fps}"
+        );
+    }
 }
 
 #[test]

@@ -434,6 +434,36 @@ fn bad_meshes_and_misplaced_camera_options_are_one_line_errors() {
     assert!(e.contains("--fov applies to a perspective camera"), "{e}");
 }
 
+/// Issue 33: `--threads 5000` on a 256² image ran for minutes. More threads than cores are
+/// not started, with a warning, and the image is the one of any other count.
+#[test]
+fn more_threads_than_cores_are_not_started() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |name: &str, threads: &str| {
+        let out = dir.path().join(name);
+        let a = linesample()
+            .args("render builtin:starburst --width 48 --height 40 -q --threads".split(' '))
+            .arg(threads)
+            .arg("-o")
+            .arg(&out)
+            .assert()
+            .success();
+        let stderr = String::from_utf8(a.get_output().stderr.clone()).unwrap();
+        (std::fs::read(&out).unwrap(), stderr)
+    };
+    let (many, warning) = run("many.exr", "5000");
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    assert!(
+        warning.contains(&format!(
+            "--threads 5000: using {cores}, the machine's cores"
+        )),
+        "{warning}"
+    );
+    let (one, quiet) = run("one.exr", "1");
+    assert_eq!(many, one);
+    assert!(quiet.is_empty(), "{quiet}");
+}
+
 #[test]
 fn point_sampling_is_seeded_and_thread_count_independent() {
     let dir = tempfile::tempdir().unwrap();

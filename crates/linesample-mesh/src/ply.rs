@@ -23,7 +23,9 @@
 //! passed on in file order.
 //!
 //! A header line that is not UTF-8 (a Latin-1 comment) is decoded lossily with a warning
-//! naming the line ([`crate::tolerant`]).
+//! naming the line ([`crate::tolerant`]); a header line that starts with no keyword (free
+//! text some old exporters write, "Created by …") is read as a comment, with a warning
+//! naming the line.
 //!
 //! Hostile input: the header is parsed first and every element's declared count is checked
 //! against the bytes after the header *before* any element is read: a binary element needs
@@ -61,12 +63,12 @@ fn parse_ply(bytes: &[u8]) -> Result<Mesh, String> {
         return Err("not a PLY file (it does not start with 'ply')".into());
     }
     let mut warnings = Vec::new();
-    let fixed = utf8_header(bytes, &mut warnings);
+    let fixed = readable_header(bytes, &mut warnings);
     let bytes: &[u8] = fixed.as_deref().unwrap_or(bytes);
     let mut reader = Cursor::new(bytes);
     let header = Parser::<Skipped>::new()
         .read_header(&mut reader)
-        .map_err(|e| format!("PLY header: {e}"))?;
+        .map_err(|e| format!("PLY header: {}", plain_header_error(&e.to_string())))?;
     let body = bytes.len() as u64 - reader.position();
     check_counts(&header, body)?;
     let mut vertices: Vec<PlyVertex> = Vec::new();
@@ -107,18 +109,74 @@ fn parse_ply(bytes: &[u8]) -> Result<Mesh, String> {
     Ok(sink.into_mesh(warnings))
 }
 
-/// The file with its header decoded lossily when the header (a comment, an `obj_info`) is
-/// not UTF-8, which `ply-rs-bw` refuses whole; `None` when it is UTF-8 or has no
-/// `end_header` line (then the parser names the problem). The body is kept byte for byte.
-fn utf8_header(bytes: &[u8], warnings: &mut Vec<String>) -> Option<Vec<u8>> {
+/// `ply-rs-bw`'s header error in one plain line: its own sentence and the offending line,
+/// without the parser's `Debug` dump of what it expected (`ParseError { location: … }`).
+fn plain_header_error(message: &str) -> String {
+    let mut parts = message
+        .split('\n')
+        .map(str::trim)
+        .filter(|l| !l.is_empty() && !l.starts_with("Error:"));
+    let head = parts.next().unwrap_or("unreadable");
+    match parts.find_map(|l| l.strip_prefix("String:")) {
+        Some(line) => format!(
+            "{}: '{}'",
+            head.trim_end_matches('.'),
+            line.trim().trim_matches('\'')
+        ),
+        None => head.to_string(),
+    }
+}
+
+/// The keywords a PLY header line may start with (Turk 1994, and `obj_info`).
+const HEADER_KEYWORDS: [&str; 7] = [
+    "ply",
+    "format",
+    "comment",
+    "obj_info",
+    "element",
+    "property",
+    "end_header",
+];
+
+/// The file with a header `ply-rs-bw` reads, which refuses a whole header that is not UTF-8
+/// or has a line that is no keyword: the header decoded lossily when it is not UTF-8 (a
+/// Latin-1 comment), and every line that does not start with a keyword (old exporters
+/// write free text such as "Created by …" there) read as a comment, each with a warning
+/// naming the line. `None` when nothing needs it or there is no `end_header` line (then
+/// the parser names the problem). The body is kept byte for byte.
+fn readable_header(bytes: &[u8], warnings: &mut Vec<String>) -> Option<Vec<u8>> {
     const END: &[u8] = b"end_header";
     let end = bytes.windows(END.len()).position(|w| w == END)? + END.len();
     let header = &bytes[..end];
-    if std::str::from_utf8(header).is_ok() {
+    let text = match std::str::from_utf8(header) {
+        Ok(t) => std::borrow::Cow::Borrowed(t),
+        Err(_) => crate::tolerant::text(header, warnings).ok()?,
+    };
+    let mut changed = matches!(text, std::borrow::Cow::Owned(_));
+    let mut lines = Vec::new();
+    for (k, line) in text.split('\n').enumerate() {
+        let keyword = line.split_whitespace().next();
+        if keyword.is_some_and(|w| HEADER_KEYWORDS.contains(&w)) {
+            lines.push(std::borrow::Cow::Borrowed(line));
+            continue;
+        }
+        let shown = line.trim();
+        if shown.is_empty() {
+            lines.push(std::borrow::Cow::Borrowed("comment"));
+            changed = true;
+            continue;
+        }
+        warnings.push(format!(
+            "PLY header line {}: '{shown}' is not a header keyword; read as a comment",
+            k + 1
+        ));
+        lines.push(std::borrow::Cow::Owned(format!("comment {shown}")));
+        changed = true;
+    }
+    if !changed {
         return None;
     }
-    let text = crate::tolerant::text(header, warnings).ok()?;
-    let mut fixed = text.into_owned().into_bytes();
+    let mut fixed = lines.join("\n").into_bytes();
     fixed.extend_from_slice(&bytes[end..]);
     Some(fixed)
 }

@@ -259,6 +259,42 @@ fn a_latin1_header_comment_loads_with_a_warning() {
     );
 }
 
+/// Issue 33: old exporters write free text in the header ("Created by …"), which was
+/// refused whole; it is read as a comment, with a warning naming the line, and the mesh is
+/// the same as without it (blank header lines too, silently).
+#[test]
+fn a_header_line_of_free_text_is_read_as_a_comment() {
+    let m = icosphere(0).f32_exact();
+    let text = ply_ascii(&m).replace(
+        "comment written by hand",
+        "Created by FooScan 2.1\n\ncomment written by hand",
+    );
+    let a = ply::parse(text.as_bytes(), Path::new("free.ply")).unwrap();
+    assert_eq!(read(&a), expected(&m));
+    assert_eq!(
+        a.warnings,
+        ["PLY header line 3: 'Created by FooScan 2.1' is not a header keyword; read as a comment"]
+    );
+}
+
+/// A header the parser refuses is named in one plain line, without the parser's `Debug`
+/// dump (issue 33).
+#[test]
+fn a_bad_header_is_one_plain_line() {
+    let bad = "ply\nformat ascii 1.0\nelement vertex two\nend_header\n";
+    let e = ply::parse(bad.as_bytes(), Path::new("bad.ply"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        !e.contains('\n') && !e.contains("ParseError") && !e.contains('{'),
+        "{e}"
+    );
+    assert!(
+        e.contains("bad.ply") && e.contains("PLY header") && e.contains("element vertex two"),
+        "{e}"
+    );
+}
+
 /// PLY vertex normals (`nx ny nz` on every vertex) reach the shading as OBJ's `vn` do: one
 /// unit normal per triangle corner, the vertex's own (normalized); a file where they are
 /// zero gets none (computed instead).

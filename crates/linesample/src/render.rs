@@ -128,3 +128,27 @@ pub fn render_frame_bands<E>(
         .render_bands(band_rows, progress, sink)
         .map_err(BandsError::Sink)
 }
+
+/// The worker threads a pool for renders should have when `requested` are asked for: at most
+/// the machine's ([`std::thread::available_parallelism`], 1 if unknown). Every render gives
+/// the same image at any thread count, so threads beyond the cores only cost: each one a
+/// stack and a share of every frame's per-thread scratch, and 5 000 of them on a 256² image
+/// ran for minutes (issue 33). Front ends start this many and say so when it is fewer.
+pub fn useful_threads(requested: usize) -> usize {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    requested.clamp(1, cores.max(1))
+}
+
+#[cfg(test)]
+mod thread_tests {
+    use crate::render::useful_threads;
+
+    #[test]
+    fn thread_counts_are_clamped_to_the_machine() {
+        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+        assert_eq!(useful_threads(5000), cores);
+        assert_eq!(useful_threads(1), 1);
+        assert_eq!(useful_threads(0), 1);
+        assert_eq!(useful_threads(cores), cores);
+    }
+}
