@@ -47,6 +47,15 @@ impl FrontierCase {
     pub fn scene(&self) -> Result<Scene, BenchError> {
         self.source.scene(self.name)
     }
+
+    /// Its image's width and height, known before the scene is made.
+    pub fn size(&self) -> (u32, u32) {
+        match &self.source {
+            Source::Builtin(_, o) => (o.width.unwrap_or(1), o.height.unwrap_or(1)),
+            Source::Torus { width, height, .. } => (*width, *height),
+            Source::Mesh(_, side) => (*side, *side),
+        }
+    }
 }
 
 /// The frontier's cases with every size multiplied by `scale` (at least 1 pixel).

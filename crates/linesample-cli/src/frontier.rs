@@ -58,10 +58,27 @@ pub fn run(a: FrontierArgs) -> Result<(), String> {
             a.scale
         ));
     }
+    let all = frontier::cases(a.scale);
+    if a.scenes.iter().any(|s| s == "list") {
+        for c in &all {
+            let (w, h) = c.size();
+            outln!("{}  ({w}×{h} at --scale {})", c.name, a.scale);
+        }
+        return Ok(());
+    }
+    let cases = frontier::select_cases(&all, &a.scenes).map_err(|e| e.to_string())?;
+    // Sizes are checked here, so that the error names the option that made them.
+    for c in &cases {
+        let (w, h) = c.size();
+        linesample::scene::check_image_size(w, h).map_err(|e| {
+            format!(
+                "--scale {}: scene {} would be {w}×{h}: {e}",
+                a.scale, c.name
+            )
+        })?;
+    }
     std::fs::create_dir_all(&a.output)
         .map_err(|e| format!("--output: cannot create {}: {e}", a.output.display()))?;
-    let cases =
-        frontier::select_cases(&frontier::cases(a.scale), &a.scenes).map_err(|e| e.to_string())?;
     let methods = frontier::parse_methods(&a.methods).map_err(|e| e.to_string())?;
     let pools = thread_pools(&[a.threads], 1).map_err(|e| e.to_string())?;
     let pool = &pools[0].1;

@@ -51,26 +51,37 @@ struct Cli {
     command: Command,
 }
 
+/// Every subcommand takes negative numbers as values (`--offset -0.3`, and `--width -5`
+/// reaches the value's own check instead of clap's `-- -5` tip, which does not work).
 #[derive(Subcommand)]
 enum Command {
     /// Render a scene to a PNG (8-bit sRGB) or OpenEXR (linear f32) image.
+    #[command(allow_negative_numbers = true)]
     Render(Box<RenderArgs>),
     /// Print a built-in scene as JSON (edit it, then render the file).
+    #[command(allow_negative_numbers = true)]
     Scene(SceneArgs),
     /// Render a scene with several methods; write images, error maps, a contact sheet and
     /// metrics against a reference.
+    #[command(allow_negative_numbers = true)]
     Compare(compare::CompareArgs),
     /// The paper's Fig. 4: one pixel's value against its distance from a straight edge.
+    #[command(allow_negative_numbers = true)]
     EdgeStudy(edge_study::EdgeStudyArgs),
     /// The paper's Figures 5 (starburst) and 6 (comb), with metrics against analytic.
+    #[command(allow_negative_numbers = true)]
     Figure(compare::FigureArgs),
     /// Render an animation's frames (PNG/EXR), an animated PNG, and an MP4 with ffmpeg.
+    #[command(allow_negative_numbers = true)]
     Animate(animate::AnimateArgs),
     /// Measure each method's flicker on an animation against a reference sequence.
+    #[command(allow_negative_numbers = true)]
     TemporalStudy(temporal_study::StudyArgs),
     /// Time every method on a fixed suite of scenes (see docs/benchmarks.md).
+    #[command(allow_negative_numbers = true)]
     Bench(bench::BenchArgs),
     /// Every method's RMSE against analytic against its render time (see docs/results.md).
+    #[command(allow_negative_numbers = true)]
     Frontier(frontier::FrontierArgs),
 }
 
@@ -467,6 +478,13 @@ fn main() -> ExitCode {
 }
 
 fn print_scene(a: SceneArgs) -> Result<(), String> {
+    if builtin::TEXTURED_BUILTINS.iter().any(|b| b.0 == a.name) {
+        return Err(format!(
+            "builtin:{0} holds texels, which the JSON scene format cannot: render it \
+             (linesample render builtin:{0} -o out.png) or load it in Python or the page",
+            a.name
+        ));
+    }
     a.builtin.note_unused(&format!("builtin:{}", a.name));
     let desc = builtin::generate(&a.name, &a.builtin.shape().options(a.width, a.height))
         .map_err(|e| e.to_string())?;

@@ -1474,3 +1474,66 @@ fn streamed_renders_are_the_in_memory_renders() {
         }
     }
 }
+
+/// Issue 33, item 14: messages that named the wrong problem. Each says what is wrong.
+#[test]
+fn messages_name_the_problem_not_a_neighbour() {
+    let dir = tempfile::tempdir().unwrap();
+    let fails = |args: &[&str]| {
+        let a = linesample().args(args).assert().failure();
+        String::from_utf8(a.get_output().stderr.clone()).unwrap()
+    };
+    let ok = |args: &[&str]| {
+        let a = linesample().args(args).assert().success();
+        String::from_utf8(a.get_output().stdout.clone()).unwrap()
+    };
+    // A textured built-in is not "unknown": it cannot be JSON.
+    let e = fails(&["scene", "texture-checker"]);
+    assert!(
+        e.contains("holds texels, which the JSON scene format cannot"),
+        "{e}"
+    );
+    // `frontier --scenes list` lists the cases (it said "no case named 'list'").
+    let out = dir.path().join("f");
+    let listed = ok(&["frontier", "--scenes", "list", "-o", out.to_str().unwrap()]);
+    for case in ["fig5", "dense", "smooth-torus", "textured-torus"] {
+        assert!(listed.contains(case), "{listed}");
+    }
+    assert!(!out.exists(), "listing made the output folder");
+    // `--scale` too large names `--scale`, not `--width/--height`.
+    let e = fails(&[
+        "frontier",
+        "--scale",
+        "100",
+        "--scenes",
+        "fig5",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        e.contains("--scale 100: scene fig5 would be 25600×25600"),
+        "{e}"
+    );
+    // A file where a folder of the output should be.
+    let notes = dir.path().join("notes.json");
+    std::fs::write(&notes, "{}").unwrap();
+    let e = fails(&[
+        "render",
+        "builtin:edge",
+        "-o",
+        notes.join("x.png").to_str().unwrap(),
+    ]);
+    assert!(e.contains("notes.json is a file, not a directory"), "{e}");
+    // Random bytes named `.glb`.
+    let glb = dir.path().join("noise.glb");
+    let noise: Vec<u8> = (0u32..200)
+        .map(|k| (k.wrapping_mul(2_654_435_761) >> 13) as u8)
+        .collect();
+    std::fs::write(&glb, noise).unwrap();
+    let e = render_fails(dir.path(), &[glb.to_str().unwrap()]);
+    assert!(e.contains("neither a GLB"), "{e}");
+    // A negative size reaches the value's check, not clap's `-- -5` tip.
+    let e = fails(&["render", "builtin:edge", "--width", "-5", "-o", "x.png"]);
+    assert!(e.contains("invalid value '-5' for '--width"), "{e}");
+    assert!(!e.contains("-- -5"), "{e}");
+}

@@ -106,6 +106,14 @@ pub enum OutputError {
         /// Its folder.
         dir: PathBuf,
     },
+    /// A file is where the output's path needs a folder (`-o notes.txt/x.png`).
+    #[error("{}: {} is a file, not a directory", path.display(), file.display())]
+    FileInTheWay {
+        /// The output path.
+        path: PathBuf,
+        /// The file that stands where a folder of the path should be.
+        file: PathBuf,
+    },
     /// The output path is a folder.
     #[error("{}: is a directory", path.display())]
     IsDirectory {
@@ -204,13 +212,20 @@ fn check_not_read_only(path: &Path) -> Result<(), OutputError> {
     }
 }
 
-/// Fails early, before any rendering, if the output's directory does not exist, the output
-/// is a directory, or it is a read-only file (a symbolic link is judged by its target).
+/// Fails early, before any rendering, if the output's directory does not exist (or a file
+/// stands where one of its folders should be), the output is a directory, or it is a
+/// read-only file (a symbolic link is judged by its target).
 pub fn check_writable(path: &Path) -> Result<(), OutputError> {
     let target = destination(path);
     check_not_read_only(&target)?;
     let path = target.as_path();
     let dir = parent_dir(path);
+    if let Some(file) = dir.ancestors().find(|a| a.is_file()) {
+        return Err(OutputError::FileInTheWay {
+            path: path.to_path_buf(),
+            file: file.to_path_buf(),
+        });
+    }
     if !dir.is_dir() {
         return Err(OutputError::NoDirectory {
             path: path.to_path_buf(),
@@ -521,6 +536,16 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let e = check_writable(dir.path()).unwrap_err();
         assert!(matches!(e, OutputError::IsDirectory { .. }), "{e}");
+        // Issue 33: a file in the way was "directory … does not exist".
+        let notes = dir.path().join("notes.json");
+        std::fs::write(&notes, "{}").unwrap();
+        let e = check_writable(&notes.join("sub").join("x.png")).unwrap_err();
+        assert!(matches!(e, OutputError::FileInTheWay { .. }), "{e}");
+        assert!(
+            e.to_string()
+                .ends_with("notes.json is a file, not a directory"),
+            "{e}"
+        );
     }
 
     #[test]

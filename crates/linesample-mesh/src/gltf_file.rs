@@ -186,6 +186,16 @@ fn check_container(bytes: &[u8]) -> Result<(), String> {
         }
         return Ok(());
     }
+    // Neither container: say so, rather than where the bytes stop being text (random bytes
+    // named `.glb` read "line 1: not UTF-8 text", issue 33).
+    let first = bytes.iter().find(|b| !b.is_ascii_whitespace());
+    if first != Some(&b'{') && !bytes.starts_with(b"\xEF\xBB\xBF{") {
+        return Err(
+            "neither a GLB (it does not start with 'glTF') nor glTF JSON (it does not start \
+             with '{')"
+                .into(),
+        );
+    }
     utf8(bytes).map(|_| ())
 }
 

@@ -216,6 +216,15 @@ fn truncated_and_corrupt_glb_never_panics() {
     assert!(e.contains("GLB header claims 3 bytes"), "{e}");
     let e = err(gltf(&full[..15]));
     assert!(e.contains("truncated GLB"), "{e}");
+    // Issue 33: random bytes named `.glb` read "line 1: not UTF-8 text".
+    let noise: Vec<u8> = (0u32..200)
+        .map(|k| (k.wrapping_mul(2_654_435_761) >> 13) as u8)
+        .collect();
+    let e = err(gltf(&noise));
+    assert!(
+        e.contains("neither a GLB (it does not start with 'glTF') nor glTF JSON"),
+        "{e}"
+    );
 }
 
 #[test]
