@@ -74,7 +74,7 @@ fn parse_ply(bytes: &[u8]) -> Result<Mesh, String> {
     let mut vertices: Vec<PlyVertex> = Vec::new();
     let mut faces: Vec<PlyFace> = Vec::new();
     for (name, element) in &header.elements {
-        let what = |e: std::io::Error| format!("element '{name}': {e}");
+        let what = |e: std::io::Error| format!("element '{name}': {}", plain_read_error(&e));
         match name.as_str() {
             "vertex" => {
                 vertices = Parser::<PlyVertex>::new()
@@ -107,6 +107,23 @@ fn parse_ply(bytes: &[u8]) -> Result<Mesh, String> {
         ));
     }
     Ok(sink.into_mesh(warnings))
+}
+
+/// `ply-rs-bw`'s error reading an element in one plain line: its own sentence, without the
+/// inner error's `Debug` dump (`Error { kind: UnexpectedEof, … }`), saying the file ends
+/// early when that was the cause (issue 33).
+fn plain_read_error(e: &std::io::Error) -> String {
+    let text = e.to_string();
+    let head = text.lines().next().unwrap_or("unreadable").trim();
+    let head = head.trim_end_matches('.');
+    if e.kind() == std::io::ErrorKind::UnexpectedEof
+        || text.contains("UnexpectedEof")
+        || text.contains("failed to fill whole buffer")
+    {
+        format!("{head}: the file ends early (truncated?)")
+    } else {
+        head.to_string()
+    }
 }
 
 /// `ply-rs-bw`'s header error in one plain line: its own sentence and the offending line,

@@ -20,6 +20,23 @@ use std::path::{Component, Path, PathBuf};
 /// gigabyte with the mip chains).
 pub const MAX_MODEL_TEXELS: u64 = 4 * linesample::texture::MAX_TEXELS;
 
+/// A decoder's message in plain words: the PNG decoder names a chunk by its `Debug` form
+/// (`ChunkType { type: IHDR, critical: true, … }`), which is shown as its name (`IHDR`), and
+/// the message is one line (issue 33).
+fn plain(message: &str) -> String {
+    let mut out = String::new();
+    let mut rest = message;
+    while let Some(at) = rest.find("ChunkType { type: ") {
+        out.push_str(&rest[..at]);
+        let after = &rest[at + "ChunkType { type: ".len()..];
+        let name_end = after.find([',', ' ', '}']).unwrap_or(after.len());
+        out.push_str(&after[..name_end]);
+        rest = after.find('}').map_or("", |close| &after[close + 1..]);
+    }
+    out.push_str(rest);
+    out.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
 /// Decodes a PNG or JPEG image into a texture with `sampler`; the error says what is wrong
 /// (the caller names the image).
 pub fn decode(bytes: &[u8], sampler: Sampler) -> Result<Texture, String> {
@@ -33,7 +50,7 @@ pub fn decode_counted(bytes: &[u8], sampler: Sampler, used: &mut u64) -> Result<
     let reader = || {
         image::ImageReader::new(Cursor::new(bytes))
             .with_guessed_format()
-            .map_err(|e| format!("cannot read the image: {e}"))
+            .map_err(|e| format!("cannot read the image: {}", plain(&e.to_string())))
     };
     let format = match reader()?.format() {
         Some(f @ (image::ImageFormat::Png | image::ImageFormat::Jpeg)) => f,
@@ -46,7 +63,7 @@ pub fn decode_counted(bytes: &[u8], sampler: Sampler, used: &mut u64) -> Result<
     }
     let (width, height) = reader()?
         .into_dimensions()
-        .map_err(|e| format!("cannot read the image header: {e}"))?;
+        .map_err(|e| format!("cannot read the image header: {}", plain(&e.to_string())))?;
     check_size(width, height).map_err(|e| format!("the image is {width}×{height} pixels: {e}"))?;
     let count = u64::from(width) * u64::from(height);
     if *used + count > MAX_MODEL_TEXELS {
@@ -63,7 +80,7 @@ pub fn decode_counted(bytes: &[u8], sampler: Sampler, used: &mut u64) -> Result<
     r.limits(limits);
     let image = r
         .decode()
-        .map_err(|e| format!("cannot decode the image: {e}"))?;
+        .map_err(|e| format!("cannot decode the image: {}", plain(&e.to_string())))?;
     let table: Vec<f32> = (0..=255).map(srgb_to_linear).collect();
     let texels = image
         .to_rgb8()

@@ -277,6 +277,22 @@ fn a_header_line_of_free_text_is_read_as_a_comment() {
     );
 }
 
+/// A binary PLY cut short says the file ends early, in one plain line without the inner
+/// error's `Debug` dump (`Error { kind: UnexpectedEof, … }`, issue 33).
+#[test]
+fn a_truncated_binary_ply_says_it_ends_early() {
+    let m = icosphere(0).f32_exact();
+    let full = ply_binary(&m, false);
+    let e = ply::parse(&full[..full.len() - 5], Path::new("cut.ply"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("element '") && e.contains("the file ends early"),
+        "{e}"
+    );
+    assert!(!e.contains('\n') && !e.contains("kind:"), "{e}");
+}
+
 /// A header the parser refuses is named in one plain line, without the parser's `Debug`
 /// dump (issue 33).
 #[test]

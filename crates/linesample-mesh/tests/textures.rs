@@ -74,6 +74,17 @@ fn truncated_images_are_errors_that_say_so() {
     assert!(e.starts_with("cannot decode the image"), "{e}");
 }
 
+/// A PNG with a bad checksum is one plain line naming the chunk, not the decoder's `Debug`
+/// dump of it (`ChunkType { type: IHDR, critical: true, … }`, issue 33).
+#[test]
+fn a_bad_png_checksum_is_one_plain_line() {
+    let mut png = png_rgb(2, 2, &[[9; 3]; 4], None);
+    png[29] ^= 0xff; // the IHDR chunk's CRC
+    let e = decode(&png, EXACT).map(|_| ()).unwrap_err();
+    assert!(e.contains("CRC") && e.contains("IHDR chunk"), "{e}");
+    assert!(!e.contains('{') && !e.contains('\n'), "{e}");
+}
+
 /// A model's textures share one budget, checked from each header before decoding: with
 /// the budget all but used, a 1×1 image fits exactly and a 2×1 one is refused.
 #[test]
