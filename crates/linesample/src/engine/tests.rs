@@ -7,6 +7,7 @@ use crate::filter::{FilterKind, FilterSpec};
 use crate::scene::{Scene, TriangleDesc};
 use crate::setup::prepare;
 use crate::testutil::scene_2d;
+use std::sync::atomic::{AtomicU64, Ordering};
 
 fn starburst() -> Scene {
     let o = BuiltinOptions {
@@ -460,6 +461,35 @@ fn a_panicking_progress_callback_stops_the_bands() {
         assert_eq!(payload.downcast_ref::<&str>(), Some(&"cancelled"));
         assert_eq!(bands, 0, "in a pool: {in_pool}");
     }
+}
+
+/// The bands engine asks its progress callback at least once per source row of a band (with
+/// 0 rows done), so that a callback that cancels stops a render of many samples per pixel
+/// within a run of samples, not after a whole band (issue 33: `point:1024` at 2048² went on
+/// for 5 s after Ctrl-C). The rows reported still add up to the image.
+#[test]
+fn point_sampling_asks_its_progress_callback_within_a_band() {
+    let o = BuiltinOptions {
+        width: Some(40),
+        height: Some(2 * crate::engine::bands::BAND),
+        ..Default::default()
+    };
+    let scene = generate("starburst", &o).unwrap().validate().unwrap();
+    let frame = Frame::new(&scene, &FilterSpec::default()).unwrap();
+    let r = Renderer::new(&frame, point(64), Some(Engine::Bands), 0).unwrap();
+    let (calls, rows) = (AtomicU64::new(0), AtomicU64::new(0));
+    let tell = |n: u64| {
+        calls.fetch_add(1, Ordering::Relaxed);
+        rows.fetch_add(n, Ordering::Relaxed);
+    };
+    r.render(Some(&tell));
+    assert_eq!(rows.load(Ordering::Relaxed), u64::from(scene.height));
+    assert!(
+        calls.load(Ordering::Relaxed) >= u64::from(scene.height),
+        "{} calls for {} rows",
+        calls.load(Ordering::Relaxed),
+        scene.height
+    );
 }
 
 mod textures;

@@ -188,7 +188,7 @@ impl<'a> PointEngine<'a> {
         let band_len = (BAND * self.width) as usize;
         let work = |b: usize, out: &mut [[f32; 3]], _: &mut ()| {
             let j0 = b as u32 * BAND;
-            self.band(j0, out);
+            self.band(j0, out, progress);
             if let Some(p) = progress {
                 p((out.len() / self.width as usize) as u64);
             }
@@ -199,9 +199,9 @@ impl<'a> PointEngine<'a> {
     }
 
     /// Computes the rows `j0 .. j0 + out.len()/width` into `out`.
-    fn band(&self, j0: u32, out: &mut [[f32; 3]]) {
+    fn band(&self, j0: u32, out: &mut [[f32; 3]], progress: Progress<'_>) {
         let rows = (out.len() / self.width as usize) as u32;
-        let acc = self.accumulate(j0, rows);
+        let acc = self.accumulate(j0, rows, progress);
         let inv_n = 1.0 / self.spp as f64;
         for (px, a) in out.iter_mut().zip(&acc) {
             let value = if a.weight > 0.0 {
@@ -216,7 +216,7 @@ impl<'a> PointEngine<'a> {
     /// The sums of rows `j0 .. j0 + rows`: source rows of the band and its halo in order, each
     /// cut into runs ([`Self::runs`]) whose samples are generated, resolved triangle by
     /// triangle ([`Run::resolve`]) and splatted in the reference order.
-    fn accumulate(&self, j0: u32, rows: u32) -> Vec<Accum> {
+    fn accumulate(&self, j0: u32, rows: u32, progress: Progress<'_>) -> Vec<Accum> {
         let w = self.width as usize;
         let mut acc = vec![Accum::default(); rows as usize * w];
         let (h, r) = (self.halo, self.filter.radius());
@@ -236,6 +236,12 @@ impl<'a> PointEngine<'a> {
         for sj in j0i - h..j1i + h {
             let cy = sj.clamp(0, self.height as i64 - 1) as u32;
             for (si0, si1) in self.runs() {
+                // Told of no rows, once a run: a callback that cancels (Python's Ctrl-C)
+                // stops the band here, not after its BAND rows (5 s of `point:1024` at
+                // 2048², issue 33).
+                if let Some(p) = progress {
+                    p(0);
+                }
                 let cx = si0.clamp(0, self.width as i64 - 1) as u32;
                 run.clear();
                 for si in si0..si1 {

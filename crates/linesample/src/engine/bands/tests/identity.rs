@@ -57,7 +57,7 @@ fn sums_are_identical(
     spans.push((j0, rows));
     let mut lit = 0;
     for (j0, rows) in spans {
-        let fast = e.accumulate(j0, rows);
+        let fast = e.accumulate(j0, rows, None);
         let slow = per_sample::accumulate(e, j0, rows);
         assert_eq!(fast.len(), slow.len());
         for (k, (a, b)) in fast.iter().zip(&slow).enumerate() {
