@@ -148,6 +148,26 @@ def _image(name, value):
     return _np.ascontiguousarray(a, dtype=_np.float32)
 
 
+def _image_to_write(name, value):
+    """An image to write (:func:`save`, :func:`png_bytes`): linear float RGB, finite. An
+    integer array is refused rather than guessed at: a uint8 128 read as linear 128 was
+    written as white, and NaN as black (issue 33)."""
+    a = _numbers_array(name, value, ImageError)
+    if a.dtype.kind in "iu":
+        raise ImageError(
+            f"{name}: an array of dtype {a.dtype}; images are linear RGB floats (for 8-bit "
+            "sRGB codes, divide by 255 and decode them to linear first)"
+        )
+    a = _image(name, a)
+    if not _np.isfinite(a).all():
+        bad = tuple(int(i) for i in _np.argwhere(~_np.isfinite(a))[0])
+        raise ImageError(
+            f"{name}: pixel (row {bad[0]}, column {bad[1]}) channel {bad[2]} is "
+            f"{float(a[bad])}, not a finite number"
+        )
+    return a
+
+
 # ----------------------------------------------------------------------------------------
 # Scenes
 
@@ -393,15 +413,17 @@ def render(scene, method="line", filter="gaussian", *, sigma=None, radius=None, 
 def save(path, image):
     """Writes ``image`` (height, width, 3), linear RGB, as the CLI writes its outputs: by
     extension, ``.png`` (8-bit sRGB) or ``.exr`` (32-bit float, linear), atomically (a
-    temporary file renamed into place). Raises :class:`FormatError` (an ``OSError``)."""
+    temporary file renamed into place). Raises :class:`FormatError` (an ``OSError``) for the
+    path, :class:`ImageError` for an image that is not finite linear floats (integer arrays
+    are refused, not guessed at)."""
     if isinstance(path, _os.PathLike):
         path = _os.fspath(path)
-    _native.save(_str("path", path, error=FormatError), _image("image", image))
+    _native.save(_str("path", path, error=FormatError), _image_to_write("image", image))
 
 
 def png_bytes(image):
     """The bytes of the PNG that :func:`save` writes for ``image`` (for notebooks)."""
-    return _native.png_bytes(_image("image", image))
+    return _native.png_bytes(_image_to_write("image", image))
 
 
 def read_exr(path):

@@ -198,6 +198,21 @@ def test_bad_images_are_image_errors(tmp_path, image):
         ls.save(tmp_path / "x.png", image)
 
 
+@pytest.mark.parametrize("image, match", [
+    (np.full((2, 2, 3), 128, np.uint8), "dtype uint8"),
+    ([[[0, 1, 2]]], "dtype int"),
+    (np.array([[[0.5, np.nan, 0.5]]], np.float32), r"pixel \(row 0, column 0\) channel 1 is nan"),
+    (np.array([[[0.5, 0.5, np.inf]]]), "channel 2 is inf"),
+])
+def test_images_to_write_are_finite_linear_floats(tmp_path, image, match):
+    """A uint8 128 was written as white and NaN as black (issue 33)."""
+    with pytest.raises(ls.ImageError, match=match):
+        ls.save(tmp_path / "x.png", image)
+    with pytest.raises(ls.ImageError, match=match):
+        ls.png_bytes(image)
+    assert not (tmp_path / "x.png").exists()
+
+
 def test_images_of_different_sizes_cannot_be_compared():
     with pytest.raises(ls.ImageError, match="sizes differ"):
         ls.metrics.rmse(np.zeros((4, 4, 3)), np.zeros((4, 5, 3)))
