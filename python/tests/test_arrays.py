@@ -102,3 +102,24 @@ def test_pickle_round_trips_exactly():
                               ls.render(scene).view(np.uint32))
     with pytest.raises(ls.SceneError):
         ls.Scene.from_bytes(b"not a scene")
+
+
+def test_arbitrary_doubles_give_the_json_scene_bit_for_bit():
+    """Doubles of every magnitude, written to JSON in their shortest round-trip form
+    (``repr``), read back as the same bits: the scene equals the one from arrays, and every
+    method renders them alike (issue 33: up to 4.5e-17 apart, because the library's JSON
+    reader could be an ulp off outside the tests, which enabled exact parsing only through
+    a test dependency)."""
+    r = np.random.default_rng(7)
+    v = r.uniform(-8, 56, size=(40, 3, 3)) * 2.0 ** r.integers(-20, 1, size=(40, 3, 3))
+    v[:, :, :2] = r.uniform(-4, 52, size=(40, 3, 2))
+    c = r.uniform(0, 1, size=(40, 3, 3)) * 2.0 ** r.integers(-30, 1, size=(40, 3, 3))
+    arrays = ls.Scene.from_triangles(v, c, 48, 40)
+    text = json.dumps({"width": 48, "height": 40, "triangles": [
+        {"v": v[i].tolist(), "colors": c[i].tolist()} for i in range(len(v))]})
+    parsed = ls.Scene.from_json(text)
+    assert np.array_equal(parsed.vertices().view(np.uint64), v.view(np.uint64))
+    assert np.array_equal(parsed.colors().view(np.uint64), c.view(np.uint64))
+    for method in ["line", "line:corrected", "line:hybrid", "regular", "point:4", "analytic"]:
+        assert np.array_equal(ls.render(arrays, method).view(np.uint32),
+                              ls.render(parsed, method).view(np.uint32)), method
