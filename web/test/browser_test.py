@@ -298,6 +298,20 @@ def main():
             assert page.evaluate(CANVAS_PIXELS, 0)["hash"] == before["hash"], "back to line gives the first image"
             del g
 
+        @check("the-menus-offer-directed-samples-and-the-textured-scene")
+        def _():
+            # Issue 33: the method menu lacked line:N, the scene menu texture-checker.
+            methods = page.eval_on_selector(".panel:nth-child(1) select.method",
+                                            "s => Array.from(s.options).map(o => o.value)")
+            assert "line:4" in methods and "line:corrected:4:stochastic" in methods, methods
+            scenes = page.eval_on_selector("#scene", "s => Array.from(s.options).map(o => o.value)")
+            assert "texture-checker" in scenes, scenes
+            page.select_option(".panel:nth-child(1) select.method", "line:4")
+            page.wait_for_function("document.querySelector('.panel').dataset.state === 'done'", timeout=60_000)
+            assert page.evaluate(CANVAS_PIXELS, 0)["w"] > 0
+            page.select_option(".panel:nth-child(1) select.method", "line")
+            page.wait_for_function("document.querySelector('.panel').dataset.state === 'done'", timeout=60_000)
+
         @check("a-new-request-cancels-a-running-one")
         def _():
             n = page.evaluate("app.stats.cancelled")

@@ -363,20 +363,46 @@ pub fn render(input: Input<'_>, options: &Options) -> Result<Rendered, String> {
     })
 }
 
+/// Method strings of the `line:N[:ORIENTATION]` forms listed in the catalog after the
+/// registry's names, each with a line for the menu's tooltip.
+pub const DIRECTED_PRESETS: [(&str, &str); 5] = [
+    (
+        "line:4",
+        "line sampling with 4 fixed directions (0°, 45°, 90°, 135°), blended by edge orientation",
+    ),
+    (
+        "line:4:stochastic",
+        "line sampling with 4 directions turned by a random angle per pixel",
+    ),
+    ("line:8", "line sampling with 8 fixed directions"),
+    ("line:corrected:4", "line:corrected with 4 fixed directions"),
+    (
+        "line:corrected:4:stochastic",
+        "line:corrected with 4 directions turned by a random angle per pixel",
+    ),
+];
+
 /// What the page offers, from the library's registries, as JSON: `methods` (name, syntax,
-/// one line), `filters` (name, default radius), `scenes` (name, one line, and which of
-/// `angle`, `offset`, `count` shape it), and `defaultSpp`.
+/// one line: the registry's, then [`DIRECTED_PRESETS`]), `filters` (name, default radius),
+/// `scenes` (the built-ins, then the textured ones: name, one line, and which of `angle`,
+/// `offset`, `count` shape it), and `defaultSpp`.
 pub fn catalog() -> String {
-    let methods: Vec<_> = METHODS
+    let mut methods: Vec<_> = METHODS
         .iter()
         .map(|m| serde_json::json!({"name": m.name, "syntax": m.syntax, "about": m.about}))
         .collect();
+    // The directed-sample forms, which the registry names only by their syntax
+    // (`line[:N[:ORIENTATION]]`), so that the page's menu offers them (issue 33).
+    for (name, about) in DIRECTED_PRESETS {
+        methods.push(serde_json::json!({"name": name, "syntax": name, "about": about}));
+    }
     let filters: Vec<_> = FilterKind::ALL
         .iter()
         .map(|k| serde_json::json!({"name": k.name(), "radius": k.default_radius()}))
         .collect();
     let scenes: Vec<_> = builtin::BUILTINS
         .iter()
+        .chain(builtin::TEXTURED_BUILTINS.iter())
         .map(|(name, about)| {
             let s = builtin::shaping(name);
             serde_json::json!({

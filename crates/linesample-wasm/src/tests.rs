@@ -174,14 +174,26 @@ fn the_catalog_lists_the_registries() {
             .map(|m| m["name"].as_str().unwrap().to_string())
             .collect()
     };
-    assert_eq!(
-        names("methods"),
-        METHODS.iter().map(|m| m.name).collect::<Vec<_>>()
-    );
-    assert_eq!(
-        names("scenes"),
-        builtin::BUILTINS.iter().map(|b| b.0).collect::<Vec<_>>()
-    );
+    // The registry's names, then the directed forms (issue 33: the menu lacked them), each a
+    // method string that parses.
+    let methods = names("methods");
+    let registry: Vec<_> = METHODS.iter().map(|m| m.name).collect();
+    assert_eq!(&methods[..registry.len()], &registry[..]);
+    for m in ["line:4", "line:4:stochastic", "line:corrected:4"] {
+        assert!(methods.iter().any(|n| n == m), "{m} in {methods:?}");
+    }
+    for m in &methods {
+        m.parse::<linesample::Method>().unwrap();
+    }
+    // Every built-in, the textured one too, which the page opens as the CLI does.
+    let mut scenes: Vec<_> = builtin::BUILTINS.iter().map(|b| b.0).collect();
+    scenes.extend(builtin::TEXTURED_BUILTINS.iter().map(|b| b.0));
+    assert_eq!(names("scenes"), scenes);
+    render(
+        Input::Builtin("texture-checker"),
+        &opts(r#"{"width": 16, "height": 8}"#),
+    )
+    .unwrap();
     assert_eq!(c["scenes"][1]["count"], true); // starburst reads its spike count
     assert_eq!(c["scenes"][0]["count"], false); // edge does not
 }
