@@ -286,7 +286,10 @@ async function animate() {
   let frames = 0;
   let t0 = performance.now();
   while ($('animate').checked) {
-    const field = $('motion').value === 'rotation' ? 'angle' : 'offset';
+    // A mesh has no angle or offset to move (it re-rendered the same frame, issue 33): its
+    // orbit turns instead, `step` degrees of azimuth a frame.
+    const mesh = source.type === 'file' && source.format !== 'json';
+    const field = mesh ? 'azimuth' : $('motion').value === 'rotation' ? 'angle' : 'offset';
     const step = number('step') ?? 0.25;
     $(field).value = String(Math.round(((number(field) ?? 0) + step) * 1000) / 1000);
     await renderAll();

@@ -384,6 +384,15 @@ def main():
             page.wait_for_function("document.body.dataset.state === 'idle'", timeout=60_000)
             moved = page.evaluate(CANVAS_PIXELS, 0)
             assert moved["lit"] > 1000 and moved["hash"] != first["hash"], (first, moved)
+            # Animating a mesh turns its orbit (it re-rendered one frame forever, issue 33).
+            azimuth = float(page.input_value("#azimuth"))
+            g = generation(page)
+            page.check("#animate")
+            page.wait_for_function("g => Number(document.body.dataset.generation) >= g + 3", arg=g, timeout=60_000)
+            page.uncheck("#animate")
+            page.wait_for_function("document.body.dataset.state === 'idle'", timeout=60_000)
+            assert float(page.input_value("#azimuth")) >= azimuth + 0.75, page.input_value("#azimuth")
+            assert page.evaluate(CANVAS_PIXELS, 0)["hash"] != moved["hash"]
             assert not console_errors, console_errors
 
         @check("a-broken-obj-shows-the-librarys-error")
