@@ -80,10 +80,7 @@ impl ViewPreset {
     /// axis is `up`.
     pub fn direction(self, up: UpAxis) -> (DVec3, DVec3) {
         let (dir, cam_up) = self.y_up();
-        match up {
-            UpAxis::Y => (dir, cam_up),
-            UpAxis::Z => (z_up(dir), z_up(cam_up)),
-        }
+        (up.from_y_up(dir), up.from_y_up(cam_up))
     }
 }
 
@@ -102,6 +99,19 @@ pub enum UpAxis {
 }
 
 impl UpAxis {
+    /// `v`, given in a +Y-up world, in this one: itself for +Y, turned +90° about X for +Z.
+    pub fn from_y_up(self, v: DVec3) -> DVec3 {
+        match self {
+            UpAxis::Y => v,
+            UpAxis::Z => z_up(v),
+        }
+    }
+
+    /// The world's up vector.
+    pub fn vector(self) -> DVec3 {
+        self.from_y_up(DVec3::Y)
+    }
+
     /// The conventional up axis of a file of `kind` (the rule in the module doc).
     pub fn of(kind: FileKind) -> UpAxis {
         match kind {

@@ -20,6 +20,7 @@ use linesample::method::{Method, METHODS};
 use linesample::{FilterSpec, RenderOptions, Scene};
 use linesample_mesh::source::{self, BuiltinShape, LoadOptions, Shade};
 use linesample_mesh::view::{CameraRequest, Kind, Sphere};
+use linesample_mesh::view_preset::UpAxis;
 use linesample_mesh::FileKind;
 use serde::Deserialize;
 
@@ -264,7 +265,10 @@ pub fn load(
 }
 
 /// The camera of `orbit`: the eye on a sphere about the bounds' centre, three radii away,
-/// framed to the bounds (`fit`) with the other view options kept.
+/// framed to the bounds (`fit`) with the other view options kept. Elevation is above the
+/// file's up axis as the CLI's views take it (`view_preset::UpAxis::of`: +Z for STL, +Y
+/// for the others): a positive elevation puts the eye above the model, looking down (it
+/// was below, and STL was taken as +Y-up; issue 33). Azimuth 0 looks along −Z (Y-up).
 fn orbit(
     name: &str,
     kind: FileKind,
@@ -286,12 +290,14 @@ fn orbit(
         azimuth.to_radians(),
         elevation.clamp(-89.0, 89.0).to_radians(),
     );
-    let dir = [el.cos() * az.sin(), el.sin(), -el.cos() * az.cos()];
-    let c = sphere.center;
-    let d = 3.0 * sphere.radius;
+    // From the target to the eye, in a +Y-up world, then in the file's.
+    let up = UpAxis::of(kind);
+    let y_up = glam::DVec3::new(-el.cos() * az.sin(), el.sin(), el.cos() * az.cos());
+    let eye = sphere.center + up.from_y_up(y_up) * (3.0 * sphere.radius);
     Ok(CameraRequest {
-        eye: Some([c.x - d * dir[0], c.y - d * dir[1], c.z - d * dir[2]]),
-        target: Some([c.x, c.y, c.z]),
+        eye: Some(eye.to_array()),
+        target: Some(sphere.center.to_array()),
+        up: view.up.or(Some(up.vector().to_array())),
         fit: true,
         ..view
     })

@@ -126,6 +126,34 @@ fn meshes_render_from_bytes_and_the_orbit_moves_the_camera() {
     assert!(render(mesh, &opts(r#"{"width": 20, "height": 20}"#)).is_ok());
 }
 
+/// Issue 33: a positive elevation put the eye below the model, and STL (Z-up in the CLI's
+/// views) was orbited as Y-up. The eye is now above along the file's up axis, with that
+/// axis as the camera's up, and azimuth 0, elevation 0 looks along −Z as before (Y-up).
+#[test]
+fn the_orbit_looks_down_from_above_along_the_file_s_up_axis() {
+    let eye_of = |kind: FileKind, bytes: &[u8], az: f64, el: f64| {
+        let req = orbit("m", kind, bytes, az, el, CameraRequest::default()).unwrap();
+        (req.eye.unwrap(), req.target.unwrap(), req.up.unwrap())
+    };
+    let (eye, target, up) = eye_of(FileKind::Obj, TETRA_OBJ.as_bytes(), 30.0, 20.0);
+    assert!(eye[1] > target[1], "above: {eye:?} {target:?}");
+    assert_eq!(up, [0.0, 1.0, 0.0]);
+    let (eye, target, _) = eye_of(FileKind::Obj, TETRA_OBJ.as_bytes(), 30.0, -20.0);
+    assert!(eye[1] < target[1], "below: {eye:?} {target:?}");
+    let (eye, target, _) = eye_of(FileKind::Obj, TETRA_OBJ.as_bytes(), 0.0, 0.0);
+    assert!(
+        eye[2] > target[2] && (eye[0] - target[0]).abs() < 1e-12,
+        "{eye:?}"
+    );
+    // An ASCII STL of the same tetrahedron: its up axis is +Z.
+    let stl = "solid t\nfacet normal 0 0 0\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\n\
+               endloop\nendfacet\nfacet normal 0 0 0\nouter loop\nvertex 0 0 0\nvertex 0 0 1\n\
+               vertex 1 0 0\nendloop\nendfacet\nendsolid t\n";
+    let (eye, target, up) = eye_of(FileKind::Stl, stl.as_bytes(), 30.0, 20.0);
+    assert!(eye[2] > target[2], "above along +Z: {eye:?} {target:?}");
+    assert_eq!(up, [0.0, 0.0, 1.0]);
+}
+
 #[test]
 fn a_broken_file_is_the_loaders_error_naming_it() {
     let bad = Input::File {
