@@ -177,8 +177,12 @@ function panelOptions(panel) {
 /** Renders one panel; resolves with the worker's answer (or {cancelled}). */
 async function renderPanel(panel) {
   panel.el.classList.add('busy');
+  panel.el.classList.remove('error');
   panel.el.dataset.state = 'busy';
+  // A render that takes a while says so in its panel (not every frame of an animation).
+  const slow = setTimeout(() => { panel.time.textContent = 'rendering…'; }, 200);
   const answer = await panel.worker.request(sceneArgument(), panelOptions(panel));
+  clearTimeout(slow);
   if (answer.cancelled) return answer;
   panel.el.classList.remove('busy');
   if (answer.error) {
@@ -219,11 +223,29 @@ function afterRender(answers) {
 
 let lastRender = Promise.resolve();
 
-/** Renders every panel with the current controls; stale renders are cancelled. */
+/** The source whose images the panels show: a new one clears them (see renderAll). */
+let shownSource = null;
+
+/**
+ * Renders every panel with the current controls; stale renders are cancelled. The previous
+ * request's error and warnings go at once, and a new scene or file clears the old one's
+ * images, so that nothing stale stays up while it renders (issue 33: for 30 s with
+ * `analytic` on a textured GLB).
+ */
 function renderAll() {
   updateShapeControls();
   const mine = ++generation;
   document.body.dataset.state = 'rendering';
+  $('error').hidden = true;
+  $('error').textContent = '';
+  $('warnings').hidden = true;
+  if (source !== shownSource) {
+    shownSource = source;
+    for (const p of panels) {
+      p.canvas.getContext('2d').clearRect(0, 0, p.canvas.width, p.canvas.height);
+      p.time.textContent = '';
+    }
+  }
   lastRender = Promise.all(panels.map(renderPanel)).then((answers) => {
     afterRender(answers);
     if (mine === generation) {

@@ -408,6 +408,17 @@ def main():
             assert page.inner_text("#error") == expected, (page.inner_text("#error"), expected)
             states = page.eval_on_selector_all(".panel", "ps => ps.map(p => p.dataset.state)")
             assert states == ["error"] * 3, states
+            # Issue 33: a new request left the old error and "error" labels up while it
+            # rendered. They go as it starts (read in the same task as the request).
+            g = generation(page)
+            hidden, labelled = page.evaluate("""() => {
+              app.renderAll();
+              return [document.getElementById('error').hidden,
+                      document.querySelectorAll('.panel.error').length];
+            }""")
+            assert hidden and labelled == 0, (hidden, labelled)
+            wait_idle(page, g)
+            assert page.is_visible("#error"), "the same broken file fails again"
 
         if a.screenshots:
             @check("screenshots")
