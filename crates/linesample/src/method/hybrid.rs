@@ -135,7 +135,12 @@ impl HybridMask {
     /// splats the points found inside that cell (each point lies in one cell, so every
     /// crossing is kept once whatever cells the pair shares). A cell whose nearby pixels are
     /// all flagged already (by vertices: dense scenes) is skipped, since a point inside it
-    /// could only flag those pixels.
+    /// could only flag those pixels; so is the rest of a cell's pairs once they are.
+    ///
+    /// Each pair's points are splatted as they are found, so memory is one pair's features:
+    /// collected for the whole cell first, a cell that `k` large triangles all overlap (a deep
+    /// scene) held `O(k²)` points, and 2·10⁴ triangles at 256² ran out of 23 GB (issue 30).
+    /// The flags are a union, so neither the order nor the early stop changes them.
     fn splat_pairs(&mut self, tris: &[ScreenTriangle]) {
         let cells = PairCells::new(tris, self.width, self.height, self.radius);
         let mut found = Vec::new();
@@ -144,23 +149,27 @@ impl HybridMask {
             if self.all_flagged_near(rect) {
                 continue;
             }
-            found.clear();
-            for (k, &a) in list.iter().enumerate() {
-                for &b in &list[k + 1..] {
-                    let (ta, tb) = (&tris[a as usize], &tris[b as usize]);
-                    if bounds_overlap(ta, tb) {
-                        pair_features(ta, tb, &mut found);
-                    }
-                }
-            }
             // Grown by 1e-6 px: a point on a cell border (where rounding may have binned the
             // triangles on either side) is kept by both cells rather than by neither.
             let inside = |p: DVec2| {
                 let e = 1e-6;
                 rect[0] - e <= p.x && p.x < rect[2] + e && rect[1] - e <= p.y && p.y < rect[3] + e
             };
-            for &(p, extra) in found.iter().filter(|(p, _)| inside(*p)) {
-                self.splat(p, extra);
+            for (k, &a) in list.iter().enumerate() {
+                for &b in &list[k + 1..] {
+                    let (ta, tb) = (&tris[a as usize], &tris[b as usize]);
+                    if bounds_overlap(ta, tb) {
+                        found.clear();
+                        pair_features(ta, tb, &mut found);
+                        for &(p, extra) in found.iter().filter(|(p, _)| inside(*p)) {
+                            self.splat(p, extra);
+                        }
+                    }
+                }
+                // Every 32 rows of pairs: a cell whose pixels are all flagged is done.
+                if k % 32 == 31 && self.all_flagged_near(rect) {
+                    break;
+                }
             }
         }
     }

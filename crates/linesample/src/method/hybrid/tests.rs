@@ -212,8 +212,41 @@ proptest! {
     /// triangles' edges, is flagged.
     #[test]
     fn the_mask_never_misses_a_vertex_or_a_crossing(seed in 0u64..1000, n in 2u32..30) {
-        let scene = random_scene(seed, n, 24);
-        let frame = Frame::new(&scene, &FilterSpec::default()).unwrap();
+        assert_mask_holds_every_feature(&random_scene(seed, n, 24));
+    }
+
+    /// The same on deep scenes: up to 120 large triangles overlapping everywhere, so that a
+    /// cell holds more pairs than the stop's 32 rows and all its pixels are flagged before
+    /// its pairs are done (the pass stops there; issue 30).
+    #[test]
+    fn the_mask_of_a_deep_scene_never_misses_a_feature(
+        tris in prop::collection::vec(
+            (
+                [
+                    (-20.0..44.0f64, -20.0..44.0f64),
+                    (-20.0..44.0f64, -20.0..44.0f64),
+                    (-20.0..44.0f64, -20.0..44.0f64),
+                ],
+                0.0..1.0f64,
+            ),
+            40..120,
+        ),
+    ) {
+        let triangles = tris
+            .iter()
+            .map(|(v, z)| TriangleDesc::flat(v.map(|(x, y)| [x, y, *z]), [1.0, 0.5, 0.2]))
+            .collect();
+        if let Some(scene) = scene_2d(triangles, 24, 24) {
+            assert_mask_holds_every_feature(&scene);
+        }
+    }
+}
+
+/// Brute force: every pixel whose footprint disk holds a vertex, or a crossing of two
+/// triangles' edges, is flagged.
+fn assert_mask_holds_every_feature(scene: &Scene) {
+    {
+        let frame = Frame::new(scene, &FilterSpec::default()).unwrap();
         let r = frame.filter().radius();
         let tris = frame.triangles();
         let mask = HybridMask::new(tris, 24, 24, r);
@@ -233,7 +266,7 @@ proptest! {
             for i in 0..24 {
                 let c = DVec2::new(i as f64 + 0.5, j as f64 + 0.5);
                 if let Some(p) = points.iter().find(|p| p.distance(c) <= r) {
-                    prop_assert!(mask.is_flagged(i, j), "pixel ({i}, {j}) misses {p}");
+                    assert!(mask.is_flagged(i, j), "pixel ({i}, {j}) misses {p}");
                 }
             }
         }
