@@ -122,7 +122,8 @@ pub struct Options {
     /// Drop back faces.
     #[serde(default)]
     pub cull: bool,
-    /// The file's name in messages (default `scene.json`, `mesh.obj`, …).
+    /// The file's name in messages (default: what was given, `the JSON scene`, `the OBJ
+    /// bytes`, …).
     pub name: Option<String>,
     /// A camera on a sphere around the scene's bounds, looking at their centre:
     /// `[azimuth, elevation]` in degrees (azimuth 0 looks down −z; elevation clamped to ±89°).
@@ -244,14 +245,16 @@ pub fn load(
                 .map_err(|e| e.to_string())
         }
         Input::File { kind, bytes } => {
+            // Without a name, messages say what was given, not a file the caller never named
+            // (they read "scene.json: …" for JSON text, issue 33).
             let name = options.name.clone().unwrap_or_else(|| {
                 match kind {
-                    FileKind::Scene => "scene.json",
-                    FileKind::Obj => "mesh.obj",
-                    FileKind::Gltf => "mesh.gltf",
-                    FileKind::Glb => "mesh.glb",
-                    FileKind::Ply => "mesh.ply",
-                    FileKind::Stl => "mesh.stl",
+                    FileKind::Scene => "the JSON scene",
+                    FileKind::Obj => "the OBJ bytes",
+                    FileKind::Gltf => "the glTF bytes",
+                    FileKind::Glb => "the GLB bytes",
+                    FileKind::Ply => "the PLY bytes",
+                    FileKind::Stl => "the STL bytes",
                 }
                 .to_string()
             });

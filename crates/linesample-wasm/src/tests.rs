@@ -174,7 +174,7 @@ fn a_broken_file_is_the_loaders_error_naming_it() {
         &Options::default(),
     )
     .unwrap_err();
-    assert!(e.starts_with("scene.json: "), "{e}");
+    assert!(e.starts_with("the JSON scene: "), "{e}");
     assert!(Input::from_kind("png", b"").is_err());
 }
 
