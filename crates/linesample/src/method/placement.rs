@@ -118,15 +118,20 @@ pub fn gradient_piece(
     if dt <= 0.0 {
         return DVec3::ZERO;
     }
-    let centroid = dm / dt;
-    let p = if (t0, t1) == (a, b) {
-        centroid
-    } else if t1 > t0 {
-        a + (centroid - t0) * ((b - a) / (t1 - t0))
-    } else {
-        0.5 * (a + b)
-    };
+    let p = position_of(dm / dt, (t0, t1), (a, b));
     plane.clamp(c0 + c1 * num::min(num::max(p, a), b)) * dt
+}
+
+/// The position along the sample that place `tau` of a piece stands for: the affine map
+/// from its places `(t0, t1)` onto its positions `(a, b)`, the identity (bit for bit) where
+/// they are the same, the positions' midpoint for a piece of no width in places.
+#[inline]
+pub fn position_of(tau: f64, (t0, t1): (f64, f64), (a, b): (f64, f64)) -> f64 {
+    if (t0, t1) == (a, b) {
+        return tau;
+    }
+    let s = if t1 > t0 { (tau - t0) / (t1 - t0) } else { 0.5 };
+    a + (b - a) * s
 }
 
 /// Where a line sample's boundaries are looked up in the filter table (see the module docs).

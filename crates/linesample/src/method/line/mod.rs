@@ -298,6 +298,13 @@ impl<'a> LineEstimator<'a> {
                 break;
             };
             let (sin2, share, jumps) = self.boundary_edge(s, segs, k, b.as_ref(), vis);
+            if !jumps && self.placement == Placement::Distance {
+                // A boundary inside a surface is marked, to be placed on the surface's map
+                // once the image edge after it is placed (it does not move the chain).
+                surface = true;
+                places.push(f64::NAN);
+                continue;
+            }
             let e = self.boundary_extent(s, segs, b.as_ref(), sin2, jumps);
             let place = self
                 .placement
@@ -305,11 +312,7 @@ impl<'a> LineEstimator<'a> {
             if jumps && self.placement.counts(place, self.footprint) {
                 weight += sin2 * share;
             }
-            // Under distance placement a boundary that is no image edge is marked, to be
-            // placed on its surface's map once the image edge after it is placed.
-            let inside_surface = !jumps && self.placement == Placement::Distance;
-            surface |= inside_surface;
-            places.push(if inside_surface { f64::NAN } else { place });
+            places.push(place);
         }
         if surface {
             let position = |k: usize| if k == 0 { -r } else { vis.pieces[k - 1].t1 };

@@ -47,7 +47,7 @@
 //! `builtin:texture-checker`.)
 
 use crate::filter::{Filter, Support};
-use crate::method::placement::gradient_piece;
+use crate::method::placement::{gradient_piece, position_of};
 use crate::setup::{ColorPlane, ScreenTexture};
 use crate::texture::{TexelFilter, Texture};
 use glam::{DVec2, DVec3};
@@ -81,16 +81,9 @@ pub struct PieceSpan {
 }
 
 impl PieceSpan {
-    /// The position along the sample of place `tau`: the affine map from the places onto
-    /// the positions (the identity where they are the same).
+    /// The position along the sample of place `tau` ([`position_of`]).
     fn position(&self, tau: f64) -> f64 {
-        let (t0, t1) = self.places;
-        let (a, b) = self.positions;
-        if (t0, t1) == (a, b) {
-            return tau;
-        }
-        let s = if t1 > t0 { (tau - t0) / (t1 - t0) } else { 0.5 };
-        a + (b - a) * s
+        position_of(tau, self.places, self.positions)
     }
 
     /// The image point at place `tau`.
