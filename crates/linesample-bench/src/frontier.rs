@@ -53,7 +53,7 @@ impl FrontierCase {
         match &self.source {
             Source::Builtin(_, o) => (o.width.unwrap_or(1), o.height.unwrap_or(1)),
             Source::Torus { width, height, .. } => (*width, *height),
-            Source::Mesh(_, side) => (*side, *side),
+            Source::Mesh(_, side) | Source::Boxes { size: side, .. } => (*side, *side),
         }
     }
 }

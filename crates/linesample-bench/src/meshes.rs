@@ -56,6 +56,52 @@ pub fn smooth_torus(size: u32, major: u32, minor: u32, eye: [f64; 3]) -> SceneDe
     camera_scene(size, eye, [0.0, 0.0, 1.0], triangles)
 }
 
+/// `n` boxes (12 flat triangles each) of random sizes and colours packed into the cube
+/// `[−1, 1]³`, overlapping and nested, seen in perspective from outside with back faces kept:
+/// a CAD assembly with its insides, the 3D deep scene of issue 30 (a ray from the eye passes
+/// through many boxes; nearly everything a sample meets is hidden). Each face is its box's
+/// colour times a fixed shade per axis, so that faces read apart. Deterministic (SplitMix64
+/// of the box index); the first `k` boxes of a larger count are the scene of count `k`.
+pub fn boxes(size: u32, n: u32) -> SceneDesc {
+    let hash = |x: u64| {
+        let mut z = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut triangles = Vec::with_capacity(12 * n as usize);
+    for k in 0..u64::from(n) {
+        let r = |m: u64| hash(k.wrapping_mul(16).wrapping_add(m) ^ 0xB0C5_0000);
+        let half = DVec3::new(0.05 + 0.3 * r(0), 0.05 + 0.3 * r(1), 0.05 + 0.3 * r(2));
+        let centre = DVec3::new(2.0 * r(3) - 1.0, 2.0 * r(4) - 1.0, 2.0 * r(5) - 1.0);
+        let tint = DVec3::new(0.2 + 0.8 * r(6), 0.2 + 0.8 * r(7), 0.2 + 0.8 * r(8));
+        let corner = |i: usize| {
+            let s = |b: usize| if i >> b & 1 == 1 { 1.0 } else { -1.0 };
+            (centre + half * DVec3::new(s(0), s(1), s(2))).to_array()
+        };
+        // Faces by axis and side, as corner indices (bit 0 = x, 1 = y, 2 = z).
+        let faces: [([usize; 4], f64); 6] = [
+            ([0, 2, 6, 4], 0.6),
+            ([1, 3, 7, 5], 0.6),
+            ([0, 1, 5, 4], 0.8),
+            ([2, 3, 7, 6], 0.8),
+            ([0, 1, 3, 2], 1.0),
+            ([4, 5, 7, 6], 1.0),
+        ];
+        for (q, shade) in faces {
+            let color = (tint * shade).to_array();
+            for idx in [[0, 1, 2], [0, 2, 3]] {
+                triangles.push(TriangleDesc {
+                    v: idx.map(|j| corner(q[j])),
+                    color,
+                    colors: None,
+                });
+            }
+        }
+    }
+    camera_scene(size, [2.6, 1.9, 3.4], [0.0, 1.0, 0.0], triangles)
+}
+
 /// A fan of `n` triangles about the `y` axis (each from the axis out to radius 1, at angles
 /// spread over a half turn), seen along `z`: the ones near 90° are seen edge-on, as slivers
 /// whose vertex colours differ strongly across a width of a fraction of a pixel.

@@ -53,6 +53,14 @@ pub enum Source {
     },
     /// One of the real meshes of [`crate::meshes`], square, `size` pixels a side.
     Mesh(RealMesh, u32),
+    /// [`crate::meshes::boxes`]: `boxes` overlapping boxes seen through each other, square,
+    /// `size` pixels a side.
+    Boxes {
+        /// Image side.
+        size: u32,
+        /// How many boxes (12 triangles each).
+        boxes: u32,
+    },
 }
 
 /// The real-mesh cases of the frontier (issue 29), each built by [`crate::meshes`] and seen
@@ -101,6 +109,7 @@ impl Source {
         };
         let desc = match self {
             Source::Mesh(mesh, size) => return mesh.scene(*size).map_err(invalid),
+            Source::Boxes { size, boxes } => meshes::boxes(*size, *boxes),
             Source::Builtin(name, options) => {
                 builtin::generate(name, options).map_err(BenchError::Scene)?
             }
@@ -214,8 +223,37 @@ pub fn suite() -> Vec<Case> {
         let name = format!("scale-crossings-{count}");
         cases.push(builtin(name, "comb", options, false, false));
     }
+    // Deep scenes (issue 30), not in the default selection, timing only: the `deep` built-in
+    // (large sloped triangles, ~n/8 over each point) and overlapping boxes seen through each
+    // other in 3D, from 10³ to 10⁵ triangles at 256² and 1024².
+    for size in [256u32, 1024] {
+        for count in DEEP_COUNTS {
+            let name = format!("deep{count}-{size}");
+            cases.push(builtin(
+                name,
+                "deep",
+                sized(size, Some(count)),
+                false,
+                false,
+            ));
+        }
+        for count in DEEP_COUNTS {
+            cases.push(Case {
+                name: format!("boxes{count}-{size}"),
+                source: Source::Boxes {
+                    size,
+                    boxes: count.div_ceil(12),
+                },
+                default: false,
+                rmse: false,
+            });
+        }
+    }
     cases
 }
+
+/// Triangle counts of the deep cases.
+pub const DEEP_COUNTS: [u32; 4] = [1_000, 4_000, 20_000, 100_000];
 
 /// Largest random-triangle count with a reference (module doc: 10⁵ at 512² took 32 s).
 pub const RMSE_MAX_RANDOM: u32 = 10_000;

@@ -93,11 +93,11 @@ pub struct BuiltinArgs {
     #[arg(long, allow_negative_numbers = true)]
     angle: Option<f64>,
     /// Sub-pixel shift in pixels: of the edge along its normal (edge), along x (comb), along
-    /// (1, 1) (starburst, checker, tiles, random); default 0.
+    /// (1, 1) (starburst, checker, tiles, random, deep); default 0.
     #[arg(long, allow_negative_numbers = true)]
     offset: Option<f64>,
     /// Spikes (starburst), teeth (comb), square size in pixels (checker), cell size in pixels
-    /// (tiles) or triangles (random); at least 1 (tiles: 2).
+    /// (tiles) or triangles (random, deep); at least 1 (tiles: 2).
     #[arg(long)]
     count: Option<u32>,
 }
@@ -352,7 +352,7 @@ impl FilterArgs {
 #[derive(Args)]
 struct RenderArgs {
     /// A scene JSON file, a mesh file (.obj, .gltf, .glb, .ply, .stl), or `builtin:NAME` (edge,
-    /// starburst, comb, checker, tiles, random).
+    /// starburst, comb, checker, tiles, random, deep).
     scene: String,
     /// Output image; the extension picks the format: .png or .exr.
     #[arg(short, long)]
@@ -411,7 +411,7 @@ struct RenderArgs {
 #[derive(Args)]
 #[command(after_help = scene_list())]
 struct SceneArgs {
-    /// Built-in scene name.
+    /// Built-in scene name (`deep`, or `builtin:deep` as `render` takes it).
     name: String,
     /// Image width (default per scene).
     #[arg(long)]
@@ -477,7 +477,11 @@ fn main() -> ExitCode {
     }
 }
 
-fn print_scene(a: SceneArgs) -> Result<(), String> {
+fn print_scene(mut a: SceneArgs) -> Result<(), String> {
+    // `render` names built-ins `builtin:NAME`; the same spelling works here.
+    if let Some(name) = a.name.strip_prefix("builtin:") {
+        a.name = name.to_string();
+    }
     if builtin::TEXTURED_BUILTINS.iter().any(|b| b.0 == a.name) {
         return Err(format!(
             "builtin:{0} holds texels, which the JSON scene format cannot: render it \

@@ -153,6 +153,22 @@ fn scene_command_prints_json_that_renders() {
         .success();
 }
 
+/// `scene builtin:NAME` (the spelling `render` takes) prints the same scene as `scene NAME`
+/// (it was refused as an unknown built-in 'builtin:deep').
+#[test]
+fn scene_command_takes_the_builtin_prefix_too() {
+    let print = |name: &str| {
+        let out = linesample()
+            .args(["scene", name, "--count", "5"])
+            .assert()
+            .success();
+        out.get_output().stdout.clone()
+    };
+    let plain = print("deep");
+    assert!(String::from_utf8_lossy(&plain).contains("\"triangles\""));
+    assert_eq!(plain, print("builtin:deep"));
+}
+
 #[test]
 fn malformed_json_names_file_and_position() {
     let dir = tempfile::tempdir().unwrap();

@@ -101,6 +101,9 @@ impl Case {
         let o = BuiltinOptions {
             width: Some(SIZE.0),
             height: Some(SIZE.1),
+            // 200 deep triangles cover each pixel ~25 times: deep enough for culling to
+            // drop most segments, quick in a debug build.
+            count: (self.scene == "deep").then_some(200),
             ..Default::default()
         };
         let scene = builtin::generate(self.scene, &o)

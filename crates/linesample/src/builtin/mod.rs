@@ -42,7 +42,7 @@ pub struct BuiltinOptions {
 }
 
 /// A built-in scene's name and one-line description.
-pub const BUILTINS: [(&str, &str); 6] = [
+pub const BUILTINS: [(&str, &str); 7] = [
     (
         "edge",
         "one straight edge through the image centre (--angle, --offset)",
@@ -66,6 +66,10 @@ pub const BUILTINS: [(&str, &str); 6] = [
     (
         "random",
         "random thin triangles, deterministic (--count triangles, default 1000; --offset)",
+    ),
+    (
+        "deep",
+        "large sloped triangles overlapping ~120 deep, most hidden (--count, default 1000)",
     ),
 ];
 
@@ -103,6 +107,7 @@ pub fn generate(name: &str, o: &BuiltinOptions) -> Result<SceneDesc, BuiltinErro
         "checker" => scenes::checker(o),
         "tiles" => scenes::tiles(o),
         "random" => scenes::random(o),
+        "deep" => scenes::deep(o),
         _ => return Err(unknown("scene", name, &BUILTINS)),
     };
     Ok(scene)
@@ -130,7 +135,7 @@ pub fn shaping(name: &str) -> Option<Shaping> {
     Some(match name {
         "edge" => s(true, true, false),
         "starburst" | "checker" | "tiles" => s(true, true, true),
-        "comb" | "random" => s(false, true, true),
+        "comb" | "random" | "deep" => s(false, true, true),
         _ => return None,
     })
 }

@@ -1,4 +1,4 @@
-//! The six built-in scenes' generators (registered in [`super::BUILTINS`]).
+//! The seven built-in scenes' generators (registered in [`super::BUILTINS`]).
 
 use super::{scene, tri, BuiltinOptions};
 use crate::sample::rng::SplitMix64;
@@ -12,6 +12,7 @@ const COMB_SIZE: (u32, u32) = (128, 112);
 const CHECKER_SIZE: (u32, u32) = (128, 128);
 const TILES_SIZE: (u32, u32) = (64, 64);
 const RANDOM_SIZE: (u32, u32) = (256, 256);
+const DEEP_SIZE: (u32, u32) = (256, 256);
 
 /// The image size of `o`, each side defaulting to `default`'s.
 fn size(o: &BuiltinOptions, default: (u32, u32)) -> (u32, u32) {
@@ -37,7 +38,7 @@ pub(super) fn count_meaning(name: &str) -> Option<(&'static str, u32)> {
         "comb" => ("teeth", 1),
         "checker" => ("the square size in pixels", 1),
         "tiles" => ("the cell size in pixels", 2),
-        "random" => ("triangles", 1),
+        "random" | "deep" => ("triangles", 1),
         _ => return None,
     })
 }
@@ -65,7 +66,7 @@ pub(super) fn triangle_count(name: &str, o: &BuiltinOptions) -> Option<f64> {
             let k = ((half_diagonal(size(o, TILES_SIZE)) + 4.0 + 2.0 * cell) / cell).ceil();
             8.0 * k * k
         }
-        "random" => o.count.unwrap_or(1000) as f64,
+        "random" | "deep" => o.count.unwrap_or(1000) as f64,
         _ => return None,
     })
 }
@@ -265,6 +266,37 @@ pub(super) fn random(o: &BuiltinOptions) -> SceneDesc {
     scene(w, h, tris)
 }
 
+/// `count` large triangles (default 1000) that overlap many times, the deep-scene stress
+/// case of issue 30: each has a centre uniformly random in the image and its three vertices
+/// uniformly within ±200/256 of the image's width and height of it (±200 px at 256²), a
+/// random depth in `[1, 100]` at each vertex (so the triangles slope and interpenetrate) and a
+/// random colour in `[0, 1]³`. A point of the image is covered by about an eighth of the
+/// triangles (~120 at the default count). Interiors, CAD assemblies, foliage and particles
+/// have this shape: most of what a sample meets is hidden. Deterministic as [`random`]
+/// (SplitMix64 of the triangle index; the first `n` triangles are the scene of count `n`);
+/// `offset` shifts every vertex along x and y.
+pub(super) fn deep(o: &BuiltinOptions) -> SceneDesc {
+    let (w, h) = size(o, DEEP_SIZE);
+    let n = o.count.unwrap_or(1000);
+    let (w, h) = (w as f64, h as f64);
+    let spread = 200.0 / 256.0;
+    let tris = (0..n as u64)
+        .map(|k| {
+            let r = |m: u64| hash(k.wrapping_mul(16).wrapping_add(m) ^ 0xDEE9_0000_0000);
+            let centre = [r(0) * w + o.offset, r(1) * h + o.offset];
+            let vertex = |m: u64| {
+                [
+                    centre[0] + (2.0 * r(m) - 1.0) * spread * w,
+                    centre[1] + (2.0 * r(m + 1) - 1.0) * spread * h,
+                    1.0 + 99.0 * r(m + 2),
+                ]
+            };
+            TriangleDesc::flat([vertex(2), vertex(5), vertex(8)], [r(11), r(12), r(13)])
+        })
+        .collect();
+    scene(w as u32, h as u32, tris)
+}
+
 #[cfg(test)]
 mod tests {
     use super::super::{generate, BuiltinOptions, BUILTINS};
@@ -285,7 +317,7 @@ mod tests {
         let e = generate("nope", &BuiltinOptions::default()).unwrap_err();
         assert_eq!(
             e.to_string(),
-            "unknown built-in scene 'nope' (expected one of: edge, starburst, comb, checker, tiles, random)"
+            "unknown built-in scene 'nope' (expected one of: edge, starburst, comb, checker, tiles, random, deep)"
         );
         let nan = BuiltinOptions {
             angle: f64::NAN,

@@ -15,6 +15,8 @@
 //!   the paper's culling of obscured edges);
 //! - a **created** edge where two interpenetrating segments swap order.
 
+pub mod cull;
+
 use crate::sample::line::Segment;
 
 /// One visible piece `[t0, t1]`; `seg` indexes the input segments, `None` is background.
@@ -74,6 +76,53 @@ pub const DEPTH_CONTINUITY_EPS: f64 = 1e-9;
 #[derive(Debug, Default)]
 pub struct Scratch {
     cuts: Vec<f64>,
+    depths: Vec<cull::DepthSpan>,
+    hidden: Vec<bool>,
+    cull: cull::CullScratch,
+}
+
+/// Average depth complexity over a sample (its segments' total length over its own) from
+/// which [`cull_hidden`] is tried.
+pub const CULL_MIN_DEPTH: f64 = 6.0;
+
+/// Drops from `segs` the segments hidden everywhere along a sample of half-length `radius`
+/// by nearer ones ([`cull::cull`]), when there are at least [`cull::MIN_SEGMENTS`] of them
+/// and they cover the sample [`CULL_MIN_DEPTH`] times on average; keeps the others in their
+/// order. Returns how many went.
+///
+/// [`resolve`] of what is left gives the same pieces, bit for bit: its cuts are the ends of
+/// the kept segments and the crossings of kept pairs (the same numbers), a hidden segment is
+/// never the nearest at a cut's midpoint (it is behind a kept one by far more than a
+/// rounding there), and its exact ties go by list order, which the kept segments keep. It
+/// turns `resolve`'s `O(k² log k)` in the `k` segments of a sample into that of the few
+/// that can be seen (issue 30's deep scenes).
+pub fn cull_hidden(segs: &mut Vec<Segment>, radius: f64, scratch: &mut Scratch) -> usize {
+    if segs.len() < cull::MIN_SEGMENTS {
+        return 0;
+    }
+    let covered: f64 = segs.iter().map(|g| g.t1 - g.t0).sum();
+    if covered < CULL_MIN_DEPTH * 2.0 * radius || covered.is_nan() {
+        return 0;
+    }
+    let Scratch {
+        depths,
+        hidden,
+        cull: buffers,
+        ..
+    } = scratch;
+    depths.clear();
+    depths.extend(segs.iter().map(|g| cull::DepthSpan {
+        x0: g.t0,
+        x1: g.t1,
+        base: g.depth_c,
+        slope: g.depth_slope,
+        origin: 0.0,
+    }));
+    let gone = cull::cull(depths, (-radius, radius), buffers, hidden);
+    if gone > 0 {
+        cull::retain_visible(segs, hidden);
+    }
+    gone
 }
 
 /// Resolves visibility among `segs` along a sample of half-length `radius`.

@@ -14,6 +14,7 @@
 
 use crate::sample::stratified::{stratified_rows, Sampler};
 use crate::setup::ScreenTriangle;
+use crate::visibility::cull::ordered_bits;
 use glam::DVec2;
 use std::ops::Range;
 
@@ -90,6 +91,57 @@ pub(super) struct Run {
     source: Vec<u32>,
     /// Its index in the triangle list, or [`NONE`].
     pub(super) tri: Vec<u32>,
+    /// Buffers of [`Run::visit_front_to_back`].
+    order: Vec<u128>,
+    needed_buf: Vec<usize>,
+}
+
+/// Where a run is: its first source pixel, its length in pixels, the region whose samples
+/// it needs and the slack of its bounds tests.
+struct Place {
+    si0: i64,
+    sj: i64,
+    pixels: i64,
+    clip: [f64; 4],
+    slack: f64,
+}
+
+/// Fewest candidate triangles for which a run is resolved front to back
+/// ([`Run::visit_front_to_back`]); below it the sort costs more than it saves.
+pub(super) const CULL_MIN_CANDIDATES: usize = 16;
+
+/// Triangles between two looks at the run's farthest nearest depth (each look reads every
+/// sample).
+const CULL_CHECK: usize = 8;
+
+/// Relative slack of a depth, far above the rounding of its evaluation
+/// ([`ScreenTriangle::depth_at`]) and of a bound's.
+const DEPTH_SLACK: f64 = 1e-9;
+
+/// A lower bound of `t`'s depth over the part of it inside `region` (`[x0, y0, x1, y1]`):
+/// the larger of its vertices' smallest depth and its plane's smallest over the region's
+/// corners (a plane's least value on a rectangle is at a corner, and the triangle's part of
+/// it is inside both), less the rounding of [`ScreenTriangle::depth_at`] anywhere there
+/// (the size of its terms, times [`DEPTH_SLACK`]).
+fn lower_depth(t: &ScreenTriangle, region: [f64; 4]) -> f64 {
+    let at = |x: f64, y: f64| {
+        let (dx, dy) = (t.depth_dx * (x - t.p[0].x), t.depth_dy * (y - t.p[0].y));
+        let z = t.depth0 + dx + dy;
+        z - DEPTH_SLACK * (1.0 + t.depth0.abs() + dx.abs() + dy.abs())
+    };
+    let vertices =
+        t.p.iter()
+            .map(|q| at(q.x, q.y))
+            .fold(f64::INFINITY, f64::min);
+    let corners = [
+        at(region[0], region[1]),
+        at(region[2], region[1]),
+        at(region[0], region[3]),
+        at(region[2], region[3]),
+    ]
+    .into_iter()
+    .fold(f64::INFINITY, f64::min);
+    vertices.max(corners)
 }
 
 impl Run {
@@ -119,54 +171,151 @@ impl Run {
         // Far above the rounding of `si + u` and of the bounds' differences (≈ 1e-16 of the
         // coordinates' size), far below a stratum: only costs a few extra tests.
         let slack = 1e-9 * (4.0 + si0.abs() as f64 + pixels as f64 + sj.abs() as f64);
+        let at = Place {
+            si0,
+            sj,
+            pixels,
+            clip,
+            slack,
+        };
+        if candidates.len() < CULL_MIN_CANDIDATES {
+            for &idx in candidates {
+                self.visit(&tris[idx as usize], idx, &at, layout);
+            }
+            return;
+        }
+        self.visit_front_to_back(tris, candidates, &at, layout);
+    }
+
+    /// [`Self::resolve`]'s walk in increasing order of each triangle's smallest depth over
+    /// the run, stopping once every sample the run needs has a triangle nearer than the
+    /// smallest depth of every triangle left (early z; issue 30's deep scenes, where a
+    /// run's cell lists hundreds of triangles over one another and all but a few are
+    /// hidden).
+    ///
+    /// The z-buffer is the same bit for bit: each sample keeps the least `(depth, source,
+    /// index)` over the triangles that contain it, whatever the order in which they come
+    /// (in increasing index, as [`Self::resolve`] walks otherwise, a later triangle with an
+    /// equal `(depth, source)` never replaced the first, which is the least index); and a
+    /// triangle left out is behind every needed sample's nearest by more than the rounding
+    /// of either depth ([`lower_depth`]), so it would have replaced none.
+    fn visit_front_to_back(
+        &mut self,
+        tris: &[ScreenTriangle],
+        candidates: &[u32],
+        at: &Place,
+        layout: &Layout,
+    ) {
+        let x1 = (at.si0 + at.pixels) as f64;
+        let (y0, y1) = (at.sj as f64, at.sj as f64 + 1.0);
+        let region = [
+            (at.si0 as f64).max(at.clip[0]),
+            y0.max(at.clip[1]),
+            x1.min(at.clip[2]),
+            y1.min(at.clip[3]),
+        ];
+        let mut order = std::mem::take(&mut self.order);
+        order.clear();
+        order.extend(candidates.iter().map(|&idx| {
+            let z = lower_depth(&tris[idx as usize], region);
+            (ordered_bits(z) as u128) << 64 | idx as u128
+        }));
+        order.sort_unstable();
+        let needed = self.needed(at.clip);
+        let mut nearest_needed = f64::INFINITY;
+        for (done, &key) in order.iter().enumerate() {
+            let idx = key as u32;
+            if done % CULL_CHECK == 0 && done > 0 {
+                nearest_needed = self.farthest_needed(&needed);
+            }
+            if lower_depth(&tris[idx as usize], region) > nearest_needed {
+                break;
+            }
+            self.visit(&tris[idx as usize], idx, at, layout);
+        }
+        self.needed_buf = needed;
+        self.order = order;
+    }
+
+    /// The samples the run must resolve: those inside `clip`.
+    fn needed(&mut self, clip: [f64; 4]) -> Vec<usize> {
+        let mut out = std::mem::take(&mut self.needed_buf);
+        out.clear();
+        out.extend((0..self.xs.len()).filter(|&k| {
+            let (x, y) = (self.xs[k], self.ys[k]);
+            x >= clip[0] && x <= clip[2] && y >= clip[1] && y <= clip[3]
+        }));
+        out
+    }
+
+    /// The largest nearest depth over the needed samples, plus the rounding of its
+    /// evaluation; infinite while one of them has no triangle yet.
+    fn farthest_needed(&self, needed: &[usize]) -> f64 {
+        let mut far = f64::NEG_INFINITY;
+        for &k in needed {
+            if self.tri[k] == NONE {
+                return f64::INFINITY;
+            }
+            let z = self.depth[k];
+            far = far.max(z + DEPTH_SLACK * (1.0 + z.abs()));
+        }
+        far
+    }
+
+    /// One triangle's tests on the samples its bounds reach (see [`Self::resolve`]).
+    fn visit(&mut self, t: &ScreenTriangle, idx: u32, at: &Place, layout: &Layout) {
+        let Place {
+            si0,
+            sj,
+            pixels,
+            clip,
+            slack,
+        } = *at;
         let (yf, n, nf) = (sj as f64, layout.n, layout.n as f64);
-        for &idx in candidates {
-            let t = &tris[idx as usize];
-            let b = t.bounds;
-            let (bx0, bx1) = (b[0].max(clip[0]) - slack, b[2].min(clip[2]) + slack);
-            let (by0, by1) = (b[1].max(clip[1]) - slack, b[3].min(clip[3]) + slack);
-            if bx0 > bx1 || by0 > by1 || by1 < yf || by0 > yf + 1.0 {
-                continue;
-            }
-            if layout.rows.is_empty() {
-                // Random samples may lie anywhere in their pixel: test all of each pixel
-                // the bounds reach.
-                for p in pixel_range(bx0, bx1, si0, pixels) {
-                    for k in p * n..(p + 1) * n {
-                        self.test(t, idx, k);
-                    }
+        let b = t.bounds;
+        let (bx0, bx1) = (b[0].max(clip[0]) - slack, b[2].min(clip[2]) + slack);
+        let (by0, by1) = (b[1].max(clip[1]) - slack, b[3].min(clip[3]) + slack);
+        if bx0 > bx1 || by0 > by1 || by1 < yf || by0 > yf + 1.0 {
+            return;
+        }
+        if layout.rows.is_empty() {
+            // Random samples may lie anywhere in their pixel: test all of each pixel
+            // the bounds reach.
+            for p in pixel_range(bx0, bx1, si0, pixels) {
+                for k in p * n..(p + 1) * n {
+                    self.test(t, idx, k);
                 }
-                continue;
             }
-            // The clipped strip's extent is computed from the vertices: allow for its
-            // rounding (≈ 1e-15 of the coordinates) and for `contains` admitting points that
-            // far outside.
-            let size =
-                t.p.iter()
-                    .fold(0.0f64, |m, q| m.max(q.x.abs()).max(q.y.abs()));
-            let s = slack + 1e-12 * size;
-            for &(first, k) in &layout.rows {
-                // The stratum row: its samples have y in [sj + first/N, sj + (first + k)/N].
-                let ya = (yf + first as f64 / nf - slack).max(by0);
-                if ya > by1 {
-                    break; // rows go down the pixel
-                }
-                let yb = (yf + (first + k) as f64 / nf + slack).min(by1);
-                let Some((xa, xb)) = (ya <= yb).then(|| x_extent(&t.p, ya, yb)).flatten() else {
-                    continue;
-                };
-                let (xa, xb) = ((xa - s).max(bx0), (xb + s).min(bx1));
-                let kf = k as f64;
-                for p in pixel_range(xa, xb, si0, pixels) {
-                    let xf = (si0 + p as i64) as f64;
-                    // Cell c spans [c/k, (c + 1)/k]: it meets [xa, xb] when
-                    // c ≤ (xb − si)·k and c + 1 ≥ (xa − si)·k.
-                    let lo = ceil_i64((xa - xf) * kf - 1.0).max(0) as usize;
-                    let hi = floor_i64((xb - xf) * kf).min(k as i64 - 1);
-                    let base = p * n + first;
-                    for c in lo as i64..=hi {
-                        self.test(t, idx, base + c as usize);
-                    }
+            return;
+        }
+        // The clipped strip's extent is computed from the vertices: allow for its
+        // rounding (≈ 1e-15 of the coordinates) and for `contains` admitting points that
+        // far outside.
+        let size =
+            t.p.iter()
+                .fold(0.0f64, |m, q| m.max(q.x.abs()).max(q.y.abs()));
+        let s = slack + 1e-12 * size;
+        for &(first, k) in &layout.rows {
+            // The stratum row: its samples have y in [sj + first/N, sj + (first + k)/N].
+            let ya = (yf + first as f64 / nf - slack).max(by0);
+            if ya > by1 {
+                break; // rows go down the pixel
+            }
+            let yb = (yf + (first + k) as f64 / nf + slack).min(by1);
+            let Some((xa, xb)) = (ya <= yb).then(|| x_extent(&t.p, ya, yb)).flatten() else {
+                continue;
+            };
+            let (xa, xb) = ((xa - s).max(bx0), (xb + s).min(bx1));
+            let kf = k as f64;
+            for p in pixel_range(xa, xb, si0, pixels) {
+                let xf = (si0 + p as i64) as f64;
+                // Cell c spans [c/k, (c + 1)/k]: it meets [xa, xb] when
+                // c ≤ (xb − si)·k and c + 1 ≥ (xa − si)·k.
+                let lo = ceil_i64((xa - xf) * kf - 1.0).max(0) as usize;
+                let hi = floor_i64((xb - xf) * kf).min(k as i64 - 1);
+                let base = p * n + first;
+                for c in lo as i64..=hi {
+                    self.test(t, idx, base + c as usize);
                 }
             }
         }
@@ -182,8 +331,8 @@ impl Run {
         if !t.contains(x, y) {
             return;
         }
-        let key = (t.depth_at(x, y), t.source);
-        if self.tri[k] == NONE || key < (self.depth[k], self.source[k]) {
+        let key = (t.depth_at(x, y), t.source, idx);
+        if self.tri[k] == NONE || key < (self.depth[k], self.source[k], self.tri[k]) {
             self.depth[k] = key.0;
             self.source[k] = key.1;
             self.tri[k] = idx;

@@ -319,6 +319,7 @@ fn sweep_line(
     if s.sweep.segs.is_empty() {
         return false;
     }
+    spans::cull_hidden(&mut s.sweep, (lo, hi));
     ctx.sweep(line, lo, hi, &mut s.sweep, &mut s.spans);
     true
 }

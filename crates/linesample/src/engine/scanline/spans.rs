@@ -26,6 +26,7 @@ use crate::method::placement::{EdgeExtent, Placement};
 use crate::sample::line::{line_crossing, Axis, LineCrossing};
 use crate::setup::ScreenTriangle;
 use crate::visibility;
+use crate::visibility::cull::{self, CullScratch, DepthSpan};
 use glam::{DVec2, DVec3};
 
 /// Owner value of a background span.
@@ -199,6 +200,57 @@ pub struct SweepScratch {
     active: Vec<Active>,
     /// Visible pieces before classification: (start, segment index or BACKGROUND).
     pieces: Vec<(f64, u32)>,
+    /// The segments' depth lines for [`cull_hidden`], its verdicts and its buffers.
+    depths: Vec<DepthSpan>,
+    hidden: Vec<bool>,
+    cull: CullScratch,
+}
+
+/// Average depth complexity of a line (the segments' total length over the line's) from
+/// which [`cull_hidden`] is tried: on shallower lines little is hidden (a mesh's back faces
+/// behind its front ones).
+pub const CULL_MIN_DEPTH: f64 = 6.0;
+
+/// Drops from `scratch.segs` the segments hidden everywhere along them by nearer ones
+/// ([`crate::visibility::cull`]), on lines with at least
+/// [`crate::visibility::cull::MIN_SEGMENTS`] segments and an average depth complexity of
+/// [`CULL_MIN_DEPTH`] over `[lo, hi]`; keeps the others in their order. Returns how many
+/// went.
+///
+/// A hidden segment is never the nearest at any point the sweep evaluates (it is behind a
+/// kept one by far more than a rounding), so the sweep of what is left gives the same
+/// visible pieces with the same owners and boundaries. What can change is where the sweep's
+/// intervals start, which moves the rounding of a crossing between two interpenetrating
+/// surfaces (a created boundary) by an ulp or so: images stay the same to rounding (tested
+/// against the unculled sweep), and bit for bit on lines where nothing is culled.
+pub fn cull_hidden(scratch: &mut SweepScratch, (lo, hi): (f64, f64)) -> usize {
+    let SweepScratch {
+        segs,
+        depths,
+        hidden,
+        cull: buffers,
+        ..
+    } = scratch;
+    if segs.len() < cull::MIN_SEGMENTS {
+        return 0;
+    }
+    let covered: f64 = segs.iter().map(|g| g.x1 - g.x0).sum();
+    if covered < CULL_MIN_DEPTH * (hi - lo) || covered.is_nan() {
+        return 0;
+    }
+    depths.clear();
+    depths.extend(segs.iter().map(|g| DepthSpan {
+        x0: g.x0,
+        x1: g.x1,
+        base: g.z_base,
+        slope: g.z_slope,
+        origin: g.z_origin,
+    }));
+    let gone = cull::cull(depths, (lo, hi), buffers, hidden);
+    if gone > 0 {
+        cull::retain_visible(segs, hidden);
+    }
+    gone
 }
 
 /// A segment covering the current interval of the sweep, with the copy of its depth line
@@ -299,6 +351,7 @@ impl LineContext<'_> {
             events,
             active,
             pieces,
+            ..
         } = scratch;
         events.clear();
         active.clear();
@@ -950,6 +1003,106 @@ mod tests {
             let bits = |p: &[(f64, u32)]| p.iter().map(|&(x, s)| (x.to_bits(), s)).collect::<Vec<_>>();
             proptest::prop_assert_eq!(bits(&s.pieces), bits(&expected));
         }
+    }
+
+    /// A line's spans without the slivers narrower than 1e-9 (merged into their
+    /// neighbours): (start, owner) of each piece.
+    fn without_slivers(spans: &LineSpans) -> Vec<(f64, u32)> {
+        let mut out: Vec<(f64, u32)> = Vec::new();
+        for (k, &o) in spans.owner.iter().enumerate() {
+            let (x0, x1) = (spans.x[k], spans.x[k + 1]);
+            if x1 - x0 <= 1e-9 * (1.0 + x0.abs()) {
+                continue;
+            }
+            if out.last().is_none_or(|p| p.1 != o) {
+                out.push((x0, o));
+            }
+        }
+        out
+    }
+
+    /// Culling hidden segments before the sweep leaves its spans as they were, on deep lines
+    /// of sloped, interpenetrating triangles, some with exact depth ties: the same owners and
+    /// weights on nearly every line, at the same places to rounding (a crossing between two
+    /// surfaces is computed from where the sweep's interval starts, which culling moves, so
+    /// it may move by an ulp; the images of the deep scenes are the same bits). The
+    /// exception is a rounding sliver: where three depth lines meet at one point, the
+    /// envelope's walk may leave a piece a few ulps wide there or not, again by where its
+    /// interval started; the sweep makes such slivers with or without culling. So the
+    /// pieces wider than 1e-9 must agree everywhere (to 1e-9 relative), the owners must be
+    /// the same on every line without exact ties, and lines whose owners differ at all must
+    /// be few among those with ties. And culling must pay: most segments go.
+    #[test]
+    fn culling_hidden_segments_keeps_the_spans_of_the_full_sweep() {
+        use crate::sample::rng::SplitMix64;
+        let mut rng = SplitMix64::new(3030);
+        let (mut dropped, mut total, mut lines, mut differ) = (0, 0, 0, 0);
+        for round in 0..60 {
+            let n = 20 + round * 3;
+            let tris: Vec<ScreenTriangle> = (0..n)
+                .filter_map(|i| {
+                    let mut v = || {
+                        let z = if round % 3 == 0 {
+                            // Few depth values: exact ties along whole segments.
+                            (1 + (rng.next_u64() % 4)) as f64
+                        } else {
+                            1.0 + 99.0 * rng.next_f64()
+                        };
+                        [-20.0 + 70.0 * rng.next_f64(), 5.0 * rng.next_f64(), z]
+                    };
+                    let v = [v(), v(), v()];
+                    flat_triangle(i as u32 % 7, v, [0.01 * i as f64, 0.5, 0.0])
+                })
+                .collect();
+            for line in [1.5, 2.5, 3.5] {
+                let (lo, hi) = (-10.0, 30.0);
+                let fill = |s: &mut SweepScratch| {
+                    for (i, t) in tris.iter().enumerate() {
+                        s.segs
+                            .extend(clip_to_line(t, i as u32, Axis::Horizontal, line, lo, hi));
+                    }
+                };
+                let c = ctx(&tris);
+                let (mut full, mut culled) = (SweepScratch::default(), SweepScratch::default());
+                fill(&mut full);
+                fill(&mut culled);
+                total += culled.segs.len();
+                dropped += cull_hidden(&mut culled, (lo, hi));
+                let (mut a, mut b) = (LineSpans::default(), LineSpans::default());
+                c.sweep(line, lo, hi, &mut full, &mut a);
+                c.sweep(line, lo, hi, &mut culled, &mut b);
+                lines += 1;
+                let ties = round % 3 == 0;
+                if a.owner != b.owner {
+                    assert!(
+                        ties,
+                        "round {round} line {line}: {:?} {:?}",
+                        a.owner, b.owner
+                    );
+                    differ += 1;
+                }
+                for (x, y) in a.weight.iter().zip(&b.weight) {
+                    assert!(a.owner != b.owner || (x - y).abs() <= 1e-9, "{x} {y}");
+                }
+                let (pa, pb) = (without_slivers(&a), without_slivers(&b));
+                assert_eq!(
+                    pa.len(),
+                    pb.len(),
+                    "round {round} line {line}: {pa:?} {pb:?}"
+                );
+                for (p, q) in pa.iter().zip(&pb) {
+                    assert_eq!(p.1, q.1, "round {round} line {line}: {pa:?} {pb:?}");
+                    assert!((p.0 - q.0).abs() <= 1e-9 * (1.0 + p.0.abs()), "{p:?} {q:?}");
+                }
+            }
+        }
+        // 9 of the 60 lines with ties differ.
+        assert!(
+            differ * 4 <= lines / 3,
+            "{differ} of {} lines differ",
+            lines / 3
+        );
+        assert!(2 * dropped > total, "{dropped} of {total} dropped");
     }
 
     /// The sweep's shortcut for segments that follow one another gives the spans of the full

@@ -105,8 +105,12 @@ fn every_builtin_agrees_at_several_angles_and_offsets() {
                 height: Some(40),
                 angle,
                 offset,
-                // The random scene's default 1000 triangles would be slow in the per-pixel engine.
-                count: (name == "random").then_some(150),
+                // The random and deep scenes' default 1000 triangles would be slow in the per-pixel engine.
+                count: match name {
+                    "random" => Some(150),
+                    "deep" => Some(30),
+                    _ => None,
+                },
             };
             let scene = generate(name, &o).unwrap().validate().unwrap();
             for f in filters() {

@@ -245,6 +245,7 @@ impl<'a> DirectedEstimator<'a> {
                 segs.extend(intersect_directed(t, idx, &s));
             }
         }
+        crate::visibility::cull_hidden(&mut segs, s.radius, &mut scratch.vis);
         crate::visibility::resolve(&segs, s.radius, &mut scratch.vis, &mut scratch.visible);
         let result = e.filter_visible(&s, &segs, &scratch.visible, &mut scratch.places);
         scratch.segments = segs;

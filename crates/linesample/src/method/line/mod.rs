@@ -234,6 +234,7 @@ impl<'a> LineEstimator<'a> {
     ) -> SampleResult {
         let mut segs = std::mem::take(&mut scratch.segments);
         self.segments(s, candidates, &mut segs);
+        visibility::cull_hidden(&mut segs, s.radius, &mut scratch.vis);
         visibility::resolve(&segs, s.radius, &mut scratch.vis, &mut scratch.visible);
         let result = self.filter_visible(s, &segs, &scratch.visible, &mut scratch.places);
         scratch.segments = segs;

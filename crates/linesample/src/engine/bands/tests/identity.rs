@@ -186,7 +186,11 @@ pub(super) fn builtin(name: &str, width: u32) -> Scene {
         height: Some(37),
         angle: 17.0,
         offset: 0.25,
-        count: (name == "random").then_some(300),
+        count: match name {
+            "random" => Some(300),
+            "deep" => Some(60),
+            _ => None,
+        },
     };
     generate(name, &o).unwrap().validate().unwrap()
 }

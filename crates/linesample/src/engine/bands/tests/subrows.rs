@@ -118,7 +118,11 @@ fn frame(name: &str, w: u32, h: u32, kind: FilterKind) -> Frame {
     let o = BuiltinOptions {
         width: Some(w),
         height: Some(h),
-        count: (name == "random").then_some(500),
+        count: match name {
+            "random" => Some(500),
+            "deep" => Some(60),
+            _ => None,
+        },
         ..Default::default()
     };
     let scene = generate(name, &o).unwrap().validate().unwrap();
