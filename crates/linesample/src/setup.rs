@@ -89,6 +89,12 @@ impl ColorPlane {
     }
 }
 
+/// Relative slack of the depth and edge bounds of [`ScreenTriangle::depth_lower_bound`],
+/// [`ScreenTriangle::depth_upper_bound`] and [`ScreenTriangle::contains_rect`]: far above
+/// the few ulps by which a plane's evaluation may be off, far below any depth difference
+/// that matters.
+pub const DEPTH_BOUND_SLACK: f64 = 1e-9;
+
 /// A triangle ready for sampling.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ScreenTriangle {
@@ -206,6 +212,82 @@ impl ScreenTriangle {
     #[inline]
     pub fn contains(&self, x: f64, y: f64) -> bool {
         self.edges.iter().all(|e| e.contains(x, y))
+    }
+
+    /// Whether the rectangle `r` (`[x0, y0, x1, y1]`) lies inside the triangle, each corner
+    /// inside every edge by more than the rounding of the edge function there
+    /// ([`DEPTH_BOUND_SLACK`] times the size of its terms): a triangle is convex, so its
+    /// corners inside put the whole rectangle inside. Conservative: a rectangle touching an
+    /// edge is not inside.
+    pub fn contains_rect(&self, r: [f64; 4]) -> bool {
+        let b = self.bounds;
+        if r[0] < b[0] || r[1] < b[1] || r[2] > b[2] || r[3] > b[3] {
+            return false;
+        }
+        let corners = [(r[0], r[1]), (r[2], r[1]), (r[0], r[3]), (r[2], r[3])];
+        self.edges.iter().all(|e| {
+            corners.iter().all(|&(x, y)| {
+                let (u, v) = (e.a * (x - e.origin.x), e.b * (y - e.origin.y));
+                u + v > DEPTH_BOUND_SLACK * (u.abs() + v.abs())
+            })
+        })
+    }
+
+    /// The depth at `(x, y)` as [`Self::depth_at`] computes it, and how far that may be off
+    /// by rounding (generously: [`DEPTH_BOUND_SLACK`] times the size of its terms, plus as
+    /// much again absolutely).
+    #[inline]
+    fn depth_with_slack(&self, x: f64, y: f64) -> (f64, f64) {
+        let (dx, dy) = (
+            self.depth_dx * (x - self.p[0].x),
+            self.depth_dy * (y - self.p[0].y),
+        );
+        let slack = DEPTH_BOUND_SLACK * (1.0 + self.depth0.abs() + dx.abs() + dy.abs());
+        (self.depth0 + dx + dy, slack)
+    }
+
+    /// A lower bound of the depth [`Self::depth_at`] gives anywhere on the part of the
+    /// triangle inside the rectangle `r` (`[x0, y0, x1, y1]`): the larger of its vertices'
+    /// least depth and its plane's least over `r`'s corners (a plane's least value on a
+    /// rectangle is at a corner, on the triangle at a vertex, and the part is inside both),
+    /// less the rounding. What occlusion culling compares ([`crate::visibility::region`],
+    /// the point sampler's early z).
+    pub fn depth_lower_bound(&self, r: [f64; 4]) -> f64 {
+        let low = |(x, y): (f64, f64)| {
+            let (z, slack) = self.depth_with_slack(x, y);
+            z - slack
+        };
+        let vertices = self
+            .p
+            .iter()
+            .map(|q| low((q.x, q.y)))
+            .fold(f64::INFINITY, f64::min);
+        vertices.max(self.corner_lower_bound(r))
+    }
+
+    /// The plane's part of [`Self::depth_lower_bound`]: its least over `r`'s corners, less
+    /// the rounding (a lower bound by itself, and the cheaper half).
+    pub fn corner_lower_bound(&self, r: [f64; 4]) -> f64 {
+        [(r[0], r[1]), (r[2], r[1]), (r[0], r[3]), (r[2], r[3])]
+            .map(|(x, y)| {
+                let (z, slack) = self.depth_with_slack(x, y);
+                z - slack
+            })
+            .into_iter()
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// An upper bound of the depth [`Self::depth_at`] gives anywhere in the rectangle `r`
+    /// (its plane's greatest over the corners, plus the rounding): for a triangle that
+    /// [contains](Self::contains_rect) `r`, how deep it may be there.
+    pub fn depth_upper_bound(&self, r: [f64; 4]) -> f64 {
+        [(r[0], r[1]), (r[2], r[1]), (r[0], r[3]), (r[2], r[3])]
+            .map(|(x, y)| {
+                let (z, slack) = self.depth_with_slack(x, y);
+                z + slack
+            })
+            .into_iter()
+            .fold(f64::NEG_INFINITY, f64::max)
     }
 
     /// The colour seen at `(x, y)`: the colour plane's, clamped to its vertex colours

@@ -514,9 +514,10 @@ impl HybridBound {
     fn new(frame: &Frame, engine: Engine) -> Self {
         let r = frame.filter().radius();
         let (w, h) = (frame.width(), frame.height());
+        let grid = frame.grid(r);
         HybridBound {
-            mask: HybridMask::new(frame.triangles(), w, h, r),
-            grid: frame.grid(r),
+            mask: HybridMask::new(frame.triangles(), &grid, w, h, r),
+            grid,
             // A textured frame takes the per-pixel path on either engine (as line sampling
             // does, see `Renderer::new`).
             line_grid: (engine == Engine::Pixel || frame.is_textured())

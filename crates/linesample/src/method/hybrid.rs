@@ -30,6 +30,23 @@
 //!    planes cross inside the overlap, the zero line of the depth difference clipped to the
 //!    overlap is splatted at points at most `STEP` apart, each with `STEP / 2` more slack.
 //!
+//! **Deep scenes** (issue 30). Features of triangles that no footprint can see flag
+//! nothing. For each cell of the frame's triangle grid (8 × 8 pixels, whose pixels share
+//! one candidate list) that has many candidates, the triangles hidden in the whole cell's
+//! footprint boxes by one triangle that contains them all are dropped
+//! ([`crate::visibility::region`]); if such a triangle exists (the cell is *covered*), its
+//! pixels are decided there: flagged for the vertices, crossings and created edges of the
+//! triangles left only (the pairs stop once the cell is all flagged), and the splats of
+//! every triangle's features below leave them alone. So the mask is a subset of the one
+//! those splats alone make, and differs from it only where what it leaves out is hidden in
+//! the whole footprint. On the `deep` built-in (4 000 triangles, ~500 over each point) it
+//! flags a small part of the image where the splats flagged nearly all of it, and the
+//! hybrid is no longer the analytic method at every pixel (16.8 → 0.24 s at 1 000
+//! triangles, one thread). The pixels it leaves to `line:corrected` there carry that
+//! method's error on straight edges, which is larger on these scenes (steep, random colour
+//! jumps): on `deep` 4 000 the hybrid's worst pixel against `analytic` is 0.089 and its
+//! RMSE 0.00054, against `point:16`'s 0.114 and 0.0074 (docs/benchmarks.md).
+//!
 //! `SLACK` (1e-7 px) covers the rounding of the crossing points. The cost is `O(n)` splats
 //! plus the pairs of triangles in each cell not yet fully flagged; `docs/line-sampling.md` gives the figures.
 //!
@@ -38,13 +55,14 @@
 //! the flagged pixels with the same analytic values (`engine/hybrid.rs`). They differ by
 //! `line:corrected`'s own 1e-5 between engines, in unflagged pixels only.
 
-use crate::accel::TriangleGrid;
+use crate::accel::{TriangleGrid, CELL as ACCEL_CELL};
 use crate::filter::Filter;
 use crate::method::analytic::{self, Analytic};
 use crate::method::line::{self, LineEstimator};
 use crate::method::placement::Placement;
 use crate::method::{Estimator, Method, MethodInfo};
-use crate::setup::ScreenTriangle;
+use crate::setup::{ScreenTriangle, DEPTH_BOUND_SLACK};
+use crate::visibility::region;
 use glam::{DVec2, DVec3};
 
 /// The registry entry of `line:hybrid`.
@@ -71,19 +89,35 @@ pub struct HybridMask {
     height: u32,
     radius: f64,
     flags: Vec<bool>,
+    /// Pixels decided by their covered footprints ([`HybridMask::decide_covered`]), which
+    /// the splats of every triangle's features leave alone.
+    decided: Vec<bool>,
 }
 
 impl HybridMask {
     /// The mask of `tris` for a `width × height` image and a filter of support radius
-    /// `radius`.
-    pub fn new(tris: &[ScreenTriangle], width: u32, height: u32, radius: f64) -> Self {
+    /// `radius`; `grid` bins them with margin at least `radius` (the analytic method's).
+    pub fn new(
+        tris: &[ScreenTriangle],
+        grid: &TriangleGrid,
+        width: u32,
+        height: u32,
+        radius: f64,
+    ) -> Self {
         let mut mask = HybridMask {
             width,
             height,
             radius,
             flags: vec![false; width as usize * height as usize],
+            decided: vec![false; width as usize * height as usize],
         };
         if mask.flags.is_empty() {
+            return mask;
+        }
+        mask.decide_covered(tris, grid);
+        if mask.decided.iter().all(|&d| d) {
+            // Every footprint is covered (a deep scene): binning every triangle for the
+            // pairs would be most of the mask's time, for nothing.
             return mask;
         }
         for t in tris {
@@ -93,6 +127,135 @@ impl HybridMask {
         }
         mask.splat_pairs(tris);
         mask
+    }
+
+    /// Decides the pixels of every cell of `grid` whose footprints are covered (see the
+    /// module docs, "Deep scenes"): each such pixel is flagged only for the features of the
+    /// triangles that may be seen in the cell.
+    fn decide_covered(&mut self, tris: &[ScreenTriangle], grid: &TriangleGrid) {
+        let r = self.radius + SLACK;
+        let mut cell_seen = Vec::new();
+        for cj in (0..self.height).step_by(ACCEL_CELL as usize) {
+            for ci in (0..self.width).step_by(ACCEL_CELL as usize) {
+                let candidates = grid.candidates(ci, cj);
+                if candidates.len() < region::MIN_CANDIDATES {
+                    continue;
+                }
+                let (i1, j1) = (
+                    (ci + ACCEL_CELL).min(self.width) - 1,
+                    (cj + ACCEL_CELL).min(self.height) - 1,
+                );
+                let cell_box = [
+                    ci as f64 + 0.5 - r,
+                    cj as f64 + 0.5 - r,
+                    i1 as f64 + 0.5 + r,
+                    j1 as f64 + 0.5 + r,
+                ];
+                if !region::visible_candidates(tris, candidates, cell_box, &mut cell_seen) {
+                    continue;
+                }
+                self.flag_cell_features(tris, &cell_seen, (ci, cj), (i1, j1));
+            }
+        }
+    }
+
+    /// Flags the pixels of the cell `(ci, cj)..=(i1, j1)` whose footprint boxes hold a
+    /// feature of the triangles `seen` (those that may be seen in the cell), and marks them
+    /// all decided. Features of triangles hidden in the whole cell are left out; one of a
+    /// triangle seen somewhere in the cell flags every pixel near it.
+    fn flag_cell_features(
+        &mut self,
+        tris: &[ScreenTriangle],
+        seen: &[u32],
+        (ci, cj): (u32, u32),
+        (i1, j1): (u32, u32),
+    ) {
+        let w = self.width as usize;
+        for j in cj..=j1 {
+            self.decided[j as usize * w + ci as usize..=j as usize * w + i1 as usize].fill(true);
+        }
+        if seen.len() < 2 {
+            // One triangle that contains the cell's boxes (the one whose depth covers it).
+            return;
+        }
+        let r = self.radius + SLACK;
+        let cell_box = [
+            ci as f64 + 0.5 - r,
+            cj as f64 + 0.5 - r,
+            i1 as f64 + 0.5 + r,
+            j1 as f64 + 0.5 + r,
+        ];
+        let flag_point = |mask: &mut Self, p: DVec2| {
+            // Centre i + 0.5 within r of p.x, inside the cell.
+            let lo = |c: f64, first: u32| ((c - r - 0.5).ceil().max(first as f64)) as u32;
+            let hi = |c: f64, last: u32| (c + r - 0.5).floor().min(last as f64);
+            let (x1, y1) = (hi(p.x, i1), hi(p.y, j1));
+            if x1 < 0.0 || y1 < 0.0 {
+                return;
+            }
+            let (x0, y0) = (lo(p.x, ci), lo(p.y, cj));
+            for j in y0..=y1 as u32 {
+                for i in x0..=x1 as u32 {
+                    mask.flags[j as usize * w + i as usize] = true;
+                }
+            }
+        };
+        for &k in seen {
+            for p in tris[k as usize].p {
+                flag_point(self, p);
+            }
+        }
+        // Each one's depth range over the cell: two whose ranges are apart have no created
+        // edge there (a plane's extremes on a rectangle are at its corners; the bounds
+        // carry the rounding).
+        let range = |k: u32| {
+            let t = &tris[k as usize];
+            (t.depth_lower_bound(cell_box), t.depth_upper_bound(cell_box))
+        };
+        for (n, &a) in seen.iter().enumerate() {
+            let (a_lo, a_hi) = range(a);
+            for &c in &seen[n + 1..] {
+                let (ta, tc) = (&tris[a as usize], &tris[c as usize]);
+                if !bounds_overlap(ta, tc) {
+                    continue;
+                }
+                for ka in 0..3 {
+                    for kc in 0..3 {
+                        let (p0, p1) = (ta.p[ka], ta.p[(ka + 1) % 3]);
+                        let (q0, q1) = (tc.p[kc], tc.p[(kc + 1) % 3]);
+                        if let Some(x) = proper_crossing(p0, p1, q0, q1) {
+                            flag_point(self, x);
+                        }
+                    }
+                }
+                let (c_lo, c_hi) = range(c);
+                if a_lo > c_hi || c_lo > a_hi || !planes_cross_in(ta, tc, cell_box) {
+                    continue;
+                }
+                if let Some((s, e)) = created_edge(ta, tc) {
+                    if segment_meets_box(s, e, cell_box) {
+                        for j in cj..=j1 {
+                            for i in ci..=i1 {
+                                let (x, y) = (i as f64 + 0.5, j as f64 + 0.5);
+                                if segment_meets_box(s, e, [x - r, y - r, x + r, y + r]) {
+                                    self.flags[j as usize * w + i as usize] = true;
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+            // A cell whose pixels are all flagged is done.
+            if n % 8 == 7
+                && (cj..=j1).all(|j| {
+                    self.flags[j as usize * w + ci as usize..=j as usize * w + i1 as usize]
+                        .iter()
+                        .all(|&f| f)
+                })
+            {
+                return;
+            }
+        }
     }
 
     /// Whether pixel `(i, j)` is flagged (takes the analytic value).
@@ -127,7 +290,10 @@ impl HybridMask {
         };
         let w = self.width as usize;
         for j in j0..=j1 {
-            self.flags[j as usize * w + i0 as usize..=j as usize * w + i1 as usize].fill(true);
+            let row = j as usize * w + i0 as usize..=j as usize * w + i1 as usize;
+            for (f, &d) in self.flags[row.clone()].iter_mut().zip(&self.decided[row]) {
+                *f |= !d;
+            }
         }
     }
 
@@ -175,7 +341,7 @@ impl HybridMask {
     }
 
     /// Whether every pixel that a point inside `rect` (`[x0, y0, x1, y1]`) could flag is
-    /// flagged already (also when there is no such pixel).
+    /// flagged or decided already (also when there is no such pixel).
     fn all_flagged_near(&self, rect: [f64; 4]) -> bool {
         let r = self.radius + SLACK + STEP;
         let range = |lo: f64, hi: f64, n: u32| -> Option<(usize, usize)> {
@@ -190,7 +356,13 @@ impl HybridMask {
             return true;
         };
         let w = self.width as usize;
-        (j0..=j1).all(|j| self.flags[j * w + i0..=j * w + i1].iter().all(|&f| f))
+        (j0..=j1).all(|j| {
+            let row = j * w + i0..=j * w + i1;
+            self.flags[row.clone()]
+                .iter()
+                .zip(&self.decided[row])
+                .all(|(&f, &d)| f || d)
+        })
     }
 }
 
@@ -288,6 +460,47 @@ fn pair_features(a: &ScreenTriangle, b: &ScreenTriangle, out: &mut Vec<(DVec2, f
             out.push((s.lerp(e, k as f64 / steps as f64), 0.5 * STEP));
         }
     }
+}
+
+/// Whether the depth planes of `a` and `c` may be equal somewhere in the box `b`: their
+/// difference, affine, takes both signs (or 0) over its corners, up to the rounding of the
+/// planes' evaluation ([`crate::setup::DEPTH_BOUND_SLACK`] of their terms). A created edge
+/// of the two inside the box needs it.
+fn planes_cross_in(a: &ScreenTriangle, c: &ScreenTriangle, b: [f64; 4]) -> bool {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for (x, y) in [(b[0], b[1]), (b[2], b[1]), (b[0], b[3]), (b[2], b[3])] {
+        let (za, zc) = (a.depth_at(x, y), c.depth_at(x, y));
+        let slack = DEPTH_BOUND_SLACK * (1.0 + za.abs() + zc.abs());
+        lo = lo.min(za - zc - slack);
+        hi = hi.max(za - zc + slack);
+    }
+    lo <= 0.0 && hi >= 0.0
+}
+
+/// Whether the segment `s e` meets the closed box `b` (Liang–Barsky clipping).
+fn segment_meets_box(s: DVec2, e: DVec2, b: [f64; 4]) -> bool {
+    let d = e - s;
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for (p, q) in [
+        (-d.x, s.x - b[0]),
+        (d.x, b[2] - s.x),
+        (-d.y, s.y - b[1]),
+        (d.y, b[3] - s.y),
+    ] {
+        if p == 0.0 {
+            if q < 0.0 {
+                return false;
+            }
+        } else {
+            let t = q / p;
+            if p < 0.0 {
+                t0 = t0.max(t);
+            } else {
+                t1 = t1.min(t);
+            }
+        }
+    }
+    t0 <= t1
 }
 
 /// Twice the signed area of `(a, b, c)`.

@@ -16,6 +16,7 @@
 //! - a **created** edge where two interpenetrating segments swap order.
 
 pub mod cull;
+pub mod region;
 
 use crate::sample::line::Segment;
 

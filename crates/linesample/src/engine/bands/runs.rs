@@ -13,7 +13,7 @@
 //! no sample the exact bounds test admits is left out.
 
 use crate::sample::stratified::{stratified_rows, Sampler};
-use crate::setup::ScreenTriangle;
+use crate::setup::{ScreenTriangle, DEPTH_BOUND_SLACK};
 use crate::visibility::cull::ordered_bits;
 use glam::DVec2;
 use std::ops::Range;
@@ -114,36 +114,6 @@ pub(super) const CULL_MIN_CANDIDATES: usize = 16;
 /// sample).
 const CULL_CHECK: usize = 8;
 
-/// Relative slack of a depth, far above the rounding of its evaluation
-/// ([`ScreenTriangle::depth_at`]) and of a bound's.
-const DEPTH_SLACK: f64 = 1e-9;
-
-/// A lower bound of `t`'s depth over the part of it inside `region` (`[x0, y0, x1, y1]`):
-/// the larger of its vertices' smallest depth and its plane's smallest over the region's
-/// corners (a plane's least value on a rectangle is at a corner, and the triangle's part of
-/// it is inside both), less the rounding of [`ScreenTriangle::depth_at`] anywhere there
-/// (the size of its terms, times [`DEPTH_SLACK`]).
-fn lower_depth(t: &ScreenTriangle, region: [f64; 4]) -> f64 {
-    let at = |x: f64, y: f64| {
-        let (dx, dy) = (t.depth_dx * (x - t.p[0].x), t.depth_dy * (y - t.p[0].y));
-        let z = t.depth0 + dx + dy;
-        z - DEPTH_SLACK * (1.0 + t.depth0.abs() + dx.abs() + dy.abs())
-    };
-    let vertices =
-        t.p.iter()
-            .map(|q| at(q.x, q.y))
-            .fold(f64::INFINITY, f64::min);
-    let corners = [
-        at(region[0], region[1]),
-        at(region[2], region[1]),
-        at(region[0], region[3]),
-        at(region[2], region[3]),
-    ]
-    .into_iter()
-    .fold(f64::INFINITY, f64::min);
-    vertices.max(corners)
-}
-
 impl Run {
     /// Empties the run, keeping its storage.
     pub(super) fn clear(&mut self) {
@@ -198,7 +168,7 @@ impl Run {
     /// (in increasing index, as [`Self::resolve`] walks otherwise, a later triangle with an
     /// equal `(depth, source)` never replaced the first, which is the least index); and a
     /// triangle left out is behind every needed sample's nearest by more than the rounding
-    /// of either depth ([`lower_depth`]), so it would have replaced none.
+    /// of either depth ([`ScreenTriangle::depth_lower_bound`]), so it would have replaced none.
     fn visit_front_to_back(
         &mut self,
         tris: &[ScreenTriangle],
@@ -217,7 +187,7 @@ impl Run {
         let mut order = std::mem::take(&mut self.order);
         order.clear();
         order.extend(candidates.iter().map(|&idx| {
-            let z = lower_depth(&tris[idx as usize], region);
+            let z = tris[idx as usize].depth_lower_bound(region);
             (ordered_bits(z) as u128) << 64 | idx as u128
         }));
         order.sort_unstable();
@@ -228,7 +198,7 @@ impl Run {
             if done % CULL_CHECK == 0 && done > 0 {
                 nearest_needed = self.farthest_needed(&needed);
             }
-            if lower_depth(&tris[idx as usize], region) > nearest_needed {
+            if tris[idx as usize].depth_lower_bound(region) > nearest_needed {
                 break;
             }
             self.visit(&tris[idx as usize], idx, at, layout);
@@ -257,7 +227,7 @@ impl Run {
                 return f64::INFINITY;
             }
             let z = self.depth[k];
-            far = far.max(z + DEPTH_SLACK * (1.0 + z.abs()));
+            far = far.max(z + DEPTH_BOUND_SLACK * (1.0 + z.abs()));
         }
         far
     }

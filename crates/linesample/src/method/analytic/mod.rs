@@ -43,10 +43,11 @@ pub mod visible;
 #[cfg(test)]
 mod tests;
 
-use crate::accel::TriangleGrid;
+use crate::accel::{TriangleGrid, CELL};
 use crate::filter::Filter;
 use crate::method::{Estimator, Method, MethodInfo};
 use crate::setup::ScreenTriangle;
+use crate::visibility::region;
 use glam::{DVec2, DVec3};
 use radial::RadialGaussian;
 use separable_integral::SeparableIntegral;
@@ -112,6 +113,15 @@ impl FilterIntegrator {
 pub struct Scratch {
     visible: visible::Scratch,
     cells: textured::CellScratch,
+    /// The candidates that may be seen in the footprint ([`Analytic::pixel`]).
+    seen: Vec<u32>,
+    /// Per grid cell of the current row of cells, those that may be seen in its pixels'
+    /// footprints (rows of pixels come one after another, each crossing the same cells).
+    /// (`None` inside: not yet computed; `Some(None)`: the cell is not covered, and its
+    /// pixels take the grid's list as it is.)
+    cells_seen: Vec<Option<Option<Vec<u32>>>>,
+    /// The row of cells they are for.
+    cell_row: Option<u32>,
 }
 
 /// The filtered value at `centre` of the scene made of `tris[k]` for `k` in `candidates`
@@ -213,11 +223,55 @@ impl<'a> Analytic<'a> {
     }
 
     /// The exact value of pixel `(i, j)`.
+    ///
+    /// Where many triangles may touch the footprint, those hidden in the whole of its
+    /// square by a triangle that contains it are left out first
+    /// ([`crate::visibility::region`]; issue 30's deep scenes, where the clipping is
+    /// quadratic in the candidates). The visible parts are the same; the polygons they are
+    /// cut into may differ, so the value may differ by the rounding of their moments.
     pub fn pixel(&self, i: u32, j: u32, scratch: &mut Scratch) -> DVec3 {
         let centre = DVec2::new(i as f64 + 0.5, j as f64 + 0.5);
+        let candidates = self.grid.candidates(i, j);
+        if candidates.len() < region::MIN_CANDIDATES {
+            return self.value_of(candidates, centre, scratch);
+        }
+        let r = self.integrator.radius();
+        // First for the grid cell's pixels together (their candidates are the cell's; what
+        // is hidden in all their footprints is hidden in each), kept for the next pixel of
+        // the same cell: a function of the cell alone, so the values do not depend on the
+        // order in which pixels come.
+        let (ci, cj) = (i / CELL, j / CELL);
+        if scratch.cell_row != Some(cj) {
+            scratch.cells_seen.iter_mut().for_each(|c| *c = None);
+            scratch.cell_row = Some(cj);
+        }
+        if scratch.cells_seen.len() <= ci as usize {
+            scratch.cells_seen.resize(ci as usize + 1, None);
+        }
+        let cell_seen = scratch.cells_seen[ci as usize].get_or_insert_with(|| {
+            let (x0, y0) = ((ci * CELL) as f64 + 0.5, (cj * CELL) as f64 + 0.5);
+            let far = (CELL - 1) as f64;
+            let cell_box = [x0 - r, y0 - r, x0 + far + r, y0 + far + r];
+            let mut out = Vec::new();
+            // An uncovered cell (thin triangles, a silhouette) keeps its list as it is.
+            region::visible_candidates(self.tris, candidates, cell_box, &mut out).then_some(out)
+        });
+        let Some(cell_seen) = cell_seen else {
+            return self.value_of(candidates, centre, scratch);
+        };
+        let square = [centre.x - r, centre.y - r, centre.x + r, centre.y + r];
+        let mut seen = std::mem::take(&mut scratch.seen);
+        region::visible_candidates(self.tris, cell_seen, square, &mut seen);
+        let value = self.value_of(&seen, centre, scratch);
+        scratch.seen = seen;
+        value
+    }
+
+    /// [`filter_triangles`] of `candidates` about `centre`.
+    fn value_of(&self, candidates: &[u32], centre: DVec2, scratch: &mut Scratch) -> DVec3 {
         filter_triangles(
             self.tris,
-            self.grid.candidates(i, j).iter().copied(),
+            candidates.iter().copied(),
             centre,
             &self.integrator,
             self.background,

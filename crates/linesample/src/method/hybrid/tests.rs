@@ -33,7 +33,13 @@ fn image(scene: &Scene, method: Method, engine: Engine) -> crate::Image {
 fn mask_of(scene: &Scene) -> HybridMask {
     let frame = Frame::new(scene, &FilterSpec::default()).unwrap();
     let r = frame.filter().radius();
-    HybridMask::new(frame.triangles(), scene.width, scene.height, r)
+    HybridMask::new(
+        frame.triangles(),
+        &frame.grid(r),
+        scene.width,
+        scene.height,
+        r,
+    )
 }
 
 fn max_diff_where(a: &crate::Image, b: &crate::Image, keep: impl Fn(u32, u32) -> bool) -> f32 {
@@ -242,32 +248,61 @@ proptest! {
     }
 }
 
-/// Brute force: every pixel whose footprint disk holds a vertex, or a crossing of two
-/// triangles' edges, is flagged.
+/// Brute force: every pixel whose footprint disk holds a vertex of a triangle seen in its
+/// footprint, or a crossing of the edges of two triangles both seen there, is flagged.
+/// "Seen" is the nearest triangle at one of 31 × 31 points over the footprint's box (so
+/// the brute force may miss a sliver, never invent one): the mask may leave out features of
+/// triangles hidden in the whole footprint by one that contains it (issue 30), and nothing
+/// else.
 fn assert_mask_holds_every_feature(scene: &Scene) {
-    {
-        let frame = Frame::new(scene, &FilterSpec::default()).unwrap();
-        let r = frame.filter().radius();
-        let tris = frame.triangles();
-        let mask = HybridMask::new(tris, 24, 24, r);
-        let mut points: Vec<DVec2> = tris.iter().flat_map(|t| t.p).collect();
-        for (a, ta) in tris.iter().enumerate() {
-            for tb in &tris[a + 1..] {
-                for ka in 0..3 {
-                    for kb in 0..3 {
-                        let (p0, p1) = (ta.p[ka], ta.p[(ka + 1) % 3]);
-                        let (q0, q1) = (tb.p[kb], tb.p[(kb + 1) % 3]);
-                        points.extend(crossing(p0, p1, q0, q1));
-                    }
+    let frame = Frame::new(scene, &FilterSpec::default()).unwrap();
+    let r = frame.filter().radius();
+    let tris = frame.triangles();
+    let mask = HybridMask::new(tris, &frame.grid(r), 24, 24, r);
+    // Features with the triangles they belong to.
+    let mut features: Vec<(DVec2, usize, usize)> = tris
+        .iter()
+        .enumerate()
+        .flat_map(|(k, t)| t.p.map(|p| (p, k, k)))
+        .collect();
+    for (a, ta) in tris.iter().enumerate() {
+        for (b, tb) in tris.iter().enumerate().skip(a + 1) {
+            for ka in 0..3 {
+                for kb in 0..3 {
+                    let (p0, p1) = (ta.p[ka], ta.p[(ka + 1) % 3]);
+                    let (q0, q1) = (tb.p[kb], tb.p[(kb + 1) % 3]);
+                    features.extend(crossing(p0, p1, q0, q1).map(|x| (x, a, b)));
                 }
             }
         }
-        for j in 0..24 {
-            for i in 0..24 {
-                let c = DVec2::new(i as f64 + 0.5, j as f64 + 0.5);
-                if let Some(p) = points.iter().find(|p| p.distance(c) <= r) {
-                    assert!(mask.is_flagged(i, j), "pixel ({i}, {j}) misses {p}");
+    }
+    let nearest = |x: f64, y: f64| {
+        (0..tris.len())
+            .filter(|&k| tris[k].contains(x, y))
+            .min_by(|&p, &q| {
+                (tris[p].depth_at(x, y), tris[p].source)
+                    .partial_cmp(&(tris[q].depth_at(x, y), tris[q].source))
+                    .unwrap()
+            })
+    };
+    for j in 0..24 {
+        for i in 0..24 {
+            let c = DVec2::new(i as f64 + 0.5, j as f64 + 0.5);
+            let mut seen = vec![false; tris.len()];
+            for a in 0..=30 {
+                for b in 0..=30 {
+                    let x = c.x - r + 2.0 * r * a as f64 / 30.0;
+                    let y = c.y - r + 2.0 * r * b as f64 / 30.0;
+                    if let Some(k) = nearest(x, y) {
+                        seen[k] = true;
+                    }
                 }
+            }
+            if let Some(f) = features
+                .iter()
+                .find(|(p, a, b)| p.distance(c) <= r && seen[*a] && seen[*b])
+            {
+                assert!(mask.is_flagged(i, j), "pixel ({i}, {j}) misses {f:?}");
             }
         }
     }
