@@ -153,6 +153,42 @@ fn scene_command_prints_json_that_renders() {
         .success();
 }
 
+/// A deep scene whose triangle grid alone is beyond the budget is refused at once, naming
+/// the lists (the estimate counted four grid cells a triangle, and 10⁵ triangles ±800 px
+/// wide at 1024² hold 2 GB of them: issue 30).
+#[test]
+fn a_deep_scene_beyond_the_memory_budget_is_refused_before_it_starts() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("deep.png");
+    let assert = linesample()
+        .args([
+            "render",
+            "builtin:deep",
+            "--count",
+            "100000",
+            "--width",
+            "1024",
+        ])
+        .args([
+            "--height",
+            "1024",
+            "--method",
+            "point:16",
+            "--max-memory",
+            "512M",
+            "-o",
+        ])
+        .arg(&out)
+        .assert()
+        .failure();
+    let err = String::from_utf8_lossy(&assert.get_output().stderr).to_string();
+    assert!(
+        err.contains("more than --max-memory 512 MiB") && err.contains("lists"),
+        "{err}"
+    );
+    assert!(!out.exists());
+}
+
 /// `scene builtin:NAME` (the spelling `render` takes) prints the same scene as `scene NAME`
 /// (it was refused as an unknown built-in 'builtin:deep').
 #[test]
@@ -823,7 +859,8 @@ fn options_that_do_nothing_say_so_once() {
 }
 
 /// A render beyond the memory budget is refused before it starts, with the estimate; the
-/// budget is `--max-memory`.
+/// budget is `--max-memory`. (The lists are the grid's 4096 × 1024 cells, each listing the
+/// one triangle that covers the image, and their offsets.)
 #[test]
 fn renders_beyond_the_memory_budget_are_refused_up_front() {
     let dir = tempfile::tempdir().unwrap();
@@ -831,7 +868,7 @@ fn renders_beyond_the_memory_budget_are_refused_up_front() {
     let err = render_fails(dir.path(), &[&big[..], &["--max-memory", "1G"]].concat());
     assert_eq!(
         err.trim_end(),
-        "error: the render would need about 3856 MiB (image 3840, triangles 0, lists 16), more than --max-memory 1024 MiB; with --stream it would need about 183 MiB"
+        "error: the render would need about 3864 MiB (image 3840, triangles 0, lists 24), more than --max-memory 1024 MiB; with --stream it would need about 191 MiB"
     );
     // Streamed, the budget counts the bands held at once (here 64 + 3·127 + 1 rows of
     // 32768 12-byte pixels), not the image.
@@ -841,7 +878,7 @@ fn renders_beyond_the_memory_budget_are_refused_up_front() {
     );
     assert_eq!(
         err.trim_end(),
-        "error: the streamed render would need about 183 MiB (bands 167, triangles 0, lists 16), more than --max-memory 100 MiB"
+        "error: the streamed render would need about 191 MiB (bands 167, triangles 0, lists 24), more than --max-memory 100 MiB"
     );
     let bad = linesample()
         .args(["render", "builtin:edge", "--max-memory", "12Q", "-o"])

@@ -71,6 +71,11 @@ impl TriangleGrid {
         }
     }
 
+    /// How many (cell, triangle) entries the grid holds.
+    pub fn entries(&self) -> usize {
+        self.items.len()
+    }
+
     /// The triangles that may touch pixel `(i, j)`'s filter footprint.
     #[inline]
     pub fn candidates(&self, i: u32, j: u32) -> &[u32] {

@@ -136,10 +136,70 @@ pub struct MemoryEstimate {
     /// are the scene's, shared, and not counted.
     pub triangles: u64,
     /// The lists that find a pixel's or a line's triangles, whichever an engine builds: the
-    /// triangle grid of the per-pixel engines (its cell offsets and, per triangle, four cells:
-    /// a triangle of a few pixels meets one to four 8-pixel cells) or the scanline engines'
-    /// band lists ([`LIST_BYTES_PER_TRIANGLE`] a triangle), the larger.
+    /// triangle grid of the per-pixel engines (its cell offsets and an entry per 8-pixel
+    /// cell each triangle's bounds meet, [`grid_entries`]) or the scanline engines' band
+    /// lists ([`LIST_BYTES_PER_TRIANGLE`] a triangle of a few pixels), the larger.
     pub lists: u64,
+}
+
+/// How far beyond a triangle's bounds the grids reach, in pixels, counted by
+/// [`grid_entries`]: the farthest any method looks ([`widest_reach`]: 2.2 px for the
+/// Gaussian under distance placement), rounded up.
+const GRID_REACH: f64 = 3.0;
+
+/// The entries of a triangle grid of `scene` (8-pixel cells, [`crate::accel::CELL`]): for each
+/// triangle, the cells its screen bounds, grown by [`GRID_REACH`], meet inside the image. A
+/// triangle of a few pixels meets one to four cells, a large one thousands (issue 30: the
+/// `deep` built-in's 10⁵ triangles ±800 px wide at 1024² make 2·10⁹ entries, 8 GB, where the
+/// estimate counted four a triangle). Under a camera the vertices are projected; a triangle
+/// reaching behind the near plane counts as covering the image. `O(triangles)`, before
+/// anything is set up.
+pub fn grid_entries(scene: &Scene) -> u64 {
+    let (w, h) = (scene.width as f64, scene.height as f64);
+    let cell = crate::accel::CELL as f64;
+    let whole = ((w / cell).ceil() * (h / cell).ceil()) as u64;
+    let cells = |lo: f64, hi: f64, side: f64| -> f64 {
+        let lo = ((lo - GRID_REACH) / cell).floor().max(0.0);
+        let hi = ((hi + GRID_REACH) / cell)
+            .floor()
+            .min((side / cell).ceil() - 1.0);
+        (hi - lo + 1.0).max(0.0)
+    };
+    scene
+        .triangles
+        .iter()
+        .map(|t| {
+            let screen = match &scene.camera {
+                None => Some(t.v.map(|v| (v.x, v.y))),
+                Some(cam) => {
+                    let view = t.v.map(|v| cam.to_view(v));
+                    view.iter()
+                        .all(|v| v.z >= cam.near() && v.z > 0.0)
+                        .then(|| {
+                            view.map(|v| {
+                                let p = cam.project(v);
+                                (p.x, p.y)
+                            })
+                        })
+                }
+            };
+            let Some(p) = screen else {
+                return whole;
+            };
+            let (x0, x1) = (
+                p[0].0.min(p[1].0).min(p[2].0),
+                p[0].0.max(p[1].0).max(p[2].0),
+            );
+            let (y0, y1) = (
+                p[0].1.min(p[1].1).min(p[2].1),
+                p[0].1.max(p[1].1).max(p[2].1),
+            );
+            if !(x0.is_finite() && x1.is_finite() && y0.is_finite() && y1.is_finite()) {
+                return whole;
+            }
+            (cells(x0, x1, w) * cells(y0, y1, h)) as u64
+        })
+        .fold(0u64, u64::saturating_add)
 }
 
 /// The scanline engines' band lists per triangle of a few pixels, in bytes: the row bands'
@@ -161,7 +221,7 @@ impl MemoryEstimate {
             image: pixels * (12 + 3),
             triangles: n * std::mem::size_of::<ScreenTriangle>() as u64
                 + textured * std::mem::size_of::<ScreenTexture>() as u64,
-            lists: (cells + 1) * 4 + n * (4 * 4).max(LIST_BYTES_PER_TRIANGLE),
+            lists: (cells + 1) * 4 + (grid_entries(scene) * 4).max(n * LIST_BYTES_PER_TRIANGLE),
         }
     }
 
@@ -229,5 +289,47 @@ mod tests {
             (whole.triangles, whole.lists)
         );
         assert_eq!(MemoryEstimate::streamed(&scene, 1 << 20).image, whole.image);
+    }
+
+    /// The estimate counts the grid's entries at least as the grid holds them, for large
+    /// triangles too (it counted four cells a triangle, and the `deep` built-in's 10⁵
+    /// triangles at 1024² hold ~10⁴ each: issue 30), within a small factor, on scenes in
+    /// pixel space of large, thin and tiling triangles: the grid at the widest reach any
+    /// method builds is inside it.
+    #[test]
+    fn the_estimate_counts_the_grid_of_large_triangles() {
+        let sized = |w: u32, count: u32| BuiltinOptions {
+            width: Some(w),
+            height: Some(w),
+            count: Some(count),
+            ..Default::default()
+        };
+        let deep = generate("deep", &sized(256, 2000))
+            .unwrap()
+            .validate()
+            .unwrap();
+        let thin = generate("random", &sized(256, 2000))
+            .unwrap()
+            .validate()
+            .unwrap();
+        let tiles = generate("tiles", &sized(64, 4))
+            .unwrap()
+            .validate()
+            .unwrap();
+        for scene in [&deep, &thin, &tiles] {
+            let frame = Frame::new(scene, &crate::filter::FilterSpec::default()).unwrap();
+            let reach = widest_reach(frame.filter());
+            let built = frame.grid(reach).entries() as u64;
+            let counted = grid_entries(scene);
+            assert!(
+                built <= counted && counted <= 3 * built.max(1),
+                "{built} {counted}"
+            );
+        }
+        // Every deep triangle meets hundreds of cells; a thin one one to four.
+        assert!(grid_entries(&deep) > 2000 * 100);
+        assert!(grid_entries(&thin) <= 2000 * 9);
+        let e = MemoryEstimate::of(&deep);
+        assert!(e.lists >= grid_entries(&deep) * 4);
     }
 }
