@@ -6,8 +6,10 @@
 //! tessellated torus of [`crate::torus`] (256²), and three real meshes of [`crate::meshes`]
 //! at 256² (issue 29): `smooth-torus` (Gouraud-shaded by a headlight, 4 096 triangles),
 //! `scanned` (a sphere of about 4 700 triangles, most of them slivers, smooth-shaded) and
-//! `textured-torus` (the smooth torus times a bilinear noise texture); each size is scaled
-//! by `scale`. Sized so
+//! `textured-torus` (the smooth torus times a bilinear noise texture), and two deep scenes
+//! at 256² (issue 30): `deep` (the `deep` built-in, 4 000 triangles, ~500 over each point)
+//! and `boxes` (333 boxes seen through each other in 3D); each size is scaled by `scale`
+//! (the deep scene's triangles keep their count). Sized so
 //! that `analytic`, the reference, renders each in at most about 20 s on one thread of the
 //! bench machine (measured on a shared 2-core machine, release build: 1.1 s, 1.0 s, 21 s).
 //!
@@ -101,8 +103,23 @@ pub fn cases(scale: f64) -> Vec<FrontierCase> {
             name: "textured-torus",
             source: Source::Mesh(RealMesh::TexturedTorus, px(256)),
         },
+        // Deep scenes (issue 30): most of what a pixel covers is hidden.
+        FrontierCase {
+            name: "deep",
+            source: Source::Builtin("deep", sized(256, 256, Some(DEEP_TRIANGLES))),
+        },
+        FrontierCase {
+            name: "boxes",
+            source: Source::Boxes {
+                size: px(256),
+                boxes: DEEP_TRIANGLES / 12,
+            },
+        },
     ]
 }
+
+/// Triangles of the deep cases (`deep`: ~500 over each point; `boxes`: 333 boxes).
+pub const DEEP_TRIANGLES: u32 = 4_000;
 
 /// Thin triangles of the dense case.
 pub const DENSE_TRIANGLES: u32 = 20_000;

@@ -27,8 +27,8 @@ use std::path::PathBuf;
 
 #[derive(Args)]
 pub struct FrontierArgs {
-    /// Scenes, comma-separated: fig5, fig6, dense, torus, and the real meshes smooth-torus,
-    /// scanned, textured-torus (default: all).
+    /// Scenes, comma-separated: fig5, fig6, dense, torus, the real meshes smooth-torus,
+    /// scanned, textured-torus, and the deep scenes deep and boxes (default: all).
     #[arg(long, value_delimiter = ',')]
     scenes: Vec<String>,
     /// Method strings, comma-separated (default: regular, point:4…1024 stratified and
@@ -43,7 +43,7 @@ pub struct FrontierArgs {
     #[arg(long, default_value_t = 3)]
     runs: usize,
     /// Multiplies every scene's width and height (1: Fig. 5 at 256², Fig. 6 at 128×112,
-    /// dense at 1024², the torus and the real meshes at 256²).
+    /// dense at 1024², the torus, the real meshes and the deep scenes at 256²).
     #[arg(long, default_value_t = 1.0)]
     scale: f64,
     /// Directory for frontier.md, frontier.csv and frontier-SCENE.svg (made if missing).

@@ -143,9 +143,9 @@ pub struct MemoryEstimate {
 }
 
 /// How far beyond a triangle's bounds the grids reach, in pixels, counted by
-/// [`grid_entries`]: the farthest any method looks ([`widest_reach`]: 2.2 px for the
+/// [`grid_entries`]: the farthest any method looks (`widest_reach`: 2.2 px for the
 /// Gaussian under distance placement), rounded up.
-const GRID_REACH: f64 = 3.0;
+pub const GRID_REACH: f64 = 3.0;
 
 /// The entries of a triangle grid of `scene` (8-pixel cells, [`crate::accel::CELL`]): for each
 /// triangle, the cells its screen bounds, grown by [`GRID_REACH`], meet inside the image. A
