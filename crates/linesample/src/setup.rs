@@ -95,6 +95,13 @@ impl ColorPlane {
 /// that matters.
 pub const DEPTH_BOUND_SLACK: f64 = 1e-9;
 
+/// The four corners `(x, y)` of the rectangle `r` (`[x0, y0, x1, y1]`), where a plane takes
+/// its extremes over it.
+#[inline]
+pub fn rect_corners(r: [f64; 4]) -> [(f64, f64); 4] {
+    [(r[0], r[1]), (r[2], r[1]), (r[0], r[3]), (r[2], r[3])]
+}
+
 /// A triangle ready for sampling.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ScreenTriangle {
@@ -224,7 +231,7 @@ impl ScreenTriangle {
         if r[0] < b[0] || r[1] < b[1] || r[2] > b[2] || r[3] > b[3] {
             return false;
         }
-        let corners = [(r[0], r[1]), (r[2], r[1]), (r[0], r[3]), (r[2], r[3])];
+        let corners = rect_corners(r);
         self.edges.iter().all(|e| {
             corners.iter().all(|&(x, y)| {
                 let (u, v) = (e.a * (x - e.origin.x), e.b * (y - e.origin.y));
@@ -268,7 +275,7 @@ impl ScreenTriangle {
     /// The plane's part of [`Self::depth_lower_bound`]: its least over `r`'s corners, less
     /// the rounding (a lower bound by itself, and the cheaper half).
     pub fn corner_lower_bound(&self, r: [f64; 4]) -> f64 {
-        [(r[0], r[1]), (r[2], r[1]), (r[0], r[3]), (r[2], r[3])]
+        rect_corners(r)
             .map(|(x, y)| {
                 let (z, slack) = self.depth_with_slack(x, y);
                 z - slack
@@ -281,7 +288,7 @@ impl ScreenTriangle {
     /// (its plane's greatest over the corners, plus the rounding): for a triangle that
     /// [contains](Self::contains_rect) `r`, how deep it may be there.
     pub fn depth_upper_bound(&self, r: [f64; 4]) -> f64 {
-        [(r[0], r[1]), (r[2], r[1]), (r[0], r[3]), (r[2], r[3])]
+        rect_corners(r)
             .map(|(x, y)| {
                 let (z, slack) = self.depth_with_slack(x, y);
                 z + slack

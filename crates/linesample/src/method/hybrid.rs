@@ -61,7 +61,7 @@ use crate::method::analytic::{self, Analytic};
 use crate::method::line::{self, LineEstimator};
 use crate::method::placement::Placement;
 use crate::method::{Estimator, Method, MethodInfo};
-use crate::setup::{ScreenTriangle, DEPTH_BOUND_SLACK};
+use crate::setup::{rect_corners, ScreenTriangle, DEPTH_BOUND_SLACK};
 use crate::visibility::region;
 use glam::{DVec2, DVec3};
 
@@ -468,7 +468,7 @@ fn pair_features(a: &ScreenTriangle, b: &ScreenTriangle, out: &mut Vec<(DVec2, f
 /// of the two inside the box needs it.
 fn planes_cross_in(a: &ScreenTriangle, c: &ScreenTriangle, b: [f64; 4]) -> bool {
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for (x, y) in [(b[0], b[1]), (b[2], b[1]), (b[0], b[3]), (b[2], b[3])] {
+    for (x, y) in rect_corners(b) {
         let (za, zc) = (a.depth_at(x, y), c.depth_at(x, y));
         let slack = DEPTH_BOUND_SLACK * (1.0 + za.abs() + zc.abs());
         lo = lo.min(za - zc - slack);

@@ -56,6 +56,19 @@ pub const MAX_BINS: usize = 1024;
 /// Fewest segments on a line worth culling: below it the visibility algorithms are cheap.
 pub const MIN_SEGMENTS: usize = 16;
 
+/// Least average depth complexity (the segments' total length over the line's) worth
+/// culling: on shallower lines little is hidden (a mesh's back faces behind its front ones),
+/// and at 2 the torus lines paid for it (1.58× on `torus1e5-2048`, docs/benchmarks.md).
+pub const MIN_DEPTH: f64 = 6.0;
+
+/// Whether a line of `length` holding `count` segments of total length `covered` is worth
+/// culling: at least [`MIN_SEGMENTS`] of them, covering it [`MIN_DEPTH`] times on average.
+/// The one rule of both line visibilities (the scanline sweep's and the per-pixel
+/// `resolve`'s callers).
+pub fn worth_culling(count: usize, covered: f64, length: f64) -> bool {
+    count >= MIN_SEGMENTS && covered >= MIN_DEPTH * length
+}
+
 /// Reusable buffers of [`cull`].
 #[derive(Debug, Default)]
 pub struct CullScratch {
@@ -211,7 +224,8 @@ pub fn retain_visible<T>(items: &mut Vec<T>, hidden: &[bool]) {
     });
 }
 
-/// `x`'s bits mapped so that unsigned order is `total_cmp`'s (sort keys of depths).
+/// `x`'s bits mapped so that unsigned order is `total_cmp`'s (sort keys of depths and
+/// positions).
 #[inline]
 pub fn ordered_bits(x: f64) -> u64 {
     let b = x.to_bits();
@@ -220,6 +234,16 @@ pub fn ordered_bits(x: f64) -> u64 {
     } else {
         b | 1 << 63
     }
+}
+
+/// The number back from [`ordered_bits`], bit for bit.
+#[inline]
+pub fn from_ordered_bits(ordered: u64) -> f64 {
+    f64::from_bits(if ordered >> 63 == 1 {
+        ordered & !(1 << 63)
+    } else {
+        !ordered
+    })
 }
 
 /// Whether `s` is behind the bounds in every bin it touches.
@@ -397,6 +421,25 @@ mod tests {
         backward.reverse();
         assert_eq!(forward, backward);
         assert!(forward.iter().any(|&h| h));
+    }
+
+    #[test]
+    fn ordered_bits_sort_as_total_cmp_and_come_back() {
+        let xs = [
+            f64::NEG_INFINITY,
+            -2.5,
+            -0.0,
+            0.0,
+            1e-300,
+            3.0,
+            f64::INFINITY,
+        ];
+        for w in xs.windows(2) {
+            assert!(ordered_bits(w[0]) < ordered_bits(w[1]), "{w:?}");
+        }
+        for x in xs {
+            assert_eq!(from_ordered_bits(ordered_bits(x)).to_bits(), x.to_bits());
+        }
     }
 
     #[test]

@@ -82,14 +82,9 @@ pub struct Scratch {
     cull: cull::CullScratch,
 }
 
-/// Average depth complexity over a sample (its segments' total length over its own) from
-/// which [`cull_hidden`] is tried.
-pub const CULL_MIN_DEPTH: f64 = 6.0;
-
 /// Drops from `segs` the segments hidden everywhere along a sample of half-length `radius`
-/// by nearer ones ([`cull::cull`]), when there are at least [`cull::MIN_SEGMENTS`] of them
-/// and they cover the sample [`CULL_MIN_DEPTH`] times on average; keeps the others in their
-/// order. Returns how many went.
+/// by nearer ones ([`cull::cull`]), when the sample is worth it ([`cull::worth_culling`]);
+/// keeps the others in their order. Returns how many went.
 ///
 /// [`resolve`] of what is left gives the same pieces, bit for bit: its cuts are the ends of
 /// the kept segments and the crossings of kept pairs (the same numbers), a hidden segment is
@@ -98,11 +93,8 @@ pub const CULL_MIN_DEPTH: f64 = 6.0;
 /// turns `resolve`'s `O(k² log k)` in the `k` segments of a sample into that of the few
 /// that can be seen (issue 30's deep scenes).
 pub fn cull_hidden(segs: &mut Vec<Segment>, radius: f64, scratch: &mut Scratch) -> usize {
-    if segs.len() < cull::MIN_SEGMENTS {
-        return 0;
-    }
     let covered: f64 = segs.iter().map(|g| g.t1 - g.t0).sum();
-    if covered < CULL_MIN_DEPTH * 2.0 * radius || covered.is_nan() {
+    if !cull::worth_culling(segs.len(), covered, 2.0 * radius) {
         return 0;
     }
     let Scratch {

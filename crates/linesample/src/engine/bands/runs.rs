@@ -14,7 +14,7 @@
 
 use crate::sample::stratified::{stratified_rows, Sampler};
 use crate::setup::{ScreenTriangle, DEPTH_BOUND_SLACK};
-use crate::visibility::cull::ordered_bits;
+use crate::visibility::cull::{from_ordered_bits, ordered_bits};
 use glam::DVec2;
 use std::ops::Range;
 
@@ -194,11 +194,12 @@ impl Run {
         let needed = self.needed(at.clip);
         let mut nearest_needed = f64::INFINITY;
         for (done, &key) in order.iter().enumerate() {
-            let idx = key as u32;
+            // The key holds the bound it was sorted by, bit for bit.
+            let (lower, idx) = (from_ordered_bits((key >> 64) as u64), key as u32);
             if done % CULL_CHECK == 0 && done > 0 {
                 nearest_needed = self.farthest_needed(&needed);
             }
-            if tris[idx as usize].depth_lower_bound(region) > nearest_needed {
+            if lower > nearest_needed {
                 break;
             }
             self.visit(&tris[idx as usize], idx, at, layout);

@@ -206,16 +206,9 @@ pub struct SweepScratch {
     cull: CullScratch,
 }
 
-/// Average depth complexity of a line (the segments' total length over the line's) from
-/// which [`cull_hidden`] is tried: on shallower lines little is hidden (a mesh's back faces
-/// behind its front ones).
-pub const CULL_MIN_DEPTH: f64 = 6.0;
-
 /// Drops from `scratch.segs` the segments hidden everywhere along them by nearer ones
-/// ([`crate::visibility::cull`]), on lines with at least
-/// [`crate::visibility::cull::MIN_SEGMENTS`] segments and an average depth complexity of
-/// [`CULL_MIN_DEPTH`] over `[lo, hi]`; keeps the others in their order. Returns how many
-/// went.
+/// ([`crate::visibility::cull`]), on lines worth it over `[lo, hi]`
+/// ([`cull::worth_culling`]); keeps the others in their order. Returns how many went.
 ///
 /// A hidden segment is never the nearest at any point the sweep evaluates (it is behind a
 /// kept one by far more than a rounding), so the sweep of what is left gives the same
@@ -231,11 +224,8 @@ pub fn cull_hidden(scratch: &mut SweepScratch, (lo, hi): (f64, f64)) -> usize {
         cull: buffers,
         ..
     } = scratch;
-    if segs.len() < cull::MIN_SEGMENTS {
-        return 0;
-    }
     let covered: f64 = segs.iter().map(|g| g.x1 - g.x0).sum();
-    if covered < CULL_MIN_DEPTH * (hi - lo) || covered.is_nan() {
+    if !cull::worth_culling(segs.len(), covered, hi - lo) {
         return 0;
     }
     depths.clear();
@@ -296,21 +286,13 @@ impl Active {
 /// comparator was 4–8 % of a dense render.
 #[inline]
 fn event_key(x: f64, e: u32) -> u128 {
-    let b = x.to_bits();
-    let ordered = if b >> 63 == 1 { !b } else { b | 1 << 63 };
-    (ordered as u128) << 32 | e as u128
+    (cull::ordered_bits(x) as u128) << 32 | e as u128
 }
 
 /// The event's position and value back from [`event_key`] (bit for bit).
 #[inline]
 fn event_of(key: u128) -> (f64, u32) {
-    let ordered = (key >> 32) as u64;
-    let b = if ordered >> 63 == 1 {
-        ordered & !(1 << 63)
-    } else {
-        !ordered
-    };
-    (f64::from_bits(b), key as u32)
+    (cull::from_ordered_bits((key >> 32) as u64), key as u32)
 }
 
 /// Everything a line needs to know about the scene.
