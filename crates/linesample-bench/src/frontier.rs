@@ -6,7 +6,8 @@
 //! tessellated torus of [`crate::torus`] (256²), and three real meshes of [`crate::meshes`]
 //! at 256² (issue 29): `smooth-torus` (Gouraud-shaded by a headlight, 4 096 triangles),
 //! `scanned` (a sphere of about 4 700 triangles, most of them slivers, smooth-shaded) and
-//! `textured-torus` (the smooth torus times a bilinear noise texture), and two deep scenes
+//! `textured-torus` (the smooth torus times a bilinear noise texture) and `textured-box` (a
+//! cube of 12 triangles, each face 64² bilinear noise), and two deep scenes
 //! at 256² (issue 30): `deep` (the `deep` built-in, 4 000 triangles, ~500 over each point)
 //! and `boxes` (333 boxes seen through each other in 3D); each size is scaled by `scale`
 //! (the deep scene's triangles keep their count). Sized so
@@ -102,6 +103,10 @@ pub fn cases(scale: f64) -> Vec<FrontierCase> {
         FrontierCase {
             name: "textured-torus",
             source: Source::Mesh(RealMesh::TexturedTorus, px(256)),
+        },
+        FrontierCase {
+            name: "textured-box",
+            source: Source::Mesh(RealMesh::TexturedBox, px(256)),
         },
         // Deep scenes (issue 30): most of what a pixel covers is hidden.
         FrontierCase {

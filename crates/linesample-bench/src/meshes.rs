@@ -79,16 +79,7 @@ pub fn boxes(size: u32, n: u32) -> SceneDesc {
             let s = |b: usize| if i >> b & 1 == 1 { 1.0 } else { -1.0 };
             (centre + half * DVec3::new(s(0), s(1), s(2))).to_array()
         };
-        // Faces by axis and side, as corner indices (bit 0 = x, 1 = y, 2 = z).
-        let faces: [([usize; 4], f64); 6] = [
-            ([0, 2, 6, 4], 0.6),
-            ([1, 3, 7, 5], 0.6),
-            ([0, 1, 5, 4], 0.8),
-            ([2, 3, 7, 6], 0.8),
-            ([0, 1, 3, 2], 1.0),
-            ([4, 5, 7, 6], 1.0),
-        ];
-        for (q, shade) in faces {
+        for (q, shade) in BOX_FACES {
             let color = (tint * shade).to_array();
             for idx in [[0, 1, 2], [0, 2, 3]] {
                 triangles.push(TriangleDesc {
@@ -100,6 +91,48 @@ pub fn boxes(size: u32, n: u32) -> SceneDesc {
         }
     }
     camera_scene(size, [2.6, 1.9, 3.4], [0.0, 1.0, 0.0], triangles)
+}
+
+/// A box's faces by axis and side, as corner indices (bit 0 of an index is x, 1 is y, 2 is
+/// z), each with its shade (0.6, 0.8, 1 by axis) so that the faces read apart.
+const BOX_FACES: [([usize; 4], f64); 6] = [
+    ([0, 2, 6, 4], 0.6),
+    ([1, 3, 7, 5], 0.6),
+    ([0, 1, 5, 4], 0.8),
+    ([2, 3, 7, 6], 0.8),
+    ([0, 1, 3, 2], 1.0),
+    ([4, 5, 7, 6], 1.0),
+];
+
+/// The cube `[−1, 1]³` seen from a corner in perspective, each face its own copy of
+/// `texture` (`(u, v)` from 0 to 1 across it) times a shade per axis (0.6, 0.8, 1), back
+/// faces kept: 12 textured triangles, the textured box of issue 29.
+pub fn textured_box(size: u32, texture: Arc<Texture>) -> Result<Scene, linesample::SceneError> {
+    let corner = |i: usize| {
+        let s = |b: usize| if i >> b & 1 == 1 { 1.0 } else { -1.0 };
+        [s(0), s(1), s(2)]
+    };
+    let quad_uv = [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)].map(|(u, v)| DVec2::new(u, v));
+    let split = [[0, 1, 2], [0, 2, 3]];
+    let mut triangles = Vec::with_capacity(12);
+    for (q, shade) in BOX_FACES {
+        for idx in split {
+            triangles.push(TriangleDesc {
+                v: idx.map(|j| corner(q[j])),
+                color: [shade; 3],
+                colors: None,
+            });
+        }
+    }
+    let mut scene = camera_scene(size, [2.6, 1.9, 3.4], [0.0, 1.0, 0.0], triangles).validate()?;
+    for (k, t) in scene.triangles.iter_mut().enumerate() {
+        t.tex = Some(TexCoords {
+            texture: 0,
+            uv: split[k % 2].map(|j| quad_uv[j]),
+        });
+    }
+    scene.textures = vec![texture];
+    Ok(scene)
 }
 
 /// A fan of `n` triangles about the `y` axis (each from the axis out to radius 1, at angles
@@ -247,6 +280,9 @@ mod tests {
         assert_eq!(torus.triangles.len(), 2 * 12 * 6);
         let fan = edge_on_fan(32, 5).validate().unwrap();
         assert_eq!(fan.triangles.len(), 5);
+        let cube = textured_box(32, noise_texture(4, TexelFilter::Linear)).unwrap();
+        assert_eq!(cube.triangles.len(), 12);
+        assert!(cube.triangles.iter().all(|t| t.tex.is_some()));
         // Two quads a row at each pole lose one of their three triangles' worth of area:
         // the triangles there with a side of zero length are left out.
         let sphere = scanned_sphere(32, 8, 4, [0.4, 0.9, 3.2])

@@ -75,6 +75,8 @@ pub enum RealMesh {
     /// The smooth torus textured with 32² hashed noise, bilinear
     /// ([`crate::meshes::textured`]).
     TexturedTorus,
+    /// A cube, each face 64² hashed noise, bilinear ([`crate::meshes::textured_box`]).
+    TexturedBox,
 }
 
 impl RealMesh {
@@ -89,6 +91,10 @@ impl RealMesh {
                 torus()?,
                 meshes::noise_texture(32, linesample::texture::TexelFilter::Linear),
             ),
+            RealMesh::TexturedBox => meshes::textured_box(
+                size,
+                meshes::noise_texture(64, linesample::texture::TexelFilter::Linear),
+            )?,
         })
     }
 }
@@ -223,6 +229,23 @@ pub fn suite() -> Vec<Case> {
         let name = format!("scale-crossings-{count}");
         cases.push(builtin(name, "comb", options, false, false));
     }
+    // Textured meshes (issue 29 item 4: textured `line` against `regular`), not in the
+    // default selection: the textured torus (its reference affordable at 256²) and the
+    // 12-triangle textured box at 512².
+    for size in [256u32, 1024] {
+        cases.push(Case {
+            name: format!("textured-torus-{size}"),
+            source: Source::Mesh(RealMesh::TexturedTorus, size),
+            default: false,
+            rmse: size == 256,
+        });
+    }
+    cases.push(Case {
+        name: "textured-box-512".into(),
+        source: Source::Mesh(RealMesh::TexturedBox, 512),
+        default: false,
+        rmse: false,
+    });
     // Deep scenes (issue 30), not in the default selection, timing only: the `deep` built-in
     // (large sloped triangles, ~n/8 over each point) and overlapping boxes seen through each
     // other in 3D, from 10³ to 10⁵ triangles at 256² and 1024².

@@ -28,7 +28,8 @@ use std::path::PathBuf;
 #[derive(Args)]
 pub struct FrontierArgs {
     /// Scenes, comma-separated: fig5, fig6, dense, torus, the real meshes smooth-torus,
-    /// scanned, textured-torus, and the deep scenes deep and boxes (default: all).
+    /// scanned, textured-torus, textured-box, and the deep scenes deep and boxes (default:
+    /// all).
     #[arg(long, value_delimiter = ',')]
     scenes: Vec<String>,
     /// Method strings, comma-separated (default: regular, point:4…1024 stratified and

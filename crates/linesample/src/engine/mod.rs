@@ -5,10 +5,10 @@
 //! - [`pixel`]: each pixel on its own, from the frame's grid: any [`Estimator`] (line,
 //!   regular, analytic). The reference engine.
 //! - [`scanline`]: whole rows and columns, samples cut out of their visible spans (Jones &
-//!   Perry §3.2): line sampling (both placements) and regular sampling. The fast one. A
-//!   frame with any textured triangle ([`Frame::is_textured`]) is line sampled (`line`,
-//!   `line:corrected`, `line:hybrid`) by the per-pixel path instead, chosen once per frame:
-//!   the cut does not integrate textures. Regular sampling by scanlines reads textures.
+//!   Perry §3.2): line sampling (both placements) and regular sampling, textured scenes
+//!   included (textured pieces are cut like the others and read by
+//!   [`crate::method::line::textured::by_cells`], as the per-pixel engine reads them). The
+//!   fast one.
 //! - [`bands`]: bands of rows made from the point samples of their rows and a halo, splatted
 //!   through the filter: point sampling, whose samples serve several pixels.
 //! - `subrows` ([`bands::subrows`]): point sampling on the grid pattern (`point:N:grid`), by
@@ -221,14 +221,7 @@ impl<'f> Renderer<'f> {
         let bound = match job {
             Job::ScanlineLine(p) => {
                 check_filter(method, p, frame.filter())?;
-                if frame.is_textured() {
-                    // The cut shares flat colour spans along whole rows and knows no
-                    // texture: a textured frame is line sampled pixel by pixel (the same
-                    // estimator, so the same image; `engine::tests`).
-                    Bound::PixelLine(p, frame.grid(p.sample_half_length(r)))
-                } else {
-                    Bound::ScanlineLine(p, OnceLock::new())
-                }
+                Bound::ScanlineLine(p, OnceLock::new())
             }
             Job::ScanlineCentres => Bound::ScanlineCentres(OnceLock::new()),
             Job::PixelLine(p) => {
@@ -518,9 +511,7 @@ impl HybridBound {
         HybridBound {
             mask: HybridMask::new(frame.triangles(), &grid, w, h, r),
             grid,
-            // A textured frame takes the per-pixel path on either engine (as line sampling
-            // does, see `Renderer::new`).
-            line_grid: (engine == Engine::Pixel || frame.is_textured())
+            line_grid: (engine == Engine::Pixel)
                 .then(|| frame.grid(Placement::Distance.sample_half_length(r))),
         }
     }

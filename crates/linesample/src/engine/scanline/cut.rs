@@ -13,10 +13,11 @@
 
 use super::spans::{LineContext, LineSpans};
 use crate::filter::{Filter, Kernel};
+use crate::method::line::textured::{self, PieceSpan};
 use crate::method::placement::{gradient_piece, surface_place, Chain, EdgeExtent, Placement};
 use crate::num;
 use crate::sample::line::Axis;
-use glam::DVec3;
+use glam::{DVec2, DVec3};
 
 /// Where a line's filtered samples go: `i` counts the line's samples from the first one cut.
 pub trait SampleSink {
@@ -346,11 +347,28 @@ fn sample<F: Kernel>(
                 let f0 = cdf(p0);
                 value += run_colour * (f0 - run_start);
                 run_colour = DVec3::ZERO;
-                let m0 = moment(p0);
-                let mass = (cdf(p1) - f0, moment(p1) - m0);
-                let plane = &ctx.tris[owners[k] as usize].color;
-                let piece = ((p0, p1), (t0, t1));
-                value += gradient_piece((c0, c1), mass, piece, plane, ctx.non_negative);
+                let tri = &ctx.tris[owners[k] as usize];
+                if let Some(tex) = tri.tex.as_deref() {
+                    // A textured piece, read as the per-pixel engine reads it.
+                    let span = PieceSpan {
+                        center: DVec2::new(cx, cy),
+                        unit: ctx.axis.unit(),
+                        places: (p0, p1),
+                        positions: (t0, t1),
+                    };
+                    value += textured::by_cells(
+                        f,
+                        &ctx.cells,
+                        (tex, &tri.edges),
+                        &span,
+                        (&tri.color, (c0, c1)),
+                    );
+                } else {
+                    let m0 = moment(p0);
+                    let mass = (cdf(p1) - f0, moment(p1) - m0);
+                    let piece = ((p0, p1), (t0, t1));
+                    value += gradient_piece((c0, c1), mass, piece, &tri.color, ctx.non_negative);
+                }
             }
         }
         pending = if inside && ctx.placement.counts(p1, footprint) {

@@ -74,7 +74,7 @@ use super::{for_each_chunk_weighted, Progress};
 use crate::accel::TriangleGrid;
 use crate::film::Image;
 use crate::filter::Filter;
-use crate::method::line::LineEstimator;
+use crate::method::line::{textured, LineEstimator};
 use crate::method::placement::Placement;
 use crate::sample::line::Axis;
 use crate::sample::line::LineSample;
@@ -166,6 +166,8 @@ struct Strips<'a> {
     width: u32,
     /// How much of the render to do.
     stages: Stages,
+    /// The cells textured pieces read their texture in ([`textured::by_cells`]).
+    cells: textured::Cells,
 }
 
 impl Strips<'_> {
@@ -238,6 +240,7 @@ impl Strips<'_> {
             sample_radius: r,
             footprint: self.filter.radius(),
             non_negative: self.filter.is_non_negative(),
+            cells: self.cells,
         };
         let (lo, hi) = (-r - 1.0, self.width as f64 + r + 1.0);
         for (k, (row, wt)) in px.chunks_mut(w).zip(weights.chunks_mut(w)).enumerate() {
@@ -534,6 +537,7 @@ fn render_strips(
         strip,
         width,
         stages,
+        cells: textured::Cells::new(filter),
     };
     let f = |s: usize, px: &mut [[f32; 3]], scratch: &mut StripScratch| {
         job.render(s as u32, px, scratch);

@@ -21,6 +21,7 @@
 //! the colour-jump rule and `sin²θ` of [`crate::method::line`] are applied once per
 //! boundary here, so the per-pixel step only sums weights.
 
+use crate::method::line::textured::Cells;
 use crate::method::line::{edge_share, COLOR_JUMP_EPS};
 use crate::method::placement::{EdgeExtent, Placement};
 use crate::sample::line::{line_crossing, Axis, LineCrossing};
@@ -132,7 +133,7 @@ pub fn clip_to_line(
         z_origin,
         sin2_0: sin2(e0),
         sin2_1: sin2(e1),
-        flat: tri.color.is_flat().then_some(tri.color.base),
+        flat: (tri.color.is_flat() && tri.tex.is_none()).then_some(tri.color.base),
     })
 }
 
@@ -314,6 +315,8 @@ pub struct LineContext<'a> {
     /// gradient pieces are then read inside themselves
     /// ([`crate::method::placement::gradient_piece`]).
     pub non_negative: bool,
+    /// The cells a textured piece reads its texture in ([`crate::method::line::textured::by_cells`]).
+    pub cells: Cells,
 }
 
 impl LineContext<'_> {
@@ -581,10 +584,17 @@ impl LineContext<'_> {
         match owner {
             None => self.background,
             Some(t) => {
-                let plane = &self.tris[t as usize].color;
-                match self.axis {
-                    Axis::Horizontal => plane.at(x, line),
-                    Axis::Vertical => plane.at(line, x),
+                let tri = &self.tris[t as usize];
+                let (px, py) = match self.axis {
+                    Axis::Horizontal => (x, line),
+                    Axis::Vertical => (line, x),
+                };
+                let c = tri.color.at(px, py);
+                // A textured surface's colour there includes its texture (level 0), as in
+                // the per-pixel engine's colour-jump rule.
+                match tri.tex.as_deref() {
+                    None => c,
+                    Some(tex) => c * tex.sample(px, py),
                 }
             }
         }
@@ -821,6 +831,7 @@ mod tests {
             sample_radius: 1.0,
             footprint: 1.0,
             non_negative: true,
+            cells: Cells::new(&crate::filter::FilterSpec::default().build().unwrap()),
         }
     }
 

@@ -289,8 +289,58 @@ fn smooth_patch(
     tris
 }
 
+/// `scene` with each triangle textured by one 8×8 texture of hashed texels (nearest or
+/// bilinear), its texture coordinates an affine map of its vertices' positions scaled by
+/// `scale` texture units per pixel (below 1/8 magnified, above minified) and turned by
+/// `turn` radians, so that the texel lattice crosses the lines at every angle.
+fn textured(mut scene: Scene, scale: f64, turn: f64, linear: bool) -> Scene {
+    use crate::scene::TexCoords;
+    use crate::texture::{Sampler, TexelFilter, Texture};
+    let texels = (0..64u32)
+        .map(|k| {
+            let h = k.wrapping_mul(2_654_435_761);
+            [0, 8, 16].map(|s| 0.1 + 0.9 * ((h >> s) & 255) as f32 / 255.0)
+        })
+        .collect();
+    let mag = if linear {
+        TexelFilter::Linear
+    } else {
+        TexelFilter::Nearest
+    };
+    let sampler = Sampler {
+        mag,
+        ..Sampler::default()
+    };
+    let texture = Texture::new(8, 8, texels, sampler).unwrap();
+    let (s, c) = turn.sin_cos();
+    for t in &mut scene.triangles {
+        let uv =
+            t.v.map(|p| glam::DVec2::new(c * p.x - s * p.y, s * p.x + c * p.y) * scale);
+        t.tex = Some(TexCoords { texture: 0, uv });
+    }
+    scene.textures = vec![std::sync::Arc::new(texture)];
+    scene
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(96))]
+
+    /// Textured triangles, magnified and minified, nearest and bilinear, over every filter:
+    /// the scanline engine reads textured pieces as the per-pixel engine does (the same
+    /// cells, the colour jump of colour × texture at boundaries), to the engines' tolerance.
+    #[test]
+    fn textured_scenes_agree(
+        tris in prop::collection::vec(triangle(20.0, 16.0, false), 1..10),
+        scale in 0.01..2.0f64,
+        turn in 0.0..3.2f64,
+        linear in any::<bool>(),
+        filter in 0..4usize,
+    ) {
+        if let Some(scene) = scene_2d(tris, 20, 16) {
+            let scene = textured(scene, scale, turn, linear);
+            assert_agree(&scene, filters()[filter], "textured scene");
+        }
+    }
 
     /// The bins of the pieces of column are conservative: every triangle that meets a
     /// column's piece of a strip (a non-empty clip) is listed for it, whatever the strip

@@ -10,9 +10,10 @@ use crate::film::Image;
 use crate::filter::FilterSpec;
 use crate::frame::Frame;
 use crate::method::analytic::{filter_triangles_with, FilterIntegrator, Scratch as AScratch};
-use crate::method::line::textured::{filtered, PieceSpan};
+use crate::method::line::textured::{by_cells, Cells, PieceSpan};
 use crate::render::{render, RenderOptions};
 use crate::scene::{Scene, TexCoords, Triangle};
+use crate::setup::{ColorPlane, ScreenTexture};
 use crate::texture::{Sampler, TexelFilter, Texture, Wrap};
 use glam::{DVec2, DVec3};
 
@@ -303,9 +304,11 @@ fn texture_coordinates_are_perspective_correct() {
     assert_eq!(frame.triangles().len(), 3);
 }
 
-/// The scanline engine hands textured frames to the per-pixel path for line sampling (and
-/// reads textures itself for regular sampling): every method that both engines run gives
-/// the same image bit for bit on the textured built-in.
+/// The scanline engine cuts textured pieces out of its spans and reads them as the
+/// per-pixel engine does ([`crate::method::line::textured::by_cells`]): on the textured
+/// built-in, the line methods agree to the engines' tolerance (1e-5: the scanline engine's
+/// intermediate images are `f32`, `engine::scanline::tests`), regular sampling bit for bit.
+/// (Random textured scenes: `engine::scanline::tests::textured_scenes_agree`.)
 #[test]
 fn the_engines_agree_on_textured_scenes() {
     let o = BuiltinOptions {
@@ -317,19 +320,29 @@ fn the_engines_agree_on_textured_scenes() {
     for method in ["line", "line:corrected", "regular", "line:hybrid"] {
         let a = draw(&s, method, Some(Engine::Scanline));
         let b = draw(&s, method, Some(Engine::Pixel));
-        assert!(a == b, "{method}: {}", a.max_abs_diff(&b));
+        let tolerance = if method == "regular" { 0.0 } else { 1e-5 };
+        assert!(
+            a.max_abs_diff(&b) <= tolerance,
+            "{method}: {}",
+            a.max_abs_diff(&b)
+        );
     }
 }
 
-/// The line rule's quadrature against the same stretches cut into 64 times as many panels,
-/// on pieces of the built-in's textures (minified with a nearest sampler, magnified with a
-/// linear one, and the magnified one with a nearest sampler; and hashed noise minified 8×,
-/// whose levels are not constant): the largest difference over 1200 pieces at many offsets.
-/// Measured (`--nocapture`): 0 (minified checker: its level 3 is constant), 7.2e-6
-/// (minified noise), 8.1e-6 (magnified linear), 1.4e-4 (magnified nearest); asserted below
-/// 1e-4, 1e-3, 1e-4 and 1e-3.
+/// The line rule for textured pieces ([`by_cells`]) against what it approximates: the
+/// filter × colour × texture integrated over the strip of the footprint the piece stands
+/// for (its places along the sample, all of the filter's extent across it), by the midpoint
+/// rule on 160 × 80 points (about 10 points a texel on the minified checker, so good to
+/// ~1e-3 there and far better on the others). Pieces of the
+/// built-in's textures: minified with a nearest sampler (a 1-texel checker at 8 texels a
+/// pixel), hashed noise minified 8× (whose mip levels are not constant), magnified 8× with
+/// a linear sampler and with a nearest one; at least 60 pieces each, along both axes, whole
+/// and cut, whose footprints lie inside their triangle.
+/// Measured (`--nocapture`): 3.3e-3 (minified checker: the reads' mip levels average it),
+/// 1.7e-2 (minified noise), 1.4e-3 (magnified linear), 9.2e-2 (magnified nearest: texel
+/// edges across the sample fall between the reads); asserted below twice those.
 #[test]
-fn texture_quadrature_error() {
+fn textured_pieces_against_the_strip_integral() {
     let o = BuiltinOptions {
         width: Some(64),
         height: Some(32),
@@ -338,18 +351,50 @@ fn texture_quadrature_error() {
     let s = generate_textured("texture-checker", &o).unwrap();
     let frame = Frame::new(&s, &FilterSpec::default()).unwrap();
     let f = frame.filter();
+    let cells = Cells::new(f);
+    let r = f.radius();
     let nearest_mag = {
         let mut t = (*s.textures[1]).clone();
         t.sampler.mag = TexelFilter::Nearest;
         Arc::new(t)
     };
-    let piece = |tri: &crate::setup::ScreenTriangle, tex: &crate::setup::ScreenTexture| {
-        let mut worst = 0.0f64;
-        for k in 0..200 {
+    // The strip integral of one piece, the texture on level 0 (what `analytic` reads).
+    let strip = |tex: &ScreenTexture, span: &PieceSpan, colour: &ColorPlane| {
+        let (t0, t1) = span.places;
+        let across = DVec2::new(-span.unit.y, span.unit.x);
+        let (n, m) = (160, 80);
+        let mut sum = DVec3::ZERO;
+        for i in 0..n {
+            let t = t0 + (t1 - t0) * (f64::from(i) + 0.5) / f64::from(n);
+            for k in 0..m {
+                let a = -r + 2.0 * r * (f64::from(k) + 0.5) / f64::from(m);
+                let w = f.evaluate(t, a);
+                if w == 0.0 {
+                    continue;
+                }
+                let p = span.center + span.unit * t + across * a;
+                sum += colour.at(p.x, p.y) * tex.sample(p.x, p.y) * w;
+            }
+        }
+        sum * ((t1 - t0) / f64::from(n)) * (2.0 * r / f64::from(m))
+    };
+    let piece = |tri: &crate::setup::ScreenTriangle, tex: &ScreenTexture| {
+        let (mut worst, mut pieces) = (0.0f64, 0);
+        for k in 0..40 {
             let c = DVec2::new(
-                tri.bounds[0] + 3.0 + 0.173 * f64::from(k),
-                5.0 + 0.071 * f64::from(k),
+                tri.bounds[0] + 2.0 + 0.87 * f64::from(k),
+                3.0 + 0.67 * f64::from(k),
             );
+            // Footprints inside the triangle only: near its edges the rule reads the texture
+            // on the edge instead of past it (`an_atlas_island_is_read_only_inside_its_triangle`
+            // in linesample-bench), where the strip integral reads past it.
+            let inside = [(-1.5, -1.5), (1.5, -1.5), (-1.5, 1.5), (1.5, 1.5)]
+                .iter()
+                .all(|&(dx, dy)| tri.edges.iter().all(|e| e.eval(c.x + dx, c.y + dy) > 0.0));
+            if !inside {
+                continue;
+            }
+            pieces += 6;
             for unit in [DVec2::X, DVec2::Y] {
                 for (a, b) in [(-1.0, 1.0), (-0.6, 0.3), (0.1, 0.9)] {
                     let span = PieceSpan {
@@ -359,18 +404,22 @@ fn texture_quadrature_error() {
                         positions: (a, b),
                     };
                     // A colour gradient along the piece, with a box that never clamps it.
-                    let plane = crate::setup::ColorPlane {
+                    let plane = ColorPlane {
                         lo: DVec3::splat(-1e9),
                         hi: DVec3::splat(1e9),
-                        ..tri.color
+                        base: DVec3::ONE,
+                        dx: DVec3::splat(0.01),
+                        dy: DVec3::splat(0.02),
+                        origin: c,
                     };
-                    let colour = (&plane, (DVec3::ONE, DVec3::splat(0.1)));
-                    let d =
-                        filtered(f, tex, &span, colour, 1) - filtered(f, tex, &span, colour, 64);
+                    let (c0, c1) = (plane.at(c.x, c.y), plane.dx * unit.x + plane.dy * unit.y);
+                    let got = by_cells(f, &cells, (tex, &tri.edges), &span, (&plane, (c0, c1)));
+                    let d = got - strip(tex, &span, &plane);
                     worst = worst.max(d.abs().max_element());
                 }
             }
         }
+        assert!(pieces >= 60, "{pieces} pieces inside");
         worst
     };
     let tris = frame.triangles();
@@ -381,7 +430,7 @@ fn texture_quadrature_error() {
     let mut tex_near = tex_mag.clone();
     tex_near.texture = nearest_mag;
     // A minified texture whose mip levels are not constant: hashed noise, 256², on the
-    // minified quad's coordinates (8 texels per pixel, level 3 and 4 blended).
+    // minified quad's coordinates (8 texels per pixel).
     let noise = {
         let texels = (0..256u32 * 256)
             .map(|k| {
@@ -409,9 +458,9 @@ fn texture_quadrature_error() {
         piece(magnified, tex_mag),
         piece(magnified, &tex_near),
     );
-    println!("texture quadrature error vs 64 panels per stretch: minified checker {e_min:.2e}, minified noise {e_noise:.2e}, magnified linear {e_lin:.2e}, magnified nearest {e_near:.2e}");
-    assert!(e_min < 1e-4 && e_lin < 1e-4, "{e_min} {e_lin}");
-    assert!(e_noise < 1e-3 && e_near < 1e-3, "{e_noise} {e_near}");
+    println!("textured pieces against the strip integral: minified checker {e_min:.2e}, minified noise {e_noise:.2e}, magnified linear {e_lin:.2e}, magnified nearest {e_near:.2e}");
+    assert!(e_min < 6.6e-3 && e_noise < 4.0e-2, "{e_min} {e_noise}");
+    assert!(e_lin < 4.0e-3 && e_near < 0.17, "{e_lin} {e_near}");
 }
 
 /// The analytic reference on textured pixels converges: refining its quadrature four times

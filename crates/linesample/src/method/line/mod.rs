@@ -39,9 +39,10 @@
 //! **Exactness.** Adjacent visible pieces of the same constant colour are merged before
 //! filtering, so a fully covered footprint evaluates `c·(T(R) − T(−R)) = c·1` exactly.
 //!
-//! **Textures.** A visible piece of a textured triangle is integrated along its stretch of
-//! texture against the marginal, on the mip level of the footprint across the sample
-//! ([`textured`]); it is never merged with its neighbours. The colour jump that decides
+//! **Textures.** A visible piece of a textured triangle is filtered by
+//! [`textured::by_cells`]: the texture read in cells of equal filter mass along the sample,
+//! at several places across it, mip-mapped over each read's footprint; it is never merged
+//! with its neighbours. The scanline engine's cut calls the same function. The colour jump that decides
 //! whether a boundary is an image edge compares colour × texture (level 0) on both sides.
 //! Untextured pieces take the same arithmetic as before, bit for bit.
 
@@ -163,6 +164,8 @@ pub struct LineEstimator<'a> {
     half_length: f64,
     /// The filter's support radius.
     footprint: f64,
+    /// The cells textured pieces are read in ([`textured::by_cells`]).
+    cells: textured::Cells,
 }
 
 impl<'a> LineEstimator<'a> {
@@ -183,6 +186,7 @@ impl<'a> LineEstimator<'a> {
             placement: Placement::AlongSample,
             half_length: footprint,
             footprint,
+            cells: textured::Cells::new(filter),
         }
     }
 
@@ -340,7 +344,7 @@ impl<'a> LineEstimator<'a> {
             let (t0, t1) = (places[k], places[k + 1]);
             let tri = p.seg.map(|q| &self.tris[segs[q].tri as usize]);
             if let Some(tex) = tri.and_then(|t| t.tex.as_deref()) {
-                // A textured piece: integrated along its stretch of texture (`textured`).
+                // A textured piece: its texture read over the footprint (`textured`).
                 if let Some((start, c)) = run.take() {
                     value += c * (f.cdf(t0) - f.cdf(start));
                 }
@@ -352,8 +356,9 @@ impl<'a> LineEstimator<'a> {
                     places: (t0, t1),
                     positions: (p.t0, p.t1),
                 };
-                let plane = &tri.expect("a texture is a triangle's").color;
-                value += textured::filtered(f, tex, &span, (plane, (c0, c1)), 1);
+                let tri = tri.expect("a texture is a triangle's");
+                let (surface, colour) = ((tex, &tri.edges), (&tri.color, (c0, c1)));
+                value += textured::by_cells(f, &self.cells, surface, &span, colour);
             } else if c1 == DVec3::ZERO {
                 match run {
                     Some((_, c)) if c == c0 => {}
