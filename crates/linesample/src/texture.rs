@@ -53,6 +53,45 @@ impl Wrap {
         };
         k as u32
     }
+
+    /// The indices of texels `i` and `i + 1` (a bilinear read's pair), the same as
+    /// `(self.index(i, size), self.index(i + 1, size))`: for `Repeat` with one remainder
+    /// instead of two, a mask where `size` is a power of two (two's complement makes
+    /// `i & (n − 1)` the Euclidean remainder for negative `i` too). Bilinear reads are most
+    /// of a textured line render's time (issue 29).
+    #[inline]
+    pub fn pair(self, i: i64, size: u32) -> (u32, u32) {
+        match self {
+            Wrap::Repeat => {
+                let n = i64::from(size);
+                let a = if size.is_power_of_two() {
+                    (i & (n - 1)) as u32
+                } else {
+                    i.rem_euclid(n) as u32
+                };
+                (a, if a + 1 == size { 0 } else { a + 1 })
+            }
+            _ => (self.index(i, size), self.index(i + 1, size)),
+        }
+    }
+}
+
+/// `x.floor()` for finite `x`, without the library call that `f64::floor` is on targets
+/// without SSE4.1 (6 % of a textured line render): truncation, one down for negative
+/// non-integers; beyond 2⁵², where every `f64` is an integer, `x` itself. Differs from
+/// `floor` only in the sign of a zero result for `x = −0`, which the bilinear read, the one
+/// caller, never passes (`u·W − 0.5` is never `−0`).
+#[inline]
+fn floor_finite(x: f64) -> f64 {
+    if x.abs() >= 4_503_599_627_370_496.0 {
+        return x;
+    }
+    let t = x as i64 as f64;
+    if t > x {
+        t - 1.0
+    } else {
+        t
+    }
 }
 
 /// How a texture is filtered when magnified (glTF sampler `magFilter`).
@@ -254,11 +293,11 @@ impl Texture {
             ),
             TexelFilter::Linear => {
                 let (x, y) = (x - 0.5, y - 0.5);
-                let (x0, y0) = (x.floor(), y.floor());
+                let (x0, y0) = (floor_finite(x), floor_finite(y));
                 let (fx, fy) = (x - x0, y - y0);
                 let (i0, j0) = (cast(x0), cast(y0));
-                let (ia, ib) = (wu.index(i0, l.width), wu.index(i0 + 1, l.width));
-                let (ja, jb) = (wv.index(j0, l.height), wv.index(j0 + 1, l.height));
+                let (ia, ib) = wu.pair(i0, l.width);
+                let (ja, jb) = wv.pair(j0, l.height);
                 let top = l.texel(ia, ja) * (1.0 - fx) + l.texel(ib, ja) * fx;
                 let bottom = l.texel(ia, jb) * (1.0 - fx) + l.texel(ib, jb) * fx;
                 top * (1.0 - fy) + bottom * fy
@@ -306,6 +345,34 @@ mod tests {
             idx(Wrap::MirroredRepeat),
             [1, 2, 2, 1, 0, 0, 1, 2, 2, 1, 0, 0, 1, 2]
         );
+    }
+
+    proptest::proptest! {
+        /// `Wrap::pair` is the two `index` calls it replaces, for every wrap mode, sizes
+        /// powers of two and not, indices far out on both sides; `floor_finite` is `floor`
+        /// (bit for bit, zero's sign included, away from −0) over magnitudes up to 2⁶².
+        #[test]
+        fn the_fast_paths_of_bilinear_reads_are_their_definitions(
+            i in -(1i64 << 62)..(1i64 << 62),
+            near in -70i64..70,
+            size in 1u32..70,
+            shift in 0u32..7,
+            x in -4.6e18f64..4.6e18,
+            small in -300.0f64..300.0,
+        ) {
+            for w in [Wrap::Repeat, Wrap::ClampToEdge, Wrap::MirroredRepeat] {
+                for n in [size, 1 << shift] {
+                    for k in [i, near] {
+                        proptest::prop_assert_eq!(w.pair(k, n), (w.index(k, n), w.index(k + 1, n)));
+                    }
+                }
+            }
+            for t in [x, small, small.round(), small.round() - 0.5] {
+                if t != 0.0 {
+                    proptest::prop_assert_eq!(floor_finite(t).to_bits(), t.floor().to_bits());
+                }
+            }
+        }
     }
 
     /// Nearest takes the covering texel; linear is exact at texel centres and halfway
