@@ -14,6 +14,8 @@ import pytest
 import linesample as ls
 
 distributed = pytest.importorskip("distributed")
+import dask  # noqa: E402
+
 import linesample.distributed as lsd  # noqa: E402
 
 
@@ -23,11 +25,16 @@ def bits(a):
 
 @pytest.fixture(scope="module")
 def client():
-    cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                       dashboard_address=None)
+    # The scheduler's Active Memory Manager (on by default, every 2 s) drops the replicas of
+    # a key that no task waiting on a worker needs (its ReduceReplicas policy), so whether a
+    # worker still holds the broadcast scene when its tiles start would be a race with that
+    # timer: seen twice in fresh-clone CI runs, as one holder of two and as a transfer. The
+    # tests check what render_tiles sends, so the cluster runs without it.
+    with dask.config.set({"distributed.scheduler.active-memory-manager.start": False}):
+        cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                           dashboard_address=None)
     c = distributed.Client(cluster)
-    # Both workers must be up before a test counts them: on a loaded machine the second can
-    # register after the first scatter (seen once: a broadcast reached one worker of two).
+    # Both workers must be up before a test counts them.
     c.wait_for_workers(2)
     yield c
     c.close()
