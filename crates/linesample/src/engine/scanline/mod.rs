@@ -192,7 +192,8 @@ impl Strips<'_> {
             radius: self.half_length,
         };
         let candidates: Vec<u32> = segs.iter().map(|g| g.tri).collect();
-        let engine = LineEstimator::new(self.tris, &self.no_grid, self.filter, self.background)
+        let (tris, filter, bg) = (self.tris, self.filter, self.background);
+        let engine = LineEstimator::with_cells(tris, &self.no_grid, filter, bg, self.cells)
             .with_placement(self.placement);
         let result = engine.sample(&sample, &candidates, &mut Default::default());
         (result.value, result.weight)

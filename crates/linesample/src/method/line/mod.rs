@@ -177,6 +177,19 @@ impl<'a> LineEstimator<'a> {
         filter: &'a Filter,
         background: DVec3,
     ) -> Self {
+        Self::with_cells(tris, grid, filter, background, textured::Cells::new(filter))
+    }
+
+    /// [`Self::new`] with the filter's textured-piece cells already computed (they cost
+    /// thousands of filter evaluations: a caller that builds estimators often, as the
+    /// scanline engine's fallback for single samples does, computes them once).
+    pub fn with_cells(
+        tris: &'a [ScreenTriangle],
+        grid: &'a TriangleGrid,
+        filter: &'a Filter,
+        background: DVec3,
+        cells: textured::Cells,
+    ) -> Self {
         let footprint = filter.radius();
         LineEstimator {
             tris,
@@ -186,7 +199,7 @@ impl<'a> LineEstimator<'a> {
             placement: Placement::AlongSample,
             half_length: footprint,
             footprint,
-            cells: textured::Cells::new(filter),
+            cells,
         }
     }
 
