@@ -870,6 +870,7 @@ impl Frame {
             filter: *self.inner.filter_spec(),
             seed,
             engine: engine_of(py, engine)?,
+            max_pieces: None,
         };
         let frame = self.inner.clone();
         let image = run_released(py, threads, move |p| {
@@ -1142,6 +1143,7 @@ fn edge_study<'py>(
             filter: spec,
             seed,
             engine: None,
+            max_pieces: None,
         })
     };
     let (line, refr) = (opts(method)?, opts(reference)?);

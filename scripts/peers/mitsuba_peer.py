@@ -8,18 +8,30 @@
 Needs `pip install mitsuba numpy` (Mitsuba 3 from the package index; its `scalar_rgb`
 variant: `llvm_ad_rgb` aborts inside this machine's LLVM 15).
 
-For each scene (a built-in scene of `linesample scene`, in pixel space):
+Scenes (`--scenes`, each a built-in scene of `linesample scene`, in pixel space):
+- fig5: `starburst` at 256x256 (the paper's Fig. 5); fig6: `comb` at 128x112 (Fig. 6);
+  dense: `random --count 20000` at 1024x1024 (the frontier's scenes, docs/results.md);
+- deep1000, deep4000, deep20000: `deep --count 1000 / 4000 / 20000` at 256x256: large
+  sloped triangles with depths 1-100 per vertex, interpenetrating, most of them hidden.
+
+For each scene:
 - the reference is `linesample render --method analytic --filter box` (EXR, linear);
 - each linesample method is rendered with `--filter box` as a whole CLI process (parsing
   and setup included), one warm-up, then the median of `--runs`;
 - Mitsuba renders the same triangles as a flat-colour image: one mesh whose vertex colours
   are the triangle colours (`mesh_attribute` reflectance of a diffuse BSDF), seen through an
   orthographic camera that maps pixel space onto the film (x right, y down, looking along
-  +z so that smaller depths are nearer, as in linesample), the `albedo` AOV of the `aov`
+  +z so that smaller depths are nearer, as in linesample; the vertices keep their own
+  depths, so sloped and interpenetrating triangles are resolved per ray as linesample
+  resolves them per point: on the deep scenes Mitsuba's RMSE at 16 spp is within 2 % of
+  `point:16`'s, and falls about 2.7x per 4x the samples), the `albedo` AOV of the `aov`
   integrator (emitters with mesh-attribute radiance crash `scalar_rgb` here), the box
   reconstruction filter and the stratified sampler at each `--spp`. Timed: `mi.render` only
   (the scene is built once per scene), median of `--runs` after a warm-up.
 - RMSE is over every pixel and channel of the linear image.
+- A method linesample refuses (`line:hybrid` and `line:corrected` need the gaussian filter,
+  and this comparison is under the box filter) is listed as not run, with linesample's
+  message, and the others go on.
 
 "Time at equal RMSE" is Mitsuba's time interpolated (log–log, between the two sample
 counts that bracket it) at each linesample method's RMSE: what Mitsuba needs to be as good.
@@ -42,6 +54,10 @@ SCENES = {
     "fig5": ("starburst", ["--width", "256", "--height", "256"]),
     "fig6": ("comb", ["--width", "128", "--height", "112"]),
     "dense": ("random", ["--count", "20000", "--width", "1024", "--height", "1024"]),
+    # Deep scenes: ~120 sloped, interpenetrating layers (depths 1-100 per vertex).
+    "deep1000": ("deep", ["--count", "1000", "--width", "256", "--height", "256"]),
+    "deep4000": ("deep", ["--count", "4000", "--width", "256", "--height", "256"]),
+    "deep20000": ("deep", ["--count", "20000", "--width", "256", "--height", "256"]),
 }
 
 
@@ -199,7 +215,14 @@ def main():
         for m in a.methods.split(","):
             out = os.path.join(a.out, f"{name}-{m.replace(':', '_')}.exr")
             cmd = [a.linesample, "render", scene_json, "--method", m, *common, "-o", out]
-            t = median_time(lambda: run(cmd), a.runs, a.clock)
+            try:
+                t = median_time(lambda: run(cmd), a.runs, a.clock)
+            except subprocess.CalledProcessError as err:
+                why = (err.stderr or b"").decode(errors="replace").strip().splitlines()
+                why = why[-1] if why else f"exit status {err.returncode}"
+                rows.append((name, m, None, None, f"not run: {why}"))
+                print(f"{name} {m}: not run: {why}", file=sys.stderr)
+                continue
             e = rmse(read_exr(mi, out, a.threads), ref)
             tm = time_at(curve, e)
             rows.append((name, m, t, e, tm))
@@ -216,6 +239,9 @@ def main():
         "|---|---|---:|---:|---:|---:|",
     ]
     for scene, m, t, e, tm in rows:
+        if t is None:
+            lines.append(f"| {scene} | {m} | | | {tm.replace('|', '/')} | |")
+            continue
         ratio = f"{float(tm.lstrip('<> ')) / t:.1f}×" if tm else ""
         if tm and tm[0] in "<>":
             ratio = tm[0] + " " + ratio

@@ -19,6 +19,7 @@
 use glam::{DVec2, DVec3};
 use linesample::scene::TriangleDesc;
 use linesample::texture::{Sampler, TexelFilter, Texture};
+use linesample::visibility::cap::PieceCap;
 use linesample::{Engine, Frame, Method, Renderer, Scene, SceneDesc};
 use linesample::{FilterKind, FilterSpec};
 use linesample_bench::meshes::{edge_on_fan, noise_texture, smooth_torus, textured};
@@ -122,8 +123,11 @@ fn first_violation(scene: &Scene) -> Option<String> {
         let ranges = footprint_ranges(scene, reach);
         for method in METHODS {
             let method: Method = method.parse().unwrap();
-            for engine in Engine::ALL {
-                let Ok(renderer) = Renderer::new(&frame, method, Some(engine), 7) else {
+            // Every engine uncapped, and the pixel engine with a piece cap of 2 (which drops
+            // surfaces: what shows instead is still a colour of the footprint).
+            let runs = Engine::ALL.into_iter().map(|e| (e, None));
+            for (engine, cap) in runs.chain([(Engine::Pixel, PieceCap::new(2))]) {
+                let Ok(renderer) = Renderer::with_cap(&frame, method, Some(engine), 7, cap) else {
                     continue; // a pairing the method refuses (engine, or filter)
                 };
                 let img = renderer.render(None);
@@ -132,8 +136,8 @@ fn first_violation(scene: &Scene) -> Option<String> {
                         let (lo, hi) = (lo[c] as f32 - TOLERANCE, hi[c] as f32 + TOLERANCE);
                         if !(px[c] >= lo && px[c] <= hi) {
                             return Some(format!(
-                                "{method} on {} with the {kind:?} filter: pixel ({}, {}) \
-                                 channel {c} = {} outside [{lo}, {hi}]",
+                                "{method} on {} (cap {cap:?}) with the {kind:?} filter: \
+                                 pixel ({}, {}) channel {c} = {} outside [{lo}, {hi}]",
                                 engine.name(),
                                 k % img.width as usize,
                                 k / img.width as usize,

@@ -270,7 +270,7 @@ pub fn run(a: AnimateArgs) -> Result<(), String> {
     let method: Method = a.method.parse().map_err(|e| format!("--method: {e}"))?;
     let options = render_options(method, a.filter.spec()?);
     set_threads(a.threads)?;
-    let one = linesample::frame::MemoryEstimate::of(anim.base());
+    let one = linesample::render::memory_estimate(anim.base(), &options);
     let at_once = rayon::current_num_threads().min(anim.frames() as usize) as u64;
     crate::check_budget(
         &format!("rendering {at_once} frames at once"),

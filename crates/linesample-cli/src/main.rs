@@ -25,6 +25,7 @@ mod temporal_study;
 use clap::{Args, Parser, Subcommand};
 use linesample::builtin;
 use linesample::filter::{FilterKind, FilterSpec};
+use linesample::visibility::cap::PieceCap;
 use linesample::{Engine, Method, RenderOptions, Scene};
 use linesample_mesh::source::{self, BuiltinShape, LoadOptions, Shade};
 use linesample_mesh::view::{CameraRequest, Kind};
@@ -161,6 +162,14 @@ pub struct ViewArgs {
     cull: bool,
 }
 
+/// `--max-pieces`: a whole number of pieces in `1..=PieceCap::MAX`.
+fn parse_max_pieces(s: &str) -> Result<PieceCap, String> {
+    s.parse::<u32>()
+        .ok()
+        .and_then(PieceCap::new)
+        .ok_or_else(|| format!("'{s}' is not a number of pieces in 1..={}", PieceCap::MAX))
+}
+
 /// A byte count: an integer with an optional binary suffix K, M, G or T (`8G` = 8 GiB).
 pub fn parse_bytes(s: &str) -> Result<u64, String> {
     let t = s.trim();
@@ -184,22 +193,25 @@ pub fn parse_bytes(s: &str) -> Result<u64, String> {
         .ok_or_else(|| format!("'{s}' is too large"))
 }
 
-/// Refuses a render of `scene` whose estimated memory exceeds `budget` bytes, naming the
-/// estimate and its parts: the whole image in memory, or with `stream` the bands of
-/// `band_rows` rows held at once ([`linesample::frame::MemoryEstimate::streamed`]). A refused
-/// in-memory render that would fit streamed says so.
-fn check_memory(scene: &Scene, budget: u64, stream: bool, band_rows: u32) -> Result<(), String> {
-    use linesample::frame::MemoryEstimate;
-    let streamed = MemoryEstimate::streamed(scene, band_rows);
+/// Refuses a render of `scene` with `options` whose estimated memory exceeds `budget`
+/// bytes, naming the estimate and its parts ([`linesample::render::memory_estimate`]: what
+/// the method's engine builds): the whole image in memory, or with `stream` the bands of
+/// `band_rows` rows held at once ([`linesample::frame::MemoryEstimate::in_bands`]). A
+/// refused in-memory render that would fit streamed says so.
+fn check_memory(
+    scene: &Scene,
+    options: &RenderOptions,
+    budget: u64,
+    stream: bool,
+    band_rows: u32,
+) -> Result<(), String> {
+    let e = linesample::render::memory_estimate(scene, options);
+    let streamed = e.in_bands(scene.width, band_rows);
     if stream {
-        let parts = [
-            ("bands", streamed.image),
-            ("triangles", streamed.triangles),
-            ("lists", streamed.lists),
-        ];
+        let mut parts = estimate_parts(&streamed, 1);
+        parts[0].0 = "bands";
         return check_budget("the streamed render", &parts, budget);
     }
-    let e = MemoryEstimate::of(scene);
     check_budget("the render", &estimate_parts(&e, 1), budget).map_err(|refusal| {
         if streamed.total() <= budget {
             let mib = streamed.total() as f64 / (1u64 << 20) as f64;
@@ -210,16 +222,21 @@ fn check_memory(scene: &Scene, budget: u64, stream: bool, band_rows: u32) -> Res
     })
 }
 
-/// The parts of `copies` renders' memory at once, for [`check_budget`].
+/// The parts of `copies` renders' memory at once, for [`check_budget`] (the hybrid's mask
+/// only where there is one).
 pub fn estimate_parts(
     e: &linesample::frame::MemoryEstimate,
     copies: u64,
 ) -> Vec<(&'static str, u64)> {
-    vec![
+    let mut parts = vec![
         ("image", e.image * copies),
         ("triangles", e.triangles * copies),
         ("lists", e.lists * copies),
-    ]
+    ];
+    if e.mask > 0 {
+        parts.push(("mask", e.mask * copies));
+    }
+    parts
 }
 
 /// Refuses work (`what`: "the render", "the study") whose estimated memory, the sum of
@@ -387,6 +404,14 @@ struct RenderArgs {
     /// render is refused with the estimate.
     #[arg(long, default_value = "8G", value_parser = parse_bytes)]
     max_memory: u64,
+    /// The most pieces one sample keeps (bounded memory per sample, as Jouppi & Chang's Z3
+    /// keeps K fragments): segments per line sample, triangles per analytic footprint. On
+    /// overflow a sample drops what its others hide, then its farthest surfaces
+    /// (docs/benchmarks.md measures the error). Line methods and analytic then run on the
+    /// pixel engine; regular and point keep one surface per sample and do not change.
+    /// Default: unbounded (exact).
+    #[arg(long, value_parser = parse_max_pieces)]
+    max_pieces: Option<PieceCap>,
     /// Worker threads; 0 or none: all cores, and never more than the cores (a warning says
     /// so). The image is identical for every count.
     #[arg(long)]
@@ -568,7 +593,6 @@ fn render(a: RenderArgs) -> Result<(), String> {
     let band_rows = a
         .band_rows
         .unwrap_or_else(|| linesample::render::band_rows_for(scene.width));
-    check_memory(&scene, a.max_memory, a.stream, band_rows)?;
     let options = RenderOptions {
         method,
         seed: a.seed.unwrap_or(0),
@@ -579,7 +603,9 @@ fn render(a: RenderArgs) -> Result<(), String> {
             .map(str::parse::<Engine>)
             .transpose()
             .map_err(|e| e.to_string())?,
+        max_pieces: a.max_pieces,
     };
+    check_memory(&scene, &options, a.max_memory, a.stream, band_rows)?;
     let bar = Progress::new(scene.height as u64, a.quiet);
     let progress = |n| bar.advance(n);
     if a.stream {

@@ -116,7 +116,14 @@ pub fn run(a: StudyArgs) -> Result<(), String> {
         .as_deref()
         .map(|s| parse_pixel(s, w, h))
         .transpose()?;
-    let one = linesample::frame::MemoryEstimate::of(anim.base());
+    // One method renders at a time: the largest of their estimates, and of any method's
+    // lists for the reference (`MemoryEstimate::of`).
+    let one = methods
+        .iter()
+        .map(|(_, m)| linesample::render::memory_estimate(anim.base(), &render_options(*m, filter)))
+        .chain([linesample::frame::MemoryEstimate::of(anim.base())])
+        .max_by_key(|e| e.total())
+        .expect("one estimate at least");
     let sequences = (methods.len() as u64 + 1) * anim.frames() as u64;
     let mut parts = vec![("frames kept", one.image.saturating_mul(sequences))];
     parts.extend(crate::estimate_parts(&one, 1));

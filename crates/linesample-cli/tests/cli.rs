@@ -859,8 +859,10 @@ fn options_that_do_nothing_say_so_once() {
 }
 
 /// A render beyond the memory budget is refused before it starts, with the estimate; the
-/// budget is `--max-memory`. (The lists are the grid's 4096 × 1024 cells, each listing the
-/// one triangle that covers the image, and their offsets.)
+/// budget is `--max-memory`. (`line` runs on the scanline engine, whose lists for the one
+/// triangle are its 512 row bands and 2048 strips, under 1 MiB; the triangles part is the
+/// filter's tables. On the pixel engine the lists are the grid's 4096 × 1024 cells, their
+/// offsets twice while it is built, and an entry in each of the half it covers.)
 #[test]
 fn renders_beyond_the_memory_budget_are_refused_up_front() {
     let dir = tempfile::tempdir().unwrap();
@@ -868,7 +870,12 @@ fn renders_beyond_the_memory_budget_are_refused_up_front() {
     let err = render_fails(dir.path(), &[&big[..], &["--max-memory", "1G"]].concat());
     assert_eq!(
         err.trim_end(),
-        "error: the render would need about 3864 MiB (image 3840, triangles 0, lists 24), more than --max-memory 1024 MiB; with --stream it would need about 191 MiB"
+        "error: the render would need about 3841 MiB (image 3840, triangles 1, lists 0), more than --max-memory 1024 MiB; with --stream it would need about 169 MiB"
+    );
+    let pixel = [&big[..], &["--max-memory", "1G", "--engine", "pixel"]].concat();
+    assert!(
+        render_fails(dir.path(), &pixel).contains("(image 3840, triangles 1, lists 40)"),
+        "the grid counted"
     );
     // Streamed, the budget counts the bands held at once (here 64 + 3·127 + 1 rows of
     // 32768 12-byte pixels), not the image.
@@ -878,7 +885,7 @@ fn renders_beyond_the_memory_budget_are_refused_up_front() {
     );
     assert_eq!(
         err.trim_end(),
-        "error: the streamed render would need about 191 MiB (bands 167, triangles 0, lists 24), more than --max-memory 100 MiB"
+        "error: the streamed render would need about 169 MiB (bands 167, triangles 1, lists 0), more than --max-memory 100 MiB"
     );
     let bad = linesample()
         .args(["render", "builtin:edge", "--max-memory", "12Q", "-o"])
@@ -1384,9 +1391,10 @@ fn studies_and_animations_beyond_the_memory_budget_are_refused_before_starting()
         .assert()
         .failure();
     let err = String::from_utf8(a.get_output().stderr.clone()).unwrap();
-    // 2 sequences × 100000 frames × 60 MiB (a 2048² image as MemoryEstimate counts it).
+    // 2 sequences × 100000 frames × 60 MiB (a 2048² image as MemoryEstimate counts it),
+    // and one render (its filter tables are the 2 MiB of triangles).
     assert!(
-        err.starts_with("error: the study would need about 12000061 MiB")
+        err.starts_with("error: the study would need about 12000062 MiB")
             && err.contains("frames kept 12000000")
             && err.contains("more than --max-memory 8192 MiB"),
         "{err}"
@@ -1589,4 +1597,45 @@ fn messages_name_the_problem_not_a_neighbour() {
     let e = fails(&["render", "builtin:edge", "--width", "-5", "-o", "x.png"]);
     assert!(e.contains("invalid value '-5' for '--width"), "{e}");
     assert!(!e.contains("-- -5"), "{e}");
+}
+
+/// `--max-pieces`: out of range is refused by its own check, naming the range; a capped
+/// line render runs (on the pixel engine) and a capped scanline render is refused with the
+/// reason, before any file is written.
+#[test]
+fn max_pieces_is_checked_and_caps_on_the_pixel_engine() {
+    let dir = tempfile::tempdir().unwrap();
+    let deep = ["builtin:deep", "--count", "50", "--width", "16"];
+    let deep = [&deep[..], &["--height", "16", "--quiet"]].concat();
+    for bad in ["0", "-3", "x", "1048577"] {
+        let out = dir.path().join("bad.png");
+        let assert = linesample()
+            .arg("render")
+            .args(&deep)
+            .args(["--max-pieces", bad, "-o"])
+            .arg(&out)
+            .assert()
+            .failure();
+        let err = String::from_utf8_lossy(&assert.get_output().stderr).to_string();
+        assert!(
+            err.contains("--max-pieces") && err.contains("1..=1048576"),
+            "{bad}: {err}"
+        );
+        assert!(!out.exists());
+    }
+    let out = dir.path().join("capped.exr");
+    linesample()
+        .arg("render")
+        .args(&deep)
+        .args(["--method", "line", "--max-pieces", "2", "-o"])
+        .arg(&out)
+        .assert()
+        .success();
+    assert!(out.exists());
+    let args = [&deep[..], &["--engine", "scanline", "--max-pieces", "2"]].concat();
+    let err = render_fails(dir.path(), &args);
+    assert!(
+        err.contains("cap on the pieces") && err.contains("pixel engine"),
+        "{err}"
+    );
 }

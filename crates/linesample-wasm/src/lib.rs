@@ -15,8 +15,8 @@
 
 use linesample::builtin;
 use linesample::filter::FilterKind;
-use linesample::frame::MemoryEstimate;
 use linesample::method::{Method, METHODS};
+use linesample::render::memory_estimate;
 use linesample::{FilterSpec, RenderOptions, Scene};
 use linesample_mesh::source::{self, BuiltinShape, LoadOptions, Shade};
 use linesample_mesh::view::{CameraRequest, Kind, Sphere};
@@ -26,7 +26,7 @@ use serde::Deserialize;
 
 mod bindings;
 
-/// The largest render accepted, by [`MemoryEstimate`]: a wasm32 module has at most 4 GiB of
+/// The largest render accepted, by [`memory_estimate`]: a wasm32 module has at most 4 GiB of
 /// memory, and running out aborts the module (a trap, not an error), so a render whose
 /// estimate is over half of that is refused up front with the estimate.
 pub const MAX_MEMORY: u64 = 2 << 30;
@@ -313,7 +313,14 @@ pub fn prepare(input: Input<'_>, options: &Options) -> Result<Prepared, String> 
     let filter = options.filter()?;
     let mut warnings = Vec::new();
     let scene = load(input, options, &mut warnings)?;
-    let estimate = MemoryEstimate::of(&scene);
+    let options = RenderOptions {
+        method,
+        filter,
+        seed: options.seed.unwrap_or(0),
+        engine: None,
+        max_pieces: None,
+    };
+    let estimate = memory_estimate(&scene, &options);
     if estimate.total() > MAX_MEMORY {
         let mib = |b: u64| b as f64 / (1u64 << 20) as f64;
         return Err(format!(
@@ -322,12 +329,6 @@ pub fn prepare(input: Input<'_>, options: &Options) -> Result<Prepared, String> 
             mib(MAX_MEMORY)
         ));
     }
-    let options = RenderOptions {
-        method,
-        filter,
-        seed: options.seed.unwrap_or(0),
-        engine: None,
-    };
     Ok(Prepared {
         scene,
         options,

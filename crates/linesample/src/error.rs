@@ -77,6 +77,17 @@ pub enum MethodError {
         /// The engines that run it, comma-separated.
         supported: String,
     },
+    /// A piece cap was asked of an engine that does not keep pieces per sample.
+    #[error(
+        "{method} on the {engine} engine resolves whole rows at once, so a cap on the pieces \
+         of one sample cannot apply there (a capped render runs on the pixel engine)"
+    )]
+    CapEngine {
+        /// The method's name.
+        method: String,
+        /// The engine asked for.
+        engine: &'static str,
+    },
 }
 
 /// The method names as [`MethodError::Unknown`] lists them (the registry, `crate::method`,

@@ -132,15 +132,24 @@ pub struct MemoryEstimate {
     pub image: u64,
     /// The screen triangles: one per source triangle (clipping and perspective colour
     /// subdivision can make more; most scenes make fewer, outside the view), and a textured
-    /// one's texture planes ([`crate::setup::ScreenTexture`], boxed). The textures' texels
-    /// are the scene's, shared, and not counted.
+    /// one's texture planes ([`crate::setup::ScreenTexture`], boxed), with the filter's
+    /// tables ([`FILTER_TABLE_BYTES`]). The textures' texels are the scene's, shared, and
+    /// not counted.
     pub triangles: u64,
     /// The lists that find a pixel's or a line's triangles, whichever an engine builds: the
     /// triangle grid of the per-pixel engines (its cell offsets and an entry per 8-pixel
     /// cell each triangle's bounds meet, [`grid_entries`]) or the scanline engines' band
-    /// lists ([`LIST_BYTES_PER_TRIANGLE`] a triangle of a few pixels), the larger.
+    /// lists ([`LIST_BYTES_PER_TRIANGLE`] a triangle of a few pixels), the larger; for one
+    /// method on one engine (`crate::render::memory_estimate`), what that engine builds.
     pub lists: u64,
+    /// Per-pixel flags beyond the image: `line:hybrid`'s mask (two bytes a pixel), else 0.
+    pub mask: u64,
 }
+
+/// The most bytes a filter's tables hold ([`Filter`]): the Gaussian's two angle tables
+/// of at most 16 384 middle cubics (32 bytes each) and 1 025 ends, about 1.08 MiB; the
+/// separable profiles' are smaller. Counted with the triangles, as part of the frame.
+pub const FILTER_TABLE_BYTES: u64 = 5 << 18;
 
 /// How far beyond a triangle's bounds the grids reach, in pixels, counted by
 /// [`grid_entries`]: the farthest any method looks (`widest_reach`: 2.2 px for the
@@ -165,41 +174,68 @@ pub fn grid_entries(scene: &Scene) -> u64 {
             .min((side / cell).ceil() - 1.0);
         (hi - lo + 1.0).max(0.0)
     };
-    scene
-        .triangles
-        .iter()
-        .map(|t| {
-            let screen = match &scene.camera {
-                None => Some(t.v.map(|v| (v.x, v.y))),
-                Some(cam) => {
-                    let view = t.v.map(|v| cam.to_view(v));
-                    view.iter()
-                        .all(|v| v.z >= cam.near() && v.z > 0.0)
-                        .then(|| {
-                            view.map(|v| {
-                                let p = cam.project(v);
-                                (p.x, p.y)
-                            })
-                        })
-                }
-            };
-            let Some(p) = screen else {
-                return whole;
-            };
-            let (x0, x1) = (
-                p[0].0.min(p[1].0).min(p[2].0),
-                p[0].0.max(p[1].0).max(p[2].0),
-            );
-            let (y0, y1) = (
-                p[0].1.min(p[1].1).min(p[2].1),
-                p[0].1.max(p[1].1).max(p[2].1),
-            );
-            if !(x0.is_finite() && x1.is_finite() && y0.is_finite() && y1.is_finite()) {
-                return whole;
-            }
-            (cells(x0, x1, w) * cells(y0, y1, h)) as u64
+    screen_boxes(scene)
+        .map(|b| match b {
+            None => whole,
+            Some([x0, y0, x1, y1]) => (cells(x0, x1, w) * cells(y0, y1, h)) as u64,
         })
         .fold(0u64, u64::saturating_add)
+}
+
+/// The entries of lists of triangles by bands of `rows` image rows (the scanline engines'
+/// row bands and strips): for each triangle, the bands its screen bounds, grown by `reach`
+/// pixels, meet inside the image (a triangle reaching behind a camera's near plane, all of
+/// them). `O(triangles)`, before anything is set up.
+pub fn band_entries(scene: &Scene, rows: u32, reach: f64) -> u64 {
+    let h = scene.height as f64;
+    let rows = rows.max(1) as f64;
+    let all = (h / rows).ceil();
+    screen_boxes(scene)
+        .map(|b| match b {
+            None => all as u64,
+            Some([_, y0, _, y1]) => {
+                let lo = ((y0 - reach) / rows).floor().max(0.0);
+                let hi = ((y1 + reach) / rows).floor().min(all - 1.0);
+                (hi - lo + 1.0).max(0.0) as u64
+            }
+        })
+        .fold(0u64, u64::saturating_add)
+}
+
+/// Each triangle's screen bounds `[x0, y0, x1, y1]` before clipping (under a camera its
+/// projected vertices'), or `None` where they are not known to be finite (a vertex behind
+/// the near plane): what the estimates count as covering the whole image.
+fn screen_boxes(scene: &Scene) -> impl Iterator<Item = Option<[f64; 4]>> + '_ {
+    scene.triangles.iter().map(|t| {
+        let p = match &scene.camera {
+            None => t.v.map(|v| (v.x, v.y)),
+            Some(cam) => {
+                let view = t.v.map(|v| cam.to_view(v));
+                if !view.iter().all(|v| v.z >= cam.near() && v.z > 0.0) {
+                    return None;
+                }
+                view.map(|v| {
+                    let p = cam.project(v);
+                    (p.x, p.y)
+                })
+            }
+        };
+        let b = [
+            p[0].0.min(p[1].0).min(p[2].0),
+            p[0].1.min(p[1].1).min(p[2].1),
+            p[0].0.max(p[1].0).max(p[2].0),
+            p[0].1.max(p[1].1).max(p[2].1),
+        ];
+        b.iter().all(|x| x.is_finite()).then_some(b)
+    })
+}
+
+/// The bytes of a triangle grid of `scene` ([`crate::accel::TriangleGrid`]): its cell
+/// offsets, built twice (counts, and the fill cursor), and an entry per cell each triangle
+/// meets ([`grid_entries`]).
+pub fn grid_bytes(scene: &Scene) -> u64 {
+    let cells = (scene.width as u64).div_ceil(8) * (scene.height as u64).div_ceil(8);
+    (cells + 1) * 8 + grid_entries(scene) * 4
 }
 
 /// The scanline engines' band lists per triangle of a few pixels, in bytes: the row bands'
@@ -213,15 +249,25 @@ impl MemoryEstimate {
     /// The estimate for rendering `scene` (the per-thread buffers of every engine are
     /// `O(width)` and not counted).
     pub fn of(scene: &Scene) -> MemoryEstimate {
+        let n = scene.triangles.len() as u64;
+        let cells = (scene.width as u64).div_ceil(8) * (scene.height as u64).div_ceil(8);
+        let lists = (cells + 1) * 4 + (grid_entries(scene) * 4).max(n * LIST_BYTES_PER_TRIANGLE);
+        MemoryEstimate::with_lists(scene, lists, 0)
+    }
+
+    /// The image and the triangles of rendering `scene`, with `lists` and `mask` bytes as a
+    /// caller that knows the engine counts them (`crate::render::memory_estimate`).
+    pub fn with_lists(scene: &Scene, lists: u64, mask: u64) -> MemoryEstimate {
         let pixels = scene.width as u64 * scene.height as u64;
         let n = scene.triangles.len() as u64;
         let textured = scene.triangles.iter().filter(|t| t.tex.is_some()).count() as u64;
-        let cells = (scene.width as u64).div_ceil(8) * (scene.height as u64).div_ceil(8);
         MemoryEstimate {
             image: pixels * (12 + 3),
             triangles: n * std::mem::size_of::<ScreenTriangle>() as u64
-                + textured * std::mem::size_of::<ScreenTexture>() as u64,
-            lists: (cells + 1) * 4 + (grid_entries(scene) * 4).max(n * LIST_BYTES_PER_TRIANGLE),
+                + textured * std::mem::size_of::<ScreenTexture>() as u64
+                + FILTER_TABLE_BYTES,
+            lists,
+            mask,
         }
     }
 
@@ -233,18 +279,26 @@ impl MemoryEstimate {
     /// rows (it is rounded up to whole chunks, and no engine's chunk exceeds 64 rows), plus
     /// one row of the encoder (12 bytes a pixel). Capped at the in-memory figure.
     pub fn streamed(scene: &Scene, band_rows: u32) -> MemoryEstimate {
-        let whole = MemoryEstimate::of(scene);
+        MemoryEstimate::of(scene).in_bands(scene.width, band_rows)
+    }
+
+    /// This estimate with the image part of [`MemoryEstimate::streamed`]: the rows held at
+    /// once by a render `width` pixels wide streamed in bands of `band_rows` rows.
+    pub fn in_bands(self, width: u32, band_rows: u32) -> MemoryEstimate {
         let band = band_rows.max(1) as u64;
         let rows = band + 3 * (band + 63) + 1;
         MemoryEstimate {
-            image: (rows * scene.width as u64 * 12).min(whole.image),
-            ..whole
+            image: (rows * width as u64 * 12).min(self.image),
+            ..self
         }
     }
 
     /// The sum.
     pub fn total(&self) -> u64 {
-        self.image + self.triangles + self.lists
+        self.image
+            .saturating_add(self.triangles)
+            .saturating_add(self.lists)
+            .saturating_add(self.mask)
     }
 }
 

@@ -9,12 +9,13 @@
 //! `O(width × band)` pixels instead of the image, with the same pixels as [`render`].
 
 use crate::engine::{Engine, Progress, Renderer};
-use crate::error::RenderError;
+use crate::error::{MethodError, RenderError};
 use crate::film::Image;
 use crate::filter::FilterSpec;
-use crate::frame::Frame;
+use crate::frame::{Frame, MemoryEstimate};
 use crate::method::Method;
 use crate::scene::Scene;
+use crate::visibility::cap::PieceCap;
 
 pub use crate::method::DEFAULT_SPP;
 
@@ -29,6 +30,9 @@ pub struct RenderOptions {
     pub seed: u64,
     /// Engine; `None` for the method's fastest ([`Engine::default_for`]).
     pub engine: Option<Engine>,
+    /// The most pieces one sample keeps ([`crate::visibility::cap`], issue 30's bounded
+    /// memory per sample); `None`, the default, keeps all (the exact methods).
+    pub max_pieces: Option<PieceCap>,
 }
 
 impl Default for RenderOptions {
@@ -39,6 +43,7 @@ impl Default for RenderOptions {
             filter: FilterSpec::default(),
             seed: 0,
             engine: None,
+            max_pieces: None,
         }
     }
 }
@@ -65,8 +70,63 @@ pub fn render_frame(
     if options.filter != *frame.filter_spec() {
         return Err(RenderError::FilterMismatch);
     }
-    let renderer = Renderer::new(frame, options.method, options.engine, options.seed)?;
-    Ok(renderer.render(progress))
+    Ok(renderer_for(frame, options)?.render(progress))
+}
+
+/// The renderer of `options` over `frame` (checked as [`Renderer::with_cap`] checks).
+fn renderer_for<'f>(
+    frame: &'f Frame,
+    options: &RenderOptions,
+) -> Result<Renderer<'f>, MethodError> {
+    Renderer::with_cap(
+        frame,
+        options.method,
+        options.engine,
+        options.seed,
+        options.max_pieces,
+    )
+}
+
+/// What a render of `scene` with `options` will hold in memory at the most, before anything
+/// is set up: the image and the screen triangles ([`MemoryEstimate::with_lists`]) and the
+/// lists the chosen engine builds ([`Engine::chosen`]; issue 30 item 4, "a budget that
+/// counts everything"):
+/// - the **scanline** engine: the row bands of 16 rows (20 bytes an entry and 8 while
+///   binned, 8 a triangle for its band range, [`crate::frame::band_entries`] with the
+///   widest reach), and for the line methods the strips' column lists (4 bytes an entry and
+///   8 while binned);
+/// - the **pixel** and **bands** engines: the triangle grid ([`crate::frame::grid_bytes`]);
+/// - **`line:hybrid`**: its mask (two flags a pixel), the grid of its exact pixels, the cells
+///   that pair its triangles (counted as another grid) and its line part's lists (on the
+///   pixel engine a second grid);
+/// - the **subrows** engine: [`MemoryEstimate::of`]'s lists, the larger of both kinds.
+///
+/// Per-thread buffers (`O(width)` and a sample's pieces, which `max_pieces` bounds) are not
+/// counted. A test renders every method under a counting allocator and checks that the
+/// estimate holds what was allocated (`tests/memory_estimate.rs`).
+pub fn memory_estimate(scene: &Scene, options: &RenderOptions) -> MemoryEstimate {
+    use crate::frame::{band_entries, grid_bytes, GRID_REACH};
+    let engine = Engine::chosen(options.method, options.engine, options.max_pieces);
+    let n = scene.triangles.len() as u64;
+    let pixels = scene.width as u64 * scene.height as u64;
+    let row_bands = || {
+        let bands = scene.height.div_ceil(16) as u64;
+        band_entries(scene, 16, GRID_REACH) * (20 + 8) + n * 8 + (bands + 1) * 4
+    };
+    let strips = || {
+        let rows = crate::engine::scanline::strip_rows(scene.width);
+        band_entries(scene, rows, GRID_REACH + 2.0) * (4 + 8) + n * 8
+    };
+    let grid = || grid_bytes(scene);
+    let (lists, mask) = match (options.method, engine) {
+        (Method::LineHybrid, Engine::Pixel) => (3 * grid(), 2 * pixels),
+        (Method::LineHybrid, _) => (2 * grid() + row_bands() + strips(), 2 * pixels),
+        (Method::Regular, Engine::Scanline) => (row_bands(), 0),
+        (_, Engine::Scanline) => (row_bands() + strips(), 0),
+        (_, Engine::Pixel | Engine::Bands) => (grid(), 0),
+        (_, Engine::Subrows) => (MemoryEstimate::of(scene).lists, 0),
+    };
+    MemoryEstimate::with_lists(scene, lists, mask)
 }
 
 /// Rows per band of a streamed render ([`render_bands`]) of an image `width` pixels wide:
@@ -122,8 +182,7 @@ pub fn render_frame_bands<E>(
     if options.filter != *frame.filter_spec() {
         return Err(RenderError::FilterMismatch.into());
     }
-    let renderer = Renderer::new(frame, options.method, options.engine, options.seed)
-        .map_err(RenderError::from)?;
+    let renderer = renderer_for(frame, options).map_err(RenderError::from)?;
     renderer
         .render_bands(band_rows, progress, sink)
         .map_err(BandsError::Sink)

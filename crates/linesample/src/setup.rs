@@ -253,6 +253,24 @@ impl ScreenTriangle {
         (self.depth0 + dx + dy, slack)
     }
 
+    /// Whether the rectangle `r` (`[x0, y0, x1, y1]`) lies outside the triangle: all four
+    /// corners outside one edge by more than the rounding of the edge function there (a
+    /// separating line). Conservative: a rectangle that touches the triangle, or nearly, is
+    /// not outside.
+    pub fn misses_rect(&self, r: [f64; 4]) -> bool {
+        let b = self.bounds;
+        if r[2] < b[0] || r[3] < b[1] || r[0] > b[2] || r[1] > b[3] {
+            return true;
+        }
+        let corners = rect_corners(r);
+        self.edges.iter().any(|e| {
+            corners.iter().all(|&(x, y)| {
+                let (u, v) = (e.a * (x - e.origin.x), e.b * (y - e.origin.y));
+                u + v < -DEPTH_BOUND_SLACK * (u.abs() + v.abs())
+            })
+        })
+    }
+
     /// A lower bound of the depth [`Self::depth_at`] gives anywhere on the part of the
     /// triangle inside the rectangle `r` (`[x0, y0, x1, y1]`): the larger of its vertices'
     /// least depth and its plane's least over `r`'s corners (a plane's least value on a

@@ -66,6 +66,7 @@ fn options(method: Method, filter: FilterKind, engine: Option<Engine>) -> Render
         filter: FilterSpec::of(filter),
         seed: SEED,
         engine,
+        max_pieces: None,
     }
 }
 

@@ -44,6 +44,7 @@ use crate::method::regular::Regular;
 use crate::method::Method;
 use crate::sample::line::Axis;
 use crate::sample::stratified::Sampler;
+use crate::visibility::cap::PieceCap;
 use std::sync::{Arc, OnceLock};
 
 /// A progress callback: called with the number of rows finished since its last call, from
@@ -100,6 +101,21 @@ impl Engine {
             .into_iter()
             .find(|e| e.runs(method))
             .unwrap_or(Engine::Pixel)
+    }
+}
+
+impl Engine {
+    /// The engine a render of `method` runs on when `engine` is asked for (`None`: the
+    /// default, [`Engine::default_for`], or the pixel engine under a piece cap that changes
+    /// the method, [`Renderer::with_cap`]).
+    pub fn chosen(method: Method, engine: Option<Engine>, cap: Option<PieceCap>) -> Engine {
+        match engine {
+            Some(e) => e,
+            None if cap.is_some() && caps(method) && job(Engine::Pixel, method).is_some() => {
+                Engine::Pixel
+            }
+            None => Engine::default_for(method),
+        }
     }
 }
 
@@ -175,6 +191,12 @@ pub struct Renderer<'f> {
     frame: &'f Frame,
     bound: Bound,
     seed: u64,
+    cap: Option<PieceCap>,
+}
+
+/// Whether a piece cap changes `method` (it keeps more than one surface per sample).
+fn caps(method: Method) -> bool {
+    !matches!(method, Method::Regular | Method::Point { .. })
 }
 
 /// A [`Job`] with what it reads beyond the frame: the per-pixel and bands engines read the
@@ -211,7 +233,30 @@ impl<'f> Renderer<'f> {
         engine: Option<Engine>,
         seed: u64,
     ) -> Result<Self, MethodError> {
-        let engine = engine.unwrap_or_else(|| Engine::default_for(method));
+        Self::with_cap(frame, method, engine, seed, None)
+    }
+
+    /// [`Renderer::new`] with at most `cap` pieces kept per sample
+    /// ([`crate::visibility::cap`]): segments per line sample (`line`, `line:corrected`,
+    /// `line:N`, and `line:hybrid`'s line part), triangles per footprint (`analytic`, and
+    /// the hybrid's exact pixels). Those run on the pixel engine then (the default engine
+    /// with a cap; the scanline engine, which resolves whole rows at once, is refused).
+    /// `regular` and `point:N` keep one surface per sample already and do not change.
+    /// `None` is [`Renderer::new`].
+    pub fn with_cap(
+        frame: &'f Frame,
+        method: Method,
+        engine: Option<Engine>,
+        seed: u64,
+        cap: Option<PieceCap>,
+    ) -> Result<Self, MethodError> {
+        if engine == Some(Engine::Scanline) && cap.is_some() && caps(method) {
+            return Err(MethodError::CapEngine {
+                method: method.to_string(),
+                engine: Engine::Scanline.name(),
+            });
+        }
+        let engine = Engine::chosen(method, engine, cap);
         let job = job(engine, method).ok_or_else(|| MethodError::Engine {
             method: method.to_string(),
             engine: engine.name(),
@@ -263,7 +308,12 @@ impl<'f> Renderer<'f> {
                 }
             }
         };
-        Ok(Renderer { frame, bound, seed })
+        Ok(Renderer {
+            frame,
+            bound,
+            seed,
+            cap,
+        })
     }
 
     /// Renders the frame. `progress`, if given, is told of the rows finished.
@@ -392,11 +442,15 @@ impl<'f> Renderer<'f> {
                 scanline::centres::render_regular_rows_with(bands, tris, size, rows, bg, progress)
             }
             Bound::PixelLine(placement, grid) => {
-                let e = LineEstimator::new(tris, grid, filter, bg).with_placement(*placement);
+                let e = LineEstimator::new(tris, grid, filter, bg)
+                    .with_placement(*placement)
+                    .with_cap(self.cap);
                 pixel::sweep_rows(&e, size, rows, progress)
             }
             Bound::PixelDirected(placement, d, grid) => {
-                let line = LineEstimator::new(tris, grid, filter, bg).with_placement(*placement);
+                let line = LineEstimator::new(tris, grid, filter, bg)
+                    .with_placement(*placement)
+                    .with_cap(self.cap);
                 let e = DirectedEstimator::new(line, *d, self.seed);
                 pixel::sweep_rows(&e, size, rows, progress)
             }
@@ -409,9 +463,10 @@ impl<'f> Renderer<'f> {
                 pixel::sweep_rows(&e, size, rows, progress)
             }
             Bound::PixelAnalytic(grid) => {
-                pixel::sweep_rows(&Analytic::new(tris, grid, filter, bg), size, rows, progress)
+                let e = Analytic::new(tris, grid, filter, bg).with_cap(self.cap);
+                pixel::sweep_rows(&e, size, rows, progress)
             }
-            Bound::Hybrid(h) => h.render_rows(self.frame, rows, progress),
+            Bound::Hybrid(h) => h.render_rows(self.frame, rows, self.cap, progress),
             Bound::Bands { spp, sampler, grid } => {
                 let e = bands::Supersampler {
                     tris,
@@ -516,13 +571,19 @@ impl HybridBound {
         }
     }
 
-    fn render_rows(&self, f: &Frame, rows: std::ops::Range<u32>, progress: Progress<'_>) -> Image {
+    fn render_rows(
+        &self,
+        f: &Frame,
+        rows: std::ops::Range<u32>,
+        cap: Option<PieceCap>,
+        progress: Progress<'_>,
+    ) -> Image {
         let (tris, filter, bg) = (f.triangles(), f.filter(), f.background());
         let size = (f.width(), f.height());
         match &self.line_grid {
             Some(line_grid) => {
                 let grids = (&**line_grid, &*self.grid);
-                let e = Hybrid::new(tris, grids, filter, bg, &self.mask);
+                let e = Hybrid::new(tris, grids, filter, bg, &self.mask).with_cap(cap);
                 pixel::sweep_rows(&e, size, rows, progress)
             }
             None => {

@@ -214,6 +214,7 @@ fn one_frame_renders_every_method_as_a_fresh_setup_does() {
             filter: spec,
             seed: 1,
             engine: None,
+            max_pieces: None,
         };
         let shared = crate::render_frame(&frame, &options, None).unwrap();
         let fresh = crate::render(&scene, &options, None).unwrap();
@@ -492,6 +493,7 @@ fn point_sampling_asks_its_progress_callback_within_a_band() {
     );
 }
 
+mod cap;
 mod textures;
 
 /// The weighted schedule hands every chunk, with its own index and its own slice, to exactly

@@ -62,6 +62,7 @@ use crate::method::line::{self, LineEstimator};
 use crate::method::placement::Placement;
 use crate::method::{Estimator, Method, MethodInfo};
 use crate::setup::{rect_corners, ScreenTriangle, DEPTH_BOUND_SLACK};
+use crate::visibility::cap::PieceCap;
 use crate::visibility::region;
 use glam::{DVec2, DVec3};
 
@@ -610,6 +611,16 @@ impl<'a> Hybrid<'a> {
                 .with_placement(Placement::Distance),
             analytic: Analytic::new(tris, analytic_grid, filter, background),
             mask,
+        }
+    }
+
+    /// The same hybrid with at most `cap` pieces per sample in both of its parts
+    /// ([`crate::visibility::cap`]).
+    pub fn with_cap(self, cap: Option<PieceCap>) -> Self {
+        Hybrid {
+            line: self.line.with_cap(cap),
+            analytic: self.analytic.with_cap(cap),
+            ..self
         }
     }
 }

@@ -15,6 +15,7 @@
 //!   the paper's culling of obscured edges);
 //! - a **created** edge where two interpenetrating segments swap order.
 
+pub mod cap;
 pub mod cull;
 pub mod region;
 
@@ -80,6 +81,8 @@ pub struct Scratch {
     depths: Vec<cull::DepthSpan>,
     hidden: Vec<bool>,
     cull: cull::CullScratch,
+    /// Sort keys of the piece cap ([`cap`]): least depth's ordered bits, source, position.
+    keys: Vec<(u64, u32, usize)>,
 }
 
 /// Drops from `segs` the segments hidden everywhere along a sample of half-length `radius`
@@ -97,6 +100,11 @@ pub fn cull_hidden(segs: &mut Vec<Segment>, radius: f64, scratch: &mut Scratch) 
     if !cull::worth_culling(segs.len(), covered, 2.0 * radius) {
         return 0;
     }
+    cull_segments(segs, radius, scratch)
+}
+
+/// [`cull_hidden`] whether or not the sample is worth it (the piece cap's exact step).
+fn cull_segments(segs: &mut Vec<Segment>, radius: f64, scratch: &mut Scratch) -> usize {
     let Scratch {
         depths,
         hidden,

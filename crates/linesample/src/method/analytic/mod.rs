@@ -47,6 +47,7 @@ use crate::accel::{TriangleGrid, CELL};
 use crate::filter::Filter;
 use crate::method::{Estimator, Method, MethodInfo};
 use crate::setup::ScreenTriangle;
+use crate::visibility::cap::{self, PieceCap};
 use crate::visibility::region;
 use glam::{DVec2, DVec3};
 use radial::RadialGaussian;
@@ -122,6 +123,8 @@ pub struct Scratch {
     cells_seen: Vec<Option<Option<Vec<u32>>>>,
     /// The row of cells they are for.
     cell_row: Option<u32>,
+    /// Sort keys of the piece cap ([`cap::nearest_triangles`]).
+    keys: Vec<(u64, u32, usize)>,
 }
 
 /// The filtered value at `centre` of the scene made of `tris[k]` for `k` in `candidates`
@@ -204,6 +207,8 @@ pub struct Analytic<'a> {
     grid: &'a TriangleGrid,
     integrator: FilterIntegrator,
     background: DVec3,
+    /// The most triangles a footprint keeps ([`cap`]); `None`: all (exact).
+    cap: Option<PieceCap>,
 }
 
 impl<'a> Analytic<'a> {
@@ -219,7 +224,14 @@ impl<'a> Analytic<'a> {
             grid,
             integrator: FilterIntegrator::new(filter),
             background,
+            cap: None,
         }
+    }
+
+    /// The same estimator with at most `cap` triangles kept per footprint, the nearest
+    /// ([`cap::nearest_triangles`]); `None` keeps all (exact).
+    pub fn with_cap(self, cap: Option<PieceCap>) -> Self {
+        Analytic { cap, ..self }
     }
 
     /// The exact value of pixel `(i, j)`.
@@ -232,8 +244,40 @@ impl<'a> Analytic<'a> {
     pub fn pixel(&self, i: u32, j: u32, scratch: &mut Scratch) -> DVec3 {
         let centre = DVec2::new(i as f64 + 0.5, j as f64 + 0.5);
         let candidates = self.grid.candidates(i, j);
+        let r = self.integrator.radius();
+        let square = [centre.x - r, centre.y - r, centre.x + r, centre.y + r];
+        let mut seen = std::mem::take(&mut scratch.seen);
+        let culled = self.cull_into(i, j, candidates, square, scratch, &mut seen);
+        let list: &[u32] = if culled { &seen } else { candidates };
+        let value = match self.cap {
+            Some(cap) if list.len() > cap.get() => {
+                if !culled {
+                    seen.clear();
+                    seen.extend_from_slice(candidates);
+                }
+                cap::nearest_triangles(self.tris, &mut seen, square, cap, &mut scratch.keys);
+                self.value_of(&seen, centre, scratch)
+            }
+            _ => self.value_of(list, centre, scratch),
+        };
+        scratch.seen = seen;
+        value
+    }
+
+    /// The candidates of pixel `(i, j)` that may be seen in its footprint's `square`, into
+    /// `seen`; `false` (and `seen` untouched) where they are the grid's list as it is (few
+    /// candidates, or a cell that nothing covers).
+    fn cull_into(
+        &self,
+        i: u32,
+        j: u32,
+        candidates: &[u32],
+        square: [f64; 4],
+        scratch: &mut Scratch,
+        seen: &mut Vec<u32>,
+    ) -> bool {
         if candidates.len() < region::MIN_CANDIDATES {
-            return self.value_of(candidates, centre, scratch);
+            return false;
         }
         let r = self.integrator.radius();
         // First for the grid cell's pixels together (their candidates are the cell's; what
@@ -257,14 +301,10 @@ impl<'a> Analytic<'a> {
             region::visible_candidates(self.tris, candidates, cell_box, &mut out).then_some(out)
         });
         let Some(cell_seen) = cell_seen else {
-            return self.value_of(candidates, centre, scratch);
+            return false;
         };
-        let square = [centre.x - r, centre.y - r, centre.x + r, centre.y + r];
-        let mut seen = std::mem::take(&mut scratch.seen);
-        region::visible_candidates(self.tris, cell_seen, square, &mut seen);
-        let value = self.value_of(&seen, centre, scratch);
-        scratch.seen = seen;
-        value
+        region::visible_candidates(self.tris, cell_seen, square, seen);
+        true
     }
 
     /// [`filter_triangles`] of `candidates` about `centre`.

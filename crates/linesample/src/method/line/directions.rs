@@ -238,11 +238,19 @@ impl<'a> DirectedEstimator<'a> {
         let e = &self.line;
         let s = DirectedSample::at_angle(center, phi, e.half_length);
         let mut segs = std::mem::take(&mut scratch.segments);
-        segs.clear();
-        for &idx in candidates {
+        let hits = candidates.iter().filter_map(|&idx| {
             let t = &e.tris[idx as usize];
-            if s.may_hit(&t.bounds) {
-                segs.extend(intersect_directed(t, idx, &s));
+            s.may_hit(&t.bounds)
+                .then(|| intersect_directed(t, idx, &s))
+                .flatten()
+        });
+        match e.cap {
+            None => {
+                segs.clear();
+                segs.extend(hits);
+            }
+            Some(cap) => {
+                crate::visibility::cap::collect(hits, cap, s.radius, &mut segs, &mut scratch.vis)
             }
         }
         crate::visibility::cull_hidden(&mut segs, s.radius, &mut scratch.vis);

@@ -55,6 +55,7 @@ use crate::method::{Estimator, Method, MethodInfo};
 use crate::sample::directed::SampleLine;
 use crate::sample::line::{intersect, Axis, LineSample, Segment};
 use crate::setup::ScreenTriangle;
+use crate::visibility::cap::PieceCap;
 use crate::visibility::{self, BoundaryKind, Visible};
 use glam::{DVec2, DVec3};
 
@@ -166,6 +167,8 @@ pub struct LineEstimator<'a> {
     footprint: f64,
     /// The cells textured pieces are read in ([`textured::by_cells`]).
     cells: textured::Cells,
+    /// The most segments a sample keeps ([`visibility::cap`]); `None`: all of them.
+    cap: Option<PieceCap>,
 }
 
 impl<'a> LineEstimator<'a> {
@@ -200,7 +203,14 @@ impl<'a> LineEstimator<'a> {
             half_length: footprint,
             footprint,
             cells,
+            cap: None,
         }
+    }
+
+    /// The same estimator with at most `cap` segments kept per sample
+    /// ([`visibility::cap`]); `None` keeps all (the paper's estimator).
+    pub fn with_cap(self, cap: Option<PieceCap>) -> Self {
+        LineEstimator { cap, ..self }
     }
 
     /// The same estimator with boundaries placed by `placement` (the paper's by default; see
@@ -232,14 +242,19 @@ impl<'a> LineEstimator<'a> {
     /// Intersects a sample with the candidate triangles, in candidate order.
     pub fn segments(&self, s: &LineSample, candidates: &[u32], out: &mut Vec<Segment>) {
         out.clear();
-        for &idx in candidates {
+        out.extend(self.hits(s, candidates));
+    }
+
+    /// The segments of a sample, in candidate order.
+    fn hits<'s>(
+        &'s self,
+        s: &'s LineSample,
+        candidates: &'s [u32],
+    ) -> impl Iterator<Item = Segment> + 's {
+        candidates.iter().filter_map(move |&idx| {
             let t = &self.tris[idx as usize];
-            if s.may_hit(&t.bounds) {
-                if let Some(seg) = intersect(t, idx, s) {
-                    out.push(seg);
-                }
-            }
-        }
+            s.may_hit(&t.bounds).then(|| intersect(t, idx, s)).flatten()
+        })
     }
 
     /// Evaluates one line sample.
@@ -250,7 +265,13 @@ impl<'a> LineEstimator<'a> {
         scratch: &mut Scratch,
     ) -> SampleResult {
         let mut segs = std::mem::take(&mut scratch.segments);
-        self.segments(s, candidates, &mut segs);
+        match self.cap {
+            None => self.segments(s, candidates, &mut segs),
+            Some(cap) => {
+                let hits = self.hits(s, candidates);
+                visibility::cap::collect(hits, cap, s.radius, &mut segs, &mut scratch.vis);
+            }
+        }
         visibility::cull_hidden(&mut segs, s.radius, &mut scratch.vis);
         visibility::resolve(&segs, s.radius, &mut scratch.vis, &mut scratch.visible);
         let result = self.filter_visible(s, &segs, &scratch.visible, &mut scratch.places);
