@@ -167,7 +167,11 @@ pub fn line_crossing(e: &EdgeEquation, axis: Axis, line: f64) -> LineCrossing {
 /// sample's own end, not an edge. Choosing on `X` rather than on `t = X − c` keeps the choice
 /// the same for every pixel of the line even where two crossings a rounding apart (the two
 /// edges at a vertex on the line) round to one `t`.
-#[inline]
+///
+/// Always inlined: with a second caller (the piece cap's gathering) the compiler stopped
+/// inlining it into `LineEstimator::segments`, 4 % more instructions on the per-pixel engine
+/// (callgrind, the starburst at 256²).
+#[inline(always)]
 pub fn intersect(tri: &ScreenTriangle, index: u32, s: &LineSample) -> Option<Segment> {
     let (cx, cy) = (s.center.x, s.center.y);
     let (line, along) = match s.axis {

@@ -248,17 +248,19 @@ impl<'a> Analytic<'a> {
         let square = [centre.x - r, centre.y - r, centre.x + r, centre.y + r];
         let mut seen = std::mem::take(&mut scratch.seen);
         let culled = self.cull_into(i, j, candidates, square, scratch, &mut seen);
-        let list: &[u32] = if culled { &seen } else { candidates };
         let value = match self.cap {
-            Some(cap) if list.len() > cap.get() => {
+            None if culled => self.value_of(&seen, centre, scratch),
+            None => self.value_of(candidates, centre, scratch),
+            Some(cap) => {
                 if !culled {
                     seen.clear();
                     seen.extend_from_slice(candidates);
                 }
-                cap::nearest_triangles(self.tris, &mut seen, square, cap, &mut scratch.keys);
+                if seen.len() > cap.get() {
+                    cap::nearest_triangles(self.tris, &mut seen, square, cap, &mut scratch.keys);
+                }
                 self.value_of(&seen, centre, scratch)
             }
-            _ => self.value_of(list, centre, scratch),
         };
         scratch.seen = seen;
         value

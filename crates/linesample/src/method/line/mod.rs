@@ -242,10 +242,32 @@ impl<'a> LineEstimator<'a> {
     /// Intersects a sample with the candidate triangles, in candidate order.
     pub fn segments(&self, s: &LineSample, candidates: &[u32], out: &mut Vec<Segment>) {
         out.clear();
-        out.extend(self.hits(s, candidates));
+        for &idx in candidates {
+            let t = &self.tris[idx as usize];
+            if s.may_hit(&t.bounds) {
+                if let Some(seg) = intersect(t, idx, s) {
+                    out.push(seg);
+                }
+            }
+        }
     }
 
-    /// The segments of a sample, in candidate order.
+    /// [`Self::segments`] under a piece cap ([`visibility::cap::collect`]). Kept out of line:
+    /// inlined into [`Self::sample`], it slowed the uncapped per-pixel engine by 4–11 %.
+    #[inline(never)]
+    fn capped_segments(
+        &self,
+        s: &LineSample,
+        candidates: &[u32],
+        cap: PieceCap,
+        out: &mut Vec<Segment>,
+        scratch: &mut visibility::Scratch,
+    ) {
+        visibility::cap::collect(self.hits(s, candidates), cap, s.radius, out, scratch);
+    }
+
+    /// The segments of a sample, in candidate order ([`Self::segments`] as an iterator, for
+    /// the piece cap).
     fn hits<'s>(
         &'s self,
         s: &'s LineSample,
@@ -267,10 +289,7 @@ impl<'a> LineEstimator<'a> {
         let mut segs = std::mem::take(&mut scratch.segments);
         match self.cap {
             None => self.segments(s, candidates, &mut segs),
-            Some(cap) => {
-                let hits = self.hits(s, candidates);
-                visibility::cap::collect(hits, cap, s.radius, &mut segs, &mut scratch.vis);
-            }
+            Some(cap) => self.capped_segments(s, candidates, cap, &mut segs, &mut scratch.vis),
         }
         visibility::cull_hidden(&mut segs, s.radius, &mut scratch.vis);
         visibility::resolve(&segs, s.radius, &mut scratch.vis, &mut scratch.visible);
