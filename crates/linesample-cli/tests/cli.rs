@@ -155,7 +155,8 @@ fn scene_command_prints_json_that_renders() {
 
 /// A deep scene whose triangle grid alone is beyond the budget is refused at once, naming
 /// the lists (the estimate counted four grid cells a triangle, and 10⁵ triangles ±800 px
-/// wide at 1024² hold 2 GB of them: issue 30).
+/// wide at 1024² hold 2 GB of them: issue 30; built in windows of rows now, a window and
+/// the largest quantum of rows, about 360 MiB, are counted).
 #[test]
 fn a_deep_scene_beyond_the_memory_budget_is_refused_before_it_starts() {
     let dir = tempfile::tempdir().unwrap();
@@ -175,7 +176,7 @@ fn a_deep_scene_beyond_the_memory_budget_is_refused_before_it_starts() {
             "--method",
             "point:16",
             "--max-memory",
-            "512M",
+            "256M",
             "-o",
         ])
         .arg(&out)
@@ -183,7 +184,7 @@ fn a_deep_scene_beyond_the_memory_budget_is_refused_before_it_starts() {
         .failure();
     let err = String::from_utf8_lossy(&assert.get_output().stderr).to_string();
     assert!(
-        err.contains("more than --max-memory 512 MiB") && err.contains("lists"),
+        err.contains("more than --max-memory 256 MiB") && err.contains("lists"),
         "{err}"
     );
     assert!(!out.exists());

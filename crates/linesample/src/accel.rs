@@ -14,7 +14,10 @@ pub const CELL: u32 = 8;
 #[derive(Clone, Debug)]
 pub struct TriangleGrid {
     cols: u32,
+    /// The image's rows of cells.
     rows: u32,
+    /// The first row of cells held ([`TriangleGrid::for_rows`]; 0 for the whole image).
+    row0: u32,
     offsets: Vec<u32>,
     items: Vec<u32>,
 }
@@ -22,20 +25,42 @@ pub struct TriangleGrid {
 impl TriangleGrid {
     /// Bins `tris` for an image of `width × height`, with bounds expanded by `margin`.
     pub fn new(tris: &[ScreenTriangle], width: u32, height: u32, margin: f64) -> Self {
+        Self::for_rows(tris, width, height, margin, 0..height)
+    }
+
+    /// [`TriangleGrid::new`] for the cells of the image's pixel rows `rows` only: the same
+    /// lists, in the same order, for every pixel of those rows, and a fraction of the
+    /// memory where triangles are large (each is listed only in the cells of these rows).
+    /// [`TriangleGrid::candidates`] may be asked for those rows' pixels alone.
+    pub fn for_rows(
+        tris: &[ScreenTriangle],
+        width: u32,
+        height: u32,
+        margin: f64,
+        rows: std::ops::Range<u32>,
+    ) -> Self {
         let cols = width.div_ceil(CELL);
-        let rows = height.div_ceil(CELL);
+        let all_rows = height.div_ceil(CELL);
+        let (lo, hi) = (rows.start / CELL, rows.end.min(height).div_ceil(CELL));
+        let (lo, hi) = (
+            lo.min(all_rows.saturating_sub(1)),
+            hi.clamp(lo + 1, all_rows.max(1)),
+        );
+        let (lo_f, hi_f) = (lo as f64, (hi - 1) as f64);
+        let rows = hi - lo;
         let range = |t: &ScreenTriangle| -> Option<(u32, u32, u32, u32)> {
             let cell = CELL as f64;
             // Pixel i covers centres at i + 0.5; a cell covers pixels [c·CELL, (c+1)·CELL).
             let x0 = ((t.bounds[0] - margin - 0.5) / cell).floor().max(0.0);
-            let y0 = ((t.bounds[1] - margin - 0.5) / cell).floor().max(0.0);
+            let y0 = ((t.bounds[1] - margin - 0.5) / cell).floor().max(lo_f);
             let x1 = ((t.bounds[2] + margin - 0.5) / cell)
                 .floor()
                 .min(cols as f64 - 1.0);
-            let y1 = ((t.bounds[3] + margin - 0.5) / cell)
-                .floor()
-                .min(rows as f64 - 1.0);
-            (x0 <= x1 && y0 <= y1).then_some((x0 as u32, y0 as u32, x1 as u32, y1 as u32))
+            let y1 = ((t.bounds[3] + margin - 0.5) / cell).floor().min(hi_f);
+            (x0 <= x1 && y0 <= y1).then(|| {
+                let (y0, y1) = (y0 as u32 - lo, y1 as u32 - lo);
+                (x0 as u32, y0, x1 as u32, y1)
+            })
         };
         let mut counts = vec![0u32; (cols * rows) as usize + 1];
         for t in tris {
@@ -65,10 +90,49 @@ impl TriangleGrid {
         }
         TriangleGrid {
             cols,
-            rows,
+            rows: all_rows,
+            row0: lo,
             offsets: counts,
             items,
         }
+    }
+
+    /// The (cell, triangle) entries [`TriangleGrid::new`] would hold in each row of cells,
+    /// counted without building it (`O(triangles + rows)`): what sizes the windows of a
+    /// render whose whole grid would be too large.
+    pub fn entries_by_cell_row(
+        tris: &[ScreenTriangle],
+        width: u32,
+        height: u32,
+        margin: f64,
+    ) -> Vec<u64> {
+        let cell = CELL as f64;
+        let cols = width.div_ceil(CELL) as f64;
+        let rows = height.div_ceil(CELL) as usize;
+        let mut diff = vec![0i64; rows + 1];
+        for t in tris {
+            let x0 = ((t.bounds[0] - margin - 0.5) / cell).floor().max(0.0);
+            let y0 = ((t.bounds[1] - margin - 0.5) / cell).floor().max(0.0);
+            let x1 = ((t.bounds[2] + margin - 0.5) / cell)
+                .floor()
+                .min(cols - 1.0);
+            let y1 = ((t.bounds[3] + margin - 0.5) / cell)
+                .floor()
+                .min(rows as f64 - 1.0);
+            if x0 <= x1 && y0 <= y1 {
+                let n = (x1 - x0 + 1.0) as i64;
+                diff[y0 as usize] += n;
+                diff[y1 as usize + 1] -= n;
+            }
+        }
+        let mut run = 0i64;
+        diff[..rows]
+            .iter()
+            .map(|d| {
+                run += d;
+                run as u64
+            })
+            .collect()
     }
 
     /// How many (cell, triangle) entries the grid holds.
@@ -80,7 +144,8 @@ impl TriangleGrid {
     #[inline]
     pub fn candidates(&self, i: u32, j: u32) -> &[u32] {
         let (cx, cy) = ((i / CELL).min(self.cols - 1), (j / CELL).min(self.rows - 1));
-        let c = (cy * self.cols + cx) as usize;
+        debug_assert!(cy >= self.row0, "row {j} is above the grid's rows");
+        let c = ((cy - self.row0) * self.cols + cx) as usize;
         &self.items[self.offsets[c] as usize..self.offsets[c + 1] as usize]
     }
 }

@@ -238,6 +238,58 @@ pub fn grid_bytes(scene: &Scene) -> u64 {
     (cells + 1) * 8 + grid_entries(scene) * 4
 }
 
+/// The most grid bytes a render holds at once when grids larger than `budget` are built in
+/// windows of whole `quantum`s of rows that fit `budget` (the engines' windowed grid jobs,
+/// `engine::GRID_WINDOW_BYTES`): the whole grid where it fits, else `budget` plus the
+/// largest quantum's entries with `halo` rows of cells on each side (a window of one quantum
+/// may exceed the budget), plus the cell offsets. Counted per row of cells from the
+/// triangles' bounds grown by [`GRID_REACH`], as [`grid_entries`] counts.
+pub fn grid_window_bytes(scene: &Scene, budget: u64, quantum: u32, halo: u32) -> u64 {
+    let whole = grid_bytes(scene);
+    if whole <= budget {
+        return whole;
+    }
+    let cell = crate::accel::CELL;
+    let (w, h) = (scene.width as f64, scene.height as f64);
+    let cols = (scene.width.div_ceil(cell)) as f64;
+    let rows = scene.height.div_ceil(cell) as usize;
+    let mut diff = vec![0i64; rows + 1];
+    let mut all = 0u64; // triangles over the whole image, in every row
+    for b in screen_boxes(scene) {
+        match b {
+            None => all += cols as u64,
+            Some([x0, y0, x1, y1]) => {
+                let c = cell as f64;
+                let lo = ((x0 - GRID_REACH) / c).floor().max(0.0);
+                let hi = ((x1 + GRID_REACH) / c).floor().min(cols - 1.0);
+                let r0 = ((y0 - GRID_REACH) / c).floor().max(0.0);
+                let r1 = ((y1 + GRID_REACH) / c).floor().min((h / c).ceil() - 1.0);
+                if lo <= hi && r0 <= r1 && w > 0.0 {
+                    let n = (hi - lo + 1.0) as i64;
+                    diff[r0 as usize] += n;
+                    diff[r1 as usize + 1] -= n;
+                }
+            }
+        }
+    }
+    let mut run = 0i64;
+    let per_row: Vec<u64> = diff[..rows]
+        .iter()
+        .map(|d| {
+            run += d;
+            run as u64 + all
+        })
+        .collect();
+    let span = (quantum.div_ceil(cell) + 2 * halo.div_ceil(cell) + 1) as usize;
+    let largest = per_row
+        .windows(span.min(rows).max(1))
+        .map(|r| r.iter().sum::<u64>())
+        .max()
+        .unwrap_or(0);
+    let cells = cols as u64 * rows as u64;
+    ((cells + 1) * 8 + budget + largest * 4).min(whole)
+}
+
 /// The scanline engines' band lists per triangle of a few pixels, in bytes: the row bands'
 /// entries (an index and the across-the-line bounds, 20 bytes; 1.62 entries a triangle on the
 /// dense random scenes at 1024² and 2048², counted as 2), the line engine's strip lists (4

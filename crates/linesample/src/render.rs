@@ -95,7 +95,9 @@ fn renderer_for<'f>(
 ///   binned, 8 a triangle for its band range, [`crate::frame::band_entries`] with the
 ///   widest reach), and for the line methods the strips' column lists (4 bytes an entry and
 ///   8 while binned);
-/// - the **pixel** and **bands** engines: the triangle grid ([`crate::frame::grid_bytes`]);
+/// - the **pixel** and **bands** engines: the triangle grid ([`crate::frame::grid_bytes`]),
+///   or where it exceeds [`crate::engine::GRID_WINDOW_BYTES`] the window of rows they build
+///   it in at a time ([`crate::frame::grid_window_bytes`]);
 /// - **`line:hybrid`**: its mask (two flags a pixel), the grid of its exact pixels, the cells
 ///   that pair its triangles (counted as another grid) and its line part's lists (on the
 ///   pixel engine a second grid);
@@ -105,7 +107,7 @@ fn renderer_for<'f>(
 /// counted. A test renders every method under a counting allocator and checks that the
 /// estimate holds what was allocated (`tests/memory_estimate.rs`).
 pub fn memory_estimate(scene: &Scene, options: &RenderOptions) -> MemoryEstimate {
-    use crate::frame::{band_entries, grid_bytes, GRID_REACH};
+    use crate::frame::{band_entries, grid_bytes, grid_window_bytes, GRID_REACH};
     let engine = Engine::chosen(options.method, options.engine, options.max_pieces);
     let n = scene.triangles.len() as u64;
     let pixels = scene.width as u64 * scene.height as u64;
@@ -117,13 +119,22 @@ pub fn memory_estimate(scene: &Scene, options: &RenderOptions) -> MemoryEstimate
         let rows = crate::engine::scanline::strip_rows(scene.width);
         band_entries(scene, rows, GRID_REACH + 2.0) * (4 + 8) + n * 8
     };
+    // The grid jobs' grids are built in windows of rows above the engines' budget.
+    let windowed = || {
+        let halo = (GRID_REACH.ceil() as u32) + crate::accel::CELL;
+        let (budget, quantum) = (
+            crate::engine::GRID_WINDOW_BYTES,
+            crate::engine::WINDOW_QUANTUM,
+        );
+        grid_window_bytes(scene, budget, quantum, halo)
+    };
     let grid = || grid_bytes(scene);
     let (lists, mask) = match (options.method, engine) {
         (Method::LineHybrid, Engine::Pixel) => (3 * grid(), 2 * pixels),
         (Method::LineHybrid, _) => (2 * grid() + row_bands() + strips(), 2 * pixels),
         (Method::Regular, Engine::Scanline) => (row_bands(), 0),
         (_, Engine::Scanline) => (row_bands() + strips(), 0),
-        (_, Engine::Pixel | Engine::Bands) => (grid(), 0),
+        (_, Engine::Pixel | Engine::Bands) => (windowed(), 0),
         (_, Engine::Subrows) => (MemoryEstimate::of(scene).lists, 0),
     };
     MemoryEstimate::with_lists(scene, lists, mask)

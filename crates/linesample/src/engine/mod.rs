@@ -220,6 +220,13 @@ enum Bound {
     },
     /// The sub-row path's plan (boxed: it holds the weight table).
     Subrows(Box<bands::subrows::Plan>),
+    /// A grid job whose whole grid would exceed [`GRID_WINDOW_BYTES`]: rendered in windows of
+    /// rows, each with a grid of its own rows of at most `budget` bytes where a quantum of
+    /// rows allows ([`Renderer::render_windows`]; [`GRID_WINDOW_BYTES`], less in tests).
+    Windowed {
+        job: Job,
+        budget: u64,
+    },
 }
 
 impl<'f> Renderer<'f> {
@@ -271,25 +278,23 @@ impl<'f> Renderer<'f> {
             Job::ScanlineCentres => Bound::ScanlineCentres(OnceLock::new()),
             Job::PixelLine(p) => {
                 check_filter(method, p, frame.filter())?;
-                Bound::PixelLine(p, frame.grid(p.sample_half_length(r)))
+                gridded(frame, job)
             }
-            Job::PixelDirected(p, d) => {
+            Job::PixelDirected(p, _) => {
                 check_filter(method, p, frame.filter())?;
                 directions::check_filter(method, frame.filter())?;
-                Bound::PixelDirected(p, d, frame.grid(p.sample_half_length(r)))
+                gridded(frame, job)
             }
-            Job::PixelRegular => Bound::PixelRegular(frame.grid(r)),
-            Job::PixelAnalytic => Bound::PixelAnalytic(frame.grid(r)),
+            Job::PixelRegular | Job::PixelAnalytic => gridded(frame, job),
             Job::Hybrid(engine) => {
                 check_filter(method, Placement::Distance, frame.filter())?;
                 Bound::Hybrid(HybridBound::new(frame, engine))
             }
-            Job::Bands { spp, sampler } => {
+            Job::Bands { spp, .. } => {
                 if !(1..=MAX_SPP).contains(&spp) {
                     return Err(MethodError::SamplesPerPixel { spp, max: MAX_SPP });
                 }
-                let grid = frame.grid(bands::grid_margin(r));
-                Bound::Bands { spp, sampler, grid }
+                gridded(frame, job)
             }
             Job::Subrows { spp } => {
                 if !(1..=MAX_SPP).contains(&spp) {
@@ -328,7 +333,11 @@ impl<'f> Renderer<'f> {
         match &self.bound {
             Bound::ScanlineLine(..) => scanline::strip_rows(self.frame.width()),
             Bound::Hybrid(h) if h.line_grid.is_none() => scanline::strip_rows(self.frame.width()),
-            Bound::Bands { .. } => bands::BAND,
+            Bound::Bands { .. }
+            | Bound::Windowed {
+                job: Job::Bands { .. },
+                ..
+            } => bands::BAND,
             Bound::Subrows(_) => bands::subrows::BAND,
             _ => 1,
         }
@@ -467,6 +476,7 @@ impl<'f> Renderer<'f> {
                 pixel::sweep_rows(&e, size, rows, progress)
             }
             Bound::Hybrid(h) => h.render_rows(self.frame, rows, self.cap, progress),
+            Bound::Windowed { job, budget } => self.render_windows(*job, *budget, rows, progress),
             Bound::Bands { spp, sampler, grid } => {
                 let e = bands::Supersampler {
                     tris,
@@ -489,6 +499,106 @@ impl<'f> Renderer<'f> {
                 e.render_rows(rows, progress)
             }
         }
+    }
+}
+
+/// The most bytes of triangle grid a render builds at once (issue 30 item 4: `deep` 10⁵ at
+/// 1024², triangles ±800 px wide, listed 2·10⁹ times in 8-pixel cells, held 2 GB and more
+/// under `point:16` and `analytic`). A grid job whose whole grid would be larger renders in
+/// windows of rows, each binning the triangles its rows meet ([`TriangleGrid::for_rows`]),
+/// at most this much a window unless one quantum of rows ([`WINDOW_QUANTUM`]) alone holds
+/// more: the same candidate lists, so the same image, bit for bit.
+pub const GRID_WINDOW_BYTES: u64 = 128 << 20;
+
+/// Rows a window of a windowed grid job is a multiple of: 64 (the grid's 8-row cells, the
+/// bands engine's 16-row chunks).
+pub const WINDOW_QUANTUM: u32 = 64;
+
+/// The grid margin of a grid job (the farthest its samples look from a pixel centre).
+fn grid_margin(frame: &Frame, job: Job) -> f64 {
+    let r = frame.filter().radius();
+    match job {
+        Job::PixelLine(p) | Job::PixelDirected(p, _) => p.sample_half_length(r),
+        Job::Bands { .. } => bands::grid_margin(r),
+        _ => r,
+    }
+}
+
+/// A grid job bound to the frame's whole grid, or windowed when that grid would hold more
+/// than [`GRID_WINDOW_BYTES`] (counted before it is built).
+fn gridded(frame: &Frame, job: Job) -> Bound {
+    let (w, h) = (frame.width(), frame.height());
+    let margin = grid_margin(frame, job);
+    let by_row = TriangleGrid::entries_by_cell_row(frame.triangles(), w, h, margin);
+    let bytes = 4 * by_row.iter().sum::<u64>();
+    if bytes <= GRID_WINDOW_BYTES || h <= WINDOW_QUANTUM {
+        return with_grid(job, frame.grid(margin));
+    }
+    Bound::Windowed {
+        job,
+        budget: GRID_WINDOW_BYTES,
+    }
+}
+
+/// `job` bound to `grid`.
+fn with_grid(job: Job, grid: Arc<TriangleGrid>) -> Bound {
+    match job {
+        Job::PixelLine(p) => Bound::PixelLine(p, grid),
+        Job::PixelDirected(p, d) => Bound::PixelDirected(p, d, grid),
+        Job::PixelRegular => Bound::PixelRegular(grid),
+        Job::PixelAnalytic => Bound::PixelAnalytic(grid),
+        Job::Bands { spp, sampler } => Bound::Bands { spp, sampler, grid },
+        _ => unreachable!("{job:?} reads no grid"),
+    }
+}
+
+impl Renderer<'_> {
+    /// [`Renderer::render_rows`] of a windowed grid job: `rows` in windows of whole
+    /// [`WINDOW_QUANTUM`]s of the image, as many as fit `budget` bytes of grid each
+    /// (counted per row of cells, with the rows its samples reach: the grid margin and a
+    /// cell more, the bands engine's halo), each rendered with a grid of those rows, then
+    /// stacked. The candidate lists do not depend on the windows, so neither does the image.
+    fn render_windows(
+        &self,
+        job: Job,
+        budget: u64,
+        rows: std::ops::Range<u32>,
+        progress: Progress<'_>,
+    ) -> Image {
+        use crate::accel::CELL;
+        let f = self.frame;
+        let (w, h) = (f.width(), f.height());
+        let margin = grid_margin(f, job);
+        let reach = margin.ceil() as u32 + CELL;
+        let by_row = TriangleGrid::entries_by_cell_row(f.triangles(), w, h, margin);
+        let cover = |a: u32, b: u32| a.saturating_sub(reach)..(b + reach).min(h);
+        let bytes = |r: std::ops::Range<u32>| {
+            let cells = r.start / CELL..r.end.div_ceil(CELL).min(by_row.len() as u32);
+            4 * by_row[cells.start as usize..cells.end as usize]
+                .iter()
+                .sum::<u64>()
+        };
+        let mut image = Image::new(w, rows.len() as u32);
+        let mut j = rows.start;
+        while j < rows.end {
+            let next = |e: u32| ((e / WINDOW_QUANTUM + 1) * WINDOW_QUANTUM).min(rows.end);
+            let mut end = next(j);
+            while end < rows.end && bytes(cover(j, next(end))) <= budget {
+                end = next(end);
+            }
+            let grid = TriangleGrid::for_rows(f.triangles(), w, h, margin, cover(j, end));
+            let window = Renderer {
+                frame: f,
+                bound: with_grid(job, Arc::new(grid)),
+                seed: self.seed,
+                cap: self.cap,
+            };
+            let part = window.render_rows(j..end, progress);
+            let at = (j - rows.start) as usize * w as usize;
+            image.pixels[at..at + part.pixels.len()].copy_from_slice(&part.pixels);
+            j = end;
+        }
+        image
     }
 }
 

@@ -18,6 +18,17 @@ fn starburst() -> Scene {
     generate("starburst", &o).unwrap().validate().unwrap()
 }
 
+/// The `deep` built-in: `count` large sloped triangles over a `w × h` image.
+fn deep_scene(count: u32, w: u32, h: u32) -> Scene {
+    let o = BuiltinOptions {
+        width: Some(w),
+        height: Some(h),
+        count: Some(count),
+        ..Default::default()
+    };
+    generate("deep", &o).unwrap().validate().unwrap()
+}
+
 fn point(spp: u32) -> Method {
     Method::Point {
         spp,
@@ -495,6 +506,7 @@ fn point_sampling_asks_its_progress_callback_within_a_band() {
 
 mod cap;
 mod textures;
+mod windows;
 
 /// The weighted schedule hands every chunk, with its own index and its own slice, to exactly
 /// one call, at any thread count; one thread starts them in decreasing cost (ties by index).

@@ -16,13 +16,7 @@ const CAPPED: [&str; 5] = [
 ];
 
 fn deep(count: u32, side: u32) -> Scene {
-    let o = BuiltinOptions {
-        width: Some(side),
-        height: Some(side),
-        count: Some(count),
-        ..Default::default()
-    };
-    generate("deep", &o).unwrap().validate().unwrap()
+    deep_scene(count, side, side)
 }
 
 fn capped(frame: &Frame, method: Method, engine: Option<Engine>, cap: u32) -> Image {
