@@ -19,15 +19,24 @@ if command -v rustup >/dev/null 2>&1; then
   done
 fi
 
-echo "== cargo fmt --check"
-cargo fmt --all -- --check
-echo "== cargo clippy (-D warnings)"
-cargo clippy --workspace --all-targets --locked -- -D warnings
-echo "== cargo doc of the libraries (warnings are errors: broken links, private items)"
-RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --locked -p linesample -p linesample-mesh -p linesample-io -p linesample-bench
-echo "== cargo test"
-cargo test --workspace --locked
-bash scripts/test-python.sh # the Python package (python/): its own venv, build and pytest
+# Each step is named and timed: `step NAME COMMAND...` prints "== NAME", runs the command,
+# and "   NAME: N s"; the total is printed at the end.
+started=$SECONDS
+step() {
+  local name=$1 t=$SECONDS
+  shift
+  echo "== $name"
+  "$@"
+  echo "   $name: $((SECONDS - t)) s"
+}
 
-echo "== web page (scripts/test-web.sh)"
-bash scripts/test-web.sh
+step "cargo fmt --check" cargo fmt --all -- --check
+step "cargo clippy (-D warnings)" cargo clippy --workspace --all-targets --locked -- -D warnings
+# The libraries' docs: warnings are errors (broken links, links to private items).
+RUSTDOCFLAGS="-D warnings" step "cargo doc of the libraries" \
+  cargo doc --no-deps --locked -p linesample -p linesample-mesh -p linesample-io -p linesample-bench
+step "cargo test" cargo test --workspace --locked
+# The Python package (python/): its own venv, build and pytest.
+step "python (scripts/test-python.sh)" bash scripts/test-python.sh
+step "web page (scripts/test-web.sh)" bash scripts/test-web.sh
+echo "== all tests passed in $((SECONDS - started)) s"
