@@ -100,14 +100,14 @@ fn renderer_for<'f>(
 ///   it in at a time ([`crate::frame::grid_window_bytes`]);
 /// - **`line:hybrid`**: its mask (two flags a pixel), the grid of its exact pixels, the cells
 ///   that pair its triangles (counted as another grid) and its line part's lists (on the
-///   pixel engine a second grid);
+///   pixel engine a second grid), each grid a window's where they are windowed;
 /// - the **subrows** engine: [`MemoryEstimate::of`]'s lists, the larger of both kinds.
 ///
 /// Per-thread buffers (`O(width)` and a sample's pieces, which `max_pieces` bounds) are not
 /// counted. A test renders every method under a counting allocator and checks that the
 /// estimate holds what was allocated (`tests/memory_estimate.rs`).
 pub fn memory_estimate(scene: &Scene, options: &RenderOptions) -> MemoryEstimate {
-    use crate::frame::{band_entries, grid_bytes, grid_window_bytes, GRID_REACH};
+    use crate::frame::{band_entries, grid_window_bytes, GRID_REACH};
     let engine = Engine::chosen(options.method, options.engine, options.max_pieces);
     let n = scene.triangles.len() as u64;
     let pixels = scene.width as u64 * scene.height as u64;
@@ -128,10 +128,9 @@ pub fn memory_estimate(scene: &Scene, options: &RenderOptions) -> MemoryEstimate
         );
         grid_window_bytes(scene, budget, quantum, halo)
     };
-    let grid = || grid_bytes(scene);
     let (lists, mask) = match (options.method, engine) {
-        (Method::LineHybrid, Engine::Pixel) => (3 * grid(), 2 * pixels),
-        (Method::LineHybrid, _) => (2 * grid() + row_bands() + strips(), 2 * pixels),
+        (Method::LineHybrid, Engine::Pixel) => (3 * windowed(), 2 * pixels),
+        (Method::LineHybrid, _) => (2 * windowed() + row_bands() + strips(), 2 * pixels),
         (Method::Regular, Engine::Scanline) => (row_bands(), 0),
         (_, Engine::Scanline) => (row_bands() + strips(), 0),
         (_, Engine::Pixel | Engine::Bands) => (windowed(), 0),

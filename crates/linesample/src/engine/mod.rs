@@ -332,7 +332,7 @@ impl<'f> Renderer<'f> {
     pub fn chunk_rows(&self) -> u32 {
         match &self.bound {
             Bound::ScanlineLine(..) => scanline::strip_rows(self.frame.width()),
-            Bound::Hybrid(h) if h.line_grid.is_none() => scanline::strip_rows(self.frame.width()),
+            Bound::Hybrid(h) if !h.pixel => scanline::strip_rows(self.frame.width()),
             Bound::Bands { .. }
             | Bound::Windowed {
                 job: Job::Bands { .. },
@@ -552,12 +552,72 @@ fn with_grid(job: Job, grid: Arc<TriangleGrid>) -> Bound {
     }
 }
 
+/// A window of rows of a windowed render: the rows it renders, and the rows its grids bin
+/// (those and the rows its samples reach).
+#[derive(Clone, Debug, PartialEq)]
+struct Window {
+    rows: std::ops::Range<u32>,
+    cover: std::ops::Range<u32>,
+}
+
+/// The windows of `rows` for grids of margin `margin`: whole [`WINDOW_QUANTUM`]s of the
+/// image, as many as fit `budget` bytes of grid each (counted per row of cells, with the
+/// rows its samples reach: the margin and a cell more, the bands engine's halo), at least
+/// one quantum each.
+fn plan_windows(
+    frame: &Frame,
+    margin: f64,
+    budget: u64,
+    rows: std::ops::Range<u32>,
+) -> Vec<Window> {
+    use crate::accel::CELL;
+    let (w, h) = (frame.width(), frame.height());
+    let reach = margin.ceil() as u32 + CELL;
+    let by_row = TriangleGrid::entries_by_cell_row(frame.triangles(), w, h, margin);
+    let cover = |a: u32, b: u32| a.saturating_sub(reach)..(b + reach).min(h);
+    let bytes = |r: std::ops::Range<u32>| {
+        let cells = r.start / CELL..r.end.div_ceil(CELL).min(by_row.len() as u32);
+        4 * by_row[cells.start as usize..cells.end as usize]
+            .iter()
+            .sum::<u64>()
+    };
+    let next = |e: u32| ((e / WINDOW_QUANTUM + 1) * WINDOW_QUANTUM).min(rows.end);
+    let mut windows = Vec::new();
+    let mut j = rows.start;
+    while j < rows.end {
+        let mut end = next(j);
+        while end < rows.end && bytes(cover(j, next(end))) <= budget {
+            end = next(end);
+        }
+        windows.push(Window {
+            rows: j..end,
+            cover: cover(j, end),
+        });
+        j = end;
+    }
+    windows
+}
+
+/// Renders each of `windows` with `render` and stacks them into the image of `rows`.
+fn stack_windows(
+    width: u32,
+    rows: std::ops::Range<u32>,
+    windows: &[Window],
+    mut render: impl FnMut(&Window) -> Image,
+) -> Image {
+    let mut image = Image::new(width, rows.len() as u32);
+    for win in windows {
+        let part = render(win);
+        let at = (win.rows.start - rows.start) as usize * width as usize;
+        image.pixels[at..at + part.pixels.len()].copy_from_slice(&part.pixels);
+    }
+    image
+}
+
 impl Renderer<'_> {
-    /// [`Renderer::render_rows`] of a windowed grid job: `rows` in windows of whole
-    /// [`WINDOW_QUANTUM`]s of the image, as many as fit `budget` bytes of grid each
-    /// (counted per row of cells, with the rows its samples reach: the grid margin and a
-    /// cell more, the bands engine's halo), each rendered with a grid of those rows, then
-    /// stacked. The candidate lists do not depend on the windows, so neither does the image.
+    /// [`Renderer::render_rows`] of a windowed grid job: `rows` in the windows of
+    /// [`plan_windows`], each rendered with a grid of its cover, then stacked. The candidate
+    /// lists do not depend on the windows, so neither does the image.
     fn render_windows(
         &self,
         job: Job,
@@ -565,40 +625,25 @@ impl Renderer<'_> {
         rows: std::ops::Range<u32>,
         progress: Progress<'_>,
     ) -> Image {
-        use crate::accel::CELL;
         let f = self.frame;
-        let (w, h) = (f.width(), f.height());
         let margin = grid_margin(f, job);
-        let reach = margin.ceil() as u32 + CELL;
-        let by_row = TriangleGrid::entries_by_cell_row(f.triangles(), w, h, margin);
-        let cover = |a: u32, b: u32| a.saturating_sub(reach)..(b + reach).min(h);
-        let bytes = |r: std::ops::Range<u32>| {
-            let cells = r.start / CELL..r.end.div_ceil(CELL).min(by_row.len() as u32);
-            4 * by_row[cells.start as usize..cells.end as usize]
-                .iter()
-                .sum::<u64>()
-        };
-        let mut image = Image::new(w, rows.len() as u32);
-        let mut j = rows.start;
-        while j < rows.end {
-            let next = |e: u32| ((e / WINDOW_QUANTUM + 1) * WINDOW_QUANTUM).min(rows.end);
-            let mut end = next(j);
-            while end < rows.end && bytes(cover(j, next(end))) <= budget {
-                end = next(end);
-            }
-            let grid = TriangleGrid::for_rows(f.triangles(), w, h, margin, cover(j, end));
+        let windows = plan_windows(f, margin, budget, rows.clone());
+        stack_windows(f.width(), rows, &windows, |win| {
+            let grid = TriangleGrid::for_rows(
+                f.triangles(),
+                f.width(),
+                f.height(),
+                margin,
+                win.cover.clone(),
+            );
             let window = Renderer {
                 frame: f,
                 bound: with_grid(job, Arc::new(grid)),
                 seed: self.seed,
                 cap: self.cap,
             };
-            let part = window.render_rows(j..end, progress);
-            let at = (j - rows.start) as usize * w as usize;
-            image.pixels[at..at + part.pixels.len()].copy_from_slice(&part.pixels);
-            j = end;
-        }
-        image
+            window.render_rows(win.rows.clone(), progress)
+        })
     }
 }
 
@@ -664,20 +709,51 @@ impl Bands {
 #[derive(Debug)]
 struct HybridBound {
     mask: HybridMask,
-    grid: Arc<TriangleGrid>,
-    line_grid: Option<Arc<TriangleGrid>>,
+    /// Pixel by pixel (else `line:corrected` by scanlines, the flagged pixels overwritten).
+    pixel: bool,
+    /// The grids of the analytic pixels and, pixel by pixel, of the line samples, for the
+    /// whole image; `None` where they would exceed [`GRID_WINDOW_BYTES`]: then the mask
+    /// and the render are built window by window ([`HybridMask::windowed`]).
+    whole: Option<(Arc<TriangleGrid>, Option<Arc<TriangleGrid>>)>,
+    /// The most grid bytes a window holds ([`GRID_WINDOW_BYTES`], less in tests).
+    budget: u64,
 }
 
 impl HybridBound {
     fn new(frame: &Frame, engine: Engine) -> Self {
+        Self::with_budget(frame, engine, GRID_WINDOW_BYTES)
+    }
+
+    /// [`HybridBound::new`] with windows of at most `budget` grid bytes.
+    fn with_budget(frame: &Frame, engine: Engine, budget: u64) -> Self {
         let r = frame.filter().radius();
         let (w, h) = (frame.width(), frame.height());
-        let grid = frame.grid(r);
+        let pixel = engine == Engine::Pixel;
+        let line_margin = Placement::Distance.sample_half_length(r);
+        let tris = frame.triangles();
+        let count = |m: f64| {
+            4 * TriangleGrid::entries_by_cell_row(tris, w, h, m)
+                .iter()
+                .sum::<u64>()
+        };
+        let bytes = count(r) + if pixel { count(line_margin) } else { 0 };
+        if bytes <= budget || h <= WINDOW_QUANTUM {
+            let grid = frame.grid(r);
+            return HybridBound {
+                mask: HybridMask::new(tris, &grid, w, h, r),
+                pixel,
+                whole: Some((grid, pixel.then(|| frame.grid(line_margin)))),
+                budget,
+            };
+        }
+        let windows = plan_windows(frame, r, budget, 0..h);
+        let rows: Vec<_> = windows.iter().map(|win| win.rows.clone()).collect();
+        let grid_for = |k: usize| TriangleGrid::for_rows(tris, w, h, r, windows[k].cover.clone());
         HybridBound {
-            mask: HybridMask::new(frame.triangles(), &grid, w, h, r),
-            grid,
-            line_grid: (engine == Engine::Pixel)
-                .then(|| frame.grid(Placement::Distance.sample_half_length(r))),
+            mask: HybridMask::windowed(tris, (w, h), r, &rows, grid_for),
+            pixel,
+            whole: None,
+            budget,
         }
     }
 
@@ -688,19 +764,58 @@ impl HybridBound {
         cap: Option<PieceCap>,
         progress: Progress<'_>,
     ) -> Image {
+        let Some((grid, line_grid)) = &self.whole else {
+            // Each window's grids, the line samples' margin the larger (it covers both).
+            let r = f.filter().radius();
+            let line_margin = Placement::Distance.sample_half_length(r);
+            let (w, h) = (f.width(), f.height());
+            let margin = if self.pixel { line_margin.max(r) } else { r };
+            let windows = plan_windows(f, margin, self.budget, rows.clone());
+            return stack_windows(w, rows, &windows, |win| {
+                let grid_of = |m: f64| {
+                    Arc::new(TriangleGrid::for_rows(
+                        f.triangles(),
+                        w,
+                        h,
+                        m,
+                        win.cover.clone(),
+                    ))
+                };
+                let grids = (grid_of(r), self.pixel.then(|| grid_of(line_margin)));
+                self.render_with(
+                    f,
+                    win.rows.clone(),
+                    (&grids.0, grids.1.as_deref()),
+                    cap,
+                    progress,
+                )
+            });
+        };
+        self.render_with(f, rows, (grid, line_grid.as_deref()), cap, progress)
+    }
+
+    /// The rows `rows` with the analytic pixels' grid and, pixel by pixel, the line
+    /// samples' (each binning at least those rows).
+    fn render_with(
+        &self,
+        f: &Frame,
+        rows: std::ops::Range<u32>,
+        (grid, line_grid): (&TriangleGrid, Option<&TriangleGrid>),
+        cap: Option<PieceCap>,
+        progress: Progress<'_>,
+    ) -> Image {
         let (tris, filter, bg) = (f.triangles(), f.filter(), f.background());
         let size = (f.width(), f.height());
-        match &self.line_grid {
+        match line_grid {
             Some(line_grid) => {
-                let grids = (&**line_grid, &*self.grid);
-                let e = Hybrid::new(tris, grids, filter, bg, &self.mask).with_cap(cap);
+                let e = Hybrid::new(tris, (line_grid, grid), filter, bg, &self.mask).with_cap(cap);
                 pixel::sweep_rows(&e, size, rows, progress)
             }
             None => {
                 let parts = hybrid::HybridParts {
                     tris,
                     filter,
-                    grid: &self.grid,
+                    grid,
                     mask: &self.mask,
                     background: bg,
                 };

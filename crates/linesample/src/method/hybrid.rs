@@ -105,38 +105,85 @@ impl HybridMask {
         height: u32,
         radius: f64,
     ) -> Self {
-        let mut mask = HybridMask {
+        let mut mask = HybridMask::empty(width, height, radius);
+        if !mask.flags.is_empty() {
+            mask.decide_covered(tris, grid, 0..height);
+            mask.splat_features(tris, std::slice::from_ref(&(0..height)));
+        }
+        mask
+    }
+
+    /// [`HybridMask::new`] built window by window, for images whose whole grid would be
+    /// too large (`engine::GRID_WINDOW_BYTES`): `windows` are the image's rows, in order,
+    /// each starting on a multiple of 16 rows, and `grid_for(k)` bins the triangles for
+    /// window `k`'s pixels (at least; [`TriangleGrid::for_rows`]). The pairing cells are
+    /// binned window by window too. The same mask: every pixel is decided by its own cell,
+    /// and splats only ever set flags, so their order does not matter.
+    pub fn windowed(
+        tris: &[ScreenTriangle],
+        (width, height): (u32, u32),
+        radius: f64,
+        windows: &[std::ops::Range<u32>],
+        mut grid_for: impl FnMut(usize) -> TriangleGrid,
+    ) -> Self {
+        let mut mask = HybridMask::empty(width, height, radius);
+        if !mask.flags.is_empty() {
+            for (k, rows) in windows.iter().enumerate() {
+                let grid = grid_for(k);
+                mask.decide_covered(tris, &grid, rows.clone());
+            }
+            mask.splat_features(tris, windows);
+        }
+        mask
+    }
+
+    /// A mask with nothing flagged or decided.
+    fn empty(width: u32, height: u32, radius: f64) -> Self {
+        HybridMask {
             width,
             height,
             radius,
             flags: vec![false; width as usize * height as usize],
             decided: vec![false; width as usize * height as usize],
-        };
-        if mask.flags.is_empty() {
-            return mask;
         }
-        mask.decide_covered(tris, grid);
-        if mask.decided.iter().all(|&d| d) {
+    }
+
+    /// The splats of every triangle's vertices and of every pair's features (crossings,
+    /// created edges), the pairs binned for each of `windows` in turn (see the module docs).
+    fn splat_features(&mut self, tris: &[ScreenTriangle], windows: &[std::ops::Range<u32>]) {
+        if self.decided.iter().all(|&d| d) {
             // Every footprint is covered (a deep scene): binning every triangle for the
             // pairs would be most of the mask's time, for nothing.
-            return mask;
+            return;
         }
         for t in tris {
             for p in t.p {
-                mask.splat(p, 0.0);
+                self.splat(p, 0.0);
             }
         }
-        mask.splat_pairs(tris);
-        mask
+        let all = PairCells::rows_of(self.height, self.radius);
+        for rows in windows {
+            let pair_rows = PairCells::rows_starting_in(rows.clone(), self.height, self.radius);
+            if !pair_rows.is_empty() {
+                debug_assert!(pair_rows.end <= all);
+                self.splat_pairs(tris, pair_rows);
+            }
+        }
     }
 
     /// Decides the pixels of every cell of `grid` whose footprints are covered (see the
     /// module docs, "Deep scenes"): each such pixel is flagged only for the features of the
     /// triangles that may be seen in the cell.
-    fn decide_covered(&mut self, tris: &[ScreenTriangle], grid: &TriangleGrid) {
+    fn decide_covered(
+        &mut self,
+        tris: &[ScreenTriangle],
+        grid: &TriangleGrid,
+        rows: std::ops::Range<u32>,
+    ) {
         let r = self.radius + SLACK;
         let mut cell_seen = Vec::new();
-        for cj in (0..self.height).step_by(ACCEL_CELL as usize) {
+        debug_assert!(rows.start % ACCEL_CELL == 0);
+        for cj in (rows.start..rows.end.min(self.height)).step_by(ACCEL_CELL as usize) {
             for ci in (0..self.width).step_by(ACCEL_CELL as usize) {
                 let candidates = grid.candidates(ci, cj);
                 if candidates.len() < region::MIN_CANDIDATES {
@@ -308,8 +355,8 @@ impl HybridMask {
     /// collected for the whole cell first, a cell that `k` large triangles all overlap (a deep
     /// scene) held `O(k²)` points, and 2·10⁴ triangles at 256² ran out of 23 GB (issue 30).
     /// The flags are a union, so neither the order nor the early stop changes them.
-    fn splat_pairs(&mut self, tris: &[ScreenTriangle]) {
-        let cells = PairCells::new(tris, self.width, self.height, self.radius);
+    fn splat_pairs(&mut self, tris: &[ScreenTriangle], pair_rows: std::ops::Range<u32>) {
+        let cells = PairCells::new(tris, self.width, self.height, self.radius, pair_rows);
         let mut found = Vec::new();
         for (c, list) in cells.lists.iter().enumerate() {
             let rect = cells.rect(c);
@@ -373,26 +420,86 @@ impl HybridMask {
 struct PairCells {
     cols: u32,
     rows: u32,
+    /// The first row of cells held (a window of rows, [`HybridMask::windowed`]).
+    row0: u32,
     origin: f64,
+    /// The lists of the rows held, from `row0`.
     lists: Vec<Vec<u32>>,
 }
 
 impl PairCells {
-    fn new(tris: &[ScreenTriangle], width: u32, height: u32, radius: f64) -> Self {
-        let origin = -radius.ceil() - 1.0;
-        let span = |n: u32| ((n as f64 - 2.0 * origin) / CELL as f64).ceil().max(1.0) as u32;
+    /// The cells' origin (both axes): the image's, less the radius and a pixel.
+    fn origin_of(radius: f64) -> f64 {
+        -radius.ceil() - 1.0
+    }
+
+    /// Cells along a side of `n` pixels.
+    fn span(n: u32, radius: f64) -> u32 {
+        ((n as f64 - 2.0 * Self::origin_of(radius)) / CELL as f64)
+            .ceil()
+            .max(1.0) as u32
+    }
+
+    /// The rows of cells of an image `height` rows high.
+    fn rows_of(height: u32, radius: f64) -> u32 {
+        Self::span(height, radius)
+    }
+
+    /// The rows of cells whose top lies in the pixel rows `rows` (the first window takes
+    /// those above the image, the last those below): windows of rows that cover the image
+    /// in order give each row of cells to exactly one.
+    fn rows_starting_in(
+        rows: std::ops::Range<u32>,
+        height: u32,
+        radius: f64,
+    ) -> std::ops::Range<u32> {
+        let all = Self::rows_of(height, radius);
+        let origin = Self::origin_of(radius);
+        let first = |y: u32| {
+            ((y as f64 - origin) / CELL as f64)
+                .ceil()
+                .clamp(0.0, all as f64) as u32
+        };
+        let lo = if rows.start == 0 {
+            0
+        } else {
+            first(rows.start)
+        };
+        let hi = if rows.end >= height {
+            all
+        } else {
+            first(rows.end)
+        };
+        lo..hi.max(lo)
+    }
+
+    /// The triangles of `tris` binned in the rows of cells `rows` (of the image's).
+    fn new(
+        tris: &[ScreenTriangle],
+        width: u32,
+        height: u32,
+        radius: f64,
+        rows: std::ops::Range<u32>,
+    ) -> Self {
         let mut cells = PairCells {
-            cols: span(width),
-            rows: span(height),
-            origin,
+            cols: Self::span(width, radius),
+            rows: Self::rows_of(height, radius),
+            row0: rows.start,
+            origin: Self::origin_of(radius),
             lists: Vec::new(),
         };
-        cells.lists = vec![Vec::new(); (cells.cols * cells.rows) as usize];
+        let held = rows.end.min(cells.rows).saturating_sub(rows.start);
+        cells.lists = vec![Vec::new(); (cells.cols * held) as usize];
+        if held == 0 {
+            return cells;
+        }
+        let last = rows.start + held - 1;
         for (k, t) in tris.iter().enumerate() {
             let (x0, y0, x1, y1) = cells.range(t);
+            let (y0, y1) = (y0.max(rows.start), y1.min(last));
             for cy in y0..=y1 {
                 for cx in x0..=x1 {
-                    cells.lists[(cy * cells.cols + cx) as usize].push(k as u32);
+                    cells.lists[((cy - cells.row0) * cells.cols + cx) as usize].push(k as u32);
                 }
             }
         }
@@ -418,7 +525,7 @@ impl PairCells {
     /// The region of cell `c`, `[x0, y0, x1, y1]`, half-open; the border cells reach to
     /// infinity, as the bounds clamped into them do.
     fn rect(&self, c: usize) -> [f64; 4] {
-        let (cx, cy) = (c as u32 % self.cols, c as u32 / self.cols);
+        let (cx, cy) = (c as u32 % self.cols, self.row0 + c as u32 / self.cols);
         let edge = |k: u32, n: u32, lo: bool| {
             if lo && k == 0 {
                 f64::NEG_INFINITY

@@ -85,3 +85,52 @@ fn a_grid_over_the_budget_is_windowed() {
         Bound::PixelAnalytic(_)
     ));
 }
+
+/// `line:hybrid` windowed: the mask built window by window is the whole grid's mask, and
+/// the image is the same bits, on both engines, for windows of one quantum and a few.
+#[test]
+fn a_windowed_hybrid_is_the_whole_hybrid() {
+    // The starburst is thin triangles (pairs, vertices); the deep scene covered cells.
+    for scene in [deep_scene(150, 70, 300), starburst_tall()] {
+        let frame = Frame::new(&scene, &FilterSpec::default()).unwrap();
+        for engine in [Engine::Scanline, Engine::Pixel] {
+            let whole = HybridBound::with_budget(&frame, engine, u64::MAX);
+            assert!(whole.whole.is_some());
+            let expected = Renderer {
+                frame: &frame,
+                bound: Bound::Hybrid(whole),
+                seed: 5,
+                cap: None,
+            };
+            let image = expected.render(None);
+            let Bound::Hybrid(whole) = &expected.bound else {
+                unreachable!()
+            };
+            for budget in [1, 3_000] {
+                let windowed = HybridBound::with_budget(&frame, engine, budget);
+                assert!(windowed.whole.is_none(), "{engine:?} {budget}");
+                assert!(
+                    windowed.mask == whole.mask,
+                    "{engine:?}, {budget}: masks differ"
+                );
+                let r = Renderer {
+                    frame: &frame,
+                    bound: Bound::Hybrid(windowed),
+                    seed: 5,
+                    cap: None,
+                };
+                assert_eq!(r.render(None).pixels, image.pixels, "{engine:?}, {budget}");
+            }
+        }
+    }
+}
+
+/// The starburst, tall enough for several windows.
+fn starburst_tall() -> Scene {
+    let o = BuiltinOptions {
+        width: Some(90),
+        height: Some(260),
+        ..Default::default()
+    };
+    generate("starburst", &o).unwrap().validate().unwrap()
+}
