@@ -10,6 +10,27 @@ use crate::setup::ScreenTriangle;
 /// starburst and random-triangle scenes: 4 doubles memory, 16 lengthens lists 3×).
 pub const CELL: u32 = 8;
 
+/// The cells `(x0, y0, x1, y1)` of a `cols × rows` grid that `t`'s bounds, expanded by
+/// `margin`, touch (pixel `i` covers centres at `i + 0.5`; a cell covers pixels
+/// `[c·CELL, (c+1)·CELL)`), or `None` where they touch none.
+fn cell_range(
+    t: &ScreenTriangle,
+    margin: f64,
+    cols: u32,
+    rows: u32,
+) -> Option<(u32, u32, u32, u32)> {
+    let cell = CELL as f64;
+    let x0 = ((t.bounds[0] - margin - 0.5) / cell).floor().max(0.0);
+    let y0 = ((t.bounds[1] - margin - 0.5) / cell).floor().max(0.0);
+    let x1 = ((t.bounds[2] + margin - 0.5) / cell)
+        .floor()
+        .min(cols as f64 - 1.0);
+    let y1 = ((t.bounds[3] + margin - 0.5) / cell)
+        .floor()
+        .min(rows as f64 - 1.0);
+    (x0 <= x1 && y0 <= y1).then_some((x0 as u32, y0 as u32, x1 as u32, y1 as u32))
+}
+
 /// Triangle lists per `CELL × CELL` block of pixels.
 #[derive(Clone, Debug)]
 pub struct TriangleGrid {
@@ -46,21 +67,12 @@ impl TriangleGrid {
             lo.min(all_rows.saturating_sub(1)),
             hi.clamp(lo + 1, all_rows.max(1)),
         );
-        let (lo_f, hi_f) = (lo as f64, (hi - 1) as f64);
         let rows = hi - lo;
+        // The whole image's range of cells, its rows clipped to the rows held.
         let range = |t: &ScreenTriangle| -> Option<(u32, u32, u32, u32)> {
-            let cell = CELL as f64;
-            // Pixel i covers centres at i + 0.5; a cell covers pixels [c·CELL, (c+1)·CELL).
-            let x0 = ((t.bounds[0] - margin - 0.5) / cell).floor().max(0.0);
-            let y0 = ((t.bounds[1] - margin - 0.5) / cell).floor().max(lo_f);
-            let x1 = ((t.bounds[2] + margin - 0.5) / cell)
-                .floor()
-                .min(cols as f64 - 1.0);
-            let y1 = ((t.bounds[3] + margin - 0.5) / cell).floor().min(hi_f);
-            (x0 <= x1 && y0 <= y1).then(|| {
-                let (y0, y1) = (y0 as u32 - lo, y1 as u32 - lo);
-                (x0 as u32, y0, x1 as u32, y1)
-            })
+            let (x0, y0, x1, y1) = cell_range(t, margin, cols, all_rows)?;
+            let (y0, y1) = (y0.max(lo), y1.min(hi - 1));
+            (y0 <= y1).then(|| (x0, y0 - lo, x1, y1 - lo))
         };
         let mut counts = vec![0u32; (cols * rows) as usize + 1];
         for t in tris {
@@ -106,27 +118,17 @@ impl TriangleGrid {
         height: u32,
         margin: f64,
     ) -> Vec<u64> {
-        let cell = CELL as f64;
-        let cols = width.div_ceil(CELL) as f64;
-        let rows = height.div_ceil(CELL) as usize;
-        let mut diff = vec![0i64; rows + 1];
+        let (cols, rows) = (width.div_ceil(CELL), height.div_ceil(CELL));
+        let mut diff = vec![0i64; rows as usize + 1];
         for t in tris {
-            let x0 = ((t.bounds[0] - margin - 0.5) / cell).floor().max(0.0);
-            let y0 = ((t.bounds[1] - margin - 0.5) / cell).floor().max(0.0);
-            let x1 = ((t.bounds[2] + margin - 0.5) / cell)
-                .floor()
-                .min(cols - 1.0);
-            let y1 = ((t.bounds[3] + margin - 0.5) / cell)
-                .floor()
-                .min(rows as f64 - 1.0);
-            if x0 <= x1 && y0 <= y1 {
-                let n = (x1 - x0 + 1.0) as i64;
+            if let Some((x0, y0, x1, y1)) = cell_range(t, margin, cols, rows) {
+                let n = (x1 - x0 + 1) as i64;
                 diff[y0 as usize] += n;
                 diff[y1 as usize + 1] -= n;
             }
         }
         let mut run = 0i64;
-        diff[..rows]
+        diff[..rows as usize]
             .iter()
             .map(|d| {
                 run += d;

@@ -164,22 +164,47 @@ pub const GRID_REACH: f64 = 3.0;
 /// reaching behind the near plane counts as covering the image. `O(triangles)`, before
 /// anything is set up.
 pub fn grid_entries(scene: &Scene) -> u64 {
-    let (w, h) = (scene.width as f64, scene.height as f64);
-    let cell = crate::accel::CELL as f64;
-    let whole = ((w / cell).ceil() * (h / cell).ceil()) as u64;
-    let cells = |lo: f64, hi: f64, side: f64| -> f64 {
-        let lo = ((lo - GRID_REACH) / cell).floor().max(0.0);
-        let hi = ((hi + GRID_REACH) / cell)
-            .floor()
-            .min((side / cell).ceil() - 1.0);
-        (hi - lo + 1.0).max(0.0)
-    };
-    screen_boxes(scene)
-        .map(|b| match b {
-            None => whole,
-            Some([x0, y0, x1, y1]) => (cells(x0, x1, w) * cells(y0, y1, h)) as u64,
-        })
+    grid_entries_by_row(scene)
+        .into_iter()
         .fold(0u64, u64::saturating_add)
+}
+
+/// [`grid_entries`] per row of 8-pixel cells (`O(triangles + rows)`): what
+/// [`grid_window_bytes`] sizes a window of rows by.
+fn grid_entries_by_row(scene: &Scene) -> Vec<u64> {
+    let cell = crate::accel::CELL as f64;
+    let (cols, rows) = (
+        (scene.width as f64 / cell).ceil(),
+        (scene.height as f64 / cell).ceil(),
+    );
+    // The cells `lo..=hi` along a side of `n` cells that `[a, b]`, grown by the reach, meets.
+    let span = |a: f64, b: f64, n: f64| {
+        let lo = ((a - GRID_REACH) / cell).floor().max(0.0);
+        let hi = ((b + GRID_REACH) / cell).floor().min(n - 1.0);
+        (lo <= hi).then_some((lo, hi))
+    };
+    let mut diff = vec![0i64; rows as usize + 1];
+    let mut all = 0u64; // triangles over the whole image, in every row
+    for b in screen_boxes(scene) {
+        match b {
+            None => all += cols as u64,
+            Some([x0, y0, x1, y1]) => {
+                if let (Some((lo, hi)), Some((r0, r1))) = (span(x0, x1, cols), span(y0, y1, rows)) {
+                    let n = (hi - lo + 1.0) as i64;
+                    diff[r0 as usize] += n;
+                    diff[r1 as usize + 1] -= n;
+                }
+            }
+        }
+    }
+    let mut run = 0i64;
+    diff[..rows as usize]
+        .iter()
+        .map(|d| {
+            run += d;
+            run as u64 + all
+        })
+        .collect()
 }
 
 /// The entries of lists of triangles by bands of `rows` image rows (the scanline engines'
@@ -234,8 +259,13 @@ fn screen_boxes(scene: &Scene) -> impl Iterator<Item = Option<[f64; 4]>> + '_ {
 /// offsets, built twice (counts, and the fill cursor), and an entry per cell each triangle
 /// meets ([`grid_entries`]).
 pub fn grid_bytes(scene: &Scene) -> u64 {
+    grid_bytes_with(scene, grid_entries(scene))
+}
+
+/// [`grid_bytes`] of a grid of `scene` holding `entries` entries.
+fn grid_bytes_with(scene: &Scene, entries: u64) -> u64 {
     let cells = (scene.width as u64).div_ceil(8) * (scene.height as u64).div_ceil(8);
-    (cells + 1) * 8 + grid_entries(scene) * 4
+    (cells + 1) * 8 + entries.saturating_mul(4)
 }
 
 /// The most grid bytes a render holds at once when grids larger than `budget` are built in
@@ -245,49 +275,20 @@ pub fn grid_bytes(scene: &Scene) -> u64 {
 /// may exceed the budget), plus the cell offsets. Counted per row of cells from the
 /// triangles' bounds grown by [`GRID_REACH`], as [`grid_entries`] counts.
 pub fn grid_window_bytes(scene: &Scene, budget: u64, quantum: u32, halo: u32) -> u64 {
-    let whole = grid_bytes(scene);
+    let per_row = grid_entries_by_row(scene);
+    let whole = grid_bytes_with(scene, per_row.iter().copied().fold(0, u64::saturating_add));
     if whole <= budget {
         return whole;
     }
     let cell = crate::accel::CELL;
-    let (w, h) = (scene.width as f64, scene.height as f64);
-    let cols = (scene.width.div_ceil(cell)) as f64;
-    let rows = scene.height.div_ceil(cell) as usize;
-    let mut diff = vec![0i64; rows + 1];
-    let mut all = 0u64; // triangles over the whole image, in every row
-    for b in screen_boxes(scene) {
-        match b {
-            None => all += cols as u64,
-            Some([x0, y0, x1, y1]) => {
-                let c = cell as f64;
-                let lo = ((x0 - GRID_REACH) / c).floor().max(0.0);
-                let hi = ((x1 + GRID_REACH) / c).floor().min(cols - 1.0);
-                let r0 = ((y0 - GRID_REACH) / c).floor().max(0.0);
-                let r1 = ((y1 + GRID_REACH) / c).floor().min((h / c).ceil() - 1.0);
-                if lo <= hi && r0 <= r1 && w > 0.0 {
-                    let n = (hi - lo + 1.0) as i64;
-                    diff[r0 as usize] += n;
-                    diff[r1 as usize + 1] -= n;
-                }
-            }
-        }
-    }
-    let mut run = 0i64;
-    let per_row: Vec<u64> = diff[..rows]
-        .iter()
-        .map(|d| {
-            run += d;
-            run as u64 + all
-        })
-        .collect();
+    let rows = per_row.len();
     let span = (quantum.div_ceil(cell) + 2 * halo.div_ceil(cell) + 1) as usize;
     let largest = per_row
         .windows(span.min(rows).max(1))
         .map(|r| r.iter().sum::<u64>())
         .max()
         .unwrap_or(0);
-    let cells = cols as u64 * rows as u64;
-    ((cells + 1) * 8 + budget + largest * 4).min(whole)
+    (grid_bytes_with(scene, largest) + budget).min(whole)
 }
 
 /// The scanline engines' band lists per triangle of a few pixels, in bytes: the row bands'

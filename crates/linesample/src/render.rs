@@ -91,7 +91,7 @@ fn renderer_for<'f>(
 /// is set up: the image and the screen triangles ([`MemoryEstimate::with_lists`]) and the
 /// lists the chosen engine builds ([`Engine::chosen`]; issue 30 item 4, "a budget that
 /// counts everything"):
-/// - the **scanline** engine: the row bands of 16 rows (20 bytes an entry and 8 while
+/// - the **scanline** engine: the row bands of [`crate::engine::scanline::bands::BAND`] rows (20 bytes an entry and 8 while
 ///   binned, 8 a triangle for its band range, [`crate::frame::band_entries`] with the
 ///   widest reach), and for the line methods the strips' column lists (4 bytes an entry and
 ///   8 while binned);
@@ -112,8 +112,9 @@ pub fn memory_estimate(scene: &Scene, options: &RenderOptions) -> MemoryEstimate
     let n = scene.triangles.len() as u64;
     let pixels = scene.width as u64 * scene.height as u64;
     let row_bands = || {
-        let bands = scene.height.div_ceil(16) as u64;
-        band_entries(scene, 16, GRID_REACH) * (20 + 8) + n * 8 + (bands + 1) * 4
+        let band = crate::engine::scanline::bands::BAND;
+        let bands = scene.height.div_ceil(band) as u64;
+        band_entries(scene, band, GRID_REACH) * (20 + 8) + n * 8 + (bands + 1) * 4
     };
     let strips = || {
         let rows = crate::engine::scanline::strip_rows(scene.width);

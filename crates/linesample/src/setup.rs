@@ -95,6 +95,28 @@ impl ColorPlane {
 /// that matters.
 pub const DEPTH_BOUND_SLACK: f64 = 1e-9;
 
+/// Which side of edge `e` the point `(x, y)` is on, beyond the rounding of the edge
+/// function there ([`DEPTH_BOUND_SLACK`] times the size of its terms), or `Near` within it.
+fn edge_side(e: &EdgeEquation, (x, y): (f64, f64)) -> Side {
+    let (u, v) = (e.a * (x - e.origin.x), e.b * (y - e.origin.y));
+    let slack = DEPTH_BOUND_SLACK * (u.abs() + v.abs());
+    if u + v > slack {
+        Side::Inside
+    } else if u + v < -slack {
+        Side::Outside
+    } else {
+        Side::Near
+    }
+}
+
+/// A point's side of an edge ([`edge_side`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Side {
+    Inside,
+    Near,
+    Outside,
+}
+
 /// The four corners `(x, y)` of the rectangle `r` (`[x0, y0, x1, y1]`), where a plane takes
 /// its extremes over it.
 #[inline]
@@ -232,12 +254,7 @@ impl ScreenTriangle {
             return false;
         }
         let corners = rect_corners(r);
-        self.edges.iter().all(|e| {
-            corners.iter().all(|&(x, y)| {
-                let (u, v) = (e.a * (x - e.origin.x), e.b * (y - e.origin.y));
-                u + v > DEPTH_BOUND_SLACK * (u.abs() + v.abs())
-            })
-        })
+        (self.edges.iter()).all(|e| corners.iter().all(|&p| edge_side(e, p) == Side::Inside))
     }
 
     /// The depth at `(x, y)` as [`Self::depth_at`] computes it, and how far that may be off
@@ -263,12 +280,7 @@ impl ScreenTriangle {
             return true;
         }
         let corners = rect_corners(r);
-        self.edges.iter().any(|e| {
-            corners.iter().all(|&(x, y)| {
-                let (u, v) = (e.a * (x - e.origin.x), e.b * (y - e.origin.y));
-                u + v < -DEPTH_BOUND_SLACK * (u.abs() + v.abs())
-            })
-        })
+        (self.edges.iter()).any(|e| corners.iter().all(|&p| edge_side(e, p) == Side::Outside))
     }
 
     /// A lower bound of the depth [`Self::depth_at`] gives anywhere on the part of the

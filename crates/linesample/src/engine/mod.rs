@@ -102,9 +102,7 @@ impl Engine {
             .find(|e| e.runs(method))
             .unwrap_or(Engine::Pixel)
     }
-}
 
-impl Engine {
     /// The engine a render of `method` runs on when `engine` is asked for (`None`: the
     /// default, [`Engine::default_for`], or the pixel engine under a piece cap that changes
     /// the method, [`Renderer::with_cap`]).
@@ -226,6 +224,8 @@ enum Bound {
     Windowed {
         job: Job,
         budget: u64,
+        /// The grid's entries per row of cells ([`TriangleGrid::entries_by_cell_row`]).
+        by_row: Vec<u64>,
     },
 }
 
@@ -476,7 +476,11 @@ impl<'f> Renderer<'f> {
                 pixel::sweep_rows(&e, size, rows, progress)
             }
             Bound::Hybrid(h) => h.render_rows(self.frame, rows, self.cap, progress),
-            Bound::Windowed { job, budget } => self.render_windows(*job, *budget, rows, progress),
+            Bound::Windowed {
+                job,
+                budget,
+                by_row,
+            } => self.render_windows(*job, *budget, by_row, rows, progress),
             Bound::Bands { spp, sampler, grid } => {
                 let e = bands::Supersampler {
                     tris,
@@ -527,17 +531,26 @@ fn grid_margin(frame: &Frame, job: Job) -> f64 {
 /// A grid job bound to the frame's whole grid, or windowed when that grid would hold more
 /// than [`GRID_WINDOW_BYTES`] (counted before it is built).
 fn gridded(frame: &Frame, job: Job) -> Bound {
-    let (w, h) = (frame.width(), frame.height());
     let margin = grid_margin(frame, job);
-    let by_row = TriangleGrid::entries_by_cell_row(frame.triangles(), w, h, margin);
-    let bytes = 4 * by_row.iter().sum::<u64>();
-    if bytes <= GRID_WINDOW_BYTES || h <= WINDOW_QUANTUM {
+    let by_row = entries_by_cell_row(frame, margin);
+    if entry_bytes(&by_row) <= GRID_WINDOW_BYTES || frame.height() <= WINDOW_QUANTUM {
         return with_grid(job, frame.grid(margin));
     }
     Bound::Windowed {
         job,
         budget: GRID_WINDOW_BYTES,
+        by_row,
     }
+}
+
+/// [`TriangleGrid::entries_by_cell_row`] of the frame's triangles at `margin`.
+fn entries_by_cell_row(frame: &Frame, margin: f64) -> Vec<u64> {
+    TriangleGrid::entries_by_cell_row(frame.triangles(), frame.width(), frame.height(), margin)
+}
+
+/// The bytes of the entries of a grid holding `by_row` entries per row of cells.
+fn entry_bytes(by_row: &[u64]) -> u64 {
+    4 * by_row.iter().sum::<u64>()
 }
 
 /// `job` bound to `grid`.
@@ -560,20 +573,20 @@ struct Window {
     cover: std::ops::Range<u32>,
 }
 
-/// The windows of `rows` for grids of margin `margin`: whole [`WINDOW_QUANTUM`]s of the
-/// image, as many as fit `budget` bytes of grid each (counted per row of cells, with the
+/// The windows of `rows` for grids of margin `margin` holding `by_row` entries per row of
+/// cells ([`TriangleGrid::entries_by_cell_row`]) in an image `height` rows high: whole
+/// [`WINDOW_QUANTUM`]s of the image, as many as fit `budget` bytes of grid each (counted per row of cells, with the
 /// rows its samples reach: the margin and a cell more, the bands engine's halo), at least
 /// one quantum each.
 fn plan_windows(
-    frame: &Frame,
-    margin: f64,
+    (by_row, margin): (&[u64], f64),
+    height: u32,
     budget: u64,
     rows: std::ops::Range<u32>,
 ) -> Vec<Window> {
     use crate::accel::CELL;
-    let (w, h) = (frame.width(), frame.height());
+    let h = height;
     let reach = margin.ceil() as u32 + CELL;
-    let by_row = TriangleGrid::entries_by_cell_row(frame.triangles(), w, h, margin);
     let cover = |a: u32, b: u32| a.saturating_sub(reach)..(b + reach).min(h);
     let bytes = |r: std::ops::Range<u32>| {
         let cells = r.start / CELL..r.end.div_ceil(CELL).min(by_row.len() as u32);
@@ -622,12 +635,13 @@ impl Renderer<'_> {
         &self,
         job: Job,
         budget: u64,
+        by_row: &[u64],
         rows: std::ops::Range<u32>,
         progress: Progress<'_>,
     ) -> Image {
         let f = self.frame;
         let margin = grid_margin(f, job);
-        let windows = plan_windows(f, margin, budget, rows.clone());
+        let windows = plan_windows((by_row, margin), f.height(), budget, rows.clone());
         stack_windows(f.width(), rows, &windows, |win| {
             let grid = TriangleGrid::for_rows(
                 f.triangles(),
@@ -711,12 +725,20 @@ struct HybridBound {
     mask: HybridMask,
     /// Pixel by pixel (else `line:corrected` by scanlines, the flagged pixels overwritten).
     pixel: bool,
-    /// The grids of the analytic pixels and, pixel by pixel, of the line samples, for the
-    /// whole image; `None` where they would exceed [`GRID_WINDOW_BYTES`]: then the mask
-    /// and the render are built window by window ([`HybridMask::windowed`]).
-    whole: Option<(Arc<TriangleGrid>, Option<Arc<TriangleGrid>>)>,
+    grids: HybridGrids,
     /// The most grid bytes a window holds ([`GRID_WINDOW_BYTES`], less in tests).
     budget: u64,
+}
+
+/// The hybrid's grids.
+#[derive(Debug)]
+enum HybridGrids {
+    /// For the whole image: the analytic pixels' and, pixel by pixel, the line samples'.
+    Whole(Arc<TriangleGrid>, Option<Arc<TriangleGrid>>),
+    /// Where those would exceed the budget: built window by window, the mask
+    /// ([`HybridMask::windowed`]) and the render, whose windows are sized by the entries per
+    /// row of cells at `margin`, the larger of the two grids' margins (it covers both).
+    Windowed { by_row: Vec<u64>, margin: f64 },
 }
 
 impl HybridBound {
@@ -731,28 +753,33 @@ impl HybridBound {
         let pixel = engine == Engine::Pixel;
         let line_margin = Placement::Distance.sample_half_length(r);
         let tris = frame.triangles();
-        let count = |m: f64| {
-            4 * TriangleGrid::entries_by_cell_row(tris, w, h, m)
-                .iter()
-                .sum::<u64>()
-        };
-        let bytes = count(r) + if pixel { count(line_margin) } else { 0 };
+        let by_row = entries_by_cell_row(frame, r);
+        let line_by_row = pixel.then(|| entries_by_cell_row(frame, line_margin));
+        let bytes = entry_bytes(&by_row) + line_by_row.as_deref().map_or(0, entry_bytes);
         if bytes <= budget || h <= WINDOW_QUANTUM {
             let grid = frame.grid(r);
             return HybridBound {
                 mask: HybridMask::new(tris, &grid, w, h, r),
                 pixel,
-                whole: Some((grid, pixel.then(|| frame.grid(line_margin)))),
+                grids: HybridGrids::Whole(grid, pixel.then(|| frame.grid(line_margin))),
                 budget,
             };
         }
-        let windows = plan_windows(frame, r, budget, 0..h);
+        let windows = plan_windows((&by_row, r), h, budget, 0..h);
         let rows: Vec<_> = windows.iter().map(|win| win.rows.clone()).collect();
         let grid_for = |k: usize| TriangleGrid::for_rows(tris, w, h, r, windows[k].cover.clone());
+        let mask = HybridMask::windowed(tris, (w, h), r, &rows, grid_for);
+        let grids = match line_by_row {
+            Some(line_by_row) if line_margin > r => HybridGrids::Windowed {
+                by_row: line_by_row,
+                margin: line_margin,
+            },
+            _ => HybridGrids::Windowed { by_row, margin: r },
+        };
         HybridBound {
-            mask: HybridMask::windowed(tris, (w, h), r, &rows, grid_for),
+            mask,
             pixel,
-            whole: None,
+            grids,
             budget,
         }
     }
@@ -764,34 +791,30 @@ impl HybridBound {
         cap: Option<PieceCap>,
         progress: Progress<'_>,
     ) -> Image {
-        let Some((grid, line_grid)) = &self.whole else {
-            // Each window's grids, the line samples' margin the larger (it covers both).
-            let r = f.filter().radius();
-            let line_margin = Placement::Distance.sample_half_length(r);
-            let (w, h) = (f.width(), f.height());
-            let margin = if self.pixel { line_margin.max(r) } else { r };
-            let windows = plan_windows(f, margin, self.budget, rows.clone());
-            return stack_windows(w, rows, &windows, |win| {
-                let grid_of = |m: f64| {
-                    Arc::new(TriangleGrid::for_rows(
-                        f.triangles(),
-                        w,
-                        h,
-                        m,
-                        win.cover.clone(),
-                    ))
-                };
-                let grids = (grid_of(r), self.pixel.then(|| grid_of(line_margin)));
-                self.render_with(
-                    f,
-                    win.rows.clone(),
-                    (&grids.0, grids.1.as_deref()),
-                    cap,
-                    progress,
-                )
-            });
+        let (by_row, margin) = match &self.grids {
+            HybridGrids::Whole(grid, line_grid) => {
+                return self.render_with(f, rows, (grid, line_grid.as_deref()), cap, progress)
+            }
+            HybridGrids::Windowed { by_row, margin } => (by_row, *margin),
         };
-        self.render_with(f, rows, (grid, line_grid.as_deref()), cap, progress)
+        let r = f.filter().radius();
+        let line_margin = Placement::Distance.sample_half_length(r);
+        let (w, h) = (f.width(), f.height());
+        let windows = plan_windows((by_row, margin), h, self.budget, rows.clone());
+        stack_windows(w, rows, &windows, |win| {
+            let grid_of = |m: f64| {
+                Arc::new(TriangleGrid::for_rows(
+                    f.triangles(),
+                    w,
+                    h,
+                    m,
+                    win.cover.clone(),
+                ))
+            };
+            let grids = (grid_of(r), self.pixel.then(|| grid_of(line_margin)));
+            let grids = (&*grids.0, grids.1.as_deref());
+            self.render_with(f, win.rows.clone(), grids, cap, progress)
+        })
     }
 
     /// The rows `rows` with the analytic pixels' grid and, pixel by pixel, the line

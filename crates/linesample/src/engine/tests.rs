@@ -10,23 +10,23 @@ use crate::testutil::scene_2d;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 fn starburst() -> Scene {
-    let o = BuiltinOptions {
-        width: Some(24),
-        height: Some(20),
-        ..Default::default()
-    };
-    generate("starburst", &o).unwrap().validate().unwrap()
+    builtin_scene("starburst", 24, 20, None)
 }
 
 /// The `deep` built-in: `count` large sloped triangles over a `w × h` image.
 fn deep_scene(count: u32, w: u32, h: u32) -> Scene {
+    builtin_scene("deep", w, h, Some(count))
+}
+
+/// The built-in scene `name` at `w × h`, with its count if given.
+fn builtin_scene(name: &str, w: u32, h: u32, count: Option<u32>) -> Scene {
     let o = BuiltinOptions {
         width: Some(w),
         height: Some(h),
-        count: Some(count),
+        count,
         ..Default::default()
     };
-    generate("deep", &o).unwrap().validate().unwrap()
+    generate(name, &o).unwrap().validate().unwrap()
 }
 
 fn point(spp: u32) -> Method {

@@ -115,7 +115,7 @@ impl HybridMask {
 
     /// [`HybridMask::new`] built window by window, for images whose whole grid would be
     /// too large (`engine::GRID_WINDOW_BYTES`): `windows` are the image's rows, in order,
-    /// each starting on a multiple of 16 rows, and `grid_for(k)` bins the triangles for
+    /// each starting on a row of the grid's cells (a multiple of 8 rows), and `grid_for(k)` bins the triangles for
     /// window `k`'s pixels (at least; [`TriangleGrid::for_rows`]). The pairing cells are
     /// binned window by window too. The same mask: every pixel is decided by its own cell,
     /// and splats only ever set flags, so their order does not matter.
@@ -161,11 +161,9 @@ impl HybridMask {
                 self.splat(p, 0.0);
             }
         }
-        let all = PairCells::rows_of(self.height, self.radius);
         for rows in windows {
             let pair_rows = PairCells::rows_starting_in(rows.clone(), self.height, self.radius);
             if !pair_rows.is_empty() {
-                debug_assert!(pair_rows.end <= all);
                 self.splat_pairs(tris, pair_rows);
             }
         }

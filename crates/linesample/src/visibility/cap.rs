@@ -84,25 +84,39 @@ pub fn collect(
 /// are left, all but the `k` of least depth (ties by source, then by position).
 fn shrink(segs: &mut Vec<Segment>, k: usize, radius: f64, scratch: &mut Scratch) {
     super::cull_segments(segs, radius, scratch);
-    let Scratch { hidden, keys, .. } = scratch;
     if segs.len() <= k {
         return;
     }
-    keys.clear();
-    keys.extend(
+    let least = &mut scratch.least;
+    least.keys.clear();
+    least.keys.extend(
         segs.iter()
             .enumerate()
             .map(|(i, s)| (cull::ordered_bits(near_depth(s)), s.source, i)),
     );
-    keys.select_nth_unstable(k - 1);
-    let last = keys[k - 1];
-    hidden.clear();
-    hidden.extend(
-        segs.iter()
-            .enumerate()
-            .map(|(i, s)| (cull::ordered_bits(near_depth(s)), s.source, i) > last),
-    );
-    cull::retain_visible(segs, hidden);
+    least.keep(segs, k);
+}
+
+/// Buffers of the piece cap's selection: sort keys (an ordered depth, a tie-break, the
+/// position) and which positions go.
+#[derive(Debug, Default)]
+pub struct Least {
+    keys: Vec<(u64, u32, usize)>,
+    drop: Vec<bool>,
+}
+
+impl Least {
+    /// Keeps in `items`, in their order, the `k` whose keys (in `self.keys`, one per item,
+    /// positions last, so all distinct) are the least.
+    fn keep<T>(&mut self, items: &mut Vec<T>, k: usize) {
+        self.keys.select_nth_unstable(k - 1);
+        self.drop.clear();
+        self.drop.resize(items.len(), true);
+        for key in &self.keys[..k] {
+            self.drop[key.2] = false;
+        }
+        cull::retain_visible(items, &self.drop);
+    }
 }
 
 /// Keeps in `candidates` (in their order) at most `cap` of the triangles that meet `square`
@@ -115,7 +129,7 @@ pub fn nearest_triangles(
     candidates: &mut Vec<u32>,
     square: [f64; 4],
     cap: PieceCap,
-    keys: &mut Vec<(u64, u32, usize)>,
+    least: &mut Least,
 ) {
     candidates.retain(|&k| !tris[k as usize].misses_rect(square));
     let k = cap.get();
@@ -139,16 +153,11 @@ pub fn nearest_triangles(
         };
         (z, t, i)
     };
-    keys.clear();
-    keys.extend(candidates.iter().enumerate().map(|(i, &t)| key(t, i)));
-    keys.select_nth_unstable(k - 1);
-    let last = keys[k - 1];
-    let mut i = 0;
-    candidates.retain(|&t| {
-        let keep = key(t, i) <= last;
-        i += 1;
-        keep
-    });
+    least.keys.clear();
+    least
+        .keys
+        .extend(candidates.iter().enumerate().map(|(i, &t)| key(t, i)));
+    least.keep(candidates, k);
 }
 
 #[cfg(test)]
@@ -222,7 +231,7 @@ mod tests {
         use crate::setup::flat_triangle;
         let mut rng = SplitMix64::new(11);
         let square = [8.0, 9.0, 11.0, 12.0];
-        let mut keys = Vec::new();
+        let mut least = Least::default();
         for round in 0..200 {
             let tris: Vec<ScreenTriangle> = (0..40)
                 .filter_map(|i| {
@@ -272,7 +281,7 @@ mod tests {
                     &mut kept,
                     square,
                     PieceCap::new(k).unwrap(),
-                    &mut keys,
+                    &mut least,
                 );
                 assert!(kept.len() <= k as usize);
                 assert!(kept.windows(2).all(|w| w[0] < w[1]));

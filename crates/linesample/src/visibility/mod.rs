@@ -81,8 +81,8 @@ pub struct Scratch {
     depths: Vec<cull::DepthSpan>,
     hidden: Vec<bool>,
     cull: cull::CullScratch,
-    /// Sort keys of the piece cap ([`cap`]): least depth's ordered bits, source, position.
-    keys: Vec<(u64, u32, usize)>,
+    /// The piece cap's selection ([`cap`]).
+    least: cap::Least,
 }
 
 /// Drops from `segs` the segments hidden everywhere along a sample of half-length `radius`

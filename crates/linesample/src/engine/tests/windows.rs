@@ -45,7 +45,11 @@ fn windowed_grids_give_the_whole_grids_image() {
             for budget in [1, 40_000, u64::MAX] {
                 let windowed = Renderer {
                     frame: &frame,
-                    bound: Bound::Windowed { job, budget },
+                    bound: Bound::Windowed {
+                        job,
+                        budget,
+                        by_row: entries_by_cell_row(&frame, grid_margin(&frame, job)),
+                    },
                     seed: 5,
                     cap: None,
                 };
@@ -91,11 +95,14 @@ fn a_grid_over_the_budget_is_windowed() {
 #[test]
 fn a_windowed_hybrid_is_the_whole_hybrid() {
     // The starburst is thin triangles (pairs, vertices); the deep scene covered cells.
-    for scene in [deep_scene(150, 70, 300), starburst_tall()] {
+    for scene in [
+        deep_scene(150, 70, 300),
+        builtin_scene("starburst", 90, 260, None),
+    ] {
         let frame = Frame::new(&scene, &FilterSpec::default()).unwrap();
         for engine in [Engine::Scanline, Engine::Pixel] {
             let whole = HybridBound::with_budget(&frame, engine, u64::MAX);
-            assert!(whole.whole.is_some());
+            assert!(matches!(whole.grids, HybridGrids::Whole(..)));
             let expected = Renderer {
                 frame: &frame,
                 bound: Bound::Hybrid(whole),
@@ -108,7 +115,10 @@ fn a_windowed_hybrid_is_the_whole_hybrid() {
             };
             for budget in [1, 3_000] {
                 let windowed = HybridBound::with_budget(&frame, engine, budget);
-                assert!(windowed.whole.is_none(), "{engine:?} {budget}");
+                assert!(
+                    matches!(windowed.grids, HybridGrids::Windowed { .. }),
+                    "{engine:?} {budget}"
+                );
                 assert!(
                     windowed.mask == whole.mask,
                     "{engine:?}, {budget}: masks differ"
@@ -123,14 +133,4 @@ fn a_windowed_hybrid_is_the_whole_hybrid() {
             }
         }
     }
-}
-
-/// The starburst, tall enough for several windows.
-fn starburst_tall() -> Scene {
-    let o = BuiltinOptions {
-        width: Some(90),
-        height: Some(260),
-        ..Default::default()
-    };
-    generate("starburst", &o).unwrap().validate().unwrap()
 }

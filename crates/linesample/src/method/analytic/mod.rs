@@ -123,8 +123,8 @@ pub struct Scratch {
     cells_seen: Vec<Option<Option<Vec<u32>>>>,
     /// The row of cells they are for.
     cell_row: Option<u32>,
-    /// Sort keys of the piece cap ([`cap::nearest_triangles`]).
-    keys: Vec<(u64, u32, usize)>,
+    /// The piece cap's selection ([`cap::nearest_triangles`]).
+    least: cap::Least,
 }
 
 /// The filtered value at `centre` of the scene made of `tris[k]` for `k` in `candidates`
@@ -257,7 +257,7 @@ impl<'a> Analytic<'a> {
                     seen.extend_from_slice(candidates);
                 }
                 if seen.len() > cap.get() {
-                    cap::nearest_triangles(self.tris, &mut seen, square, cap, &mut scratch.keys);
+                    cap::nearest_triangles(self.tris, &mut seen, square, cap, &mut scratch.least);
                 }
                 self.value_of(&seen, centre, scratch)
             }
