@@ -31,6 +31,28 @@ fn cell_range(
     (x0 <= x1 && y0 <= y1).then_some((x0 as u32, y0 as u32, x1 as u32, y1 as u32))
 }
 
+/// The sum, for each of `rows` rows, of the counts of the `spans` (a range of rows and a
+/// count for each of them) that cover it: a difference array, `O(spans + rows)`. How the
+/// grid's entries per row of cells are counted before it is built.
+pub fn per_row(
+    rows: usize,
+    spans: impl IntoIterator<Item = (std::ops::RangeInclusive<u32>, u64)>,
+) -> Vec<u64> {
+    let mut diff = vec![0i64; rows + 1];
+    for (span, n) in spans {
+        diff[*span.start() as usize] += n as i64;
+        diff[*span.end() as usize + 1] -= n as i64;
+    }
+    let mut run = 0i64;
+    diff[..rows]
+        .iter()
+        .map(|d| {
+            run += d;
+            run as u64
+        })
+        .collect()
+}
+
 /// Triangle lists per `CELL × CELL` block of pixels.
 #[derive(Clone, Debug)]
 pub struct TriangleGrid {
@@ -119,22 +141,11 @@ impl TriangleGrid {
         margin: f64,
     ) -> Vec<u64> {
         let (cols, rows) = (width.div_ceil(CELL), height.div_ceil(CELL));
-        let mut diff = vec![0i64; rows as usize + 1];
-        for t in tris {
-            if let Some((x0, y0, x1, y1)) = cell_range(t, margin, cols, rows) {
-                let n = (x1 - x0 + 1) as i64;
-                diff[y0 as usize] += n;
-                diff[y1 as usize + 1] -= n;
-            }
-        }
-        let mut run = 0i64;
-        diff[..rows as usize]
-            .iter()
-            .map(|d| {
-                run += d;
-                run as u64
-            })
-            .collect()
+        let spans = tris.iter().filter_map(|t| {
+            let (x0, y0, x1, y1) = cell_range(t, margin, cols, rows)?;
+            Some((y0..=y1, (x1 - x0 + 1) as u64))
+        });
+        per_row(rows as usize, spans)
     }
 
     /// How many (cell, triangle) entries the grid holds.

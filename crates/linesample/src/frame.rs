@@ -183,28 +183,15 @@ fn grid_entries_by_row(scene: &Scene) -> Vec<u64> {
         let hi = ((b + GRID_REACH) / cell).floor().min(n - 1.0);
         (lo <= hi).then_some((lo, hi))
     };
-    let mut diff = vec![0i64; rows as usize + 1];
-    let mut all = 0u64; // triangles over the whole image, in every row
-    for b in screen_boxes(scene) {
-        match b {
-            None => all += cols as u64,
-            Some([x0, y0, x1, y1]) => {
-                if let (Some((lo, hi)), Some((r0, r1))) = (span(x0, x1, cols), span(y0, y1, rows)) {
-                    let n = (hi - lo + 1.0) as i64;
-                    diff[r0 as usize] += n;
-                    diff[r1 as usize + 1] -= n;
-                }
-            }
-        }
-    }
-    let mut run = 0i64;
-    diff[..rows as usize]
-        .iter()
-        .map(|d| {
-            run += d;
-            run as u64 + all
-        })
-        .collect()
+    // A box not known to be finite covers the whole image.
+    let spans = screen_boxes(scene).filter_map(|b| {
+        let Some([x0, y0, x1, y1]) = b else {
+            return (rows > 0.0).then(|| (0..=rows as u32 - 1, cols as u64));
+        };
+        let ((lo, hi), (r0, r1)) = (span(x0, x1, cols)?, span(y0, y1, rows)?);
+        Some((r0 as u32..=r1 as u32, (hi - lo + 1.0) as u64))
+    });
+    crate::accel::per_row(rows as usize, spans)
 }
 
 /// The entries of lists of triangles by bands of `rows` image rows (the scanline engines'
