@@ -288,7 +288,12 @@ mod wire {
                     uv,
                 }),
             };
-            triangles.push(Triangle { v, colors, tex });
+            triangles.push(Triangle {
+                v,
+                colors,
+                tex,
+                v_end: None,
+            });
         }
         let count = usize::try_from(r.u()?).ok()?;
         // Each texture takes at least its five words and one texel.
@@ -353,6 +358,7 @@ fn describe(s: &CoreScene) -> SceneDesc {
                 v,
                 color: c[0],
                 colors: (!t.is_flat()).then_some(c),
+                v_end: t.v_end.map(|e| e.map(|p| p.to_array())),
             }
         })
         .collect();
@@ -541,6 +547,7 @@ fn scene_from_arrays(
                     v: vv,
                     color: cc[0],
                     colors: Some(cc),
+                    v_end: None,
                 }
             }
         })

@@ -46,6 +46,7 @@ pub fn smooth_torus(size: u32, major: u32, minor: u32, eye: [f64; 3]) -> SceneDe
             ];
             for idx in [[0, 1, 2], [0, 2, 3]] {
                 triangles.push(TriangleDesc {
+                    v_end: None,
                     v: idx.map(|k| q[k].0.to_array()),
                     color: [1.0; 3],
                     colors: Some(idx.map(|k| q[k].1.to_array())),
@@ -83,6 +84,7 @@ pub fn boxes(size: u32, n: u32) -> SceneDesc {
             let color = (tint * shade).to_array();
             for idx in [[0, 1, 2], [0, 2, 3]] {
                 triangles.push(TriangleDesc {
+                    v_end: None,
                     v: idx.map(|j| corner(q[j])),
                     color,
                     colors: None,
@@ -118,6 +120,7 @@ pub fn textured_box(size: u32, texture: Arc<Texture>) -> Result<Scene, linesampl
     for (q, shade) in BOX_FACES {
         for idx in split {
             triangles.push(TriangleDesc {
+                v_end: None,
                 v: idx.map(|j| corner(q[j])),
                 color: [shade; 3],
                 colors: None,
@@ -149,6 +152,7 @@ pub fn edge_on_fan(size: u32, n: u32) -> SceneDesc {
             [f64::from(k % 2), 0.5, 1.0 - f64::from(k % 2)],
         ];
         triangles.push(TriangleDesc {
+            v_end: None,
             v: [[0.0, -1.0, 0.0], [0.0, 1.0, 0.0], [out[0], 0.2, out[2]]],
             color: [1.0; 3],
             colors: Some(colors),
@@ -221,6 +225,7 @@ pub fn scanned_sphere(size: u32, major: u32, minor: u32, eye: [f64; 3]) -> Scene
                         continue;
                     }
                     triangles.push(TriangleDesc {
+                        v_end: None,
                         v: tri.map(|v| v.to_array()),
                         color: [1.0; 3],
                         colors: Some(tri.map(|v| shade(v).to_array())),

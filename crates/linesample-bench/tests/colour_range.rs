@@ -166,6 +166,7 @@ fn slivers(size: u32, specs: &[Sliver]) -> Option<Scene> {
             let normal = (b - a).perp().normalize_or_zero();
             let c = (a + b) * 0.5 + normal * width;
             TriangleDesc {
+                v_end: None,
                 v: [
                     [a.x, a.y, depth],
                     [b.x, b.y, depth + 0.5],

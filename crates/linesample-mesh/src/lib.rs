@@ -194,7 +194,12 @@ impl TriangleSink {
                 "more than {MAX_TRIANGLES} triangles (the renderer's limit)"
             ));
         }
-        self.triangles.push(Triangle { v, colors, tex });
+        self.triangles.push(Triangle {
+            v,
+            colors,
+            tex,
+            v_end: None,
+        });
         self.normals.push(normals);
         Ok(())
     }
@@ -641,7 +646,12 @@ fn place(out: &mut Placed, mesh: Mesh, m: DMat4, color: Option<DVec3>) {
         }
         // A valid transform keeps a valid triangle valid unless it is extreme; re-check.
         if v.iter().all(|p| p.is_finite()) && !Triangle::is_degenerate(&v) {
-            out.triangles.push(Triangle { v, colors, tex });
+            out.triangles.push(Triangle {
+                v,
+                colors,
+                tex,
+                v_end: None,
+            });
             out.normals.push(n);
         }
     }

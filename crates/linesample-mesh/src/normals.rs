@@ -86,6 +86,7 @@ mod tests {
 
     fn tri(v: [[f64; 3]; 3]) -> Triangle {
         Triangle {
+            v_end: None,
             v: v.map(DVec3::from_array),
             colors: [DVec3::ONE; 3],
             tex: None,

@@ -395,6 +395,7 @@ mod tests {
             meshes: Vec::new(),
         };
         let facing = Triangle {
+            v_end: None,
             v: [DVec3::ZERO, DVec3::X, DVec3::Y],
             colors: [DVec3::ONE; 3],
             tex: None,
@@ -402,6 +403,7 @@ mod tests {
         // Tilted 60° away from the view direction: cos = 1/2.
         let tilt = 60f64.to_radians();
         let tilted = Triangle {
+            v_end: None,
             v: [
                 DVec3::ZERO,
                 DVec3::Y,

@@ -6,6 +6,27 @@
 
 use crate::setup::ScreenTriangle;
 
+/// What the grid bins: anything with axis-aligned bounds `[x_min, y_min, x_max, y_max]` in
+/// pixels (screen triangles, or the boxes a moving triangle sweeps over the shutter).
+pub trait Bounded {
+    /// Its bounds.
+    fn bounds(&self) -> &[f64; 4];
+}
+
+impl Bounded for ScreenTriangle {
+    #[inline]
+    fn bounds(&self) -> &[f64; 4] {
+        &self.bounds
+    }
+}
+
+impl Bounded for [f64; 4] {
+    #[inline]
+    fn bounds(&self) -> &[f64; 4] {
+        self
+    }
+}
+
 /// Cell side in pixels. Eight balances list length against duplication (measured on the
 /// starburst and random-triangle scenes: 4 doubles memory, 16 lengthens lists 3×).
 pub const CELL: u32 = 8;
@@ -13,19 +34,15 @@ pub const CELL: u32 = 8;
 /// The cells `(x0, y0, x1, y1)` of a `cols × rows` grid that `t`'s bounds, expanded by
 /// `margin`, touch (pixel `i` covers centres at `i + 0.5`; a cell covers pixels
 /// `[c·CELL, (c+1)·CELL)`), or `None` where they touch none.
-fn cell_range(
-    t: &ScreenTriangle,
-    margin: f64,
-    cols: u32,
-    rows: u32,
-) -> Option<(u32, u32, u32, u32)> {
+fn cell_range(t: &impl Bounded, margin: f64, cols: u32, rows: u32) -> Option<(u32, u32, u32, u32)> {
     let cell = CELL as f64;
-    let x0 = ((t.bounds[0] - margin - 0.5) / cell).floor().max(0.0);
-    let y0 = ((t.bounds[1] - margin - 0.5) / cell).floor().max(0.0);
-    let x1 = ((t.bounds[2] + margin - 0.5) / cell)
+    let b = t.bounds();
+    let x0 = ((b[0] - margin - 0.5) / cell).floor().max(0.0);
+    let y0 = ((b[1] - margin - 0.5) / cell).floor().max(0.0);
+    let x1 = ((b[2] + margin - 0.5) / cell)
         .floor()
         .min(cols as f64 - 1.0);
-    let y1 = ((t.bounds[3] + margin - 0.5) / cell)
+    let y1 = ((b[3] + margin - 0.5) / cell)
         .floor()
         .min(rows as f64 - 1.0);
     (x0 <= x1 && y0 <= y1).then_some((x0 as u32, y0 as u32, x1 as u32, y1 as u32))
@@ -67,7 +84,7 @@ pub struct TriangleGrid {
 
 impl TriangleGrid {
     /// Bins `tris` for an image of `width × height`, with bounds expanded by `margin`.
-    pub fn new(tris: &[ScreenTriangle], width: u32, height: u32, margin: f64) -> Self {
+    pub fn new(tris: &[impl Bounded], width: u32, height: u32, margin: f64) -> Self {
         Self::for_rows(tris, width, height, margin, 0..height)
     }
 
@@ -75,8 +92,8 @@ impl TriangleGrid {
     /// lists, in the same order, for every pixel of those rows, and a fraction of the
     /// memory where triangles are large (each is listed only in the cells of these rows).
     /// [`TriangleGrid::candidates`] may be asked for those rows' pixels alone.
-    pub fn for_rows(
-        tris: &[ScreenTriangle],
+    pub fn for_rows<T: Bounded>(
+        tris: &[T],
         width: u32,
         height: u32,
         margin: f64,
@@ -91,7 +108,7 @@ impl TriangleGrid {
         );
         let rows = hi - lo;
         // The whole image's range of cells, its rows clipped to the rows held.
-        let range = |t: &ScreenTriangle| -> Option<(u32, u32, u32, u32)> {
+        let range = |t: &T| -> Option<(u32, u32, u32, u32)> {
             let (x0, y0, x1, y1) = cell_range(t, margin, cols, all_rows)?;
             let (y0, y1) = (y0.max(lo), y1.min(hi - 1));
             (y0 <= y1).then(|| (x0, y0 - lo, x1, y1 - lo))
@@ -146,6 +163,21 @@ impl TriangleGrid {
             Some((y0..=y1, (x1 - x0 + 1) as u64))
         });
         per_row(rows as usize, spans)
+    }
+
+    /// The (cell, item) entries a grid of `items` for a `width × height` image with margin
+    /// `margin` would hold, counted without building it or holding the items.
+    pub fn entries_of<T: Bounded>(
+        items: impl Iterator<Item = T>,
+        width: u32,
+        height: u32,
+        margin: f64,
+    ) -> u64 {
+        let (cols, rows) = (width.div_ceil(CELL), height.div_ceil(CELL));
+        items
+            .filter_map(|t| cell_range(&t, margin, cols, rows))
+            .map(|(x0, y0, x1, y1)| (x1 - x0 + 1) as u64 * (y1 - y0 + 1) as u64)
+            .sum()
     }
 
     /// How many (cell, triangle) entries the grid holds.

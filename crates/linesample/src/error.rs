@@ -88,6 +88,33 @@ pub enum MethodError {
         /// The engine asked for.
         engine: &'static str,
     },
+    /// The scene moves and the method does not render motion blur (issue 31).
+    #[error(
+        "the scene moves (some triangle has `v_end`) and {method} does not render motion blur \
+         yet; these do: {supported}"
+    )]
+    Motion {
+        /// The method's name.
+        method: String,
+        /// The methods that render moving scenes, comma-separated.
+        supported: &'static str,
+    },
+    /// The scene moves and the engine asked for does not render motion blur.
+    #[error(
+        "the scene moves and {method} renders motion blur on the {supported} engine, not on \
+         the {engine} engine"
+    )]
+    MotionEngine {
+        /// The method's name.
+        method: String,
+        /// The engine asked for.
+        engine: &'static str,
+        /// The engine that renders it on moving scenes.
+        supported: &'static str,
+    },
+    /// A piece cap on a moving scene.
+    #[error("the scene moves and a cap on the pieces per sample (--max-pieces) does not apply to motion blur yet")]
+    MotionCap,
 }
 
 /// The method names as [`MethodError::Unknown`] lists them (the registry, `crate::method`,

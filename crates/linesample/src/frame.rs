@@ -18,6 +18,7 @@
 
 use crate::accel::TriangleGrid;
 use crate::filter::{Filter, FilterError, FilterSpec};
+use crate::method::motion::Motion;
 use crate::method::placement::Placement;
 use crate::scene::Scene;
 use crate::setup::{prepare, ScreenTexture, ScreenTriangle};
@@ -39,6 +40,8 @@ pub struct Frame {
     textured: bool,
     /// Grids by margin (its bits), built on first use.
     grids: Mutex<Vec<(u64, Arc<TriangleGrid>)>>,
+    /// The moving scene, where something moves ([`Frame::motion`]).
+    motion: Option<Motion>,
 }
 
 impl Frame {
@@ -51,7 +54,14 @@ impl Frame {
     /// Sets `scene` up for `filter`, built from `spec`.
     fn with_filter(scene: &Scene, spec: FilterSpec, filter: Filter) -> Frame {
         let reach = widest_reach(&filter);
-        let triangles = prepare(scene, reach);
+        // A moving scene's static triangles are where they are at mid-shutter (what
+        // `regular` shows, issue 31), set up before the motion's copy of the scene is made,
+        // so that the two copies are not held at once.
+        let triangles = match scene.is_moving() {
+            false => prepare(scene, reach),
+            true => prepare(&scene.at(0.5), reach),
+        };
+        let motion = Motion::new(scene, reach);
         Frame {
             width: scene.width,
             height: scene.height,
@@ -62,7 +72,15 @@ impl Frame {
             filter,
             reach,
             grids: Mutex::new(Vec::new()),
+            motion,
         }
+    }
+
+    /// The moving scene prepared for motion blur, or `None` when nothing moves (issue 31;
+    /// [`crate::method::motion`]). Where it is `Some`, [`Frame::triangles`] are the scene at
+    /// mid-shutter.
+    pub fn motion(&self) -> Option<&Motion> {
+        self.motion.as_ref()
     }
 
     /// Image width in pixels.

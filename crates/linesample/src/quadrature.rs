@@ -38,6 +38,20 @@ const WG: [f64; 4] = [
 
 /// One G7–K15 panel on [a, b]: returns (Kronrod estimate, |Kronrod − Gauss|).
 pub fn gk15<F: Fn(f64) -> f64>(f: &F, a: f64, b: f64) -> (f64, f64) {
+    let (k, diff) = gk15_of(&mut |x| f(x), a, b);
+    (k, diff.abs())
+}
+
+/// [`gk15`] of a vector-valued `f` (colours): returns (Kronrod estimate, Kronrod − Gauss),
+/// the same nodes and weights, each component as the scalar rule would compute it.
+pub fn gk15_of<T, F>(f: &mut F, a: f64, b: f64) -> (T, T)
+where
+    T: Copy
+        + std::ops::Add<Output = T>
+        + std::ops::Sub<Output = T>
+        + std::ops::Mul<f64, Output = T>,
+    F: FnMut(f64) -> T,
+{
     let c = 0.5 * (a + b);
     let h = 0.5 * (b - a);
     let fc = f(c);
@@ -46,12 +60,12 @@ pub fn gk15<F: Fn(f64) -> f64>(f: &F, a: f64, b: f64) -> (f64, f64) {
     for i in 0..7 {
         let dx = h * XK[i];
         let s = f(c - dx) + f(c + dx);
-        k += WK[i] * s;
+        k = k + s * WK[i];
         if i % 2 == 1 {
-            g += WG[i / 2] * s;
+            g = g + s * WG[i / 2];
         }
     }
-    (k * h, ((k - g) * h).abs())
+    (k * h, (k - g) * h)
 }
 
 /// Integrates `f` over [a, b] to an absolute tolerance `tol` by adaptive bisection.

@@ -137,6 +137,11 @@ pub fn memory_estimate(scene: &Scene, options: &RenderOptions) -> MemoryEstimate
         (_, Engine::Pixel | Engine::Bands) => (windowed(), 0),
         (_, Engine::Subrows) => (MemoryEstimate::of(scene).lists, 0),
     };
+    // A moving scene (issue 31): the frame's copy of the scene and the grid of its swept
+    // boxes ([`crate::method::motion::Motion`]; GRID_REACH bounds every filter's reach, as
+    // for the static grids), beside the static lists (those of `regular`, which renders the
+    // mid-shutter triangles, counted for every method).
+    let lists = lists + crate::method::motion::Motion::estimate_bytes(scene, GRID_REACH);
     MemoryEstimate::with_lists(scene, lists, mask)
 }
 

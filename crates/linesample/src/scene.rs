@@ -200,6 +200,11 @@ pub struct TriangleDesc {
     /// Optional per-vertex colours, interpolated across the triangle; overrides `color`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub colors: Option<[[f64; 3]; 3]>,
+    /// Optional vertices at shutter close (issue 31, `docs/motion-blur.md`), in the same space
+    /// as `v`: the triangle moves linearly from `v` at `t = 0` to `v_end` at `t = 1`, depth
+    /// included. Absent, it stands still.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub v_end: Option<[[f64; 3]; 3]>,
 }
 
 fn white() -> [f64; 3] {
@@ -213,6 +218,7 @@ impl TriangleDesc {
             v,
             color,
             colors: None,
+            v_end: None,
         }
     }
 }
@@ -226,6 +232,10 @@ pub struct Triangle {
     pub colors: [DVec3; 3],
     /// Its texture, if it has one: the colour is then the vertex colour times the texture.
     pub tex: Option<TexCoords>,
+    /// Its vertices at shutter close, if it moves: it moves linearly from `v` at `t = 0` to
+    /// these at `t = 1` (issue 31; [`Triangle::at`]). Finite; they may be degenerate (a
+    /// triangle may shrink to a line at the end of its motion).
+    pub v_end: Option<[DVec3; 3]>,
 }
 
 /// A triangle's texture: which of the scene's [`Scene::textures`], and the texture
@@ -247,6 +257,30 @@ impl Triangle {
             v,
             colors,
             tex: None,
+            v_end: None,
+        }
+    }
+
+    /// Whether it moves over the shutter: it has end vertices that differ from `v`.
+    pub fn moves(&self) -> bool {
+        self.v_end.is_some_and(|e| e != self.v)
+    }
+
+    /// Its vertices at shutter time `t ∈ [0, 1]`: `v + t·(v_end − v)` (linear motion, issue
+    /// 31), exactly `v` at `t = 0` and `v_end` at `t = 1`.
+    pub fn vertices_at(&self, t: f64) -> [DVec3; 3] {
+        match self.v_end {
+            Some(e) if e != self.v => [0, 1, 2].map(|k| lerp(self.v[k], e[k], t)),
+            _ => self.v,
+        }
+    }
+
+    /// The triangle standing still where it is at shutter time `t` ([`Self::vertices_at`]).
+    pub fn at(&self, t: f64) -> Triangle {
+        Triangle {
+            v: self.vertices_at(t),
+            v_end: None,
+            ..*self
         }
     }
 
@@ -374,7 +408,31 @@ fn check_triangle(i: usize, t: &TriangleDesc) -> Result<Triangle, SceneError> {
         }
         None => [check_color(&format!("triangles[{i}].color"), t.color)?; 3],
     };
-    Ok(Triangle::new(v, colors))
+    let v_end = match &t.v_end {
+        None => None,
+        Some(end) => {
+            let mut out = [DVec3::ZERO; 3];
+            for (k, p) in end.iter().enumerate() {
+                if p.iter().any(|x| !x.is_finite()) {
+                    return Err(invalid(
+                        format!("triangles[{i}].v_end[{k}]"),
+                        format!("vertex {p:?} is not finite"),
+                    ));
+                }
+                out[k] = DVec3::from_array(*p);
+            }
+            Some(out)
+        }
+    };
+    Ok(Triangle {
+        v_end,
+        ..Triangle::new(v, colors)
+    })
+}
+
+/// `a` at `t = 0` to `b` at `t = 1`, written `(1 − t)·a + t·b` so that both ends are exact.
+fn lerp(a: DVec3, b: DVec3, t: f64) -> DVec3 {
+    a * (1.0 - t) + b * t
 }
 
 impl SceneDesc {
@@ -511,7 +569,7 @@ impl SceneDesc {
         if self.camera.is_none() && self.meshes.is_empty() {
             let (sx, sy) = (w / self.width as f64, h / self.height as f64);
             for t in &mut self.triangles {
-                for v in &mut t.v {
+                for v in t.v.iter_mut().chain(t.v_end.iter_mut().flatten()) {
                     v[0] *= sx;
                     v[1] *= sy;
                 }
@@ -531,6 +589,21 @@ impl Scene {
     /// Parses and validates scene JSON text.
     pub fn from_json(text: &str) -> Result<Scene, SceneError> {
         SceneDesc::from_json(text)?.validate()
+    }
+
+    /// Whether anything moves over the shutter ([`Triangle::moves`]): then the image is the
+    /// box-shutter average over `t ∈ [0, 1]` (issue 31, `docs/motion-blur.md`).
+    pub fn is_moving(&self) -> bool {
+        self.triangles.iter().any(Triangle::moves)
+    }
+
+    /// The scene standing still as it is at shutter time `t ∈ [0, 1]` ([`Triangle::at`]).
+    pub fn at(&self, t: f64) -> Scene {
+        Scene {
+            triangles: self.triangles.iter().map(|tri| tri.at(t)).collect(),
+            textures: self.textures.clone(),
+            ..*self
+        }
     }
 
     /// The same scene at another image size. A camera keeps its view (its aspect follows the
@@ -611,6 +684,36 @@ mod tests {
         d.scale(2.0).unwrap();
         assert_eq!((d.width, d.height), (16, 8));
         assert_eq!((d.triangles, d.camera), (before.triangles, before.camera));
+    }
+
+    /// `v_end` (issue 31): read, checked as `v` is, exact at both ends of the shutter,
+    /// scaled with the frame; a triangle whose end is its start does not move.
+    #[test]
+    fn moving_triangles_are_read_checked_and_interpolated() {
+        let text = r#"{"width": 8, "height": 4, "triangles": [
+            {"v": [[0, 0, 1], [4, 0, 1], [0, 2, 1]], "v_end": [[2, 1, 3], [6, 1, 3], [2, 3, 3]]},
+            {"v": [[0, 0, 0], [1, 0, 0], [0, 1, 0]], "v_end": [[0, 0, 0], [1, 0, 0], [0, 1, 0]]}]}"#;
+        let s = Scene::from_json(text).unwrap();
+        assert!(s.is_moving());
+        let t = &s.triangles[0];
+        assert_eq!(t.vertices_at(0.0), t.v);
+        assert_eq!(t.vertices_at(1.0), t.v_end.unwrap());
+        assert_eq!(t.vertices_at(0.5)[1], DVec3::new(5.0, 0.5, 2.0));
+        assert!(!s.triangles[1].moves());
+        assert!(!s.at(0.25).is_moving());
+        assert_eq!(s.at(0.25).triangles[1], s.triangles[1].at(0.0));
+        let mut d = SceneDesc::from_json(text).unwrap();
+        d.scale(2.0).unwrap();
+        assert_eq!(d.triangles[0].v_end.unwrap()[1], [12.0, 2.0, 3.0]);
+        // Not finite: named by field; a degenerate end is a motion, not an error.
+        let mut bad = SceneDesc::from_json(text).unwrap();
+        bad.triangles[0].v_end.as_mut().unwrap()[1][1] = f64::NAN;
+        let e = bad.validate().unwrap_err().to_string();
+        assert!(e.contains("triangles[0].v_end[1]"), "{e}");
+        let flat_end = text.replace("[2, 3, 3]]}", "[4, 2, 3]]}");
+        assert!(Scene::from_json(&flat_end).is_ok());
+        let two = text.replace(", [2, 3, 3]]}", "]}");
+        assert!(err(&two).contains("line 2"), "{}", err(&two));
     }
 
     #[test]
@@ -769,6 +872,7 @@ mod tests {
         px.camera = None;
         px.meshes[1].color = None;
         let t = Triangle {
+            v_end: None,
             v: [DVec3::ZERO, DVec3::X, DVec3::Y],
             colors: [DVec3::ONE; 3],
             tex: None,

@@ -24,7 +24,7 @@
 
 use crate::camera::{Camera, Projection};
 use crate::edge::EdgeEquation;
-use crate::scene::Scene;
+use crate::scene::{Scene, Triangle};
 use crate::texture::Texture;
 use glam::{DVec2, DVec3};
 use std::sync::Arc;
@@ -517,23 +517,58 @@ fn prepare_range(
     range: std::ops::Range<usize>,
     out: &mut Vec<ScreenTriangle>,
 ) {
-    let (w, h) = (scene.width as f64, scene.height as f64);
-    let visible = |t: &ScreenTriangle| {
-        t.bounds[2] >= -margin
-            && t.bounds[0] <= w + margin
-            && t.bounds[3] >= -margin
-            && t.bounds[1] <= h + margin
-    };
-    // The camera at the image's aspect, once for the range rather than per triangle.
-    let camera = scene.camera.map(|c| c.resized(scene.width, scene.height));
+    let setup = Setup::new(scene, margin);
     for (i, tri) in scene.triangles[range.clone()].iter().enumerate() {
-        let source = (range.start + i) as u32;
+        setup.triangle((range.start + i) as u32, tri, out);
+    }
+}
+
+/// The setup of one scene's triangles, one at a time: what [`prepare`] does to each, for a
+/// caller that sets triangles up itself (motion blur sets each moving triangle up where it is
+/// at a shutter time, [`crate::method::motion`]).
+#[derive(Clone, Debug)]
+pub struct Setup<'s> {
+    scene: &'s Scene,
+    /// The camera at the image's aspect, once rather than per triangle.
+    camera: Option<Camera>,
+    margin: f64,
+}
+
+impl<'s> Setup<'s> {
+    /// The setup of `scene`'s triangles, keeping those that reach within `margin` pixels of
+    /// the image.
+    pub fn new(scene: &'s Scene, margin: f64) -> Self {
+        Setup {
+            scene,
+            camera: scene.camera.map(|c| c.resized(scene.width, scene.height)),
+            margin,
+        }
+    }
+
+    /// The camera at the image's aspect, if the scene has one.
+    pub fn camera(&self) -> Option<&Camera> {
+        self.camera.as_ref()
+    }
+
+    /// Appends to `out` the screen triangles of `tri` (the scene's source triangle `source`,
+    /// or a triangle standing where it is at some shutter time): none if it is degenerate,
+    /// clipped away, culled or beyond the margin, several where the near plane or a
+    /// perspective colour subdivision cuts it. Its `v_end` is not read.
+    pub fn triangle(&self, source: u32, tri: &Triangle, out: &mut Vec<ScreenTriangle>) {
+        let (scene, margin) = (self.scene, self.margin);
+        let (w, h) = (scene.width as f64, scene.height as f64);
+        let visible = |t: &ScreenTriangle| {
+            t.bounds[2] >= -margin
+                && t.bounds[0] <= w + margin
+                && t.bounds[3] >= -margin
+                && t.bounds[1] <= h + margin
+        };
         // The texture of a textured triangle (validation checked the index).
         let texture = tri
             .tex
             .and_then(|t| scene.textures.get(t.texture as usize).cloned());
         let uv = tri.tex.map_or([DVec2::ZERO; 3], |t| t.uv);
-        match &camera {
+        match &self.camera {
             None => {
                 if let Some(t) = ScreenTriangle::new(source, tri.v, tri.colors) {
                     let t = match &texture {
@@ -553,11 +588,11 @@ fn prepare_range(
                 });
                 let poly = clip_near(verts, cam.near());
                 if poly.len() < 3 {
-                    continue;
+                    return;
                 }
                 let proj: Vec<DVec3> = poly.iter().map(|v| cam.project(v.pos)).collect();
                 if scene.cull_backfaces && is_back_face(&proj) {
-                    continue;
+                    return;
                 }
                 for k in 1..poly.len() - 1 {
                     let idx = [0, k, k + 1];
@@ -804,6 +839,7 @@ mod tests {
                 let colors =
                     (k % 3 == 0).then_some([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]);
                 TriangleDesc {
+                    v_end: None,
                     v,
                     color: [0.5; 3],
                     colors,
@@ -862,6 +898,7 @@ mod tests {
             }),
             cull_backfaces: false,
             triangles: vec![TriangleDesc {
+                v_end: None,
                 v,
                 color: [1.0; 3],
                 colors: Some(colors),

@@ -72,6 +72,14 @@ fn builtin(name: &str, side: u32, count: Option<u32>) -> Scene {
     generate(name, &o).unwrap().validate().unwrap()
 }
 
+/// `scene` with every triangle moving by `(dx, dy)` over the shutter (issue 31).
+fn moving(mut scene: Scene, dx: f64, dy: f64) -> Scene {
+    for t in &mut scene.triangles {
+        t.v_end = Some(t.v.map(|p| p + glam::DVec3::new(dx, dy, 0.0)));
+    }
+    scene
+}
+
 /// The bytes held at the peak of `f`, above those held before it.
 fn peak_of(f: impl FnOnce()) -> usize {
     let before = HELD.load(Ordering::SeqCst);
@@ -91,6 +99,10 @@ fn every_render_stays_within_its_estimate() {
         ("random 4 000", builtin("random", 160, Some(4000))),
         ("starburst", builtin("starburst", 160, None)),
         ("tiles", builtin("tiles", 96, Some(3))),
+        (
+            "moving random 300",
+            moving(builtin("random", 64, Some(300)), 4.0, 3.0),
+        ),
     ];
     // Every method on its default engine, the line methods on the pixel engine too (a
     // grid instead of bands), and a capped line and analytic render (pixel engine, capped

@@ -26,7 +26,8 @@ fn schema_lists_exactly_the_fields_a_full_scene_serializes() {
     let mut desc: SceneDesc = serde_json::from_str(
         r#"{"width": 2, "height": 2, "cull_backfaces": true,
             "camera": {"type": "perspective", "eye": [0,0,1], "target": [0,0,0], "up": [0,1,0], "fov_y_deg": 40, "near": 0.1},
-            "triangles": [{"v": [[0,0,0],[1,0,0],[0,1,0]], "colors": [[1,1,1],[1,1,1],[1,1,1]]}],
+            "triangles": [{"v": [[0,0,0],[1,0,0],[0,1,0]], "colors": [[1,1,1],[1,1,1],[1,1,1]],
+                           "v_end": [[1,0,0],[2,0,0],[1,1,0]]}],
             "meshes": [{"path": "a.obj", "color": [1, 0, 0],
                         "transform": {"translate": [1,2,3], "rotate_deg": [0,90,0], "scale": [1,1,1]}},
                        {"path": "b.glb", "transform": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}]}"#,
@@ -79,6 +80,7 @@ fn schema_lists_exactly_the_fields_a_full_scene_serializes() {
 fn parser_accepts(doc: &Value) -> Result<(), String> {
     let desc = SceneDesc::from_json(&doc.to_string()).map_err(|e| e.to_string())?;
     let a_triangle = || linesample::scene::Triangle {
+        v_end: None,
         v: [DVec3::ZERO, DVec3::X, DVec3::Y],
         colors: [DVec3::ONE; 3],
         tex: None,

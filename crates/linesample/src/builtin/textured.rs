@@ -65,6 +65,7 @@ pub fn textured_quad(
         DVec2::new(x0, y1),
     ];
     let tri = |k: [usize; 3]| Triangle {
+        v_end: None,
         v: k.map(|i| corners[i].extend(0.0)),
         colors: [DVec3::ONE; 3],
         tex: Some(TexCoords {

@@ -27,6 +27,7 @@
 
 pub mod bands;
 pub mod hybrid;
+pub mod motion;
 pub mod pixel;
 pub mod scanline;
 
@@ -38,6 +39,7 @@ use crate::method::analytic::Analytic;
 use crate::method::hybrid::{Hybrid, HybridMask};
 use crate::method::line::directions::{self, DirectedEstimator, Directions};
 use crate::method::line::{check_filter, LineEstimator};
+use crate::method::motion::{MovingAnalytic, MovingLine};
 use crate::method::placement::Placement;
 use crate::method::point::MAX_SPP;
 use crate::method::regular::Regular;
@@ -218,6 +220,8 @@ enum Bound {
     },
     /// The sub-row path's plan (boxed: it holds the weight table).
     Subrows(Box<bands::subrows::Plan>),
+    /// A method on a moving scene (issue 31), over the frame's [`crate::method::motion::Motion`].
+    Motion(MotionJob),
     /// A grid job whose whole grid would exceed [`GRID_WINDOW_BYTES`]: rendered in windows of
     /// rows, each with a grid of its own rows of at most `budget` bytes where a quantum of
     /// rows allows ([`Renderer::render_windows`]; [`GRID_WINDOW_BYTES`], less in tests).
@@ -229,7 +233,76 @@ enum Bound {
     },
 }
 
+/// Refuses samples per pixel outside `1..=MAX_SPP`.
+fn check_spp(spp: u32) -> Result<(), MethodError> {
+    if !(1..=MAX_SPP).contains(&spp) {
+        return Err(MethodError::SamplesPerPixel { spp, max: MAX_SPP });
+    }
+    Ok(())
+}
+
+/// What renders a method on a moving scene ([`Renderer::moving`]).
+#[derive(Clone, Copy, Debug)]
+enum MotionJob {
+    /// The exact space-time integral, pixel by pixel.
+    Analytic,
+    /// Line samples at stratified times, pixel by pixel.
+    Line(Placement),
+    /// Point samples with times, splatted into bands.
+    Point { spp: u32, sampler: Sampler },
+}
+
+/// The methods that render moving scenes, as [`MethodError::Motion`] lists them.
+const MOVING_METHODS: &str =
+    "line, line:corrected, point:N, analytic, and regular (one sample at mid-shutter)";
+
 impl<'f> Renderer<'f> {
+    /// The renderer of `method` over a moving frame (issue 31; `regular` is not asked here:
+    /// it renders the frame's mid-shutter triangles as on a static frame). Refused: a method
+    /// that does not render motion yet, an engine other than the one that does, a cap.
+    fn moving(
+        frame: &'f Frame,
+        method: Method,
+        engine: Option<Engine>,
+        seed: u64,
+        cap: Option<PieceCap>,
+    ) -> Result<Self, MethodError> {
+        if cap.is_some() {
+            return Err(MethodError::MotionCap);
+        }
+        let (job, runs_on) = match method {
+            Method::Analytic => (MotionJob::Analytic, Engine::Pixel),
+            Method::Line | Method::LineCorrected => {
+                let p = method.placement().expect("line methods have a placement");
+                check_filter(method, p, frame.filter())?;
+                (MotionJob::Line(p), Engine::Pixel)
+            }
+            Method::Point { spp, sampler } => {
+                check_spp(spp)?;
+                (MotionJob::Point { spp, sampler }, Engine::Bands)
+            }
+            _ => {
+                return Err(MethodError::Motion {
+                    method: method.to_string(),
+                    supported: MOVING_METHODS,
+                })
+            }
+        };
+        if let Some(e) = engine.filter(|&e| e != runs_on) {
+            return Err(MethodError::MotionEngine {
+                method: method.to_string(),
+                engine: e.name(),
+                supported: runs_on.name(),
+            });
+        }
+        Ok(Renderer {
+            frame,
+            bound: Bound::Motion(job),
+            seed,
+            cap,
+        })
+    }
+
     /// Binds `method` to `engine` (the method's default engine, [`Engine::default_for`], when
     /// `None`) over `frame`. `seed` seeds the stochastic methods. Refused, before any work:
     /// an engine that does not run the method, a filter the method cannot use
@@ -257,6 +330,9 @@ impl<'f> Renderer<'f> {
         seed: u64,
         cap: Option<PieceCap>,
     ) -> Result<Self, MethodError> {
+        if frame.motion().is_some() && method != Method::Regular {
+            return Self::moving(frame, method, engine, seed, cap);
+        }
         if engine == Some(Engine::Scanline) && cap.is_some() && caps(method) {
             return Err(MethodError::CapEngine {
                 method: method.to_string(),
@@ -291,15 +367,11 @@ impl<'f> Renderer<'f> {
                 Bound::Hybrid(HybridBound::new(frame, engine))
             }
             Job::Bands { spp, .. } => {
-                if !(1..=MAX_SPP).contains(&spp) {
-                    return Err(MethodError::SamplesPerPixel { spp, max: MAX_SPP });
-                }
+                check_spp(spp)?;
                 gridded(frame, job)
             }
             Job::Subrows { spp } => {
-                if !(1..=MAX_SPP).contains(&spp) {
-                    return Err(MethodError::SamplesPerPixel { spp, max: MAX_SPP });
-                }
+                check_spp(spp)?;
                 let size = (frame.width(), frame.height());
                 match bands::subrows::Plan::new(frame.filter(), spp, size) {
                     Some(plan) => Bound::Subrows(Box::new(plan)),
@@ -339,6 +411,7 @@ impl<'f> Renderer<'f> {
                 ..
             } => bands::BAND,
             Bound::Subrows(_) => bands::subrows::BAND,
+            Bound::Motion(MotionJob::Point { .. }) => bands::BAND,
             _ => 1,
         }
     }
@@ -502,6 +575,39 @@ impl<'f> Renderer<'f> {
                 };
                 e.render_rows(rows, progress)
             }
+            Bound::Motion(job) => self.render_moving_rows(*job, rows, progress),
+        }
+    }
+}
+
+impl Renderer<'_> {
+    /// [`Renderer::render_rows`] of a method on a moving scene.
+    fn render_moving_rows(
+        &self,
+        job: MotionJob,
+        rows: std::ops::Range<u32>,
+        progress: Progress<'_>,
+    ) -> Image {
+        let f = self.frame;
+        let motion = f.motion().expect("a motion job is bound to a moving frame");
+        let size = (f.width(), f.height());
+        match job {
+            MotionJob::Analytic => {
+                let e = MovingAnalytic::new(motion, f.filter());
+                pixel::sweep_rows(&e, size, rows, progress)
+            }
+            MotionJob::Line(p) => {
+                let e = MovingLine::new(motion, f.filter(), p, self.seed);
+                pixel::sweep_rows(&e, size, rows, progress)
+            }
+            MotionJob::Point { spp, sampler } => motion::MovingPoints {
+                motion,
+                filter: f.filter(),
+                spp,
+                sampler,
+                seed: self.seed,
+            }
+            .render_rows(rows, progress),
         }
     }
 }

@@ -15,6 +15,7 @@
 pub mod analytic;
 pub mod hybrid;
 pub mod line;
+pub mod motion;
 pub mod placement;
 pub mod point;
 pub mod regular;

@@ -211,6 +211,7 @@ fn triangle(w: f64, h: f64, snap: bool) -> impl Strategy<Value = TriangleDesc> {
         [colour(), colour(), colour()]
     ];
     (shape, depth, colours).prop_map(|(p, z, c)| TriangleDesc {
+        v_end: None,
         v: [0, 1, 2].map(|k| [p[k][0], p[k][1], z[k]]),
         color: c[0],
         colors: Some(c),
@@ -279,6 +280,7 @@ fn smooth_patch(
             ];
             for idx in [[0, 1, 2], [0, 2, 3]] {
                 tris.push(TriangleDesc {
+                    v_end: None,
                     v: idx.map(|k| q[k].0),
                     color: q[idx[0]].1,
                     colors: Some(idx.map(|k| q[k].1)),
@@ -541,6 +543,7 @@ fn a_crack_at_a_corner_on_the_sample_keeps_its_width() {
 #[test]
 fn an_edge_at_exactly_the_filter_radius_is_placed_the_same_by_both_engines() {
     let tri = |v: [[f64; 3]; 3], c: [f64; 3]| TriangleDesc {
+        v_end: None,
         v,
         color: c,
         colors: Some([c; 3]),
@@ -579,6 +582,7 @@ fn an_edge_at_exactly_the_filter_radius_is_placed_the_same_by_both_engines() {
 #[test]
 fn partial_stages_stop_where_they_say_and_all_stages_are_the_render() {
     let tri = TriangleDesc {
+        v_end: None,
         v: [[10.2, 8.7, 1.0], [30.9, 12.1, 1.0], [14.4, 21.3, 1.0]],
         color: [0.9, 0.6, 0.2],
         colors: None,

@@ -148,6 +148,7 @@ fn constant_pair() -> (Scene, Scene) {
                 let v = v.map(DVec3::from_array);
                 match (tex, textured) {
                     (true, true) => Triangle {
+                        v_end: None,
                         v,
                         colors: [DVec3::ONE; 3],
                         tex: Some(TexCoords {
@@ -248,6 +249,7 @@ fn texture_coordinates_are_perspective_correct() {
         DVec2::new(0.0, 0.0),
     ];
     let tri = |k: [usize; 3]| Triangle {
+        v_end: None,
         v: k.map(|i| corners[i]),
         colors: [DVec3::ONE; 3],
         tex: Some(TexCoords {

@@ -510,7 +510,18 @@ impl<'a> LineEstimator<'a> {
 
     /// Both samples of pixel `(i, j)` and their blend.
     pub fn pixel(&self, i: u32, j: u32, scratch: &mut Scratch) -> PixelResult {
-        let candidates = self.grid.candidates(i, j);
+        self.pixel_of(i, j, self.grid.candidates(i, j), scratch)
+    }
+
+    /// [`Self::pixel`] over the triangles `candidates` (which must include every triangle
+    /// that meets the pixel's samples) rather than the grid's list.
+    pub fn pixel_of(
+        &self,
+        i: u32,
+        j: u32,
+        candidates: &[u32],
+        scratch: &mut Scratch,
+    ) -> PixelResult {
         let horizontal = self.sample(&self.sample_of(i, j, Axis::Horizontal), candidates, scratch);
         let vertical = self.sample(&self.sample_of(i, j, Axis::Vertical), candidates, scratch);
         let value = cubic_blend(

@@ -114,6 +114,7 @@ pub(super) fn triangle(w: f64, h: f64) -> impl Strategy<Value = TriangleDesc> {
         [0.0..2.0f64, 0.0..2.0f64, 0.0..2.0f64],
     ];
     (prop_oneof![anywhere, tiny], depth, colours()).prop_map(|(p, z, colors)| TriangleDesc {
+        v_end: None,
         v: [0, 1, 2].map(|k| [p[k][0], p[k][1], z[k]]),
         color: colors[0],
         colors: Some(colors),
