@@ -272,6 +272,21 @@ pub fn suite() -> Vec<Case> {
             });
         }
     }
+    // Moving scenes (issue 31), not in the default selection: the built-ins blurred over the
+    // shutter. The exact reference integrates every kink over the shutter (61 s for spin-256
+    // and 229 s for slide-128 on one thread, docs/motion-blur.md): affordable on swap only.
+    for (name, scene, size) in [
+        ("spin-256", "spin", 256u32),
+        ("slide-128", "slide", 128),
+        ("swap-64", "swap", 64),
+    ] {
+        let options = BuiltinOptions {
+            width: Some(size),
+            height: Some(if scene == "slide" { 112 } else { size }),
+            ..Default::default()
+        };
+        cases.push(builtin(name.into(), scene, options, false, scene == "swap"));
+    }
     cases
 }
 

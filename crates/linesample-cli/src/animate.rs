@@ -56,6 +56,13 @@ pub struct AnimationSource {
     /// Spikes, teeth or square size of the built-in animation's scene.
     #[arg(long)]
     pub count: Option<u32>,
+    /// Motion blur: each frame is the average over a shutter of this fraction of the frame
+    /// interval, centred on the frame's time, in (0, 1] (0.5 is a 180° shutter, as film
+    /// cameras and Blender have it); the tracks' motion within one shutter is taken as
+    /// linear, and camera keys are not blurred. See docs/motion-blur.md for which methods
+    /// render it.
+    #[arg(long)]
+    pub shutter: Option<f64>,
 }
 
 impl AnimationSource {
@@ -70,10 +77,16 @@ impl AnimationSource {
         }
     }
 
-    /// The validated animation and its description.
+    /// The validated animation (with its shutter, `--shutter`) and its description.
     pub fn load(&self) -> Result<(Animation, AnimationDesc), String> {
-        source::load_animation(&self.scene, &self.request(), |w| eprintln!("warning: {w}"))
-            .map_err(|e| e.to_string())
+        let (anim, desc) =
+            source::load_animation(&self.scene, &self.request(), |w| eprintln!("warning: {w}"))
+                .map_err(|e| e.to_string())?;
+        let anim = match self.shutter {
+            None => anim,
+            Some(s) => anim.with_shutter(s).map_err(|e| format!("--{e}"))?,
+        };
+        Ok((anim, desc))
     }
 }
 
@@ -270,7 +283,8 @@ pub fn run(a: AnimateArgs) -> Result<(), String> {
     let method: Method = a.method.parse().map_err(|e| format!("--method: {e}"))?;
     let options = render_options(method, a.filter.spec()?);
     set_threads(a.threads)?;
-    let one = linesample::render::memory_estimate(anim.base(), &options);
+    // Frame 0 rather than the base: with a shutter, it moves (the motion's lists count).
+    let one = linesample::render::memory_estimate(&anim.frame(0), &options);
     let at_once = rayon::current_num_threads().min(anim.frames() as usize) as u64;
     crate::check_budget(
         &format!("rendering {at_once} frames at once"),
@@ -294,6 +308,10 @@ pub fn run(a: AnimateArgs) -> Result<(), String> {
         "filter": a.filter.spec()?.build().map(|f| f.describe()).map_err(|e| format!("filter: {e}"))?,
         "format": a.format,
     });
+    let mut manifest = manifest;
+    if let Some(s) = anim.shutter() {
+        manifest["shutter"] = serde_json::json!(s);
+    }
     let manifest = serde_json::to_string_pretty(&manifest).map_err(|e| e.to_string())? + "\n";
     let run_json = a.output.join("run.json");
     let n = anim.frames();

@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 #[derive(Args)]
 pub struct CompareArgs {
     /// A scene JSON file, a mesh file (.obj, .gltf, .glb, .ply, .stl), or `builtin:NAME` (edge,
-    /// starburst, comb, checker, tiles, random, deep).
+    /// starburst, comb, checker, tiles, random, deep; moving: spin, slide, swap).
     scene: String,
     /// Methods, comma-separated: line, line:corrected, line:hybrid, line:N[:stochastic], regular, analytic, point:N[:random].
     #[arg(

@@ -93,11 +93,11 @@ pub struct BuiltinArgs {
     /// default 0.
     #[arg(long, allow_negative_numbers = true)]
     angle: Option<f64>,
-    /// Sub-pixel shift in pixels: of the edge along its normal (edge), along x (comb), along
-    /// (1, 1) (starburst, checker, tiles, random, deep); default 0.
+    /// Sub-pixel shift in pixels: of the edge along its normal (edge), along x (comb, slide), along
+    /// (1, 1) (starburst, spin, checker, tiles, random, deep, swap); default 0.
     #[arg(long, allow_negative_numbers = true)]
     offset: Option<f64>,
-    /// Spikes (starburst), teeth (comb), square size in pixels (checker), cell size in pixels
+    /// Spikes (starburst, spin), teeth (comb, slide), square size in pixels (checker), cell size in pixels
     /// (tiles) or triangles (random, deep); at least 1 (tiles: 2).
     #[arg(long)]
     count: Option<u32>,
@@ -369,7 +369,7 @@ impl FilterArgs {
 #[derive(Args)]
 struct RenderArgs {
     /// A scene JSON file, a mesh file (.obj, .gltf, .glb, .ply, .stl), or `builtin:NAME` (edge,
-    /// starburst, comb, checker, tiles, random, deep).
+    /// starburst, comb, checker, tiles, random, deep; moving: spin, slide, swap).
     scene: String,
     /// Output image; the extension picks the format: .png or .exr.
     #[arg(short, long)]
@@ -462,6 +462,11 @@ fn scene_list() -> String {
     let mut s = String::from("Built-in scenes:\n");
     for (name, what) in builtin::BUILTINS {
         s.push_str(&format!("  {name:<10} {what}\n"));
+    }
+    for (name, what) in builtin::MOVING_BUILTINS {
+        s.push_str(&format!(
+            "  {name:<10} {what} (moving: blurred over the shutter)\n"
+        ));
     }
     for (name, what) in builtin::TEXTURED_BUILTINS {
         s.push_str(&format!(

@@ -100,8 +100,8 @@ fn every_render_stays_within_its_estimate() {
         ("starburst", builtin("starburst", 160, None)),
         ("tiles", builtin("tiles", 96, Some(3))),
         (
-            "moving random 300",
-            moving(builtin("random", 64, Some(300)), 4.0, 3.0),
+            "moving random 120",
+            moving(builtin("random", 48, Some(120)), 4.0, 3.0),
         ),
     ];
     // Every method on its default engine, the line methods on the pixel engine too (a

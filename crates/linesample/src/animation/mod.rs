@@ -62,6 +62,9 @@ pub struct Animation {
     tracks: Vec<Track>,
     /// One validated camera per frame when there are camera keys.
     cameras: Option<Vec<Camera>>,
+    /// The shutter, a fraction of the frame interval centred on each frame's time
+    /// ([`Animation::with_shutter`]); `None`: no motion blur.
+    shutter: Option<f64>,
 }
 
 impl Animation {
@@ -85,15 +88,55 @@ impl Animation {
         self.tracks[k].transform(t)
     }
 
-    /// Frame `f`'s scene (frames past the last hold the last frame's camera).
+    /// The same animation with each frame blurred over a shutter of `fraction` of the frame
+    /// interval, centred on the frame's time, as film cameras and Blender do (0.5 is a 180°
+    /// shutter; issue 31): frame `f`'s triangles move linearly from where the tracks put them
+    /// at `f − fraction/2` to where they put them at `f + fraction/2` ([`Animation::frame`];
+    /// a track's motion within one shutter is taken as linear). Camera keys are not blurred:
+    /// each frame keeps its camera. Refused unless `0 < fraction ≤ 1`.
+    pub fn with_shutter(self, fraction: f64) -> Result<Animation, AnimationError> {
+        if !(fraction > 0.0 && fraction <= 1.0) {
+            return Err(SceneError::Invalid {
+                field: "shutter".into(),
+                message: format!(
+                    "must be in (0, 1], a fraction of the frame interval; got {fraction}"
+                ),
+            });
+        }
+        Ok(Animation {
+            shutter: Some(fraction),
+            ..self
+        })
+    }
+
+    /// The shutter ([`Animation::with_shutter`]), if the frames are blurred.
+    pub fn shutter(&self) -> Option<f64> {
+        self.shutter
+    }
+
+    /// Frame `f`'s scene (frames past the last hold the last frame's camera). With a
+    /// shutter ([`Animation::with_shutter`]) its tracked triangles move over it (`v_end`).
     pub fn frame(&self, f: u32) -> Scene {
         let mut scene = self.base.clone();
         let t = f as f64;
         for track in &self.tracks {
-            let xf = track.transform(t);
+            let (open, close) = match self.shutter {
+                None => (track.transform(t), None),
+                Some(s) => (
+                    track.transform(t - 0.5 * s),
+                    Some(track.transform(t + 0.5 * s)),
+                ),
+            };
             for &i in &track.triangles {
                 let tri = &mut scene.triangles[i];
-                tri.v = tri.v.map(|p| xf.apply(p));
+                let v = tri.v;
+                tri.v = v.map(|p| open.apply(p));
+                // A base triangle's own `v_end` moves with the track when the frame is not
+                // blurred by the animation's shutter; with one, the track's motion replaces it.
+                tri.v_end = match close {
+                    None => tri.v_end.map(|e| e.map(|p| open.apply(p))),
+                    Some(xf) => Some(v.map(|p| xf.apply(p))),
+                };
             }
         }
         if let Some(cams) = &self.cameras {

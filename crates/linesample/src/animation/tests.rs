@@ -187,3 +187,33 @@ fn camera_errors_name_the_frame_and_field() {
         "{e}"
     );
 }
+
+/// A shutter blurs each frame over the tracks' motion about its time (issue 31): frame 5
+/// with a 180° shutter moves from frame 4.75's place to frame 5.25's; a frame where the
+/// track holds still (past its last key) does not move; untracked triangles stand still;
+/// shutters outside (0, 1] are refused by name.
+#[test]
+fn a_shutter_moves_each_frame_over_its_interval() {
+    let a = Animation::from_json(DOC)
+        .unwrap()
+        .with_shutter(0.5)
+        .unwrap();
+    let t = &a.frame(5).triangles[0];
+    assert_eq!(t.v[0], DVec3::new(4.75, 0.0, 0.475));
+    assert_eq!(t.v_end.unwrap()[0], DVec3::new(5.25, 0.0, 0.525));
+    assert!(a.frame(5).is_moving());
+    assert!(!a.frame(15).is_moving());
+    assert!(!a.frame(5).triangles[1].moves());
+    // Frame 0's shutter opens before the first key, where the track holds its first value.
+    assert_eq!(a.frame(0).triangles[0].v[0], DVec3::ZERO);
+    for bad in [0.0, -0.5, 1.5, f64::NAN] {
+        let e = Animation::from_json(DOC)
+            .unwrap()
+            .with_shutter(bad)
+            .unwrap_err();
+        assert!(
+            e.to_string().starts_with("shutter: must be in (0, 1]"),
+            "{e}"
+        );
+    }
+}

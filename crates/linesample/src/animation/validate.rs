@@ -114,6 +114,7 @@ impl AnimationDesc {
             frames: self.frames,
             tracks,
             cameras,
+            shutter: None,
         })
     }
 }

@@ -15,7 +15,7 @@
 mod scenes;
 mod textured;
 
-pub use scenes::TILES_COLOR;
+pub use scenes::{SLIDE_PX, SPIN_DEG, TILES_COLOR};
 pub use textured::{
     checkerboard, generate_textured, textured_quad, MAGNIFICATION, MINIFICATION, TEXTURED_BUILTINS,
     TURN_DEG,
@@ -73,6 +73,25 @@ pub const BUILTINS: [(&str, &str); 7] = [
     ),
 ];
 
+/// The built-in scenes that move (issue 31, `docs/motion-blur.md`): their triangles carry
+/// `v_end`, so every render of them is blurred over the shutter. Kept apart from
+/// [`BUILTINS`], whose scenes stand still (the engines' tests render every one of those on
+/// every engine).
+pub const MOVING_BUILTINS: [(&str, &str); 3] = [
+    (
+        "spin",
+        "the starburst turning 8° over the shutter (--angle, --offset, --count spikes)",
+    ),
+    (
+        "slide",
+        "the comb sliding 9.5 px to the right over the shutter (--offset, --count teeth)",
+    ),
+    (
+        "swap",
+        "two triangles passing each other and swapping depth order mid-shutter (--offset)",
+    ),
+];
+
 /// Generates the named scene; errors for an unknown name or a non-finite angle or offset.
 pub fn generate(name: &str, o: &BuiltinOptions) -> Result<SceneDesc, BuiltinError> {
     if !o.angle.is_finite() || !o.offset.is_finite() {
@@ -92,7 +111,7 @@ pub fn generate(name: &str, o: &BuiltinOptions) -> Result<SceneDesc, BuiltinErro
             });
         }
     }
-    let count = scenes::triangle_count(name, o).ok_or_else(|| unknown("scene", name, &BUILTINS))?;
+    let count = scenes::triangle_count(name, o).ok_or_else(|| unknown_scene(name))?;
     if count > MAX_TRIANGLES as f64 {
         return Err(BuiltinError::TooManyTriangles {
             name: name.to_string(),
@@ -108,7 +127,10 @@ pub fn generate(name: &str, o: &BuiltinOptions) -> Result<SceneDesc, BuiltinErro
         "tiles" => scenes::tiles(o),
         "random" => scenes::random(o),
         "deep" => scenes::deep(o),
-        _ => return Err(unknown("scene", name, &BUILTINS)),
+        "spin" => scenes::spin(o),
+        "slide" => scenes::slide(o),
+        "swap" => scenes::swap(o),
+        _ => return Err(unknown_scene(name)),
     };
     Ok(scene)
 }
@@ -135,9 +157,20 @@ pub fn shaping(name: &str) -> Option<Shaping> {
     Some(match name {
         "edge" => s(true, true, false),
         "starburst" | "checker" | "tiles" => s(true, true, true),
-        "comb" | "random" | "deep" => s(false, true, true),
+        "comb" | "random" | "deep" | "slide" => s(false, true, true),
+        "spin" => s(true, true, true),
+        "swap" => s(false, true, false),
         _ => return None,
     })
+}
+
+/// The error for a scene name that is in neither [`BUILTINS`] nor [`MOVING_BUILTINS`].
+fn unknown_scene(name: &str) -> BuiltinError {
+    unknown(
+        "scene",
+        name,
+        &[BUILTINS.as_slice(), &MOVING_BUILTINS].concat(),
+    )
 }
 
 /// The error for a name that is not in `registry` (a list of names and descriptions).
@@ -171,7 +204,7 @@ mod tests {
     /// be generated here), so the check refuses exactly the scenes over the limit.
     #[test]
     fn the_count_checked_first_is_the_count_generated() {
-        for (name, _) in BUILTINS {
+        for (name, _) in BUILTINS.iter().chain(&MOVING_BUILTINS) {
             for (w, h, count) in [
                 (None, None, None),
                 (Some(40), Some(30), Some(3)),
@@ -217,7 +250,7 @@ mod tests {
     /// silently elsewhere); the minimum itself is a scene with triangles.
     #[test]
     fn a_count_below_the_minimum_is_refused_alike_by_every_builtin() {
-        for (name, _) in BUILTINS {
+        for (name, _) in BUILTINS.iter().chain(&MOVING_BUILTINS) {
             let o = |count| BuiltinOptions {
                 width: Some(40),
                 height: Some(30),
@@ -252,7 +285,7 @@ mod tests {
             height: Some(30),
             ..Default::default()
         };
-        for (name, _) in BUILTINS {
+        for (name, _) in BUILTINS.iter().chain(&MOVING_BUILTINS) {
             let sh = shaping(name).unwrap();
             let scene = |o: &BuiltinOptions| generate(name, o).unwrap().to_json();
             let plain = scene(&base);

@@ -13,6 +13,7 @@ const CHECKER_SIZE: (u32, u32) = (128, 128);
 const TILES_SIZE: (u32, u32) = (64, 64);
 const RANDOM_SIZE: (u32, u32) = (256, 256);
 const DEEP_SIZE: (u32, u32) = (256, 256);
+const SWAP_SIZE: (u32, u32) = (64, 64);
 
 /// The image size of `o`, each side defaulting to `default`'s.
 fn size(o: &BuiltinOptions, default: (u32, u32)) -> (u32, u32) {
@@ -34,8 +35,8 @@ fn diagonal(w: u32, h: u32) -> f64 {
 /// reads no count or an unknown name.
 pub(super) fn count_meaning(name: &str) -> Option<(&'static str, u32)> {
     Some(match name {
-        "starburst" => ("spikes", 1),
-        "comb" => ("teeth", 1),
+        "starburst" | "spin" => ("spikes", 1),
+        "comb" | "slide" => ("teeth", 1),
         "checker" => ("the square size in pixels", 1),
         "tiles" => ("the cell size in pixels", 2),
         "random" | "deep" => ("triangles", 1),
@@ -51,8 +52,9 @@ pub(super) fn triangle_count(name: &str, o: &BuiltinOptions) -> Option<f64> {
     let half_diagonal = |(w, h): (u32, u32)| diagonal(w, h) / 2.0;
     Some(match name {
         "edge" => 1.0,
-        "starburst" => o.count.unwrap_or(72) as f64,
-        "comb" => match o.count {
+        "starburst" | "spin" => o.count.unwrap_or(72) as f64,
+        "swap" => 2.0,
+        "comb" | "slide" => match o.count {
             Some(n) => n as f64,
             None => comb_teeth(size(o, COMB_SIZE).0) as f64,
         },
@@ -108,6 +110,67 @@ pub(super) fn starburst(o: &BuiltinOptions) -> SceneDesc {
         })
         .collect();
     scene(w, h, tris)
+}
+
+/// How far `spin` turns over the shutter, in degrees (clockwise on screen).
+pub const SPIN_DEG: f64 = 8.0;
+
+/// How far `slide` moves over the shutter, in pixels along x.
+pub const SLIDE_PX: f64 = 9.5;
+
+/// The starburst turning by [`SPIN_DEG`] about its centre over the shutter (issue 31):
+/// each vertex moves on the chord from where the starburst at `--angle` has it to where the
+/// starburst at `--angle + SPIN_DEG` has it (linear vertex motion, so a spike's far end
+/// comes in by `1 − cos 4°` ≈ 0.24 % mid-shutter).
+pub(super) fn spin(o: &BuiltinOptions) -> SceneDesc {
+    let end = starburst(&BuiltinOptions {
+        angle: o.angle + SPIN_DEG,
+        ..*o
+    });
+    with_ends(starburst(o), end.triangles.iter().map(|t| t.v))
+}
+
+/// The comb sliding [`SLIDE_PX`] to the right over the shutter (issue 31).
+pub(super) fn slide(o: &BuiltinOptions) -> SceneDesc {
+    let s = comb(o);
+    let ends: Vec<_> = s
+        .triangles
+        .iter()
+        .map(|t| t.v.map(|p| [p[0] + SLIDE_PX, p[1], p[2]]))
+        .collect();
+    with_ends(s, ends)
+}
+
+/// Two triangles that swap depth order mid-shutter while they pass each other (issue 31):
+/// a red one tilted in depth one way at `t = 0` and the other way at `t = 1`, moving right,
+/// over a green one at constant depth moving left. `--offset` shifts both.
+pub(super) fn swap(o: &BuiltinOptions) -> SceneDesc {
+    let (w, h) = size(o, SWAP_SIZE);
+    let (sx, sy) = (w as f64 / 64.0, h as f64 / 64.0);
+    let at = |x: f64, y: f64, z: f64| [x * sx + o.offset, y * sy + o.offset, z];
+    let red = TriangleDesc {
+        v_end: Some([at(14.0, 8.0, 9.0), at(62.0, 16.0, 1.0), at(26.0, 58.0, 9.0)]),
+        ..TriangleDesc::flat(
+            [at(4.0, 8.0, 1.0), at(52.0, 16.0, 9.0), at(16.0, 58.0, 1.0)],
+            [0.9, 0.15, 0.1],
+        )
+    };
+    let green = TriangleDesc {
+        v_end: Some([at(4.0, 50.0, 5.0), at(48.0, 44.0, 5.0), at(28.0, 4.0, 5.0)]),
+        ..TriangleDesc::flat(
+            [at(14.0, 50.0, 5.0), at(58.0, 44.0, 5.0), at(38.0, 4.0, 5.0)],
+            [0.1, 0.8, 0.3],
+        )
+    };
+    scene(w, h, vec![red, green])
+}
+
+/// `s` with its triangles' `v_end` set from `ends`, in order.
+fn with_ends(mut s: SceneDesc, ends: impl IntoIterator<Item = [[f64; 3]; 3]>) -> SceneDesc {
+    for (t, e) in s.triangles.iter_mut().zip(ends) {
+        t.v_end = Some(e);
+    }
+    s
 }
 
 /// The comb's default number of teeth for an image `w` wide: as many as fit, 2 px from
@@ -299,11 +362,11 @@ pub(super) fn deep(o: &BuiltinOptions) -> SceneDesc {
 
 #[cfg(test)]
 mod tests {
-    use super::super::{generate, BuiltinOptions, BUILTINS};
+    use super::super::{generate, BuiltinOptions, BUILTINS, MOVING_BUILTINS};
 
     #[test]
     fn every_builtin_validates() {
-        for (name, _) in BUILTINS {
+        for (name, _) in BUILTINS.iter().chain(&MOVING_BUILTINS) {
             for angle in [0.0, 17.0, 45.0] {
                 let o = BuiltinOptions {
                     angle,
@@ -311,13 +374,15 @@ mod tests {
                     ..Default::default()
                 };
                 let desc = generate(name, &o).unwrap();
-                desc.validate().unwrap_or_else(|e| panic!("{name}: {e}"));
+                let scene = desc.validate().unwrap_or_else(|e| panic!("{name}: {e}"));
+                let moves = MOVING_BUILTINS.iter().any(|b| b.0 == *name);
+                assert_eq!(scene.is_moving(), moves, "{name}");
             }
         }
         let e = generate("nope", &BuiltinOptions::default()).unwrap_err();
         assert_eq!(
             e.to_string(),
-            "unknown built-in scene 'nope' (expected one of: edge, starburst, comb, checker, tiles, random, deep)"
+            "unknown built-in scene 'nope' (expected one of: edge, starburst, comb, checker, tiles, random, deep, spin, slide, swap)"
         );
         let nan = BuiltinOptions {
             angle: f64::NAN,
