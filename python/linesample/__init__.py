@@ -173,7 +173,7 @@ def _image_to_write(name, value):
 
 
 def _from_triangles(vertices, colors, width, height, background=(0, 0, 0), camera=None,
-                    cull_backfaces=False):
+                    cull_backfaces=False, vertices_end=None):
     """A scene from numpy arrays.
 
     ``vertices``: (N, 3, 3), triangle × vertex × (x, y, z); ``colors``: (N, 3), one linear
@@ -183,6 +183,10 @@ def _from_triangles(vertices, colors, width, height, background=(0, 0, 0), camer
     a dict in the scene format's camera form, e.g. ``{"type": "perspective", "eye": [0, 0, 5],
     "target": [0, 0, 0], "up": [0, 1, 0], "fov_y_deg": 45}``. The scene is validated as the
     same scene written in JSON would be; a bad argument raises :class:`SceneError` naming it.
+
+    ``vertices_end``: (N, 3, 3) or None, the vertices at shutter close (the JSON's ``v_end``):
+    each triangle moves linearly from ``vertices`` to them over the shutter and the image is
+    the box-shutter average (``docs/motion-blur.md``).
     """
     v = _numbers_array("vertices", vertices, SceneError)
     if v.ndim != 3 or v.shape[1:] != (3, 3):
@@ -205,7 +209,13 @@ def _from_triangles(vertices, colors, width, height, background=(0, 0, 0), camer
     if not isinstance(cull_backfaces, bool):
         raise SceneError(f"cull_backfaces: expected a bool, got {cull_backfaces!r}")
     camera_json = None if camera is None else _json.dumps(camera, allow_nan=True)
-    return _native.scene_from_arrays(v, c, width, height, bg, camera_json, cull_backfaces)
+    end = None
+    if vertices_end is not None:
+        end = _numbers_array("vertices_end", vertices_end, SceneError)
+        if end.shape != v.shape:
+            raise SceneError(f"vertices_end: expected shape {v.shape} as vertices, got {end.shape}")
+        end = _finite_f64("vertices_end", end, SceneError, "triangle")
+    return _native.scene_from_arrays(v, c, width, height, bg, camera_json, cull_backfaces, end)
 
 
 def _from_json(text):

@@ -513,7 +513,8 @@ impl Scene {
 /// A scene from arrays already checked and converted by the Python half: `vertices` and
 /// `colors` float64 (N, 3, 3), C order. Validated as the same scene in JSON would be.
 #[pyfunction]
-#[pyo3(signature = (vertices, colors, width, height, background, camera_json=None, cull_backfaces=false))]
+#[pyo3(signature = (vertices, colors, width, height, background, camera_json=None, cull_backfaces=false, vertices_end=None))]
+#[allow(clippy::too_many_arguments)]
 fn scene_from_arrays(
     py: Python<'_>,
     vertices: PyReadonlyArray3<'_, f64>,
@@ -523,31 +524,48 @@ fn scene_from_arrays(
     background: [f64; 3],
     camera_json: Option<&str>,
     cull_backfaces: bool,
+    vertices_end: Option<PyReadonlyArray3<'_, f64>>,
 ) -> PyResult<Scene> {
     let v = vertices.as_slice().map_err(|e| scene_error(py, e))?;
     let c = colors.as_slice().map_err(|e| scene_error(py, e))?;
     if v.len() != c.len() || v.len() % 9 != 0 {
         return Err(scene_error(py, "vertices and colors differ in length"));
     }
+    let ends = match &vertices_end {
+        None => None,
+        Some(e) => Some(e.as_slice().map_err(|e| scene_error(py, e))?),
+    };
+    if ends.is_some_and(|e| e.len() != v.len()) {
+        return Err(scene_error(
+            py,
+            "vertices and vertices_end differ in length",
+        ));
+    }
     let camera = camera_json
         .map(serde_json::from_str::<CameraDesc>)
         .transpose()
         .map_err(|e| scene_error(py, format!("camera: {e}")))?;
     let triple = |s: &[f64]| [s[0], s[1], s[2]];
+    let nine = |s: &[f64]| [triple(&s[0..3]), triple(&s[3..6]), triple(&s[6..9])];
     let triangles = v
         .chunks_exact(9)
         .zip(c.chunks_exact(9))
-        .map(|(v, c)| {
-            let vv = [triple(&v[0..3]), triple(&v[3..6]), triple(&v[6..9])];
-            let cc = [triple(&c[0..3]), triple(&c[3..6]), triple(&c[6..9])];
+        .enumerate()
+        .map(|(k, (v, c))| {
+            let vv = nine(v);
+            let cc = nine(c);
+            let v_end = ends.map(|e| nine(&e[9 * k..9 * k + 9]));
             if cc[0] == cc[1] && cc[1] == cc[2] {
-                TriangleDesc::flat(vv, cc[0])
+                TriangleDesc {
+                    v_end,
+                    ..TriangleDesc::flat(vv, cc[0])
+                }
             } else {
                 TriangleDesc {
                     v: vv,
                     color: cc[0],
                     colors: Some(cc),
-                    v_end: None,
+                    v_end,
                 }
             }
         })
@@ -660,7 +678,10 @@ fn load(
 /// The built-in scenes: (name, description).
 #[pyfunction]
 fn builtins() -> Vec<(&'static str, &'static str)> {
-    linesample::builtin::BUILTINS.to_vec()
+    let b = linesample::builtin::BUILTINS.iter();
+    b.chain(&linesample::builtin::MOVING_BUILTINS)
+        .copied()
+        .collect()
 }
 
 /// The method registry: (syntax, description).
@@ -1276,13 +1297,37 @@ impl Animation {
         self.json.clone()
     }
 
-    /// The animation from its JSON description (no mesh files).
+    /// The same animation with each frame blurred over a shutter of `fraction` of the frame
+    /// interval, centred on the frame's time (`animate --shutter`; `docs/motion-blur.md`).
+    fn with_shutter(&self, py: Python<'_>, fraction: f64) -> PyResult<Animation> {
+        let anim = (*self.inner)
+            .clone()
+            .with_shutter(fraction)
+            .map_err(|e| scene_error(py, e))?;
+        Ok(Animation {
+            inner: Arc::new(anim),
+            json: self.json.clone(),
+            meshes: self.meshes,
+        })
+    }
+
+    /// The shutter, a fraction of the frame interval, or None (no motion blur).
+    #[getter]
+    fn shutter(&self) -> Option<f64> {
+        self.inner.shutter()
+    }
+
+    /// The animation from its JSON description (no mesh files), with a shutter if given.
     #[staticmethod]
-    fn from_json(py: Python<'_>, text: &str) -> PyResult<Animation> {
+    #[pyo3(signature = (text, shutter=None))]
+    fn from_json(py: Python<'_>, text: &str, shutter: Option<f64>) -> PyResult<Animation> {
         let desc = linesample::animation::AnimationDesc::from_json(text)
             .map_err(|e| scene_error(py, e))?;
         let meshes = desc.scene.as_ref().is_some_and(|s| !s.meshes.is_empty());
-        let anim = desc.validate().map_err(|e| scene_error(py, e))?;
+        let mut anim = desc.validate().map_err(|e| scene_error(py, e))?;
+        if let Some(f) = shutter {
+            anim = anim.with_shutter(f).map_err(|e| scene_error(py, e))?;
+        }
         Ok(Animation {
             inner: Arc::new(anim),
             json: text.to_string(),
@@ -1300,7 +1345,7 @@ impl Animation {
             ));
         }
         let from_json = py.get_type::<Animation>().getattr("from_json")?;
-        (from_json, (self.json.clone(),))
+        (from_json, (self.json.clone(), self.inner.shutter()))
             .into_pyobject(py)
             .map(|t| t.into_any())
     }

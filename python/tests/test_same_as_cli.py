@@ -188,3 +188,50 @@ def test_the_array_is_handed_over_without_a_copy():
     assert im.shape == (10, 20, 3) and im.dtype == np.float32
     assert im.flags["C_CONTIGUOUS"] and im.flags["WRITEABLE"]
     assert not im.flags["OWNDATA"] and im.base is not None
+
+
+# ---- motion blur (issue 31)
+
+
+@pytest.mark.parametrize("method", ["line", "line:corrected", "point:16", "regular"])
+def test_moving_scenes_equal_the_cli_s(tmp_path, run_cli, method):
+    out = tmp_path / "spin.exr"
+    run_cli("render", "builtin:spin", "--width", 40, "--height", 40, "--method", method,
+            "-o", out, "--quiet")
+    scene = ls.builtin("spin", 40, 40)
+    assert np.array_equal(bits(ls.render(scene, method)), bits(ls.read_exr(out)))
+
+
+def test_vertices_end_moves_triangles_as_v_end_does(tmp_path, run_cli):
+    v = np.array([[[2, 2, 0], [14, 3, 0], [5, 12, 0]]], dtype=float)
+    end = v + [6, 1, 0]
+    scene = ls.Scene.from_triangles(v, [[1, 0.5, 0.25]], 24, 16, vertices_end=end)
+    text = json.dumps({"width": 24, "height": 16, "triangles": [
+        {"v": v[0].tolist(), "v_end": end[0].tolist(), "color": [1, 0.5, 0.25]}]})
+    path = tmp_path / "moving.json"
+    path.write_text(text)
+    out = tmp_path / "moving.exr"
+    run_cli("render", path, "--method", "line:corrected", "-o", out, "--quiet")
+    assert np.array_equal(bits(ls.render(scene, "line:corrected")), bits(ls.read_exr(out)))
+    still = ls.Scene.from_triangles(v, [[1, 0.5, 0.25]], 24, 16)
+    assert not np.array_equal(ls.render(scene), ls.render(still))
+    with pytest.raises(ls.SceneError, match="vertices_end: expected shape"):
+        ls.Scene.from_triangles(v, [[1, 0.5, 0.25]], 24, 16, vertices_end=end[:, :2])
+    with pytest.raises(ls.SceneError, match="vertices_end: triangle 0 is not finite"):
+        ls.Scene.from_triangles(v, [[1, 0.5, 0.25]], 24, 16, vertices_end=end * np.nan)
+
+
+def test_a_shuttered_animation_equals_the_cli_s(tmp_path, run_cli):
+    out = tmp_path / "frames"
+    run_cli("animate", "builtin:comb-slide", "--frames", 2, "--width", 24, "--height", 16,
+            "--shutter", 0.5, "--format", "exr", "-o", out, "--quiet")
+    anim = ls.Animation.load("builtin:comb-slide", frames=2, width=24, height=16)
+    blurred = anim.with_shutter(0.5)
+    assert blurred.shutter == 0.5 and anim.shutter is None
+    for i in range(2):
+        expected = ls.read_exr(out / f"frame-{i:04d}.exr")
+        assert np.array_equal(bits(ls.render(blurred.frame(i))), bits(expected))
+    import pickle
+    assert pickle.loads(pickle.dumps(blurred)) == blurred
+    with pytest.raises(ls.SceneError, match="shutter: must be in"):
+        anim.with_shutter(1.5)
