@@ -2,7 +2,8 @@
 
 Serves web/dist on 127.0.0.1 (an ephemeral port) and checks:
 - the page loads, renders its three panels, and logs no console error or page error;
-- `render` of the JS API equals the CLI's PNG byte for byte, for every built-in scene and
+- `render` of the JS API equals the CLI's PNG byte for byte, for every built-in scene (the
+  moving ones too) and
   several methods and filters (both decoded: the PNG's 8-bit RGB against `rgba`'s RGB, and
   alpha 255); exact, since both run the same code on the same floats (IEEE arithmetic, libm
   in Rust, no platform maths) and encode with the same function;
@@ -79,6 +80,12 @@ CASES += [
      {"filter": "box", "angle": 33, "offset": 0.3}),
     ("builtin:starburst", ["--filter", "gaussian", "--sigma", "0.4", "--radius", "1.2", "--count", "40", "--width", "80", "--height", "64"],
      {"filter": "gaussian", "sigma": 0.4, "radius": 1.2, "count": 40, "width": 80, "height": 64}),
+    # Moving scenes (motion blur, issue 31): line samples and point samples in time.
+    ("builtin:spin", ["--width", "64", "--height", "64"], {"width": 64, "height": 64}),
+    ("builtin:slide", ["--method", "line:corrected", "--width", "64", "--height", "56"],
+     {"method": "line:corrected", "width": 64, "height": 56}),
+    ("builtin:swap", ["--method", "point", "--spp", "16", "--seed", "3"],
+     {"method": "point", "spp": 16, "seed": 3}),
 ]
 
 
