@@ -555,6 +555,18 @@ impl<'s> Setup<'s> {
     /// clipped away, culled or beyond the margin, several where the near plane or a
     /// perspective colour subdivision cuts it. Its `v_end` is not read.
     pub fn triangle(&self, source: u32, tri: &Triangle, out: &mut Vec<ScreenTriangle>) {
+        self.triangle_at(source, tri, &tri.v, out);
+    }
+
+    /// [`Setup::triangle`] of `tri` with its vertices at `v` (where a moving triangle is at
+    /// some shutter time), its colours and texture its own.
+    pub fn triangle_at(
+        &self,
+        source: u32,
+        tri: &Triangle,
+        v: &[DVec3; 3],
+        out: &mut Vec<ScreenTriangle>,
+    ) {
         let (scene, margin) = (self.scene, self.margin);
         let (w, h) = (scene.width as f64, scene.height as f64);
         let visible = |t: &ScreenTriangle| {
@@ -570,7 +582,7 @@ impl<'s> Setup<'s> {
         let uv = tri.tex.map_or([DVec2::ZERO; 3], |t| t.uv);
         match &self.camera {
             None => {
-                if let Some(t) = ScreenTriangle::new(source, tri.v, tri.colors) {
+                if let Some(t) = ScreenTriangle::new(source, *v, tri.colors) {
                     let t = match &texture {
                         Some(tex) => t.with_texture(tex.clone(), uv, [1.0; 3]),
                         None => t,
@@ -582,7 +594,7 @@ impl<'s> Setup<'s> {
             }
             Some(cam) => {
                 let verts = [0, 1, 2].map(|k| ClipVertex {
-                    pos: cam.to_view(tri.v[k]),
+                    pos: cam.to_view(v[k]),
                     color: tri.colors[k],
                     uv: uv[k],
                 });

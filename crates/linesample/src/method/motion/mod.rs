@@ -152,10 +152,19 @@ impl Motion {
         out: &mut Vec<ScreenTriangle>,
     ) {
         out.clear();
+        let pixel_space = setup.camera().is_none();
         for &k in candidates {
-            if meets(self.swept(k), rect) {
-                setup.triangle(k, &self.scene.triangles[k as usize].at(t), out);
+            if !meets(self.swept(k), rect) {
+                continue;
             }
+            let tri = &self.scene.triangles[k as usize];
+            let v = tri.vertices_at(t);
+            // In pixel space the triangle at `t` lies in its vertices' box: one that misses
+            // `rect` is not set up (most of a turning starburst's candidates, at most times).
+            if pixel_space && !meets(&vertex_box(&v), rect) {
+                continue;
+            }
+            setup.triangle_at(k, tri, &v, out);
         }
     }
 
@@ -174,6 +183,14 @@ impl Motion {
 /// Whether boxes `a` and `b` (`[x0, y0, x1, y1]`) meet.
 fn meets(a: &[f64; 4], b: [f64; 4]) -> bool {
     a[0] <= b[2] && b[0] <= a[2] && a[1] <= b[3] && b[1] <= a[3]
+}
+
+/// The box of three pixel-space vertices.
+fn vertex_box(v: &[DVec3; 3]) -> [f64; 4] {
+    let (x, y) = (v.map(|p| p.x), v.map(|p| p.y));
+    let lo = |a: [f64; 3]| a[0].min(a[1]).min(a[2]);
+    let hi = |a: [f64; 3]| a[0].max(a[1]).max(a[2]);
+    [lo(x), lo(y), hi(x), hi(y)]
 }
 
 /// A triangle's screen bounds over the shutter and how far its vertices travel (see the
