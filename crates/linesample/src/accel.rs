@@ -83,6 +83,12 @@ pub struct TriangleGrid {
 }
 
 impl TriangleGrid {
+    /// A grid of nothing, for an estimator that is handed its candidates rather than reading
+    /// them from a grid (the scanline engine's single samples, motion blur's samples).
+    pub fn empty() -> Self {
+        Self::new(&[] as &[[f64; 4]], 1, 1, 0.0)
+    }
+
     /// Bins `tris` for an image of `width × height`, with bounds expanded by `margin`.
     pub fn new(tris: &[impl Bounded], width: u32, height: u32, margin: f64) -> Self {
         Self::for_rows(tris, width, height, margin, 0..height)

@@ -57,9 +57,10 @@ impl Frame {
         // A moving scene's static triangles are where they are at mid-shutter (what
         // `regular` shows, issue 31), set up before the motion's copy of the scene is made,
         // so that the two copies are not held at once.
-        let triangles = match scene.is_moving() {
-            false => prepare(scene, reach),
-            true => prepare(&scene.at(0.5), reach),
+        let triangles = if scene.is_moving() {
+            prepare(&scene.at(0.5), reach)
+        } else {
+            prepare(scene, reach)
         };
         let motion = Motion::new(scene, reach);
         Frame {

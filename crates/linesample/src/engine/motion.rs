@@ -16,14 +16,13 @@
 //! and summing in source-pixel row-major, then sample, order: the image does not depend on
 //! the thread count.
 
-use super::bands::BAND;
+use super::bands::{resolve_sums, Accum, Reach, BAND};
 use super::{for_each_chunk_from, Progress};
-use crate::film::{to_pixel, Image};
+use crate::film::Image;
 use crate::filter::Filter;
 use crate::method::motion::{shade_at, Motion};
 use crate::sample::rng::{pixel_stream, SplitMix64};
 use crate::sample::stratified::{for_each_sample, Sampler};
-use glam::DVec3;
 
 /// A point-sampling render of a moving scene.
 pub struct MovingPoints<'a> {
@@ -37,14 +36,6 @@ pub struct MovingPoints<'a> {
     pub sampler: Sampler,
     /// Seed of every pixel's stream.
     pub seed: u64,
-}
-
-/// Per-pixel sums of one band.
-#[derive(Clone, Copy, Debug, Default)]
-struct Accum {
-    sum: DVec3,
-    weight: f64,
-    own: DVec3,
 }
 
 /// The times of `n` samples: `(π(k) + ξₖ)/n`, `π` a Fisher–Yates permutation, from `rng`.
@@ -75,15 +66,7 @@ impl MovingPoints<'_> {
             let j0 = b as u32 * BAND;
             let n_rows = (out.len() / width as usize) as u32;
             let acc = self.accumulate(j0, n_rows, progress);
-            let inv_n = 1.0 / self.spp as f64;
-            for (px, a) in out.iter_mut().zip(&acc) {
-                let value = if a.weight > 0.0 {
-                    a.sum / a.weight
-                } else {
-                    a.own * inv_n
-                };
-                *px = to_pixel(value);
-            }
+            resolve_sums(&acc, self.spp, out);
             if let Some(p) = progress {
                 p(n_rows as u64);
             }
@@ -124,29 +107,15 @@ impl MovingPoints<'_> {
                 let own = (si >= 0 && si < w && sj >= j0 && sj < j1)
                     .then(|| (sj - j0) as usize * w as usize + si as usize);
                 for (&(x, y), &t) in pos.iter().zip(&ts) {
-                    let i_lo = ((x - 0.5 - r).ceil() as i64).max(0);
-                    let i_hi = ((x - 0.5 + r).floor() as i64).min(w - 1);
-                    let j_lo = ((y - 0.5 - r).ceil() as i64).max(j0);
-                    let j_hi = ((y - 0.5 + r).floor() as i64).min(j1 - 1);
-                    if (i_lo > i_hi || j_lo > j_hi) && own.is_none() {
-                        continue;
+                    let reach = Reach::of((x, y), r, w, (j0, j1));
+                    if reach.is_empty() && own.is_none() {
+                        continue; // reaches no pixel of this band
                     }
                     let c = shade_at(self.motion, &setup, (x, y, t), candidates, &mut tris);
                     if let Some(o) = own {
                         acc[o].own += c;
                     }
-                    for j in j_lo..=j_hi {
-                        let dy = y - (j as f64 + 0.5);
-                        let row = (j - j0) as usize * w as usize;
-                        for i in i_lo..=i_hi {
-                            let wgt = self.filter.evaluate(x - (i as f64 + 0.5), dy);
-                            if wgt != 0.0 {
-                                let a = &mut acc[row + i as usize];
-                                a.sum += c * wgt;
-                                a.weight += wgt;
-                            }
-                        }
-                    }
+                    reach.splat(self.filter, (x, y), c, w as usize, &mut acc);
                 }
             }
         }

@@ -151,13 +151,83 @@ struct PointEngine<'a> {
 
 /// Per-pixel sums of one band.
 #[derive(Clone, Copy, Debug, Default)]
-struct Accum {
+pub(super) struct Accum {
     /// `Σ w·L`.
     sum: DVec3,
     /// `Σ w`.
     weight: f64,
     /// Sum of the pixel's own samples (the empty-weight fallback).
-    own: DVec3,
+    pub(super) own: DVec3,
+}
+
+/// A band's pixels from their sums: the ratio estimator `Σ w·L / Σ w`, or the mean of the
+/// pixel's own `spp` samples where no weight reached it (see the module docs).
+pub(super) fn resolve_sums(acc: &[Accum], spp: u32, out: &mut [[f32; 3]]) {
+    let inv_n = 1.0 / spp as f64;
+    for (px, a) in out.iter_mut().zip(acc) {
+        let value = if a.weight > 0.0 {
+            a.sum / a.weight
+        } else {
+            a.own * inv_n
+        };
+        *px = to_pixel(value);
+    }
+}
+
+/// The output pixels of a band's rows `j0..j1` (of an image `width` wide) whose centre
+/// `(i + ½, j + ½)` is within `R` of a sample: columns `i0..=i1`, rows `j0..=j1` (empty
+/// where it reaches none).
+pub(super) struct Reach {
+    i: (i64, i64),
+    j: (i64, i64),
+    /// The band's first row.
+    top: i64,
+}
+
+impl Reach {
+    /// The reach of the sample at `(x, y)` with filter radius `r`.
+    pub(super) fn of((x, y): (f64, f64), r: f64, width: i64, (j0, j1): (i64, i64)) -> Reach {
+        Reach {
+            i: (
+                ceil_i64(x - 0.5 - r).max(0),
+                floor_i64(x - 0.5 + r).min(width - 1),
+            ),
+            j: (
+                ceil_i64(y - 0.5 - r).max(j0),
+                floor_i64(y - 0.5 + r).min(j1 - 1),
+            ),
+            top: j0,
+        }
+    }
+
+    /// Whether it reaches no pixel of the band.
+    pub(super) fn is_empty(&self) -> bool {
+        self.i.0 > self.i.1 || self.j.0 > self.j.1
+    }
+
+    /// Adds the sample of colour `c` at `(x, y)` to the sums `acc` (rows of `w` pixels) of
+    /// the pixels it reaches, weighted by `filter`, row by row.
+    pub(super) fn splat(
+        &self,
+        filter: &Filter,
+        (x, y): (f64, f64),
+        c: DVec3,
+        w: usize,
+        acc: &mut [Accum],
+    ) {
+        for j in self.j.0..=self.j.1 {
+            let dy = y - (j as f64 + 0.5);
+            let row = (j - self.top) as usize * w;
+            for i in self.i.0..=self.i.1 {
+                let wgt = filter.evaluate(x - (i as f64 + 0.5), dy);
+                if wgt != 0.0 {
+                    let a = &mut acc[row + i as usize];
+                    a.sum += c * wgt;
+                    a.weight += wgt;
+                }
+            }
+        }
+    }
 }
 
 impl<'a> PointEngine<'a> {
@@ -202,15 +272,7 @@ impl<'a> PointEngine<'a> {
     fn band(&self, j0: u32, out: &mut [[f32; 3]], progress: Progress<'_>) {
         let rows = (out.len() / self.width as usize) as u32;
         let acc = self.accumulate(j0, rows, progress);
-        let inv_n = 1.0 / self.spp as f64;
-        for (px, a) in out.iter_mut().zip(&acc) {
-            let value = if a.weight > 0.0 {
-                a.sum / a.weight
-            } else {
-                a.own * inv_n
-            };
-            *px = to_pixel(value);
-        }
+        resolve_sums(&acc, self.spp, out);
     }
 
     /// The sums of rows `j0 .. j0 + rows`: source rows of the band and its halo in order, each
@@ -294,12 +356,8 @@ impl<'a> PointEngine<'a> {
             for (s, &x) in chunk.iter().enumerate() {
                 let k = p * n + s;
                 let y = run.ys[k];
-                // Output pixels whose centre (i + ½, j + ½) is within R of the sample.
-                let i_lo = ceil_i64(x - 0.5 - r).max(0);
-                let i_hi = floor_i64(x - 0.5 + r).min(self.width as i64 - 1);
-                let j_lo = ceil_i64(y - 0.5 - r).max(j0i);
-                let j_hi = floor_i64(y - 0.5 + r).min(j1i - 1);
-                if (i_lo > i_hi || j_lo > j_hi) && own.is_none() {
+                let reach = Reach::of((x, y), r, self.width as i64, (j0i, j1i));
+                if reach.is_empty() && own.is_none() {
                     continue; // reaches no pixel of this band
                 }
                 let c = match run.tri[k] {
@@ -309,18 +367,7 @@ impl<'a> PointEngine<'a> {
                 if let Some(o) = own {
                     acc[o].own += c;
                 }
-                for j in j_lo..=j_hi {
-                    let dy = y - (j as f64 + 0.5);
-                    let row = (j - j0i) as usize * w;
-                    for i in i_lo..=i_hi {
-                        let wgt = self.filter.evaluate(x - (i as f64 + 0.5), dy);
-                        if wgt != 0.0 {
-                            let a = &mut acc[row + i as usize];
-                            a.sum += c * wgt;
-                            a.weight += wgt;
-                        }
-                    }
-                }
+                reach.splat(self.filter, (x, y), c, w, acc);
             }
         }
     }

@@ -534,7 +534,7 @@ fn render_strips(
         placement,
         rows: &lists.rows,
         columns: &lists.columns,
-        no_grid: TriangleGrid::new(&[] as &[[f64; 4]], 1, 1, half_length),
+        no_grid: TriangleGrid::empty(),
         strip,
         width,
         stages,

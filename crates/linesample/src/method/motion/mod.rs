@@ -42,6 +42,7 @@
 use crate::accel::TriangleGrid;
 use crate::camera::Projection;
 use crate::filter::Filter;
+use crate::method::analytic::polygon::{bounds, bounds_overlap};
 use crate::method::analytic::{self, FilterIntegrator};
 use crate::method::line::textured::Cells;
 use crate::method::line::{self, LineEstimator};
@@ -180,17 +181,14 @@ impl Motion {
     }
 }
 
-/// Whether boxes `a` and `b` (`[x0, y0, x1, y1]`) meet.
+/// Whether boxes `a` and `b` (`[x0, y0, x1, y1]`) meet (touching counts).
 fn meets(a: &[f64; 4], b: [f64; 4]) -> bool {
-    a[0] <= b[2] && b[0] <= a[2] && a[1] <= b[3] && b[1] <= a[3]
+    bounds_overlap(a, &b)
 }
 
 /// The box of three pixel-space vertices.
 fn vertex_box(v: &[DVec3; 3]) -> [f64; 4] {
-    let (x, y) = (v.map(|p| p.x), v.map(|p| p.y));
-    let lo = |a: [f64; 3]| a[0].min(a[1]).min(a[2]);
-    let hi = |a: [f64; 3]| a[0].max(a[1]).max(a[2]);
-    [lo(x), lo(y), hi(x), hi(y)]
+    bounds(&v.map(|p| p.truncate()))
 }
 
 /// A triangle's screen bounds over the shutter and how far its vertices travel (see the
@@ -217,15 +215,7 @@ fn swept_box(setup: &Setup<'_>, tri: &Triangle) -> ([f64; 4], f64) {
         ];
         return (everywhere, if tri.moves() { f64::INFINITY } else { 0.0 });
     };
-    let mut b = [
-        f64::INFINITY,
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-        f64::NEG_INFINITY,
-    ];
-    for q in &p {
-        b = [b[0].min(q.x), b[1].min(q.y), b[2].max(q.x), b[3].max(q.y)];
-    }
+    let b = bounds(&p);
     let travel = if tri.moves() {
         (0..3)
             .map(|k| (p[k + 3] - p[k]).length())
@@ -356,7 +346,7 @@ impl<'a> MovingLine<'a> {
             filter,
             placement,
             cells: Cells::new(filter),
-            no_grid: TriangleGrid::new(&[] as &[[f64; 4]], 1, 1, 0.0),
+            no_grid: TriangleGrid::empty(),
             seed,
         }
     }

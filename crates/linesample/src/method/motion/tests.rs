@@ -50,6 +50,17 @@ fn options(method: Method, filter: FilterSpec) -> RenderOptions {
     }
 }
 
+/// `sc` rendered with `method` (a method string) and the paper's filter.
+fn rendered(sc: &Scene, method: &str) -> crate::film::Image {
+    let o = options(method.parse().unwrap(), FilterSpec::default());
+    render(sc, &o, None).unwrap()
+}
+
+/// The RMSE of `method` on `sc` against the moving `analytic`.
+fn rmse_against_exact(sc: &Scene, method: &str) -> f64 {
+    crate::metrics::rmse(&rendered(sc, method), &rendered(sc, "analytic")).unwrap()
+}
+
 /// Gauss–Legendre, 3 points on [−1, 1]: exact for polynomials of degree 5.
 const GL3: [(f64, f64); 3] = [
     (-0.774_596_669_241_483_4, 5.0 / 9.0),
@@ -189,10 +200,11 @@ fn a_scene_that_does_not_move_renders_as_the_static_one() {
         "analytic",
         "point:16",
     ] {
-        let o = options(m.parse().unwrap(), FilterSpec::default());
-        let a = render(&still, &o, None).unwrap();
-        let b = render(&marked, &o, None).unwrap();
-        assert_eq!(a.pixels, b.pixels, "{m}");
+        assert_eq!(
+            rendered(&still, m).pixels,
+            rendered(&marked, m).pixels,
+            "{m}"
+        );
     }
 }
 
@@ -208,9 +220,7 @@ fn pixels_nothing_moves_in_keep_their_static_values() {
     ));
     let sc = scene(24, 12, tris);
     for m in ["line", "line:corrected", "analytic"] {
-        let o = options(m.parse().unwrap(), FilterSpec::default());
-        let moving = render(&sc, &o, None).unwrap();
-        let still = render(&sc.at(0.5), &o, None).unwrap();
+        let (moving, still) = (rendered(&sc, m), rendered(&sc.at(0.5), m));
         for j in 0..12 {
             for i in 12..24 {
                 let k = j * 24 + i;
@@ -231,9 +241,8 @@ fn motion_blur_does_not_depend_on_the_thread_count() {
         sliding_square(2.0, 3.0, 9.0, 8.0, 0.0, [0.8, 0.8, 0.1]),
     );
     for m in ["line", "line:corrected", "analytic", "point:16", "regular"] {
-        let o = options(m.parse().unwrap(), FilterSpec::default());
-        let one = on_threads(1, || render(&sc, &o, None).unwrap());
-        let three = on_threads(3, || render(&sc, &o, None).unwrap());
+        let one = on_threads(1, || rendered(&sc, m));
+        let three = on_threads(3, || rendered(&sc, m));
         assert_eq!(one.pixels, three.pixels, "{m}");
     }
 }
@@ -252,13 +261,7 @@ fn moving_pixels_stay_in_the_range_of_their_colours() {
         DVec3::new(0.05, 0.0, 0.1).max(DVec3::new(1.0, 0.5, 0.25)),
     );
     for m in ["line", "line:corrected", "analytic", "point:16"] {
-        let img = render(
-            &sc,
-            &options(m.parse().unwrap(), FilterSpec::default()),
-            None,
-        )
-        .unwrap();
-        for p in &img.pixels {
+        for p in &rendered(&sc, m).pixels {
             let c = DVec3::from_array(p.map(f64::from));
             assert!(
                 c.cmpge(lo - 1e-6).all() && c.cmple(hi + 1e-6).all(),
@@ -268,8 +271,8 @@ fn moving_pixels_stay_in_the_range_of_their_colours() {
     }
 }
 
-/// Point sampling in time converges to the exact image: its RMSE falls with the samples,
-/// and at 256 samples is within a few times the error of a static render at that count.
+/// Point sampling in time converges to the exact image: its RMSE at 256 samples is below
+/// half its RMSE at 16, and below 0.02.
 #[test]
 fn point_sampling_in_time_converges_to_analytic() {
     let sc = scene(
@@ -277,16 +280,10 @@ fn point_sampling_in_time_converges_to_analytic() {
         16,
         sliding_square(3.0, 3.0, 8.0, 16.0, 0.0, [1.0, 1.0, 1.0]),
     );
-    let exact = render(&sc, &options(Method::Analytic, FilterSpec::default()), None).unwrap();
-    let rmse = |n: u32| {
-        let m = Method::Point {
-            spp: n,
-            sampler: crate::sample::stratified::Sampler::Stratified,
-        };
-        let img = render(&sc, &options(m, FilterSpec::default()), None).unwrap();
-        crate::metrics::rmse(&img, &exact).unwrap()
-    };
-    let (e16, e256) = (rmse(16), rmse(256));
+    let (e16, e256) = (
+        rmse_against_exact(&sc, "point:16"),
+        rmse_against_exact(&sc, "point:256"),
+    );
     assert!(e256 < 0.5 * e16, "{e16} → {e256}");
     assert!(e256 < 0.02, "{e256}");
 }
@@ -300,17 +297,10 @@ fn line_sampling_in_time_beats_point_64_on_a_sliding_square() {
         20,
         sliding_square(3.0, 3.0, 12.0, 20.0, 0.0, [1.0, 0.7, 0.3]),
     );
-    let exact = render(&sc, &options(Method::Analytic, FilterSpec::default()), None).unwrap();
-    let err = |m: &str| {
-        let img = render(
-            &sc,
-            &options(m.parse().unwrap(), FilterSpec::default()),
-            None,
-        )
-        .unwrap();
-        crate::metrics::rmse(&img, &exact).unwrap()
-    };
-    let (line, point) = (err("line"), err("point:64"));
+    let (line, point) = (
+        rmse_against_exact(&sc, "line"),
+        rmse_against_exact(&sc, "point:64"),
+    );
     assert!(line < point, "line {line} vs point:64 {point}");
 }
 
