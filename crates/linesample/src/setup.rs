@@ -378,14 +378,20 @@ impl ScreenTriangle {
     /// Builds a screen triangle from projected vertices `(x, y, depth)` and colours.
     /// Returns `None` for a triangle of zero screen area (seen edge-on) or a non-finite one.
     pub fn new(source: u32, v: [DVec3; 3], colors: [DVec3; 3]) -> Option<Self> {
-        let p = v.map(|q| DVec2::new(q.x, q.y));
+        // Written out rather than `array::map`, which is not inlined here and was 9 % of a
+        // moving render that sets triangles up at every time it looks (the same arithmetic).
+        let p = [v[0].truncate(), v[1].truncate(), v[2].truncate()];
         let (e1, e2) = (p[1] - p[0], p[2] - p[0]);
         let area2 = e1.perp_dot(e2);
         if !area2.is_finite() || area2 == 0.0 || v.iter().any(|q| !q.is_finite()) {
             return None;
         }
         let inside = area2.signum();
-        let edges = [0, 1, 2].map(|k| EdgeEquation::new(p[k], p[(k + 1) % 3], inside));
+        let edges = [
+            EdgeEquation::new(p[0], p[1], inside),
+            EdgeEquation::new(p[1], p[2], inside),
+            EdgeEquation::new(p[2], p[0], inside),
+        ];
         // Plane through three points: solve [e1; e2]·(dx, dy) = (f1 − f0, f2 − f0).
         let plane = |f0: f64, f1: f64, f2: f64| -> (f64, f64) {
             let (d1, d2) = (f1 - f0, f2 - f0);
@@ -581,17 +587,19 @@ impl<'s> Setup<'s> {
             .and_then(|t| scene.textures.get(t.texture as usize).cloned());
         let uv = tri.tex.map_or([DVec2::ZERO; 3], |t| t.uv);
         match &self.camera {
-            None => {
-                if let Some(t) = ScreenTriangle::new(source, *v, tri.colors) {
-                    let t = match &texture {
-                        Some(tex) => t.with_texture(tex.clone(), uv, [1.0; 3]),
-                        None => t,
-                    };
+            None => match (ScreenTriangle::new(source, *v, tri.colors), &texture) {
+                // Untextured, pushed straight from where it was built: each move of a screen
+                // triangle is a copy of some 400 bytes, which a moving render pays at every
+                // time it looks.
+                (Some(t), None) if visible(&t) => out.push(t),
+                (Some(t), Some(tex)) => {
+                    let t = t.with_texture(tex.clone(), uv, [1.0; 3]);
                     if visible(&t) {
                         out.push(t);
                     }
                 }
-            }
+                _ => {}
+            },
             Some(cam) => {
                 let verts = [0, 1, 2].map(|k| ClipVertex {
                     pos: cam.to_view(v[k]),

@@ -142,27 +142,30 @@ impl Motion {
     }
 
     /// The screen triangles of `candidates` (source indices) where they are at time `t`,
-    /// into `out` (cleared), in candidate order; only those whose swept box meets `rect`
-    /// (a candidate that never reaches it cannot matter there).
+    /// into `out` (cleared), in candidate order; only those whose box meets one of the
+    /// `probes` (boxes `[x0, y0, x1, y1]`, touching counts) over the shutter, and in pixel
+    /// space at `t` (a candidate that misses every probe cannot matter there).
     pub fn set_up_at(
         &self,
         setup: &Setup<'_>,
         t: f64,
         candidates: &[u32],
-        rect: [f64; 4],
+        probes: &[[f64; 4]],
         out: &mut Vec<ScreenTriangle>,
     ) {
         out.clear();
         let pixel_space = setup.camera().is_none();
+        let meets_any = |b: &[f64; 4]| probes.iter().any(|&p| meets(b, p));
         for &k in candidates {
-            if !meets(self.swept(k), rect) {
+            if !meets_any(self.swept(k)) {
                 continue;
             }
             let tri = &self.scene.triangles[k as usize];
             let v = tri.vertices_at(t);
             // In pixel space the triangle at `t` lies in its vertices' box: one that misses
-            // `rect` is not set up (most of a turning starburst's candidates, at most times).
-            if pixel_space && !meets(&vertex_box(&v), rect) {
+            // every probe is not set up (most of a turning starburst's candidates, at most
+            // times).
+            if pixel_space && !meets_any(&vertex_box(&v)) {
                 continue;
             }
             setup.triangle_at(k, tri, &v, out);
@@ -286,7 +289,7 @@ impl<'a> MovingAnalytic<'a> {
     fn at(&self, t: f64, centre: DVec2, candidates: &[u32], scratch: &mut Scratch) -> DVec3 {
         let rect = square(centre, self.integrator.radius());
         self.motion
-            .set_up_at(&self.setup, t, candidates, rect, &mut scratch.tris);
+            .set_up_at(&self.setup, t, candidates, &[rect], &mut scratch.tris);
         let n = scratch.tris.len() as u32;
         analytic::filter_triangles(
             &scratch.tris,
@@ -354,9 +357,17 @@ impl<'a> MovingLine<'a> {
     /// The static line-sampled value of pixel `(i, j)` at time `t`.
     fn at(&self, t: f64, (i, j): (u32, u32), candidates: &[u32], scratch: &mut Scratch) -> DVec3 {
         let centre = DVec2::new(i as f64 + 0.5, j as f64 + 0.5);
-        let rect = square(centre, self.half_length());
+        // Only a triangle that meets one of the two samples can matter to them
+        // ([`crate::sample::line::LineSample::may_hit`] on the same box), so the probes are
+        // the samples themselves rather than the square they span: a candidate the pixel's
+        // cross misses is not set up (the image is the same bits; half the set-ups on `spin`).
+        let r = self.half_length();
+        let cross = [
+            [centre.x - r, centre.y, centre.x + r, centre.y],
+            [centre.x, centre.y - r, centre.x, centre.y + r],
+        ];
         self.motion
-            .set_up_at(&self.setup, t, candidates, rect, &mut scratch.tris);
+            .set_up_at(&self.setup, t, candidates, &cross, &mut scratch.tris);
         let all = scratch.indices();
         let bg = self.motion.scene.background;
         let value =
@@ -404,7 +415,7 @@ pub fn shade_at(
     candidates: &[u32],
     tris: &mut Vec<ScreenTriangle>,
 ) -> DVec3 {
-    motion.set_up_at(setup, t, candidates, [x, y, x, y], tris);
+    motion.set_up_at(setup, t, candidates, &[[x, y, x, y]], tris);
     let n = tris.len() as u32;
     shade_point(tris, 0..n, x, y, motion.scene.background)
 }
