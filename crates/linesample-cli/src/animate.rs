@@ -24,6 +24,7 @@ use crate::FilterArgs;
 use clap::Args;
 use linesample::animation::AnimationOptions;
 use linesample::animation::{Animation, AnimationDesc};
+use linesample::scene::SceneError;
 use linesample::temporal::study::render_options;
 use linesample::Method;
 use linesample_mesh::source;
@@ -58,9 +59,9 @@ pub struct AnimationSource {
     pub count: Option<u32>,
     /// Motion blur: each frame is the average over a shutter of this fraction of the frame
     /// interval, centred on the frame's time, in (0, 1] (0.5 is a 180° shutter, as film
-    /// cameras and Blender have it); the tracks' motion within one shutter is taken as
-    /// linear, and camera keys are not blurred. See docs/motion-blur.md for which methods
-    /// render it.
+    /// cameras and Blender have it); the tracks' and the camera keys' motion within one
+    /// shutter is taken as linear (a moving camera blurs the whole scene). See
+    /// docs/motion-blur.md for which methods render it.
     #[arg(long)]
     pub shutter: Option<f64>,
 }
@@ -84,7 +85,12 @@ impl AnimationSource {
                 .map_err(|e| e.to_string())?;
         let anim = match self.shutter {
             None => anim,
-            Some(s) => anim.with_shutter(s).map_err(|e| format!("--{e}"))?,
+            Some(s) => anim.with_shutter(s).map_err(|e| match &e {
+                // The fraction itself is the option's fault; a camera invalid at a shutter's
+                // end is the file's, found only because of the shutter.
+                SceneError::Invalid { field, .. } if field == "shutter" => format!("--{e}"),
+                _ => format!("{}: {e} (with --shutter {s})", self.scene),
+            })?,
         };
         Ok((anim, desc))
     }

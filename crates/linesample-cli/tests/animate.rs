@@ -343,3 +343,99 @@ fn failed_or_empty_runs_do_not_block_and_force_replaces_every_frame() {
         ["frame-0000.exr", "frame-0001.exr", "frame-0002.exr"]
     );
 }
+
+/// An EXR's red channel, row-major.
+fn read_exr_red(path: &Path) -> Vec<f32> {
+    let back = exr::prelude::read_first_rgba_layer_from_file(
+        path,
+        |size, _| (size.width(), vec![0.0f32; size.area()]),
+        |(w, px): &mut (usize, Vec<f32>), pos, (r, _g, _b, _a): (f32, f32, f32, f32)| {
+            px[pos.y() * *w + pos.x()] = r;
+        },
+    )
+    .unwrap();
+    back.layer_data.channel_data.pixels.1
+}
+
+/// A perspective camera over one triangle, moved by the camera keys `keys`, in `dir/camera.json`.
+fn camera_animation(dir: &Path, keys: &str) -> std::path::PathBuf {
+    let p = dir.join("camera.json");
+    std::fs::write(
+        &p,
+        format!(
+            r#"{{"scene": {{"width": 16, "height": 12,
+  "camera": {{"type": "perspective", "eye": [0, 0, 6], "target": [0, 0, 0], "up": [0, 1, 0], "fov_y_deg": 50}},
+  "triangles": [{{"v": [[-1, -1, 0], [1, -1, 0], [0, 1, 0]], "color": [1, 1, 1]}}]}},
+  "frames": 3, "camera_keys": {keys}}}"#
+        ),
+    )
+    .unwrap();
+    p
+}
+
+/// `animate --shutter` blurs a frame whose camera moves (issue 31): frame 1's pixels change
+/// from the unblurred run's, and a camera that is invalid only at a shutter's end is refused
+/// naming the file, the time and `--shutter`, before any output.
+#[test]
+fn animate_shutter_blurs_a_moving_camera_and_names_a_bad_one() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = camera_animation(
+        dir.path(),
+        r#"[{"frame": 0, "eye": [-2, 0, 6], "target": [-2, 0, 0]},
+            {"frame": 2, "eye": [2, 0, 6], "target": [2, 0, 0]}]"#,
+    );
+    let frame1 = |out: &str, extra: &[&str]| {
+        linesample()
+            .arg("animate")
+            .arg(&file)
+            .args(["--format", "exr", "--quiet", "-o"])
+            .arg(dir.path().join(out))
+            .args(extra)
+            .assert()
+            .success();
+        read_exr_red(&dir.path().join(out).join("frame-0001.exr"))
+    };
+    let (still, blurred) = (frame1("still", &[]), frame1("blurred", &["--shutter", "1"]));
+    let worst = still
+        .iter()
+        .zip(&blurred)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0f32, f32::max);
+    // The triangle slides 2 units (5.7 px) within the shutter: its edges smear by far more
+    // than line sampling's own error.
+    assert!(
+        worst > 0.3,
+        "frame 1 barely changed with --shutter 1: {worst}"
+    );
+
+    // The eye passes through the target at frame 0.5 only: every frame's own camera is
+    // valid, and the shutter's end between frames 0 and 1 is not.
+    let bad = camera_animation(
+        dir.path(),
+        r#"[{"frame": 0, "eye": [0, 0, 6]}, {"frame": 1, "eye": [0, 0, -6]}]"#,
+    );
+    linesample()
+        .arg("animate")
+        .arg(&bad)
+        .args(["--quiet", "-o"])
+        .arg(dir.path().join("fine"))
+        .assert()
+        .success();
+    let a = linesample()
+        .arg("animate")
+        .arg(&bad)
+        .args(["--shutter", "1", "-o"])
+        .arg(dir.path().join("bad"))
+        .assert()
+        .failure();
+    let e = stderr_of(&a);
+    assert!(
+        e.contains("camera.json: camera_keys (at frame 0.5).camera.target: equals the eye"),
+        "{e}"
+    );
+    assert!(e.contains("(with --shutter 1)"), "{e}");
+    assert!(
+        !dir.path().join("bad").exists(),
+        "output made before validation"
+    );
+}

@@ -177,6 +177,22 @@ impl Camera {
         DVec3::new(d.dot(self.right), d.dot(self.up), d.dot(self.forward))
     }
 
+    /// View → world space, the inverse of [`Self::to_view`] (the basis is orthonormal).
+    pub fn to_world(&self, v: DVec3) -> DVec3 {
+        self.eye + self.right * v.x + self.up * v.y + self.forward * v.z
+    }
+
+    /// How much of view space's `x` and `y` the image spans per unit: `tan(fov_y/2)` at unit
+    /// depth for a perspective camera, half the view height for an orthographic one. A view
+    /// point `(x, y, z)` projects for this camera where `(x, y)·s'/s` does for another of
+    /// the same kind, size and near plane with `s'` ([`Self::project`]).
+    pub fn view_scale(&self) -> f64 {
+        match self.projection {
+            Projection::Perspective { tan_half_fov, .. } => tan_half_fov,
+            Projection::Orthographic { half_height } => half_height,
+        }
+    }
+
     /// The smallest view-space `z` kept by clipping.
     pub fn near(&self) -> f64 {
         match self.projection {

@@ -2,6 +2,7 @@
 //! (`Track`) and the similarity [`Transform`] they give at a frame (module docs of
 //! [`super`]: linear in the frame number, held outside the keys).
 
+use crate::camera::CameraDesc;
 use glam::DVec3;
 
 /// A keyed parameter of up to three components: `(frame, value)` in increasing frame order.
@@ -82,5 +83,44 @@ impl Track {
             about: self.about.at(t).map_or(id.about, |v| [v[0], v[1]]),
             scale: self.scale.at(t).map_or(id.scale, |v| v[0]),
         }
+    }
+}
+
+/// The camera keys: the base camera and one curve per keyed field (`eye`, `target`, `up`,
+/// `fov_y_deg`, `height`, in that order; the last two of one component).
+#[derive(Clone, Debug, PartialEq)]
+pub(super) struct CameraTrack {
+    pub(super) base: CameraDesc,
+    pub(super) curves: [Curve; 5],
+}
+
+impl CameraTrack {
+    /// The camera at frame `t` (fractional frames interpolate too), not yet validated.
+    pub(super) fn at(&self, t: f64) -> CameraDesc {
+        let mut cam = self.base.clone();
+        let (eye, target, up, extra, extra_curve) = match &mut cam {
+            CameraDesc::Perspective {
+                eye,
+                target,
+                up,
+                fov_y_deg,
+                ..
+            } => (eye, target, up, fov_y_deg, &self.curves[3]),
+            CameraDesc::Orthographic {
+                eye,
+                target,
+                up,
+                height,
+            } => (eye, target, up, height, &self.curves[4]),
+        };
+        for (c, slot) in [eye, target, up].into_iter().enumerate() {
+            if let Some(v) = self.curves[c].at(t) {
+                *slot = v;
+            }
+        }
+        if let Some(v) = extra_curve.at(t) {
+            *extra = v[0];
+        }
+        cam
     }
 }

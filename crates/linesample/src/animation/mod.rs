@@ -24,6 +24,11 @@
 //!   `fov_y_deg` for perspective, `height` for orthographic), each interpolated like a
 //!   transform parameter. Every frame's camera is validated when the animation is loaded, so
 //!   a key that puts the eye on the target fails with the frame number before any rendering.
+//! - **A shutter** ([`Animation::with_shutter`]) blurs each frame over the motion between
+//!   its shutter's ends, taken as linear: a track's triangles move between where the track
+//!   puts them at each end, and a camera the keys move within the shutter becomes the scene
+//!   moving relative to the frame's own camera (each end's view, seen through the frame's
+//!   camera), so every motion-blur method renders it as a plain moving scene.
 //!
 //! By concern: `format.rs` holds the file's description types ([`AnimationDesc`] and its
 //! parts), `curves.rs` the keyframe interpolation ([`Transform`] and the keyed curves),
@@ -45,7 +50,7 @@ pub use builtin::{builtin_animation, AnimationOptions, ANIMATIONS};
 
 use crate::camera::Camera;
 use crate::scene::{Scene, SceneError};
-use curves::Track;
+use curves::{CameraTrack, Track};
 
 /// Largest accepted frame count.
 pub const MAX_FRAMES: u32 = 100_000;
@@ -62,6 +67,8 @@ pub struct Animation {
     tracks: Vec<Track>,
     /// One validated camera per frame when there are camera keys.
     cameras: Option<Vec<Camera>>,
+    /// The camera keys, for the cameras at a shutter's ends.
+    camera_track: Option<CameraTrack>,
     /// The shutter, a fraction of the frame interval centred on each frame's time
     /// ([`Animation::with_shutter`]); `None`: no motion blur.
     shutter: Option<f64>,
@@ -92,8 +99,10 @@ impl Animation {
     /// interval, centred on the frame's time, as film cameras and Blender do (0.5 is a 180°
     /// shutter; issue 31): frame `f`'s triangles move linearly from where the tracks put them
     /// at `f − fraction/2` to where they put them at `f + fraction/2` ([`Animation::frame`];
-    /// a track's motion within one shutter is taken as linear). Camera keys are not blurred:
-    /// each frame keeps its camera. Refused unless `0 < fraction ≤ 1`.
+    /// a track's motion within one shutter is taken as linear); and when the camera keys
+    /// move the camera within the shutter, the scene moves relative to the frame's camera
+    /// (see [`Animation::frame`]). Refused unless `0 < fraction ≤ 1`, and when a camera at
+    /// a shutter's end is invalid (the error names the frame, `camera_keys (at frame 4.75)`).
     pub fn with_shutter(self, fraction: f64) -> Result<Animation, AnimationError> {
         if !(fraction > 0.0 && fraction <= 1.0) {
             return Err(SceneError::Invalid {
@@ -102,6 +111,13 @@ impl Animation {
                     "must be in (0, 1], a fraction of the frame interval; got {fraction}"
                 ),
             });
+        }
+        if let Some(track) = &self.camera_track {
+            for f in 0..self.frames {
+                for t in shutter_ends(f, fraction) {
+                    validate::camera_at(track, t, &self.base)?;
+                }
+            }
         }
         Ok(Animation {
             shutter: Some(fraction),
@@ -140,9 +156,51 @@ impl Animation {
             }
         }
         if let Some(cams) = &self.cameras {
-            scene.camera = Some(cams[(f as usize).min(cams.len() - 1)]);
+            let last = f.min(self.frames - 1);
+            let mid = cams[last as usize];
+            scene.camera = Some(mid);
+            if let (Some(s), Some(track)) = (self.shutter, &self.camera_track) {
+                let [open, close] = shutter_ends(last, s).map(|t| {
+                    validate::camera_at(track, t, &self.base)
+                        .expect("with_shutter validated the camera at every shutter's ends")
+                });
+                if open != mid || close != mid {
+                    move_relative_to(&mut scene, [&open, &close], &mid);
+                }
+            }
         }
         scene
+    }
+}
+
+/// The frame times at which frame `f`'s shutter of `fraction` opens and closes.
+fn shutter_ends(f: u32, fraction: f64) -> [f64; 2] {
+    let t = f as f64;
+    [t - 0.5 * fraction, t + 0.5 * fraction]
+}
+
+/// A camera moving within the shutter, as the scene moving relative to the frame's camera
+/// `mid` (issue 31). Each triangle's vertices at the shutter's ends (`v` and `v_end`, or `v`
+/// at both for one that stands still) are taken into the view space of the camera at that
+/// end, `[open, close]`, and back out to world space through `mid`'s, so that `mid` sees
+/// each end where that end's camera saw it. The view-space coordinates `x` and `y` are scaled
+/// by `mid`'s [`Camera::view_scale`] over the end camera's, so that a zoom (a keyed
+/// `fov_y_deg` or `height`) projects alike. Between the ends the vertices move linearly in
+/// view space (the motion is linearized, as a track's is: a camera turning by `θ` within the
+/// shutter moves a point along the chord of its arc, `1 − cos(θ/2)` of its distance inward
+/// at mid-shutter). View depth is kept, so clipping at the near plane (which keys do not
+/// change) and depth order are those of each end. For a camera that only translates, the
+/// motion is exactly the world moving the other way.
+fn move_relative_to(scene: &mut Scene, ends: [&Camera; 2], mid: &Camera) {
+    let relative = |cam: &Camera, p: glam::DVec3| {
+        let v = cam.to_view(p);
+        let k = mid.view_scale() / cam.view_scale();
+        mid.to_world(glam::DVec3::new(v.x * k, v.y * k, v.z))
+    };
+    for tri in &mut scene.triangles {
+        let end = tri.v_end.unwrap_or(tri.v);
+        tri.v = tri.v.map(|p| relative(ends[0], p));
+        tri.v_end = Some(end.map(|p| relative(ends[1], p)));
     }
 }
 

@@ -217,3 +217,134 @@ fn a_shutter_moves_each_frame_over_its_interval() {
         );
     }
 }
+
+/// A perspective camera over two triangles at different depths, its keys given by `keys`.
+fn camera_animation(keys: &str, tracks: &str) -> Animation {
+    Animation::from_json(&format!(
+        r#"{{
+  "scene": {{"width": 24, "height": 16, "background": [0.1, 0.1, 0.1],
+    "camera": {{"type": "perspective", "eye": [0, 0, 6], "target": [0, 0, 0], "up": [0, 1, 0],
+               "fov_y_deg": 50}},
+    "triangles": [{{"v": [[-1, -1, 0], [1, -1, 0], [0, 1, 0]], "color": [1, 0.5, 0]}},
+                  {{"v": [[-2, 0, -2], [0.5, -1.5, -1], [0.5, 1.5, -1.5]], "color": [0, 0.4, 1]}}]}},
+  "frames": 11,
+  "camera_keys": {keys},
+  "tracks": {tracks}
+}}"#
+    ))
+    .unwrap()
+}
+
+/// Where `scene`'s triangle `k` is on screen at shutter time `t`.
+fn on_screen(scene: &Scene, k: usize, t: f64) -> [DVec3; 3] {
+    let cam = scene.camera.unwrap();
+    scene.triangles[k]
+        .vertices_at(t)
+        .map(|p| cam.project(cam.to_view(p)))
+}
+
+/// A camera that moves within the shutter blurs the frame (issue 31): at each end of the
+/// shutter the frame's camera sees every vertex where the camera of that end sees it, for an
+/// eye that orbits, a target that moves and a zoom, to 1e-9 px (rounding of the two changes
+/// of basis; depth to 1e-12).
+#[test]
+fn a_moving_camera_blurs_as_the_scene_moving_relative_to_it() {
+    let a = camera_animation(
+        r#"[{"frame": 0, "eye": [0, 0, 6], "fov_y_deg": 50},
+            {"frame": 10, "eye": [4, 2, 4], "target": [0.5, 0, 0], "fov_y_deg": 35}]"#,
+        "[]",
+    )
+    .with_shutter(0.75)
+    .unwrap();
+    let track = a.camera_track.as_ref().unwrap();
+    for f in [0, 3, 7] {
+        let frame = a.frame(f);
+        assert!(frame.is_moving(), "frame {f}");
+        assert_eq!(
+            frame.camera,
+            a.cameras.as_ref().unwrap().get(f as usize).copied()
+        );
+        for (end, t) in [(0.0, f as f64 - 0.375), (1.0, f as f64 + 0.375)] {
+            let cam = validate::camera_at(track, t, a.base()).unwrap();
+            for k in 0..2 {
+                let want = a.base().triangles[k].v.map(|p| cam.project(cam.to_view(p)));
+                let got = on_screen(&frame, k, end);
+                for (g, w) in got.iter().zip(want) {
+                    assert!((g.truncate() - w.truncate()).length() < 1e-9, "{g} {w}");
+                    assert!((g.z - w.z).abs() < 1e-12, "{g} {w}");
+                }
+            }
+        }
+    }
+}
+
+/// A camera sliding sideways blurs exactly as the world sliding the other way under a still
+/// camera (the two motions are the same in view space): the same screen positions at both
+/// ends and mid-shutter, to 1e-9 px, and images within 1e-9 under `line` and `analytic`.
+#[test]
+fn a_sliding_camera_blurs_as_the_world_sliding_the_other_way() {
+    let sliding_camera = camera_animation(
+        r#"[{"frame": 0, "eye": [-10, 0, 6], "target": [-10, 0, 0]},
+            {"frame": 10, "eye": [10, 0, 6], "target": [10, 0, 0]}]"#,
+        "[]",
+    )
+    .with_shutter(1.0)
+    .unwrap();
+    let sliding_world = camera_animation(
+        "[]",
+        r#"[{"keys": [{"frame": 0, "translate": [10, 0, 0]}, {"frame": 10, "translate": [-10, 0, 0]}]}]"#,
+    )
+    .with_shutter(1.0)
+    .unwrap();
+    let (a, b) = (sliding_camera.frame(5), sliding_world.frame(5));
+    assert!(a.is_moving() && b.is_moving());
+    for k in 0..2 {
+        for t in [0.0, 0.5, 1.0] {
+            for (p, q) in on_screen(&a, k, t).iter().zip(on_screen(&b, k, t)) {
+                assert!((*p - q).length() < 1e-9, "triangle {k} at {t}: {p} {q}");
+            }
+        }
+    }
+    for method in ["line", "analytic"] {
+        let o = crate::render::RenderOptions {
+            method: method.parse().unwrap(),
+            ..Default::default()
+        };
+        let (ia, ib) = (
+            crate::render::render(&a, &o, None).unwrap(),
+            crate::render::render(&b, &o, None).unwrap(),
+        );
+        let worst = crate::metrics::max_abs_error(&ia, &ib).unwrap();
+        assert!(worst < 1e-9, "{method}: {worst}");
+        // And the blur is there: the front triangle moves 5.7 px within the shutter, so the
+        // frame differs from its mid-shutter instant by far more than line sampling's own
+        // error (measured 0.57 under line, 0.49 under analytic).
+        let unblurred = a.at(0.5);
+        let iu = crate::render::render(&unblurred, &o, None).unwrap();
+        let blur = crate::metrics::max_abs_error(&ia, &iu).unwrap();
+        assert!(blur > 0.3, "{method}: {blur}");
+    }
+}
+
+/// A camera that holds still over a frame's shutter (past its last key) leaves the frame as
+/// it was without a shutter, bit for bit; a camera that is invalid at a shutter's end (the
+/// eye passing through the target between two frames) is refused by `with_shutter`, naming
+/// the time.
+#[test]
+fn a_still_camera_changes_nothing_and_a_bad_shutter_camera_is_refused() {
+    let keys = r#"[{"frame": 0, "eye": [0, 0, 6]}, {"frame": 4, "eye": [1, 0, 6]}]"#;
+    let a = camera_animation(keys, "[]");
+    let blurred = a.clone().with_shutter(0.5).unwrap();
+    assert_eq!(blurred.frame(8), a.frame(8));
+    assert!(!blurred.frame(8).is_moving());
+    assert!(blurred.frame(2).is_moving());
+    let through = camera_animation(
+        r#"[{"frame": 0, "eye": [0, 0, 6]}, {"frame": 1, "eye": [0, 0, -6]}]"#,
+        "[]",
+    );
+    let e = through.with_shutter(1.0).unwrap_err().to_string();
+    assert!(
+        e.starts_with("camera_keys (at frame 0.5).camera.target: equals the eye"),
+        "{e}"
+    );
+}

@@ -2,7 +2,7 @@
 //! count, each track's triangle selection and keys, and every frame's camera. Errors name
 //! the field (`tracks[1].keys[0].scale`), as a scene's do.
 
-use super::curves::{Curve, Track};
+use super::curves::{CameraTrack, Curve, Track};
 use super::format::{AnimationDesc, CameraKeyDesc, TrackDesc, TriangleSel};
 use super::{Animation, AnimationError, MAX_FRAMES};
 use crate::builtin::{self, BuiltinOptions};
@@ -99,7 +99,7 @@ impl AnimationDesc {
             .enumerate()
             .map(|(k, t)| validate_track(k, t, &mut owner))
             .collect::<Result<Vec<_>, _>>()?;
-        let cameras = match (&desc.camera, self.camera_keys.is_empty()) {
+        let camera_track = match (&desc.camera, self.camera_keys.is_empty()) {
             (_, true) => None,
             (None, false) => {
                 return Err(invalid(
@@ -107,13 +107,18 @@ impl AnimationDesc {
                     "the base scene has no camera (move pixel-space triangles with tracks)",
                 ))
             }
-            (Some(cam), false) => Some(camera_frames(cam, &self.camera_keys, self.frames, &base)?),
+            (Some(cam), false) => Some(camera_track(cam, &self.camera_keys)?),
         };
+        let cameras = camera_track
+            .as_ref()
+            .map(|track| camera_frames(track, self.frames, &base))
+            .transpose()?;
         Ok(Animation {
             base,
             frames: self.frames,
             tracks,
             cameras,
+            camera_track,
             shutter: None,
         })
     }
@@ -259,13 +264,9 @@ fn validate_track(
     Ok(track)
 }
 
-/// Builds and validates every frame's camera from the base camera and the keys.
-fn camera_frames(
-    base: &CameraDesc,
-    keys: &[CameraKeyDesc],
-    frames: u32,
-    scene: &Scene,
-) -> Result<Vec<Camera>, AnimationError> {
+/// The camera keys over the base camera, checked: in frame order, each setting a field that
+/// applies to the base camera's kind, every value finite.
+fn camera_track(base: &CameraDesc, keys: &[CameraKeyDesc]) -> Result<CameraTrack, AnimationError> {
     check_order("camera_keys", keys.iter().map(|k| k.frame))?;
     let perspective = matches!(base, CameraDesc::Perspective { .. });
     let mut curves: [Curve; 5] = Default::default();
@@ -302,36 +303,32 @@ fn camera_frames(
             curves[c].keys.push((f, v));
         }
     }
+    Ok(CameraTrack {
+        base: base.clone(),
+        curves,
+    })
+}
+
+/// The camera of `track` at frame `t` (fractional for a shutter's ends), validated for
+/// `scene`'s image; an error names the frame.
+pub(super) fn camera_at(
+    track: &CameraTrack,
+    t: f64,
+    scene: &Scene,
+) -> Result<Camera, AnimationError> {
+    track
+        .at(t)
+        .validate(scene.width, scene.height)
+        .map_err(|e| nested(&format!("camera_keys (at frame {t})"), e))
+}
+
+/// Every frame's camera, validated.
+fn camera_frames(
+    track: &CameraTrack,
+    frames: u32,
+    scene: &Scene,
+) -> Result<Vec<Camera>, AnimationError> {
     (0..frames)
-        .map(|f| {
-            let t = f as f64;
-            let mut cam = base.clone();
-            let (eye, target, up, extra) = match &mut cam {
-                CameraDesc::Perspective {
-                    eye,
-                    target,
-                    up,
-                    fov_y_deg,
-                    ..
-                } => (eye, target, up, fov_y_deg),
-                CameraDesc::Orthographic {
-                    eye,
-                    target,
-                    up,
-                    height,
-                } => (eye, target, up, height),
-            };
-            for (c, slot) in [eye, target, up].into_iter().enumerate() {
-                if let Some(v) = curves[c].at(t) {
-                    *slot = v;
-                }
-            }
-            let extra_curve = if perspective { &curves[3] } else { &curves[4] };
-            if let Some(v) = extra_curve.at(t) {
-                *extra = v[0];
-            }
-            cam.validate(scene.width, scene.height)
-                .map_err(|e| nested(&format!("camera_keys (at frame {f})"), e))
-        })
+        .map(|f| camera_at(track, f as f64, scene))
         .collect()
 }
