@@ -9,16 +9,23 @@
 //! `textured-torus` (the smooth torus times a bilinear noise texture) and `textured-box` (a
 //! cube of 12 triangles, each face 64² bilinear noise), and two deep scenes
 //! at 256² (issue 30): `deep` (the `deep` built-in, 4 000 triangles, ~500 over each point)
-//! and `boxes` (333 boxes seen through each other in 3D); each size is scaled by `scale`
-//! (the deep scene's triangles keep their count). Sized so
+//! and `boxes` (333 boxes seen through each other in 3D), and four moving scenes blurred over
+//! the shutter (issue 31, `docs/motion-blur.md`): `spin` (96²), `slide` (48×42), `swap`
+//! (64²) and `moving-cube` ([`crate::meshes::moving_cube`], 96², a mesh under a camera);
+//! each size is scaled by `scale` (the deep scene's triangles keep their count). Sized so
 //! that `analytic`, the reference, renders each in at most about 20 s on one thread of the
-//! bench machine (measured on a shared 2-core machine, release build: 1.1 s, 1.0 s, 21 s).
+//! bench machine (measured on a shared 2-core machine, release build: 1.1 s, 1.0 s, 21 s;
+//! the moving ones 12 s, 25 s, 1.8 s and 6.7 s: the exact space-time integral's cost grows
+//! with the events in a footprint, and `slide` has many).
 //!
 //! **Methods** ([`default_methods`]): method strings of the registry
 //! ([`linesample::method::METHODS`]; parsed by `Method::from_str`, so `--methods` takes any
 //! of them): regular, point:N stratified and random for N = 4 … 1024, line with 2, 4 and 8
 //! directions fixed and stochastic, line:corrected with 2 and 4, every other registered
 //! method under its own name (analytic, and those added later) — each on its default engine.
+//! A method that refuses a case before any work (on a moving scene, one that does not render
+//! motion blur yet: `line:4`, `line:hybrid`, …) is reported as refused, with the library's
+//! reason, and has no point there.
 //!
 //! **Measurement.** The reference is rendered once per case (on the same pool, timed). Then
 //! `runs` rounds each render every method once, the order turning by one method a round
@@ -33,7 +40,7 @@ use crate::torus;
 use crate::BenchError;
 use linesample::builtin::BuiltinOptions;
 use linesample::method::METHODS;
-use linesample::{metrics, Method, RenderOptions, Scene};
+use linesample::{metrics, Method, MethodError, RenderError, RenderOptions, Scene};
 use std::time::Instant;
 
 /// One scene of the frontier.
@@ -56,7 +63,9 @@ impl FrontierCase {
         match &self.source {
             Source::Builtin(_, o) => (o.width.unwrap_or(1), o.height.unwrap_or(1)),
             Source::Torus { width, height, .. } => (*width, *height),
-            Source::Mesh(_, side) | Source::Boxes { size: side, .. } => (*side, *side),
+            Source::Mesh(_, side) | Source::Boxes { size: side, .. } | Source::MovingCube(side) => {
+                (*side, *side)
+            }
         }
     }
 }
@@ -119,6 +128,23 @@ pub fn cases(scale: f64) -> Vec<FrontierCase> {
                 size: px(256),
                 boxes: DEEP_TRIANGLES / 12,
             },
+        },
+        // Moving scenes (issue 31), blurred over the shutter.
+        FrontierCase {
+            name: "spin",
+            source: Source::Builtin("spin", sized(96, 96, None)),
+        },
+        FrontierCase {
+            name: "slide",
+            source: Source::Builtin("slide", sized(48, 42, None)),
+        },
+        FrontierCase {
+            name: "swap",
+            source: Source::Builtin("swap", sized(64, 64, None)),
+        },
+        FrontierCase {
+            name: "moving-cube",
+            source: Source::MovingCube(px(96)),
         },
     ]
 }
@@ -208,13 +234,35 @@ pub struct Point {
     pub max_abs: f64,
 }
 
-/// Measures `methods` on `case` (see the module docs) on the current thread pool; also
-/// returns the reference's render time.
+/// What [`measure`] found on one case.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Measured {
+    /// The reference's render time, seconds.
+    pub reference_s: f64,
+    /// One point per method that rendered the case, in the order of the methods.
+    pub points: Vec<Point>,
+    /// The methods that refused the case before any work, each with the library's reason
+    /// (on a moving scene, those that do not render motion blur yet).
+    pub refused: Vec<(String, String)>,
+}
+
+/// Whether `e` refuses a moving scene (a method or engine that does not render motion
+/// blur yet): the case is skipped for that method, not the whole frontier stopped.
+fn refuses_motion(e: &RenderError) -> bool {
+    matches!(
+        e,
+        RenderError::Method(
+            MethodError::Motion { .. } | MethodError::MotionEngine { .. } | MethodError::MotionCap
+        )
+    )
+}
+
+/// Measures `methods` on `case` (see the module docs) on the current thread pool.
 pub fn measure(
     case: &FrontierCase,
     methods: &[(String, Method)],
     runs: usize,
-) -> Result<(f64, Vec<Point>), BenchError> {
+) -> Result<Measured, BenchError> {
     let scene = case.scene()?;
     let start = Instant::now();
     let reference = linesample::render(&scene, &crate::timing::reference_options(), None).map_err(
@@ -227,20 +275,31 @@ pub fn measure(
     let runs = runs.max(1);
     let mut times = vec![Vec::with_capacity(runs); methods.len()];
     let mut rmse = vec![(f64::NAN, f64::NAN); methods.len()];
+    let mut refused: Vec<Option<String>> = vec![None; methods.len()];
     for round in 0..runs {
         for i in (0..methods.len()).map(|i| (i + round) % methods.len()) {
             let (name, method) = &methods[i];
+            if refused[i].is_some() {
+                continue;
+            }
             let options = RenderOptions {
                 method: *method,
                 ..Default::default()
             };
             let start = Instant::now();
-            let image = linesample::render(&scene, &options, None).map_err(|source| {
-                BenchError::Render {
-                    method: name.clone(),
-                    source,
+            let image = match linesample::render(&scene, &options, None) {
+                Ok(image) => image,
+                Err(e) if refuses_motion(&e) => {
+                    refused[i] = Some(e.to_string());
+                    continue;
                 }
-            })?;
+                Err(source) => {
+                    return Err(BenchError::Render {
+                        method: name.clone(),
+                        source,
+                    })
+                }
+            };
             times[i].push(start.elapsed().as_secs_f64());
             if round + 1 == runs {
                 let error = |source| BenchError::Rmse {
@@ -257,7 +316,9 @@ pub fn measure(
     let points = methods
         .iter()
         .zip(times.into_iter().zip(rmse))
-        .map(|((name, _), (t, (rmse, max_abs)))| Point {
+        .zip(&refused)
+        .filter(|(_, why)| why.is_none())
+        .map(|(((name, _), (t, (rmse, max_abs))), _)| Point {
             case: case.name,
             method: name.clone(),
             seconds: median(t),
@@ -265,7 +326,16 @@ pub fn measure(
             max_abs,
         })
         .collect();
-    Ok((reference_s, points))
+    let refused = methods
+        .iter()
+        .zip(refused)
+        .filter_map(|((name, _), why)| Some((name.clone(), why?)))
+        .collect();
+    Ok(Measured {
+        reference_s,
+        points,
+        refused,
+    })
 }
 
 /// The points that no other point of their case beats in both time and RMSE (ties kept).
@@ -331,7 +401,10 @@ mod tests {
             ),
         };
         let methods = parse_methods(&["regular", "line:4", "analytic"].map(String::from)).unwrap();
-        let (_, points) = measure(&case, &methods, 2).unwrap();
+        let Measured {
+            points, refused, ..
+        } = measure(&case, &methods, 2).unwrap();
+        assert!(refused.is_empty(), "{refused:?}");
         assert_eq!(points.len(), 3);
         let by = |m: &str| points.iter().find(|p| p.method == m).unwrap();
         assert_eq!(by("analytic").rmse, 0.0);
@@ -339,6 +412,33 @@ mod tests {
         assert!(by("line:4").rmse < by("regular").rmse);
         assert!(points.iter().all(|p| p.seconds > 0.0));
         assert!(pareto(&points).iter().any(|p| p.method == "analytic"));
+    }
+
+    /// On moving scenes a method that does not render motion blur is refused (with the
+    /// library's reason) and the others measured; line samples in time beat one sample at
+    /// mid-shutter on both a built-in and the moving cube under a camera.
+    #[test]
+    fn a_moving_frontier_refuses_what_cannot_blur_and_measures_the_rest() {
+        let all = cases(0.25);
+        let moving = select_cases(&all, &["swap".into(), "moving-cube".into()]).unwrap();
+        assert_eq!(moving[1].size(), (24, 24));
+        let methods =
+            parse_methods(&["regular", "line:4", "line", "analytic"].map(String::from)).unwrap();
+        for case in &moving {
+            let m = measure(case, &methods, 1).unwrap();
+            let names: Vec<&str> = m.points.iter().map(|p| p.method.as_str()).collect();
+            assert_eq!(names, ["regular", "line", "analytic"], "{}", case.name);
+            assert_eq!(m.refused.len(), 1, "{}", case.name);
+            assert_eq!(m.refused[0].0, "line:4");
+            assert!(m.refused[0].1.contains("motion blur"), "{}", m.refused[0].1);
+            let (regular, line) = (&m.points[0], &m.points[1]);
+            assert!(
+                line.rmse < 0.5 * regular.rmse,
+                "{}: {line:?} {regular:?}",
+                case.name
+            );
+            assert_eq!(m.points[2].rmse, 0.0);
+        }
     }
 
     #[test]

@@ -1,7 +1,7 @@
 //! Real meshes in code (issue 29): a smooth-shaded torus, a fan seen edge-on, a sphere
-//! full of slivers as old scanners' exporters leave them, and a texture to put on them, so
-//! that the frontier's mesh cases and the tests need no files. Each is shaded as `--shade
-//! headlight` shades a mesh with normals, Gouraud: a vertex's colour is a tint times
+//! full of slivers as old scanners' exporters leave them, a texture to put on them and a
+//! cube moving over the shutter (issue 31), so that the frontier's mesh cases and the tests
+//! need no files. Each of issue 29's is shaded as `--shade headlight` shades a mesh with normals, Gouraud: a vertex's colour is a tint times
 //! `max(0, n·l)`, `n` its analytic normal and `l` the unit direction to the eye, so that
 //! the colour planes of slivers seen edge-on at the silhouette are steep (the case that
 //! made `line:corrected` overshoot). Back faces are kept.
@@ -271,6 +271,32 @@ pub fn noise_texture(size: u32, mag: TexelFilter) -> Arc<Texture> {
         ..Sampler::default()
     };
     Arc::new(Texture::new(size, size, texels, sampler).expect("a valid texture"))
+}
+
+/// The cube `[−1, 1]³` of [`textured_box`]'s view, untextured (its faces shaded 0.6, 0.8, 1
+/// by axis), moving over the shutter (issue 31): it turns 30° about its vertical axis, from
+/// −15° to +15°, while it slides 0.8 units along `x`, from −0.4 to +0.4 (each vertex
+/// linearly between its two ends, as `v_end` moves it; its silhouette travels about a
+/// tenth of the image). A moving mesh under a camera, for the frontier.
+pub fn moving_cube(size: u32) -> SceneDesc {
+    let corner = |i: usize, turn: f64, slide: f64| {
+        let s = |b: usize| if i >> b & 1 == 1 { 1.0 } else { -1.0 };
+        let (sin, cos) = turn.to_radians().sin_cos();
+        let (x, z) = (s(0), s(2));
+        [cos * x + sin * z + slide, s(1), -sin * x + cos * z]
+    };
+    let mut triangles = Vec::with_capacity(12);
+    for (q, shade) in BOX_FACES {
+        for idx in [[0, 1, 2], [0, 2, 3]] {
+            triangles.push(TriangleDesc {
+                v: idx.map(|j| corner(q[j], -15.0, -0.4)),
+                v_end: Some(idx.map(|j| corner(q[j], 15.0, 0.4))),
+                color: [shade; 3],
+                colors: None,
+            });
+        }
+    }
+    camera_scene(size, [2.6, 1.9, 3.4], [0.0, 1.0, 0.0], triangles)
 }
 
 #[cfg(test)]

@@ -61,6 +61,9 @@ pub enum Source {
         /// How many boxes (12 triangles each).
         boxes: u32,
     },
+    /// [`crate::meshes::moving_cube`]: a cube turning and sliding over the shutter under a
+    /// perspective camera, square, this many pixels a side.
+    MovingCube(u32),
 }
 
 /// The real-mesh cases of the frontier (issue 29), each built by [`crate::meshes`] and seen
@@ -116,6 +119,7 @@ impl Source {
         let desc = match self {
             Source::Mesh(mesh, size) => return mesh.scene(*size).map_err(invalid),
             Source::Boxes { size, boxes } => meshes::boxes(*size, *boxes),
+            Source::MovingCube(size) => meshes::moving_cube(*size),
             Source::Builtin(name, options) => {
                 builtin::generate(name, options).map_err(BenchError::Scene)?
             }

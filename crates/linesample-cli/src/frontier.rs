@@ -1,7 +1,7 @@
 //! `linesample frontier`: every method's RMSE against `analytic` against its render time,
-//! on Fig. 5, Fig. 6, a dense random scene, the torus and three real meshes (the measurement is
-//! [`linesample_bench::frontier`]'s); writes a markdown table, a CSV and one log–log SVG plot
-//! per scene.
+//! on Fig. 5, Fig. 6, a dense random scene, the torus, real meshes, deep scenes and moving
+//! scenes (the measurement is [`linesample_bench::frontier`]'s); writes a markdown table, a
+//! CSV and one log–log SVG plot per scene.
 
 use crate::output::write_bytes;
 use crate::report::plot::{to_svg, Plot, Series, PALETTE};
@@ -28,8 +28,10 @@ use std::path::PathBuf;
 #[derive(Args)]
 pub struct FrontierArgs {
     /// Scenes, comma-separated: fig5, fig6, dense, torus, the real meshes smooth-torus,
-    /// scanned, textured-torus, textured-box, and the deep scenes deep and boxes (default:
-    /// all).
+    /// scanned, textured-torus, textured-box, the deep scenes deep and boxes, and the moving
+    /// scenes spin, slide, swap and moving-cube, blurred over the shutter (default: all;
+    /// `list` prints them with their sizes). On a moving scene the methods that do not
+    /// render motion blur yet are reported as refused.
     #[arg(long, value_delimiter = ',')]
     scenes: Vec<String>,
     /// Method strings, comma-separated (default: regular, point:4…1024 stratified and
@@ -44,7 +46,8 @@ pub struct FrontierArgs {
     #[arg(long, default_value_t = 3)]
     runs: usize,
     /// Multiplies every scene's width and height (1: Fig. 5 at 256², Fig. 6 at 128×112,
-    /// dense at 1024², the torus, the real meshes and the deep scenes at 256²).
+    /// dense at 1024², the torus, the real meshes and the deep scenes at 256², spin and
+    /// moving-cube at 96², slide at 48×42, swap at 64²).
     #[arg(long, default_value_t = 1.0)]
     scale: f64,
     /// Directory for frontier.md, frontier.csv and frontier-SCENE.svg (made if missing).
@@ -84,31 +87,36 @@ pub fn run(a: FrontierArgs) -> Result<(), String> {
     let pools = thread_pools(&[a.threads], 1).map_err(|e| e.to_string())?;
     let pool = &pools[0].1;
     let mut points = vec![];
+    let mut refused = vec![];
     for case in &cases {
-        let (reference_s, mut p) = pool
+        let mut m = pool
             .install(|| frontier::measure(case, &methods, a.runs))
             .map_err(|e| e.to_string())?;
-        eprintln!("{}: analytic reference {reference_s:.2} s", case.name);
-        let svg = to_svg(&plot(case.name, &p));
+        eprintln!("{}: analytic reference {:.2} s", case.name, m.reference_s);
+        for (method, why) in &m.refused {
+            eprintln!("{}: {method} refused: {why}", case.name);
+        }
+        let svg = to_svg(&plot(case.name, &m.points));
         write_bytes(
             &a.output.join(format!("frontier-{}.svg", case.name)),
             svg.as_bytes(),
         )?;
-        points.append(&mut p);
+        points.append(&mut m.points);
+        refused.push((case.name, m.refused));
     }
-    let table = markdown(&points, a.threads);
+    let table = markdown(&points, &refused, a.threads);
     print!("{table}");
     write_bytes(&a.output.join("frontier.md"), table.as_bytes())?;
     write_bytes(&a.output.join("frontier.csv"), csv(&points).as_bytes())
 }
 
-/// One table per scene, fastest first; `*` marks the Pareto front.
-fn markdown(points: &[Point], threads: usize) -> String {
+/// One table per scene, fastest first; `*` marks the Pareto front; the methods that refused
+/// a scene are listed under its table.
+fn markdown(points: &[Point], refused: &[(&str, Vec<(String, String)>)], threads: usize) -> String {
     let front = frontier::pareto(points);
     let mut s = String::new();
-    let mut cases: Vec<&str> = points.iter().map(|p| p.case).collect();
-    cases.dedup();
-    for case in cases {
+    for (case, refused) in refused {
+        let case = *case;
         let _ = writeln!(
             s,
             "\n**{case}** ({threads} thread{})\n\n| method | time (s) | RMSE | max abs | front |\n|---|---:|---:|---:|:-:|",
@@ -127,6 +135,12 @@ fn markdown(points: &[Point], threads: usize) -> String {
                 p.max_abs,
                 if on { "*" } else { "" }
             );
+        }
+        if !refused.is_empty() {
+            let _ = writeln!(s, "\nRefused on {case}:\n");
+            for (method, why) in refused {
+                let _ = writeln!(s, "- `{method}`: {why}");
+            }
         }
     }
     s

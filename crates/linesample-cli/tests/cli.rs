@@ -1558,7 +1558,14 @@ fn messages_name_the_problem_not_a_neighbour() {
     // `frontier --scenes list` lists the cases (it said "no case named 'list'").
     let out = dir.path().join("f");
     let listed = ok(&["frontier", "--scenes", "list", "-o", out.to_str().unwrap()]);
-    for case in ["fig5", "dense", "smooth-torus", "textured-torus"] {
+    for case in [
+        "fig5",
+        "dense",
+        "smooth-torus",
+        "textured-torus",
+        "spin",
+        "moving-cube",
+    ] {
         assert!(listed.contains(case), "{listed}");
     }
     assert!(!out.exists(), "listing made the output folder");
@@ -1598,6 +1605,39 @@ fn messages_name_the_problem_not_a_neighbour() {
     let e = fails(&["render", "builtin:edge", "--width", "-5", "-o", "x.png"]);
     assert!(e.contains("invalid value '-5' for '--width"), "{e}");
     assert!(!e.contains("-- -5"), "{e}");
+}
+
+/// `frontier` on a moving scene (issue 31): the methods that do not render motion blur are
+/// listed as refused under the scene's table, with the library's reason, and left out of the
+/// CSV; the others are measured against the exact space-time reference.
+#[test]
+fn frontier_on_a_moving_scene_lists_the_refused_methods() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("f");
+    let a = linesample()
+        .args([
+            "frontier", "--scenes", "swap", "--scale", "0.25", "--runs", "1",
+        ])
+        .args(["--methods", "line,line:hybrid,point:16", "-o"])
+        .arg(&out)
+        .assert()
+        .success();
+    let stderr = String::from_utf8_lossy(&a.get_output().stderr).to_string();
+    assert!(stderr.contains("swap: line:hybrid refused"), "{stderr}");
+    let md = std::fs::read_to_string(out.join("frontier.md")).unwrap();
+    assert!(md.contains("Refused on swap:"), "{md}");
+    assert!(
+        md.contains("- `line:hybrid`: method: the scene moves"),
+        "{md}"
+    );
+    let csv = std::fs::read_to_string(out.join("frontier.csv")).unwrap();
+    let methods: Vec<&str> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(1).unwrap())
+        .collect();
+    assert_eq!(methods, ["line", "point:16"], "{csv}");
+    assert!(out.join("frontier-swap.svg").exists());
 }
 
 /// `--max-pieces`: out of range is refused by its own check, naming the range; a capped
