@@ -24,7 +24,7 @@
 //! directions fixed and stochastic, line:corrected with 2 and 4, every other registered
 //! method under its own name (analytic, and those added later) — each on its default engine.
 //! A method that refuses a case before any work (on a moving scene, one that does not render
-//! motion blur yet: `line:4`, `line:hybrid`, …) is reported as refused, with the library's
+//! motion blur yet: `line:hybrid`) is reported as refused, with the library's
 //! reason, and has no point there.
 //!
 //! **Measurement.** The reference is rendered once per case (on the same pool, timed). Then
@@ -423,13 +423,14 @@ mod tests {
         let moving = select_cases(&all, &["swap".into(), "moving-cube".into()]).unwrap();
         assert_eq!(moving[1].size(), (24, 24));
         let methods =
-            parse_methods(&["regular", "line:4", "line", "analytic"].map(String::from)).unwrap();
+            parse_methods(&["regular", "line:hybrid", "line", "analytic"].map(String::from))
+                .unwrap();
         for case in &moving {
             let m = measure(case, &methods, 1).unwrap();
             let names: Vec<&str> = m.points.iter().map(|p| p.method.as_str()).collect();
             assert_eq!(names, ["regular", "line", "analytic"], "{}", case.name);
             assert_eq!(m.refused.len(), 1, "{}", case.name);
-            assert_eq!(m.refused[0].0, "line:4");
+            assert_eq!(m.refused[0].0, "line:hybrid");
             assert!(m.refused[0].1.contains("motion blur"), "{}", m.refused[0].1);
             let (regular, line) = (&m.points[0], &m.points[1]);
             assert!(

@@ -246,15 +246,15 @@ fn check_spp(spp: u32) -> Result<(), MethodError> {
 enum MotionJob {
     /// The exact space-time integral, pixel by pixel.
     Analytic,
-    /// Line samples at stratified times, pixel by pixel.
-    Line(Placement),
+    /// Line samples at stratified times, pixel by pixel: the paper's two, or `N` directions.
+    Line(Placement, Option<Directions>),
     /// Point samples with times, splatted into bands.
     Point { spp: u32, sampler: Sampler },
 }
 
 /// The methods that render moving scenes, as [`MethodError::Motion`] lists them.
-const MOVING_METHODS: &str =
-    "line, line:corrected, point:N, analytic, and regular (one sample at mid-shutter)";
+const MOVING_METHODS: &str = "line, line:corrected, line:N and line:corrected:N (fixed or \
+     stochastic), point:N, analytic, and regular (one sample at mid-shutter)";
 
 impl<'f> Renderer<'f> {
     /// The renderer of `method` over a moving frame (issue 31; `regular` is not asked here:
@@ -275,7 +275,15 @@ impl<'f> Renderer<'f> {
             Method::Line | Method::LineCorrected => {
                 let p = method.placement().expect("line methods have a placement");
                 check_filter(method, p, frame.filter())?;
-                (MotionJob::Line(p), Engine::Pixel)
+                (MotionJob::Line(p, None), Engine::Pixel)
+            }
+            Method::LineDirected {
+                placement,
+                directions,
+            } => {
+                check_filter(method, placement, frame.filter())?;
+                directions::check_filter(method, frame.filter())?;
+                (MotionJob::Line(placement, Some(directions)), Engine::Pixel)
             }
             Method::Point { spp, sampler } => {
                 check_spp(spp)?;
@@ -596,8 +604,8 @@ impl Renderer<'_> {
                 let e = MovingAnalytic::new(motion, f.filter());
                 pixel::sweep_rows(&e, size, rows, progress)
             }
-            MotionJob::Line(p) => {
-                let e = MovingLine::new(motion, f.filter(), p, self.seed);
+            MotionJob::Line(p, directions) => {
+                let e = MovingLine::new(motion, f.filter(), p, directions, self.seed);
                 pixel::sweep_rows(&e, size, rows, progress)
             }
             MotionJob::Point { spp, sampler } => motion::MovingPoints {

@@ -261,12 +261,13 @@ impl<'a> DirectedEstimator<'a> {
     }
 }
 
-impl Estimator for DirectedEstimator<'_> {
-    type Scratch = Scratch;
-    fn pixel(&self, i: u32, j: u32, scratch: &mut Scratch) -> DVec3 {
+impl DirectedEstimator<'_> {
+    /// The value of pixel `(i, j)` over `candidates` (indices into the line estimator's
+    /// triangles) rather than its grid's list: the moving estimator's entry, which sets its
+    /// candidates up at each time (`crate::method::motion`).
+    pub fn pixel_of(&self, i: u32, j: u32, candidates: &[u32], scratch: &mut Scratch) -> DVec3 {
         let d = self.directions;
         let n = d.count as usize;
-        let candidates = self.line.grid.candidates(i, j);
         let center = DVec2::new(i as f64 + 0.5, j as f64 + 0.5);
         let theta0 = d.first_angle(self.seed, i, j);
         let mut values = [DVec3::ZERO; MAX_DIRECTIONS as usize];
@@ -285,6 +286,13 @@ impl Estimator for DirectedEstimator<'_> {
             (values[k as usize], weights[k as usize]) = (r.value, r.weight);
         }
         blend_many(&values[..n], &weights[..n])
+    }
+}
+
+impl Estimator for DirectedEstimator<'_> {
+    type Scratch = Scratch;
+    fn pixel(&self, i: u32, j: u32, scratch: &mut Scratch) -> DVec3 {
+        self.pixel_of(i, j, self.line.grid.candidates(i, j), scratch)
     }
 }
 

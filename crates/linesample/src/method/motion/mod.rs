@@ -21,9 +21,10 @@
 //!   Gauss–Kronrod (G7–K15) to [`TIME_TOL`]: the static value is smooth in `t` between
 //!   *events* (times where a vertex crosses an edge or the footprint's border, or depth
 //!   orders change), where it has kinks, and the bisection closes in on those;
-//! - [`MovingLine`] (`line`, `line:corrected`) evaluates the paper's two line samples and
-//!   their blend at stratified times, `M` strata over the shutter with one jittered time in
-//!   each ([`time_samples`]);
+//! - [`MovingLine`] (`line`, `line:corrected`, and `line:N`, `line:corrected:N` fixed or
+//!   stochastic) evaluates the paper's two line samples and their blend, or the `N`
+//!   directions and their blend ([`DirectedEstimator`]), at stratified times, `M` strata over
+//!   the shutter with one jittered time in each ([`time_samples`]);
 //! - point sampling gives each sample a time as well as a place ([`shade_at`]; the splat
 //!   is the engine's, [`crate::engine::motion`]).
 //!
@@ -44,6 +45,7 @@ use crate::camera::Projection;
 use crate::filter::Filter;
 use crate::method::analytic::polygon::{bounds, bounds_overlap};
 use crate::method::analytic::{self, FilterIntegrator};
+use crate::method::line::directions::{DirectedEstimator, Directions};
 use crate::method::line::textured::Cells;
 use crate::method::line::{self, LineEstimator};
 use crate::method::placement::Placement;
@@ -326,13 +328,16 @@ pub fn time_samples(travel: f64) -> u32 {
     ((2.0 * travel).ceil() as u32).clamp(4, 64)
 }
 
-/// Line sampling on a moving scene: the paper's two samples and blend at stratified times
-/// (see the module docs).
+/// Line sampling on a moving scene: the paper's two samples and blend, or `N` directions
+/// ([`DirectedEstimator`], `line:4`), at stratified times (see the module docs).
 pub struct MovingLine<'a> {
     motion: &'a Motion,
     setup: Setup<'a>,
     filter: &'a Filter,
     placement: Placement,
+    /// `None`: the paper's two samples; otherwise `N` directions blended by
+    /// [`crate::blend::blend_many`], each time as the static `line:N` has them.
+    directions: Option<Directions>,
     cells: Cells,
     /// An empty grid for the static estimator, which is handed its candidates.
     no_grid: TriangleGrid,
@@ -340,14 +345,22 @@ pub struct MovingLine<'a> {
 }
 
 impl<'a> MovingLine<'a> {
-    /// The estimator over `motion` with `filter`, boundaries placed by `placement`, its
-    /// times drawn from streams seeded by `seed`.
-    pub fn new(motion: &'a Motion, filter: &'a Filter, placement: Placement, seed: u64) -> Self {
+    /// The estimator over `motion` with `filter`, boundaries placed by `placement`, the
+    /// paper's two samples or `directions`, its times drawn from streams seeded by `seed`
+    /// (which orients stochastic directions too, as in the static case).
+    pub fn new(
+        motion: &'a Motion,
+        filter: &'a Filter,
+        placement: Placement,
+        directions: Option<Directions>,
+        seed: u64,
+    ) -> Self {
         MovingLine {
             motion,
             setup: motion.setup(),
             filter,
             placement,
+            directions,
             cells: Cells::new(filter),
             no_grid: TriangleGrid::empty(),
             seed,
@@ -361,20 +374,29 @@ impl<'a> MovingLine<'a> {
         // ([`crate::sample::line::LineSample::may_hit`] on the same box), so the probes are
         // the samples themselves rather than the square they span: a candidate the pixel's
         // cross misses is not set up (the image is the same bits; half the set-ups on `spin`).
+        // `N` directions at any angle: the square the samples span.
         let r = self.half_length();
         let cross = [
             [centre.x - r, centre.y, centre.x + r, centre.y],
             [centre.x, centre.y - r, centre.x, centre.y + r],
         ];
+        let probes: &[[f64; 4]] = match self.directions {
+            None => &cross,
+            Some(_) => &[square(centre, r)],
+        };
         self.motion
-            .set_up_at(&self.setup, t, candidates, &cross, &mut scratch.tris);
+            .set_up_at(&self.setup, t, candidates, probes, &mut scratch.tris);
         let all = scratch.indices();
         let bg = self.motion.scene.background;
-        let value =
+        let line =
             LineEstimator::with_cells(&scratch.tris, &self.no_grid, self.filter, bg, self.cells)
-                .with_placement(self.placement)
-                .pixel_of(i, j, &all, &mut scratch.line)
-                .value;
+                .with_placement(self.placement);
+        let value = match self.directions {
+            None => line.pixel_of(i, j, &all, &mut scratch.line).value,
+            Some(d) => {
+                DirectedEstimator::new(line, d, self.seed).pixel_of(i, j, &all, &mut scratch.line)
+            }
+        };
         scratch.all = all;
         value
     }

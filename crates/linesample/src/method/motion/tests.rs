@@ -219,7 +219,13 @@ fn pixels_nothing_moves_in_keep_their_static_values() {
         [0.2, 0.9, 0.5],
     ));
     let sc = scene(24, 12, tris);
-    for m in ["line", "line:corrected", "analytic"] {
+    for m in [
+        "line",
+        "line:corrected",
+        "line:4",
+        "line:corrected:8:stochastic",
+        "analytic",
+    ] {
         let (moving, still) = (rendered(&sc, m), rendered(&sc.at(0.5), m));
         for j in 0..12 {
             for i in 12..24 {
@@ -240,7 +246,14 @@ fn motion_blur_does_not_depend_on_the_thread_count() {
         36,
         sliding_square(2.0, 3.0, 9.0, 8.0, 0.0, [0.8, 0.8, 0.1]),
     );
-    for m in ["line", "line:corrected", "analytic", "point:16", "regular"] {
+    for m in [
+        "line",
+        "line:corrected",
+        "line:4:stochastic",
+        "analytic",
+        "point:16",
+        "regular",
+    ] {
         let one = on_threads(1, || rendered(&sc, m));
         let three = on_threads(3, || rendered(&sc, m));
         assert_eq!(one.pixels, three.pixels, "{m}");
@@ -260,7 +273,14 @@ fn moving_pixels_stay_in_the_range_of_their_colours() {
         DVec3::new(0.05, 0.0, 0.1).min(DVec3::new(1.0, 0.5, 0.25)),
         DVec3::new(0.05, 0.0, 0.1).max(DVec3::new(1.0, 0.5, 0.25)),
     );
-    for m in ["line", "line:corrected", "analytic", "point:16"] {
+    for m in [
+        "line",
+        "line:corrected",
+        "line:4",
+        "line:8:stochastic",
+        "analytic",
+        "point:16",
+    ] {
         for p in &rendered(&sc, m).pixels {
             let c = DVec3::from_array(p.map(f64::from));
             assert!(
@@ -302,6 +322,42 @@ fn line_sampling_in_time_beats_point_64_on_a_sliding_square() {
         rmse_against_exact(&sc, "point:64"),
     );
     assert!(line < point, "line {line} vs point:64 {point}");
+}
+
+/// `N` directions in time (`line:4`, `line:corrected:4:stochastic`, `line:8:stochastic`)
+/// render motion blur as the paper's two do: nearer the exact image than point sampling
+/// with 64 samples, on the sliding square and on a thin triangle turning a quarter turn,
+/// whose edges sweep every orientation (measured there: `line:4` 0.0021, `line:8:stochastic`
+/// 0.0020, `line` 0.0018, `point:64` 0.0044, `point:256` 0.0026).
+#[test]
+fn directions_in_time_beat_point_64_and_follow_a_turning_edge() {
+    let sc = scene(
+        40,
+        20,
+        sliding_square(3.0, 3.0, 12.0, 20.0, 0.0, [1.0, 0.7, 0.3]),
+    );
+    let point = rmse_against_exact(&sc, "point:64");
+    for m in ["line:4", "line:corrected:4:stochastic"] {
+        let e = rmse_against_exact(&sc, m);
+        assert!(e < point, "{m} {e} vs point:64 {point}");
+    }
+    // A thin triangle turning a quarter turn about (12, 12) (vertices on chords).
+    let turn = |a: f64| {
+        let (s, c) = a.sin_cos();
+        [[0.0, 0.0], [10.0, 1.5], [10.0, -1.5]]
+            .map(|[x, y]| [12.0 + c * x - s * y, 12.0 + s * x + c * y, 0.0])
+    };
+    let tri = moving(
+        turn(0.0),
+        turn(std::f64::consts::FRAC_PI_2),
+        [0.9, 0.9, 0.2],
+    );
+    let sc = scene(24, 24, vec![tri]);
+    let point = rmse_against_exact(&sc, "point:64");
+    for m in ["line:4", "line:8:stochastic"] {
+        let e = rmse_against_exact(&sc, m);
+        assert!(e < point, "{m} {e} vs point:64 {point}");
+    }
 }
 
 /// Methods that do not render motion yet are refused by name, as are other engines and a
