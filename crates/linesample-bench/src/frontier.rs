@@ -15,17 +15,15 @@
 //! each size is scaled by `scale` (the deep scene's triangles keep their count). Sized so
 //! that `analytic`, the reference, renders each in at most about 20 s on one thread of the
 //! bench machine (measured on a shared 2-core machine, release build: 1.1 s, 1.0 s, 21 s;
-//! the moving ones 12 s, 25 s, 1.8 s and 6.7 s: the exact space-time integral's cost grows
-//! with the events in a footprint, and `slide` has many).
+//! the moving ones 13–17 s, 36 s, 1.2–1.7 s and 8–11 s in two frontier runs: the exact
+//! space-time integral's cost grows with the events in a footprint, and `slide` has many,
+//! so it is the one case above 20 s).
 //!
 //! **Methods** ([`default_methods`]): method strings of the registry
 //! ([`linesample::method::METHODS`]; parsed by `Method::from_str`, so `--methods` takes any
 //! of them): regular, point:N stratified and random for N = 4 … 1024, line with 2, 4 and 8
 //! directions fixed and stochastic, line:corrected with 2 and 4, every other registered
 //! method under its own name (analytic, and those added later) — each on its default engine.
-//! A method that refuses a case before any work (on a moving scene, one that does not render
-//! motion blur yet: `line:hybrid`) is reported as refused, with the library's
-//! reason, and has no point there.
 //!
 //! **Measurement.** The reference is rendered once per case (on the same pool, timed). Then
 //! `runs` rounds each render every method once, the order turning by one method a round
@@ -40,7 +38,7 @@ use crate::torus;
 use crate::BenchError;
 use linesample::builtin::BuiltinOptions;
 use linesample::method::METHODS;
-use linesample::{metrics, Method, MethodError, RenderError, RenderOptions, Scene};
+use linesample::{metrics, Method, RenderOptions, Scene};
 use std::time::Instant;
 
 /// One scene of the frontier.
@@ -239,22 +237,8 @@ pub struct Point {
 pub struct Measured {
     /// The reference's render time, seconds.
     pub reference_s: f64,
-    /// One point per method that rendered the case, in the order of the methods.
+    /// One point per method, in the order of the methods.
     pub points: Vec<Point>,
-    /// The methods that refused the case before any work, each with the library's reason
-    /// (on a moving scene, those that do not render motion blur yet).
-    pub refused: Vec<(String, String)>,
-}
-
-/// Whether `e` refuses a moving scene (a method or engine that does not render motion
-/// blur yet): the case is skipped for that method, not the whole frontier stopped.
-fn refuses_motion(e: &RenderError) -> bool {
-    matches!(
-        e,
-        RenderError::Method(
-            MethodError::Motion { .. } | MethodError::MotionEngine { .. } | MethodError::MotionCap
-        )
-    )
 }
 
 /// Measures `methods` on `case` (see the module docs) on the current thread pool.
@@ -275,31 +259,20 @@ pub fn measure(
     let runs = runs.max(1);
     let mut times = vec![Vec::with_capacity(runs); methods.len()];
     let mut rmse = vec![(f64::NAN, f64::NAN); methods.len()];
-    let mut refused: Vec<Option<String>> = vec![None; methods.len()];
     for round in 0..runs {
         for i in (0..methods.len()).map(|i| (i + round) % methods.len()) {
             let (name, method) = &methods[i];
-            if refused[i].is_some() {
-                continue;
-            }
             let options = RenderOptions {
                 method: *method,
                 ..Default::default()
             };
             let start = Instant::now();
-            let image = match linesample::render(&scene, &options, None) {
-                Ok(image) => image,
-                Err(e) if refuses_motion(&e) => {
-                    refused[i] = Some(e.to_string());
-                    continue;
+            let image = linesample::render(&scene, &options, None).map_err(|source| {
+                BenchError::Render {
+                    method: name.clone(),
+                    source,
                 }
-                Err(source) => {
-                    return Err(BenchError::Render {
-                        method: name.clone(),
-                        source,
-                    })
-                }
-            };
+            })?;
             times[i].push(start.elapsed().as_secs_f64());
             if round + 1 == runs {
                 let error = |source| BenchError::Rmse {
@@ -316,9 +289,7 @@ pub fn measure(
     let points = methods
         .iter()
         .zip(times.into_iter().zip(rmse))
-        .zip(&refused)
-        .filter(|(_, why)| why.is_none())
-        .map(|(((name, _), (t, (rmse, max_abs))), _)| Point {
+        .map(|((name, _), (t, (rmse, max_abs)))| Point {
             case: case.name,
             method: name.clone(),
             seconds: median(t),
@@ -326,15 +297,9 @@ pub fn measure(
             max_abs,
         })
         .collect();
-    let refused = methods
-        .iter()
-        .zip(refused)
-        .filter_map(|((name, _), why)| Some((name.clone(), why?)))
-        .collect();
     Ok(Measured {
         reference_s,
         points,
-        refused,
     })
 }
 
@@ -401,10 +366,7 @@ mod tests {
             ),
         };
         let methods = parse_methods(&["regular", "line:4", "analytic"].map(String::from)).unwrap();
-        let Measured {
-            points, refused, ..
-        } = measure(&case, &methods, 2).unwrap();
-        assert!(refused.is_empty(), "{refused:?}");
+        let Measured { points, .. } = measure(&case, &methods, 2).unwrap();
         assert_eq!(points.len(), 3);
         let by = |m: &str| points.iter().find(|p| p.method == m).unwrap();
         assert_eq!(by("analytic").rmse, 0.0);
@@ -414,31 +376,36 @@ mod tests {
         assert!(pareto(&points).iter().any(|p| p.method == "analytic"));
     }
 
-    /// On moving scenes a method that does not render motion blur is refused (with the
-    /// library's reason) and the others measured; line samples in time beat one sample at
-    /// mid-shutter on both a built-in and the moving cube under a camera.
+    /// The moving cases measure every line method against the exact space-time reference;
+    /// line samples in time (the paper's pair, `N` directions, the hybrid) beat one sample
+    /// at mid-shutter by more than 2× on both a built-in and the moving cube under a camera.
     #[test]
-    fn a_moving_frontier_refuses_what_cannot_blur_and_measures_the_rest() {
+    fn a_moving_frontier_measures_line_samples_in_time() {
         let all = cases(0.25);
         let moving = select_cases(&all, &["swap".into(), "moving-cube".into()]).unwrap();
         assert_eq!(moving[1].size(), (24, 24));
-        let methods =
-            parse_methods(&["regular", "line:hybrid", "line", "analytic"].map(String::from))
-                .unwrap();
+        let methods = parse_methods(
+            &["regular", "line", "line:4", "line:hybrid", "analytic"].map(String::from),
+        )
+        .unwrap();
         for case in &moving {
             let m = measure(case, &methods, 1).unwrap();
             let names: Vec<&str> = m.points.iter().map(|p| p.method.as_str()).collect();
-            assert_eq!(names, ["regular", "line", "analytic"], "{}", case.name);
-            assert_eq!(m.refused.len(), 1, "{}", case.name);
-            assert_eq!(m.refused[0].0, "line:hybrid");
-            assert!(m.refused[0].1.contains("motion blur"), "{}", m.refused[0].1);
-            let (regular, line) = (&m.points[0], &m.points[1]);
-            assert!(
-                line.rmse < 0.5 * regular.rmse,
-                "{}: {line:?} {regular:?}",
+            assert_eq!(
+                names,
+                ["regular", "line", "line:4", "line:hybrid", "analytic"],
+                "{}",
                 case.name
             );
-            assert_eq!(m.points[2].rmse, 0.0);
+            let regular = &m.points[0];
+            for line in &m.points[1..4] {
+                assert!(
+                    line.rmse < 0.5 * regular.rmse,
+                    "{}: {line:?} {regular:?}",
+                    case.name
+                );
+            }
+            assert_eq!(m.points[4].rmse, 0.0);
         }
     }
 

@@ -291,6 +291,14 @@ pub fn suite() -> Vec<Case> {
         };
         cases.push(builtin(name.into(), scene, options, false, scene == "swap"));
     }
+    // A moving mesh under a camera: the cube turning and sliding (its reference takes 7–11 s
+    // at 96², one thread).
+    cases.push(Case {
+        name: "moving-cube-96".into(),
+        source: Source::MovingCube(96),
+        default: false,
+        rmse: false,
+    });
     cases
 }
 

@@ -30,8 +30,7 @@ pub struct FrontierArgs {
     /// Scenes, comma-separated: fig5, fig6, dense, torus, the real meshes smooth-torus,
     /// scanned, textured-torus, textured-box, the deep scenes deep and boxes, and the moving
     /// scenes spin, slide, swap and moving-cube, blurred over the shutter (default: all;
-    /// `list` prints them with their sizes). On a moving scene the methods that do not
-    /// render motion blur yet are reported as refused.
+    /// `list` prints them with their sizes).
     #[arg(long, value_delimiter = ',')]
     scenes: Vec<String>,
     /// Method strings, comma-separated (default: regular, point:4…1024 stratified and
@@ -87,36 +86,31 @@ pub fn run(a: FrontierArgs) -> Result<(), String> {
     let pools = thread_pools(&[a.threads], 1).map_err(|e| e.to_string())?;
     let pool = &pools[0].1;
     let mut points = vec![];
-    let mut refused = vec![];
     for case in &cases {
         let mut m = pool
             .install(|| frontier::measure(case, &methods, a.runs))
             .map_err(|e| e.to_string())?;
         eprintln!("{}: analytic reference {:.2} s", case.name, m.reference_s);
-        for (method, why) in &m.refused {
-            eprintln!("{}: {method} refused: {why}", case.name);
-        }
         let svg = to_svg(&plot(case.name, &m.points));
         write_bytes(
             &a.output.join(format!("frontier-{}.svg", case.name)),
             svg.as_bytes(),
         )?;
         points.append(&mut m.points);
-        refused.push((case.name, m.refused));
     }
-    let table = markdown(&points, &refused, a.threads);
+    let table = markdown(&points, a.threads);
     print!("{table}");
     write_bytes(&a.output.join("frontier.md"), table.as_bytes())?;
     write_bytes(&a.output.join("frontier.csv"), csv(&points).as_bytes())
 }
 
-/// One table per scene, fastest first; `*` marks the Pareto front; the methods that refused
-/// a scene are listed under its table.
-fn markdown(points: &[Point], refused: &[(&str, Vec<(String, String)>)], threads: usize) -> String {
+/// One table per scene, fastest first; `*` marks the Pareto front.
+fn markdown(points: &[Point], threads: usize) -> String {
     let front = frontier::pareto(points);
     let mut s = String::new();
-    for (case, refused) in refused {
-        let case = *case;
+    let mut cases: Vec<&str> = points.iter().map(|p| p.case).collect();
+    cases.dedup();
+    for case in cases {
         let _ = writeln!(
             s,
             "\n**{case}** ({threads} thread{})\n\n| method | time (s) | RMSE | max abs | front |\n|---|---:|---:|---:|:-:|",
@@ -135,12 +129,6 @@ fn markdown(points: &[Point], refused: &[(&str, Vec<(String, String)>)], threads
                 p.max_abs,
                 if on { "*" } else { "" }
             );
-        }
-        if !refused.is_empty() {
-            let _ = writeln!(s, "\nRefused on {case}:\n");
-            for (method, why) in refused {
-                let _ = writeln!(s, "- `{method}`: {why}");
-            }
         }
     }
     s

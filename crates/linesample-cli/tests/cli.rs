@@ -1607,36 +1607,41 @@ fn messages_name_the_problem_not_a_neighbour() {
     assert!(!e.contains("-- -5"), "{e}");
 }
 
-/// `frontier` on a moving scene (issue 31): the methods that do not render motion blur are
-/// listed as refused under the scene's table, with the library's reason, and left out of the
-/// CSV; the others are measured against the exact space-time reference.
+/// `frontier` on a moving scene (issue 31): every line method is measured against the exact
+/// space-time reference (the hybrid too), into the table, the CSV and the plot.
 #[test]
-fn frontier_on_a_moving_scene_lists_the_refused_methods() {
+fn frontier_on_a_moving_scene_measures_every_line_method() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("f");
-    let a = linesample()
+    linesample()
         .args([
             "frontier", "--scenes", "swap", "--scale", "0.25", "--runs", "1",
         ])
-        .args(["--methods", "line,line:hybrid,point:16", "-o"])
+        .args([
+            "--methods",
+            "line,line:hybrid,line:4:stochastic,point:16",
+            "-o",
+        ])
         .arg(&out)
         .assert()
         .success();
-    let stderr = String::from_utf8_lossy(&a.get_output().stderr).to_string();
-    assert!(stderr.contains("swap: line:hybrid refused"), "{stderr}");
     let md = std::fs::read_to_string(out.join("frontier.md")).unwrap();
-    assert!(md.contains("Refused on swap:"), "{md}");
     assert!(
-        md.contains("- `line:hybrid`: method: the scene moves"),
+        md.contains("**swap**") && md.contains("| line:hybrid |"),
         "{md}"
     );
     let csv = std::fs::read_to_string(out.join("frontier.csv")).unwrap();
-    let methods: Vec<&str> = csv
+    let mut methods: Vec<&str> = csv
         .lines()
         .skip(1)
         .map(|l| l.split(',').nth(1).unwrap())
         .collect();
-    assert_eq!(methods, ["line", "point:16"], "{csv}");
+    methods.sort();
+    assert_eq!(
+        methods,
+        ["line", "line:4:stochastic", "line:hybrid", "point:16"],
+        "{csv}"
+    );
     assert!(out.join("frontier-swap.svg").exists());
 }
 

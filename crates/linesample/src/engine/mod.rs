@@ -39,7 +39,7 @@ use crate::method::analytic::Analytic;
 use crate::method::hybrid::{Hybrid, HybridMask};
 use crate::method::line::directions::{self, DirectedEstimator, Directions};
 use crate::method::line::{check_filter, LineEstimator};
-use crate::method::motion::{MovingAnalytic, MovingLine};
+use crate::method::motion::{LineSamples, MovingAnalytic, MovingLine};
 use crate::method::placement::Placement;
 use crate::method::point::MAX_SPP;
 use crate::method::regular::Regular;
@@ -246,15 +246,16 @@ fn check_spp(spp: u32) -> Result<(), MethodError> {
 enum MotionJob {
     /// The exact space-time integral, pixel by pixel.
     Analytic,
-    /// Line samples at stratified times, pixel by pixel: the paper's two, or `N` directions.
-    Line(Placement, Option<Directions>),
+    /// Line samples at stratified times, pixel by pixel: the paper's two, `N` directions or
+    /// the hybrid.
+    Line(Placement, LineSamples),
     /// Point samples with times, splatted into bands.
     Point { spp: u32, sampler: Sampler },
 }
 
 /// The methods that render moving scenes, as [`MethodError::Motion`] lists them.
 const MOVING_METHODS: &str = "line, line:corrected, line:N and line:corrected:N (fixed or \
-     stochastic), point:N, analytic, and regular (one sample at mid-shutter)";
+     stochastic), line:hybrid, point:N, analytic, and regular (one sample at mid-shutter)";
 
 impl<'f> Renderer<'f> {
     /// The renderer of `method` over a moving frame (issue 31; `regular` is not asked here:
@@ -275,7 +276,7 @@ impl<'f> Renderer<'f> {
             Method::Line | Method::LineCorrected => {
                 let p = method.placement().expect("line methods have a placement");
                 check_filter(method, p, frame.filter())?;
-                (MotionJob::Line(p, None), Engine::Pixel)
+                (MotionJob::Line(p, LineSamples::Pair), Engine::Pixel)
             }
             Method::LineDirected {
                 placement,
@@ -283,7 +284,17 @@ impl<'f> Renderer<'f> {
             } => {
                 check_filter(method, placement, frame.filter())?;
                 directions::check_filter(method, frame.filter())?;
-                (MotionJob::Line(placement, Some(directions)), Engine::Pixel)
+                (
+                    MotionJob::Line(placement, LineSamples::Directed(directions)),
+                    Engine::Pixel,
+                )
+            }
+            Method::LineHybrid => {
+                check_filter(method, Placement::Distance, frame.filter())?;
+                (
+                    MotionJob::Line(Placement::Distance, LineSamples::Hybrid),
+                    Engine::Pixel,
+                )
             }
             Method::Point { spp, sampler } => {
                 check_spp(spp)?;
@@ -604,8 +615,8 @@ impl Renderer<'_> {
                 let e = MovingAnalytic::new(motion, f.filter());
                 pixel::sweep_rows(&e, size, rows, progress)
             }
-            MotionJob::Line(p, directions) => {
-                let e = MovingLine::new(motion, f.filter(), p, directions, self.seed);
+            MotionJob::Line(p, samples) => {
+                let e = MovingLine::new(motion, f.filter(), p, samples, self.seed);
                 pixel::sweep_rows(&e, size, rows, progress)
             }
             MotionJob::Point { spp, sampler } => motion::MovingPoints {

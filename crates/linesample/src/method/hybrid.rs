@@ -542,6 +542,55 @@ impl PairCells {
     }
 }
 
+/// Whether the footprint box of the pixel centred at `centre` (`R + SLACK` about it, `R` =
+/// `radius`) holds a feature of `tris` that `line:corrected` cannot describe: a vertex, a
+/// proper crossing of two triangles' edges, or a point of their created edge (within
+/// `STEP / 2` more, the slack [`HybridMask`] splats a created edge's points with). The mask's
+/// test for one pixel, over the triangles given, without its covered-cell refinement and
+/// with the whole created edge rather than its points every `STEP`, so it flags every pixel
+/// the mask flags and perhaps more (a property test holds it to that). The moving hybrid
+/// asks it at each time, over the candidates set up then ([`crate::method::motion`]).
+/// `features` is scratch.
+pub fn footprint_has_features(
+    tris: &[ScreenTriangle],
+    centre: DVec2,
+    radius: f64,
+    features: &mut Vec<(DVec2, f64)>,
+) -> bool {
+    let r = radius + SLACK;
+    let within = |p: DVec2| (p.x - centre.x).abs() <= r && (p.y - centre.y).abs() <= r;
+    if tris.iter().any(|t| t.p.iter().any(|&p| within(p))) {
+        return true;
+    }
+    let reach = r + 0.5 * STEP;
+    let near = [
+        centre.x - reach,
+        centre.y - reach,
+        centre.x + reach,
+        centre.y + reach,
+    ];
+    let meets = |t: &ScreenTriangle| {
+        let b = t.bounds;
+        b[0] <= near[2] && near[0] <= b[2] && b[1] <= near[3] && near[1] <= b[3]
+    };
+    for (k, a) in tris.iter().enumerate().filter(|(_, t)| meets(t)) {
+        for b in tris[k + 1..]
+            .iter()
+            .filter(|t| meets(t) && bounds_overlap(a, t))
+        {
+            features.clear();
+            edge_crossings(a, b, features);
+            if features.iter().any(|&(p, _)| within(p)) {
+                return true;
+            }
+            if created_edge(a, b).is_some_and(|(s, e)| segment_meets_box(s, e, near)) {
+                return true;
+            }
+        }
+    }
+    false
+}
+
 /// Whether two triangles' bounds overlap (touching counts).
 fn bounds_overlap(a: &ScreenTriangle, b: &ScreenTriangle) -> bool {
     let (p, q) = (a.bounds, b.bounds);
@@ -551,6 +600,17 @@ fn bounds_overlap(a: &ScreenTriangle, b: &ScreenTriangle) -> bool {
 /// The points to splat for one pair of triangles, with their extra slack: the proper
 /// crossings of their edges, and points along their created edge.
 fn pair_features(a: &ScreenTriangle, b: &ScreenTriangle, out: &mut Vec<(DVec2, f64)>) {
+    edge_crossings(a, b, out);
+    if let Some((s, e)) = created_edge(a, b) {
+        let steps = ((e - s).length() / STEP).ceil().max(1.0) as usize;
+        for k in 0..=steps {
+            out.push((s.lerp(e, k as f64 / steps as f64), 0.5 * STEP));
+        }
+    }
+}
+
+/// The proper crossings of `a`'s edges with `b`'s, each with no extra slack.
+fn edge_crossings(a: &ScreenTriangle, b: &ScreenTriangle, out: &mut Vec<(DVec2, f64)>) {
     for ka in 0..3 {
         let (p0, p1) = (a.p[ka], a.p[(ka + 1) % 3]);
         for kb in 0..3 {
@@ -558,12 +618,6 @@ fn pair_features(a: &ScreenTriangle, b: &ScreenTriangle, out: &mut Vec<(DVec2, f
             if let Some(x) = proper_crossing(p0, p1, q0, q1) {
                 out.push((x, 0.0));
             }
-        }
-    }
-    if let Some((s, e)) = created_edge(a, b) {
-        let steps = ((e - s).length() / STEP).ceil().max(1.0) as usize;
-        for k in 0..=steps {
-            out.push((s.lerp(e, k as f64 / steps as f64), 0.5 * STEP));
         }
     }
 }

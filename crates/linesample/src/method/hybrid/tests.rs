@@ -248,6 +248,30 @@ proptest! {
     }
 }
 
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(24))]
+
+    /// The one-pixel test the moving hybrid asks at each time flags every pixel the frame's
+    /// mask flags (it sees all the triangles, hidden or not, and the whole created edges), on
+    /// random scenes with interpenetrating triangles: where nothing moves, the moving
+    /// hybrid is never less exact than the static one.
+    #[test]
+    fn the_one_pixel_feature_test_flags_all_the_mask_flags(seed in 0u64..1000, n in 2u32..30) {
+        let scene = random_scene(seed, n, 24);
+        let mask = mask_of(&scene);
+        let frame = Frame::new(&scene, &FilterSpec::default()).unwrap();
+        let r = frame.filter().radius();
+        let mut scratch = Vec::new();
+        for j in 0..24 {
+            for i in 0..24 {
+                let centre = DVec2::new(i as f64 + 0.5, j as f64 + 0.5);
+                let one = super::footprint_has_features(frame.triangles(), centre, r, &mut scratch);
+                prop_assert!(one || !mask.is_flagged(i, j), "pixel ({i}, {j})");
+            }
+        }
+    }
+}
+
 /// Brute force: every pixel whose footprint disk holds a vertex of a triangle seen in its
 /// footprint, or a crossing of the edges of two triangles both seen there, is flagged.
 /// "Seen" is the nearest triangle at one of 31 × 31 points over the footprint's box (so

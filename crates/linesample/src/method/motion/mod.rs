@@ -49,7 +49,7 @@ use crate::method::line::directions::{DirectedEstimator, Directions};
 use crate::method::line::textured::Cells;
 use crate::method::line::{self, LineEstimator};
 use crate::method::placement::Placement;
-use crate::method::Estimator;
+use crate::method::{hybrid, Estimator};
 use crate::quadrature::gk15_of;
 use crate::sample::nearest::shade_point;
 use crate::sample::rng::pixel_stream;
@@ -256,6 +256,7 @@ pub struct Scratch {
     all: Vec<u32>,
     analytic: analytic::Scratch,
     line: line::Scratch,
+    features: Vec<(DVec2, f64)>,
 }
 
 impl Scratch {
@@ -328,16 +329,31 @@ pub fn time_samples(travel: f64) -> u32 {
     ((2.0 * travel).ceil() as u32).clamp(4, 64)
 }
 
-/// Line sampling on a moving scene: the paper's two samples and blend, or `N` directions
-/// ([`DirectedEstimator`], `line:4`), at stratified times (see the module docs).
+/// What a moving line-sampled pixel evaluates at each of its times: the static method's
+/// value over the candidates set up then.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum LineSamples {
+    /// The paper's two samples and blend (`line`, `line:corrected`).
+    Pair,
+    /// `N` directions blended by [`crate::blend::blend_many`] (`line:4`, …), as the static
+    /// `line:N` has them.
+    Directed(Directions),
+    /// `line:hybrid`: the exact static value where the footprint holds a vertex or a crossing
+    /// at that time ([`hybrid::footprint_has_features`]), else `line:corrected`'s pair.
+    Hybrid,
+}
+
+/// Line sampling on a moving scene: the paper's two samples and blend, `N` directions
+/// ([`DirectedEstimator`], `line:4`) or the hybrid, at stratified times (see the module
+/// docs).
 pub struct MovingLine<'a> {
     motion: &'a Motion,
     setup: Setup<'a>,
     filter: &'a Filter,
     placement: Placement,
-    /// `None`: the paper's two samples; otherwise `N` directions blended by
-    /// [`crate::blend::blend_many`], each time as the static `line:N` has them.
-    directions: Option<Directions>,
+    samples: LineSamples,
+    /// The exact integrator of the hybrid's flagged pixels.
+    integrator: Option<FilterIntegrator>,
     cells: Cells,
     /// An empty grid for the static estimator, which is handed its candidates.
     no_grid: TriangleGrid,
@@ -345,14 +361,14 @@ pub struct MovingLine<'a> {
 }
 
 impl<'a> MovingLine<'a> {
-    /// The estimator over `motion` with `filter`, boundaries placed by `placement`, the
-    /// paper's two samples or `directions`, its times drawn from streams seeded by `seed`
-    /// (which orients stochastic directions too, as in the static case).
+    /// The estimator over `motion` with `filter`, boundaries placed by `placement`
+    /// (`Distance` for the hybrid), evaluating `samples`, its times drawn from streams seeded
+    /// by `seed` (which orients stochastic directions too, as in the static case).
     pub fn new(
         motion: &'a Motion,
         filter: &'a Filter,
         placement: Placement,
-        directions: Option<Directions>,
+        samples: LineSamples,
         seed: u64,
     ) -> Self {
         MovingLine {
@@ -360,7 +376,8 @@ impl<'a> MovingLine<'a> {
             setup: motion.setup(),
             filter,
             placement,
-            directions,
+            samples,
+            integrator: (samples == LineSamples::Hybrid).then(|| FilterIntegrator::new(filter)),
             cells: Cells::new(filter),
             no_grid: TriangleGrid::empty(),
             seed,
@@ -374,15 +391,18 @@ impl<'a> MovingLine<'a> {
         // ([`crate::sample::line::LineSample::may_hit`] on the same box), so the probes are
         // the samples themselves rather than the square they span: a candidate the pixel's
         // cross misses is not set up (the image is the same bits; half the set-ups on `spin`).
-        // `N` directions at any angle: the square the samples span.
+        // `N` directions at any angle: the square the samples span; the hybrid: the square
+        // that holds both its samples and its footprint box with the features' reach.
         let r = self.half_length();
         let cross = [
             [centre.x - r, centre.y, centre.x + r, centre.y],
             [centre.x, centre.y - r, centre.x, centre.y + r],
         ];
-        let probes: &[[f64; 4]] = match self.directions {
-            None => &cross,
-            Some(_) => &[square(centre, r)],
+        let reach = r.max(self.filter.radius() + hybrid::SLACK + hybrid::STEP);
+        let probes: &[[f64; 4]] = match self.samples {
+            LineSamples::Pair => &cross,
+            LineSamples::Directed(_) => &[square(centre, r)],
+            LineSamples::Hybrid => &[square(centre, reach)],
         };
         self.motion
             .set_up_at(&self.setup, t, candidates, probes, &mut scratch.tris);
@@ -391,11 +411,29 @@ impl<'a> MovingLine<'a> {
         let line =
             LineEstimator::with_cells(&scratch.tris, &self.no_grid, self.filter, bg, self.cells)
                 .with_placement(self.placement);
-        let value = match self.directions {
-            None => line.pixel_of(i, j, &all, &mut scratch.line).value,
-            Some(d) => {
+        let value = match (self.samples, &self.integrator) {
+            (LineSamples::Directed(d), _) => {
                 DirectedEstimator::new(line, d, self.seed).pixel_of(i, j, &all, &mut scratch.line)
             }
+            (LineSamples::Hybrid, Some(integrator))
+                if hybrid::footprint_has_features(
+                    &scratch.tris,
+                    centre,
+                    self.filter.radius(),
+                    &mut scratch.features,
+                ) =>
+            {
+                let n = scratch.tris.len() as u32;
+                analytic::filter_triangles(
+                    &scratch.tris,
+                    0..n,
+                    centre,
+                    integrator,
+                    bg,
+                    &mut scratch.analytic,
+                )
+            }
+            _ => line.pixel_of(i, j, &all, &mut scratch.line).value,
         };
         scratch.all = all;
         value

@@ -224,6 +224,7 @@ fn pixels_nothing_moves_in_keep_their_static_values() {
         "line:corrected",
         "line:4",
         "line:corrected:8:stochastic",
+        "line:hybrid",
         "analytic",
     ] {
         let (moving, still) = (rendered(&sc, m), rendered(&sc.at(0.5), m));
@@ -250,6 +251,7 @@ fn motion_blur_does_not_depend_on_the_thread_count() {
         "line",
         "line:corrected",
         "line:4:stochastic",
+        "line:hybrid",
         "analytic",
         "point:16",
         "regular",
@@ -278,6 +280,7 @@ fn moving_pixels_stay_in_the_range_of_their_colours() {
         "line:corrected",
         "line:4",
         "line:8:stochastic",
+        "line:hybrid",
         "analytic",
         "point:16",
     ] {
@@ -360,8 +363,41 @@ fn directions_in_time_beat_point_64_and_follow_a_turning_edge() {
     }
 }
 
-/// Methods that do not render motion yet are refused by name, as are other engines and a
-/// piece cap.
+/// `line:hybrid` in time takes the exact value at the times a vertex or a crossing is in a
+/// footprint, so it is nearer the exact image than `line:corrected` where vertices pass
+/// through pixels: a thin triangle turning a quarter turn (its apex and ends sweep many
+/// pixels) and a square sliding (its corners). Measured: hybrid 0.00126 and 0.00209,
+/// `line:corrected` 0.00167 and 0.00269, `point:256` 0.00262 and 0.00387 (what is left is the
+/// noise of sampling time); asserted: the hybrid below 0.9 of `line:corrected` and below
+/// `point:256`.
+#[test]
+fn the_hybrid_in_time_is_exact_where_vertices_pass() {
+    let turn = |a: f64| {
+        let (s, c) = a.sin_cos();
+        [[0.0, 0.0], [10.0, 1.5], [10.0, -1.5]]
+            .map(|[x, y]| [12.0 + c * x - s * y, 12.0 + s * x + c * y, 0.0])
+    };
+    let tri = moving(
+        turn(0.0),
+        turn(std::f64::consts::FRAC_PI_2),
+        [0.9, 0.9, 0.2],
+    );
+    let turning = scene(24, 24, vec![tri]);
+    let sliding = scene(
+        40,
+        20,
+        sliding_square(3.0, 3.0, 12.0, 20.0, 0.0, [1.0, 0.7, 0.3]),
+    );
+    for (name, sc) in [("turning", &turning), ("sliding", &sliding)] {
+        let corrected = rmse_against_exact(sc, "line:corrected");
+        let hybrid = rmse_against_exact(sc, "line:hybrid");
+        let point = rmse_against_exact(sc, "point:256");
+        assert!(hybrid < 0.9 * corrected, "{name}: {hybrid} vs {corrected}");
+        assert!(hybrid < point, "{name}: {hybrid} vs point:256 {point}");
+    }
+}
+
+/// Engines that do not render motion yet are refused by name, as is a piece cap.
 #[test]
 fn what_cannot_render_motion_is_refused_by_name() {
     use crate::engine::{Engine, Renderer};
@@ -369,9 +405,6 @@ fn what_cannot_render_motion_is_refused_by_name() {
     use crate::frame::Frame;
     let sc = scene(16, 16, sliding_square(2.0, 2.0, 6.0, 4.0, 0.0, [1.0; 3]));
     let frame = Frame::new(&sc, &FilterSpec::default()).unwrap();
-    let err = Renderer::new(&frame, Method::LineHybrid, None, 0).unwrap_err();
-    assert!(matches!(err, MethodError::Motion { .. }), "{err}");
-    assert!(err.to_string().contains("line:hybrid"), "{err}");
     let err = Renderer::new(&frame, Method::Line, Some(Engine::Scanline), 0).unwrap_err();
     assert!(matches!(err, MethodError::MotionEngine { .. }), "{err}");
     let cap = crate::visibility::cap::PieceCap::new(4);
