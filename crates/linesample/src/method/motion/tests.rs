@@ -327,6 +327,23 @@ fn line_sampling_in_time_beats_point_64_on_a_sliding_square() {
     assert!(line < point, "line {line} vs point:64 {point}");
 }
 
+/// A 24² scene of one thin triangle (10 px long, 3 px wide at its far end) turning a quarter
+/// turn about (12, 12) over the shutter (its vertices on chords), whose edges sweep every
+/// orientation.
+fn turning_sliver() -> Scene {
+    let turn = |a: f64| {
+        let (s, c) = a.sin_cos();
+        [[0.0, 0.0], [10.0, 1.5], [10.0, -1.5]]
+            .map(|[x, y]| [12.0 + c * x - s * y, 12.0 + s * x + c * y, 0.0])
+    };
+    let tri = moving(
+        turn(0.0),
+        turn(std::f64::consts::FRAC_PI_2),
+        [0.9, 0.9, 0.2],
+    );
+    scene(24, 24, vec![tri])
+}
+
 /// `N` directions in time (`line:4`, `line:corrected:4:stochastic`, `line:8:stochastic`)
 /// render motion blur as the paper's two do: nearer the exact image than point sampling
 /// with 64 samples, on the sliding square and on a thin triangle turning a quarter turn,
@@ -344,18 +361,7 @@ fn directions_in_time_beat_point_64_and_follow_a_turning_edge() {
         let e = rmse_against_exact(&sc, m);
         assert!(e < point, "{m} {e} vs point:64 {point}");
     }
-    // A thin triangle turning a quarter turn about (12, 12) (vertices on chords).
-    let turn = |a: f64| {
-        let (s, c) = a.sin_cos();
-        [[0.0, 0.0], [10.0, 1.5], [10.0, -1.5]]
-            .map(|[x, y]| [12.0 + c * x - s * y, 12.0 + s * x + c * y, 0.0])
-    };
-    let tri = moving(
-        turn(0.0),
-        turn(std::f64::consts::FRAC_PI_2),
-        [0.9, 0.9, 0.2],
-    );
-    let sc = scene(24, 24, vec![tri]);
+    let sc = turning_sliver();
     let point = rmse_against_exact(&sc, "point:64");
     for m in ["line:4", "line:8:stochastic"] {
         let e = rmse_against_exact(&sc, m);
@@ -372,17 +378,7 @@ fn directions_in_time_beat_point_64_and_follow_a_turning_edge() {
 /// `point:256`.
 #[test]
 fn the_hybrid_in_time_is_exact_where_vertices_pass() {
-    let turn = |a: f64| {
-        let (s, c) = a.sin_cos();
-        [[0.0, 0.0], [10.0, 1.5], [10.0, -1.5]]
-            .map(|[x, y]| [12.0 + c * x - s * y, 12.0 + s * x + c * y, 0.0])
-    };
-    let tri = moving(
-        turn(0.0),
-        turn(std::f64::consts::FRAC_PI_2),
-        [0.9, 0.9, 0.2],
-    );
-    let turning = scene(24, 24, vec![tri]);
+    let turning = turning_sliver();
     let sliding = scene(
         40,
         20,
