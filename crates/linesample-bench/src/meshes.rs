@@ -1,8 +1,8 @@
 //! Real meshes in code (issue 29): a smooth-shaded torus, a fan seen edge-on, a sphere
 //! full of slivers as old scanners' exporters leave them, a texture to put on them and a
 //! cube moving over the shutter (issue 31), so that the frontier's mesh cases and the tests
-//! need no files. Each of issue 29's is shaded as `--shade headlight` shades a mesh with normals, Gouraud: a vertex's colour is a tint times
-//! `max(0, n·l)`, `n` its analytic normal and `l` the unit direction to the eye, so that
+//! need no files. Each of issue 29's is shaded as `--shade headlight` shades a mesh with
+//! normals, Gouraud: a vertex's colour is a tint times `max(0, n·l)`, `n` its analytic normal and `l` the unit direction to the eye, so that
 //! the colour planes of slivers seen edge-on at the silhouette are steep (the case that
 //! made `line:corrected` overshoot). Back faces are kept.
 
@@ -76,10 +76,7 @@ pub fn boxes(size: u32, n: u32) -> SceneDesc {
         let half = DVec3::new(0.05 + 0.3 * r(0), 0.05 + 0.3 * r(1), 0.05 + 0.3 * r(2));
         let centre = DVec3::new(2.0 * r(3) - 1.0, 2.0 * r(4) - 1.0, 2.0 * r(5) - 1.0);
         let tint = DVec3::new(0.2 + 0.8 * r(6), 0.2 + 0.8 * r(7), 0.2 + 0.8 * r(8));
-        let corner = |i: usize| {
-            let s = |b: usize| if i >> b & 1 == 1 { 1.0 } else { -1.0 };
-            (centre + half * DVec3::new(s(0), s(1), s(2))).to_array()
-        };
+        let corner = |i: usize| (centre + half * DVec3::from_array(cube_corner(i))).to_array();
         for (q, shade) in BOX_FACES {
             let color = (tint * shade).to_array();
             for idx in [[0, 1, 2], [0, 2, 3]] {
@@ -106,14 +103,17 @@ const BOX_FACES: [([usize; 4], f64); 6] = [
     ([4, 5, 7, 6], 1.0),
 ];
 
+/// Corner `i` of the cube `[−1, 1]³`: bit 0 of `i` sets x, bit 1 y, bit 2 z (1: +1, 0: −1),
+/// as [`BOX_FACES`] numbers them.
+fn cube_corner(i: usize) -> [f64; 3] {
+    let s = |b: usize| if i >> b & 1 == 1 { 1.0 } else { -1.0 };
+    [s(0), s(1), s(2)]
+}
+
 /// The cube `[−1, 1]³` seen from a corner in perspective, each face its own copy of
 /// `texture` (`(u, v)` from 0 to 1 across it) times a shade per axis (0.6, 0.8, 1), back
 /// faces kept: 12 textured triangles, the textured box of issue 29.
 pub fn textured_box(size: u32, texture: Arc<Texture>) -> Result<Scene, linesample::SceneError> {
-    let corner = |i: usize| {
-        let s = |b: usize| if i >> b & 1 == 1 { 1.0 } else { -1.0 };
-        [s(0), s(1), s(2)]
-    };
     let quad_uv = [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)].map(|(u, v)| DVec2::new(u, v));
     let split = [[0, 1, 2], [0, 2, 3]];
     let mut triangles = Vec::with_capacity(12);
@@ -121,7 +121,7 @@ pub fn textured_box(size: u32, texture: Arc<Texture>) -> Result<Scene, linesampl
         for idx in split {
             triangles.push(TriangleDesc {
                 v_end: None,
-                v: idx.map(|j| corner(q[j])),
+                v: idx.map(|j| cube_corner(q[j])),
                 color: [shade; 3],
                 colors: None,
             });
@@ -280,10 +280,9 @@ pub fn noise_texture(size: u32, mag: TexelFilter) -> Arc<Texture> {
 /// tenth of the image). A moving mesh under a camera, for the frontier.
 pub fn moving_cube(size: u32) -> SceneDesc {
     let corner = |i: usize, turn: f64, slide: f64| {
-        let s = |b: usize| if i >> b & 1 == 1 { 1.0 } else { -1.0 };
+        let [x, y, z] = cube_corner(i);
         let (sin, cos) = turn.to_radians().sin_cos();
-        let (x, z) = (s(0), s(2));
-        [cos * x + sin * z + slide, s(1), -sin * x + cos * z]
+        [cos * x + sin * z + slide, y, -sin * x + cos * z]
     };
     let mut triangles = Vec::with_capacity(12);
     for (q, shade) in BOX_FACES {

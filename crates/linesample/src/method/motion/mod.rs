@@ -352,8 +352,9 @@ pub struct MovingLine<'a> {
     filter: &'a Filter,
     placement: Placement,
     samples: LineSamples,
-    /// The exact integrator of the hybrid's flagged pixels.
-    integrator: Option<FilterIntegrator>,
+    /// The exact integrator of the hybrid's flagged pixels (a few constants of the filter,
+    /// built whatever `samples` is).
+    integrator: FilterIntegrator,
     cells: Cells,
     /// An empty grid for the static estimator, which is handed its candidates.
     no_grid: TriangleGrid,
@@ -377,7 +378,7 @@ impl<'a> MovingLine<'a> {
             filter,
             placement,
             samples,
-            integrator: (samples == LineSamples::Hybrid).then(|| FilterIntegrator::new(filter)),
+            integrator: FilterIntegrator::new(filter),
             cells: Cells::new(filter),
             no_grid: TriangleGrid::empty(),
             seed,
@@ -411,11 +412,11 @@ impl<'a> MovingLine<'a> {
         let line =
             LineEstimator::with_cells(&scratch.tris, &self.no_grid, self.filter, bg, self.cells)
                 .with_placement(self.placement);
-        let value = match (self.samples, &self.integrator) {
-            (LineSamples::Directed(d), _) => {
+        let value = match self.samples {
+            LineSamples::Directed(d) => {
                 DirectedEstimator::new(line, d, self.seed).pixel_of(i, j, &all, &mut scratch.line)
             }
-            (LineSamples::Hybrid, Some(integrator))
+            LineSamples::Hybrid
                 if hybrid::footprint_has_features(
                     &scratch.tris,
                     centre,
@@ -428,12 +429,14 @@ impl<'a> MovingLine<'a> {
                     &scratch.tris,
                     0..n,
                     centre,
-                    integrator,
+                    &self.integrator,
                     bg,
                     &mut scratch.analytic,
                 )
             }
-            _ => line.pixel_of(i, j, &all, &mut scratch.line).value,
+            LineSamples::Pair | LineSamples::Hybrid => {
+                line.pixel_of(i, j, &all, &mut scratch.line).value
+            }
         };
         scratch.all = all;
         value
