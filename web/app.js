@@ -93,7 +93,8 @@ function updateShapeControls() {
   $('scene').disabled = !builtin;
   $('file-name').hidden = builtin;
   $('back-to-builtin').hidden = builtin;
-  $('file-name').textContent = builtin ? '' : `file: ${source.name}`;
+  const others = builtin ? 0 : Object.keys(source.files ?? {}).length;
+  $('file-name').textContent = builtin ? '' : `file: ${source.name}${others ? ` (+ ${others} beside it)` : ''}`;
 }
 
 /** The options every panel shares (the CLI's names), without the method. */
@@ -114,6 +115,7 @@ function sharedOptions() {
   } else {
     o.name = source.name;
     o.format = source.format;
+    if (source.files && Object.keys(source.files).length) o.files = source.files;
     if (source.format !== 'json') {
       o.orbit = [number('azimuth') ?? 0, number('elevation') ?? 0];
       o.shade = $('headlight').checked ? 'headlight' : 'none';
@@ -141,25 +143,32 @@ function addPanel(method, spp) {
       <span class="time">–</span>
       <button type="button" class="remove" title="remove">×</button>
     </header>
-    <canvas width="1" height="1"></canvas>`;
+    <canvas class="image" width="1" height="1"></canvas>
+    <canvas class="error-map" width="1" height="1" hidden></canvas>
+    <span class="error-stats" hidden></span>`;
   const select = el.querySelector('.method');
   for (const m of cat.methods) select.add(new Option(m.name, m.name, false, m.name === method));
   select.title = cat.methods.find((m) => m.name === method)?.about ?? '';
   const sppInput = el.querySelector('.spp');
   sppInput.value = spp ?? cat.defaultSpp;
-  const panel = { el, select, sppInput, canvas: el.querySelector('canvas'), time: el.querySelector('.time'), worker: new RenderWorker() };
+  const panel = {
+    el, select, sppInput, canvas: el.querySelector('canvas.image'), time: el.querySelector('.time'),
+    errCanvas: el.querySelector('canvas.error-map'), errStats: el.querySelector('.error-stats'),
+    worker: new RenderWorker(), last: null,
+  };
   const showSpp = () => {
     el.querySelector('.spp-label').hidden = select.value !== 'point';
     select.title = cat.methods.find((m) => m.name === select.value)?.about ?? '';
   };
   showSpp();
-  select.addEventListener('change', () => { showSpp(); renderPanel(panel).then(afterRender); });
-  sppInput.addEventListener('change', () => renderPanel(panel).then(afterRender));
+  select.addEventListener('change', () => { showSpp(); renderPanel(panel).then(afterRender).then(drawErrorMaps); });
+  sppInput.addEventListener('change', () => renderPanel(panel).then(afterRender).then(drawErrorMaps));
   el.querySelector('.remove').addEventListener('click', () => {
     if (panels.length <= 1) return;
     panel.worker.worker.terminate();
     panels.splice(panels.indexOf(panel), 1);
     el.remove();
+    drawErrorMaps();
   });
   attachLens(panel);
   attachOrbit(panel);
@@ -185,6 +194,7 @@ async function renderPanel(panel) {
   clearTimeout(slow);
   if (answer.cancelled) return answer;
   panel.el.classList.remove('busy');
+  panel.last = answer;
   if (answer.error) {
     panel.el.classList.add('error');
     panel.el.dataset.state = 'error';
@@ -241,13 +251,18 @@ function renderAll() {
   $('warnings').hidden = true;
   if (source !== shownSource) {
     shownSource = source;
+    sourceSerial += 1;
     for (const p of panels) {
       p.canvas.getContext('2d').clearRect(0, 0, p.canvas.width, p.canvas.height);
+      p.errCanvas.getContext('2d').clearRect(0, 0, p.errCanvas.width, p.errCanvas.height);
+      p.errStats.textContent = '';
       p.time.textContent = '';
+      p.last = null;
     }
   }
-  lastRender = Promise.all(panels.map(renderPanel)).then((answers) => {
+  lastRender = Promise.all([Promise.all(panels.map(renderPanel)), renderReference()]).then(([answers]) => {
     afterRender(answers);
+    drawErrorMaps();
     if (mine === generation) {
       document.body.dataset.state = 'idle';
       document.body.dataset.generation = String(mine);
@@ -255,6 +270,122 @@ function renderAll() {
     return answers;
   });
   return lastRender;
+}
+
+// ---- error maps ---------------------------------------------------------------------------
+
+/** The exact image the error maps are taken against, and what it was rendered for. */
+let reference = null;
+const referenceWorker = new RenderWorker();
+let sourceSerial = 0;
+
+/** What the reference depends on: the source and the shared options (files aside: they
+ * belong to the source). */
+function referenceKey() {
+  const { files, ...o } = sharedOptions();
+  return `${sourceSerial} ${JSON.stringify(o)}`;
+}
+
+/** Renders the reference (`analytic`, the panels' shared options) when the error maps are
+ * on and it is not current; resolves when it is (or was cancelled by a newer request). */
+async function renderReference() {
+  if (!$('error-maps').checked) return;
+  const key = referenceKey();
+  if (reference?.key === key) return;
+  reference = null;
+  $('error-reference').textContent = 'rendering the exact image…';
+  const answer = await referenceWorker.request(sceneArgument(), { ...sharedOptions(), method: 'analytic' });
+  if (answer.cancelled) return;
+  reference = { key, answer };
+}
+
+// A perceptual colour scale (magma's stops, 0 → black, 1 → pale yellow), linear between them.
+const SCALE = [[0, 0, 0, 4], [0.25, 81, 18, 124], [0.5, 183, 55, 121], [0.75, 252, 137, 97], [1, 252, 253, 191]];
+function scaleColour(t) {
+  const x = Math.min(1, Math.max(0, t));
+  let k = 1;
+  while (k < SCALE.length - 1 && SCALE[k][0] < x) k += 1;
+  const [a, b] = [SCALE[k - 1], SCALE[k]];
+  const f = (x - a[0]) / (b[0] - a[0]);
+  return [1, 2, 3].map((c) => Math.round(a[c] + f * (b[c] - a[c])));
+}
+
+/** A panel's error against the reference: per pixel the largest channel's |difference|
+ * (linear light), its maximum, and the RMSE over every channel (the CLI's `compare`). */
+function errorOf(answer, ref) {
+  if (!answer?.linear || !ref?.linear || answer.width !== ref.width || answer.height !== ref.height) return null;
+  const n = answer.width * answer.height;
+  const perPixel = new Float32Array(n);
+  let sq = 0;
+  let max = 0;
+  for (let i = 0; i < n; i++) {
+    let m = 0;
+    for (let c = 0; c < 3; c++) {
+      const d = answer.linear[3 * i + c] - ref.linear[3 * i + c];
+      sq += d * d;
+      m = Math.max(m, Math.abs(d));
+    }
+    perPixel[i] = m;
+    max = Math.max(max, m);
+  }
+  return { perPixel, max, rmse: Math.sqrt(sq / (3 * n)) };
+}
+
+/** Shows each panel's error map on one scale (0 to the largest error of any panel, or to the
+ * `scale top` asked for, larger errors clipped to it), with the scale's legend; hides them
+ * when the maps are off. */
+function drawErrorMaps() {
+  const on = $('error-maps').checked;
+  $('error-legend').hidden = !on;
+  for (const p of panels) {
+    p.errCanvas.hidden = !on;
+    p.errStats.hidden = !on;
+  }
+  if (!on) return;
+  const ref = reference?.key === referenceKey() ? reference.answer : null;
+  if (!ref) return; // still rendering
+  if (ref.error) {
+    $('error-reference').textContent = `no exact image: ${ref.error}`;
+    return;
+  }
+  $('error-reference').textContent = 'per pixel max |Δ| of R, G, B, linear; against analytic';
+  const errors = panels.map((p) => errorOf(p.last, ref));
+  const fixed = number('error-top');
+  const top = fixed > 0 ? fixed : Math.max(0, ...errors.filter(Boolean).map((e) => e.max));
+  $('error-scale-max').textContent = top.toPrecision(3);
+  document.body.dataset.errorScale = String(top);
+  const sc = $('error-scale');
+  const sctx = sc.getContext('2d');
+  for (let x = 0; x < sc.width; x++) {
+    const [r, g, b] = scaleColour(x / (sc.width - 1));
+    sctx.fillStyle = `rgb(${r},${g},${b})`;
+    sctx.fillRect(x, 0, 1, sc.height);
+  }
+  panels.forEach((p, k) => {
+    const e = errors[k];
+    const c = p.errCanvas;
+    if (!e) {
+      c.width = 1;
+      c.height = 1;
+      p.errStats.textContent = p.last?.error ? '' : 'no error map (sizes differ)';
+      delete p.el.dataset.rmse;
+      return;
+    }
+    const { width, height } = p.last;
+    c.width = width;
+    c.height = height;
+    const img = new ImageData(width, height);
+    for (let i = 0; i < e.perPixel.length; i++) {
+      const [r, g, b] = scaleColour(top > 0 ? e.perPixel[i] / top : 0);
+      img.data.set([r, g, b, 255], 4 * i);
+    }
+    c.getContext('2d').putImageData(img, 0, 0);
+    c.style.width = p.canvas.style.width;
+    c.style.height = p.canvas.style.height;
+    p.errStats.textContent = `RMSE ${e.rmse.toPrecision(3)} · max ${e.max.toPrecision(3)}`;
+    p.el.dataset.rmse = String(e.rmse);
+    p.el.dataset.maxError = String(e.max);
+  });
 }
 
 // ---- magnifier --------------------------------------------------------------------------
@@ -327,13 +458,51 @@ async function animate() {
   $('fps').textContent = '';
 }
 
-// ---- drag and drop --------------------------------------------------------------------------
+// ---- files: drag and drop, the file picker ---------------------------------------------------
 
-/** Renders a file's bytes: `name` picks the format by its extension (else JSON). */
-async function loadFile(name, bytes) {
-  const ext = name.split('.').pop().toLowerCase();
-  source = { type: 'file', name, format: MESH_FORMATS[ext] ?? 'json', bytes };
+const extension = (name) => name.split('.').pop().toLowerCase();
+
+/**
+ * Which of several files is the one to render: a scene JSON (it names meshes), else a
+ * glTF, GLB, OBJ, PLY or STL, in that order; the first by name among equals. The others
+ * (MTL, .bin, textures, further meshes) are handed over beside it for its references.
+ */
+const MAIN_ORDER = ['json', 'gltf', 'glb', 'obj', 'ply', 'stl'];
+function mainFile(names) {
+  const rank = (n) => { const k = MAIN_ORDER.indexOf(extension(n)); return k < 0 ? Infinity : k; };
+  const sorted = [...names].sort((a, b) => rank(a) - rank(b) || (a < b ? -1 : a > b ? 1 : 0));
+  return sorted.length && rank(sorted[0]) < Infinity ? sorted[0] : null;
+}
+
+/** Renders a file's bytes: `name` picks the format by its extension (else JSON); `files`
+ * ({name: Uint8Array}) are the files beside it. */
+async function loadFile(name, bytes, files = {}) {
+  source = { type: 'file', name, format: MESH_FORMATS[extension(name)] ?? 'json', bytes, files };
   return renderAll();
+}
+
+/** Renders the main one of several files (`File`s from a drop or the picker), the others
+ * beside it; with no model among them, says so. */
+async function loadFiles(fileList) {
+  const list = [...fileList];
+  if (list.length === 0) return undefined;
+  // A picked folder keeps its structure in webkitRelativePath; a drop gives names alone.
+  const nameOf = (f) => f.webkitRelativePath ? f.webkitRelativePath.split('/').slice(1).join('/') : f.name;
+  const main = mainFile(list.map(nameOf));
+  if (main === null) {
+    $('error').hidden = false;
+    $('error').textContent = `no scene or mesh among the files given (${list.map(nameOf).join(', ')}): `
+      + 'expected a .json, .gltf, .glb, .obj, .ply or .stl file';
+    return undefined;
+  }
+  const files = {};
+  let bytes = null;
+  for (const f of list) {
+    const data = new Uint8Array(await f.arrayBuffer());
+    if (nameOf(f) === main && bytes === null) bytes = data;
+    else files[nameOf(f)] = data;
+  }
+  return loadFile(main, bytes, files);
 }
 
 let dragDepth = 0;
@@ -344,8 +513,12 @@ document.addEventListener('drop', async (e) => {
   e.preventDefault();
   dragDepth = 0;
   $('drop-hint').hidden = true;
-  const file = e.dataTransfer?.files?.[0];
-  if (file) loadFile(file.name, new Uint8Array(await file.arrayBuffer()));
+  const files = e.dataTransfer?.files;
+  if (files?.length) loadFiles(files);
+});
+$('file-input').addEventListener('change', () => {
+  const files = $('file-input').files;
+  if (files?.length) loadFiles(files).then(() => { $('file-input').value = ''; });
 });
 
 // ---- wiring ---------------------------------------------------------------------------------
@@ -356,6 +529,8 @@ for (const id of ['angle', 'offset', 'count', 'width', 'height', 'filter', 'sigm
   $(id).addEventListener('change', () => renderAll());
 }
 $('animate').addEventListener('change', () => { if ($('animate').checked) animate(); });
+$('error-maps').addEventListener('change', () => renderAll());
+$('error-top').addEventListener('change', () => drawErrorMaps());
 $('add-panel').addEventListener('click', () => {
   const used = new Set(panels.map((p) => p.select.value));
   const next = cat.methods.find((m) => !used.has(m.name))?.name ?? 'line';
@@ -368,6 +543,6 @@ addPanel('point');
 addPanel('regular');
 
 // For scripts and the browser test: the page's state and entry points.
-window.app = { renderAll, loadFile, stats, panels, get source() { return source; } };
+window.app = { renderAll, loadFile, loadFiles, stats, panels, get source() { return source; } };
 await renderAll();
 document.body.dataset.ready = 'true';

@@ -10,7 +10,10 @@
 // are the CLI's `render` options with its names and defaults: method, filter, sigma, radius,
 // spp, sampler, seed, width, height, scale; for built-ins angle, offset, count; for world-space
 // scenes camera, eye, target, up, fov, fit, shade, cull, and orbit: [azimuth, elevation]
-// (degrees, a camera circling the bounds); name: the file named in messages.
+// (degrees, a camera circling the bounds); name: the file named in messages; files: the
+// files handed over beside a file's bytes, `{name: Uint8Array}` (an OBJ's MTL and textures,
+// a .gltf's .bin and images, a scene's meshes: several files dropped at once), which its
+// references are looked up among, by path and else by file name.
 //
 // `rgba` is a Uint8ClampedArray encoded exactly as the CLI's PNG (sRGB, 8-bit; alpha 255),
 // ready for `new ImageData(rgba, width, height)`; `linear` a Float32Array of linear RGB.
@@ -41,8 +44,8 @@ const FORMATS = ['json', 'obj', 'gltf', 'glb', 'ply', 'stl'];
  *   warnings: string[]}}
  */
 export function render(scene, options = {}) {
-  const [kind, bytes, rest] = request(scene, options);
-  const out = glue.render(kind, bytes, JSON.stringify(rest));
+  const [kind, bytes, rest, index, blob] = request(scene, options);
+  const out = glue.render(kind, bytes, JSON.stringify(rest), index, blob);
   try {
     const rgba = out.rgba();
     return {
@@ -63,13 +66,18 @@ export function render(scene, options = {}) {
  * copies that `render` adds), as a Float64Array.
  */
 export function timeRender(scene, options = {}, runs = 5) {
-  const [kind, bytes, rest] = request(scene, options);
-  return glue.timeRender(kind, bytes, JSON.stringify(rest), runs);
+  const [kind, bytes, rest, index, blob] = request(scene, options);
+  return glue.timeRender(kind, bytes, JSON.stringify(rest), index, blob, runs);
 }
 
-/** The glue's arguments for a scene and options: kind, bytes, options without format. */
+/**
+ * The glue's arguments for a scene and options: kind, bytes, the options without format and
+ * files, and the files packed as the wasm side reads them (an index `[[name, length], …]`
+ * as JSON text, and their bytes one after the other).
+ */
 function request(scene, options) {
-  const { format, ...rest } = options ?? {};
+  const { format, files, ...rest } = options ?? {};
+  const [index, blob] = packFiles(files);
   let kind;
   let bytes;
   if (scene instanceof Uint8Array) {
@@ -93,7 +101,27 @@ function request(scene, options) {
   } else {
     throw new Error('scene: expected a JSON string or object, builtin:NAME, or a Uint8Array');
   }
-  return [kind, bytes, rest];
+  return [kind, bytes, rest, index, blob];
+}
+
+/** `files` ({name: Uint8Array | ArrayBuffer}) as an index and one buffer. */
+function packFiles(files) {
+  if (files === undefined || files === null) return ['', new Uint8Array(0)];
+  if (typeof files !== 'object' || Array.isArray(files)) {
+    throw new Error('files: expected an object of file names to Uint8Arrays');
+  }
+  const entries = Object.entries(files).map(([name, data]) => {
+    if (data instanceof ArrayBuffer) return [name, new Uint8Array(data)];
+    if (data instanceof Uint8Array) return [name, data];
+    throw new Error(`files: '${name}' is not a Uint8Array or an ArrayBuffer`);
+  });
+  const blob = new Uint8Array(entries.reduce((n, [, d]) => n + d.length, 0));
+  let at = 0;
+  for (const [, d] of entries) {
+    blob.set(d, at);
+    at += d.length;
+  }
+  return [JSON.stringify(entries.map(([name, d]) => [name, d.length])), blob];
 }
 
 /**

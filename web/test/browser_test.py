@@ -13,7 +13,11 @@ Serves web/dist on 127.0.0.1 (an ephemeral port) and checks:
 - the magnifier shows whole pixels enlarged (8x8 blocks of one colour: no smoothing); the
   animation advances the angle and changes the image, and angle 0 gives the first image back;
 - a dropped OBJ renders (no error, pixels lit) and an orbit drag changes the view; a broken
-  OBJ shows the library's error on the page, the CLI's message exactly.
+  OBJ shows the library's error on the page, the CLI's message exactly;
+- several files dropped or picked at once render together (an OBJ with its MTL, a .gltf with
+  its .bin), as the CLI renders the folder, and files with no model among them say so;
+- error maps against analytic: on one colour scale with its legend, each panel's RMSE and
+  max the CLI's `compare` figures (to 1e-6: the page's images are f32), analytic's own 0.
 A failing check saves a screenshot to OUT/FAIL-<check>.png. With --screenshots DIR it also
 saves the page's screenshots for the docs.
 
@@ -51,19 +55,21 @@ TETRA_STL = "solid tetra\n" + "".join(
                  ("0 0 0", "0 0 1", "0 1 0"), ("1 0 0", "0 1 0", "0 0 1")]) + "endsolid tetra\n"
 
 
-def triangle_gltf():
-    """A glTF file with one triangle, its buffer embedded as a data: URI."""
+def triangle_gltf(bin_name=None):
+    """A glTF file with one triangle, its buffer embedded as a data: URI, or with
+    `bin_name` in that external file: returns the glTF text, and the buffer's bytes."""
     import json
     import struct
     data = struct.pack("<9f", 0, 0, 0, 1, 0, 0, 0, 1, 0.5)
+    uri = bin_name or "data:application/octet-stream;base64," + base64.b64encode(data).decode()
     return json.dumps({
         "asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
         "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
-        "buffers": [{"byteLength": len(data), "uri": "data:application/octet-stream;base64," + base64.b64encode(data).decode()}],
+        "buffers": [{"byteLength": len(data), "uri": uri}],
         "bufferViews": [{"buffer": 0, "byteLength": len(data)}],
         "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
                        "min": [0, 0, 0], "max": [1, 1, 0.5]}],
-    })
+    }), data
 
 # (scene, CLI arguments, JS options): every built-in at its default size with line sampling,
 # and methods and filters that take other paths (scanline and bands engines, the analytic
@@ -146,7 +152,7 @@ API_ERROR = """async ([scene, options]) => {
 }"""
 
 CANVAS_PIXELS = """(i) => {
-  const c = document.querySelectorAll('.panel canvas')[i];
+  const c = document.querySelectorAll('.panel canvas.image')[i];
   const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
   let lit = 0, sum = 0;
   for (let k = 0; k < d.length; k += 4) { if (d[k] + d[k+1] + d[k+2] > 30) lit++; sum = (sum * 31 + d[k] + 7 * d[k+1] + 13 * d[k+2]) % 1000000007; }
@@ -158,6 +164,47 @@ DROP = """([name, text]) => {
   dt.items.add(new File([text], name));
   document.body.dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
 }"""
+
+# Several files at once (issue 33): [[name, base64 bytes], ...] as one drop.
+DROP_MANY = """(files) => {
+  const dt = new DataTransfer();
+  for (const [name, b64] of files) dt.items.add(new File([Uint8Array.from(atob(b64), (c) => c.charCodeAt(0))], name));
+  document.body.dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
+}"""
+
+# The JS API with files beside the scene: [main name, {name: base64}, options].
+API_RENDER_WITH_FILES = """async ([main, files, options]) => {
+  const m = await import('./linesample.js');
+  await m.default();
+  const bytes = (b64) => Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
+  const beside = {};
+  for (const [name, b64] of Object.entries(files)) if (name !== main) beside[name] = bytes(b64);
+  const r = m.render(bytes(files[main]), { ...options, files: beside });
+  let s = '';
+  for (let i = 0; i < r.rgba.length; i += 0x8000) s += String.fromCharCode(...r.rgba.subarray(i, i + 0x8000));
+  return { width: r.width, height: r.height, rgba: btoa(s), warnings: r.warnings };
+}"""
+
+# Per-channel maxima of a panel's image canvas.
+CANVAS_MAX = """(i) => {
+  const c = document.querySelectorAll('.panel canvas.image')[i];
+  const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+  const m = [0, 0, 0];
+  for (let k = 0; k < d.length; k += 4) for (let j = 0; j < 3; j++) m[j] = Math.max(m[j], d[k + j]);
+  return m;
+}"""
+
+
+def red_obj_folder():
+    """An OBJ tetrahedron whose material library colours it red, and a glTF triangle whose
+    positions are in an external .bin: files that need the files beside them."""
+    gltf, data = triangle_gltf("tri.bin")
+    return {
+        "red.obj": ("mtllib red.mtl\nusemtl red\n" + TETRA_OBJ).encode(),
+        "red.mtl": b"newmtl red\nKd 1 0 0\n",
+        "tri.gltf": gltf.encode(),
+        "tri.bin": data,
+    }
 
 
 def wait_idle(page, after):
@@ -250,7 +297,7 @@ def main():
                  {"shade": "headlight", "width": 96, "height": 80}),
                 ("tetra.obj", TETRA_OBJ, "obj", ["--eye", "-2,-1.5,-3", "--fit", "--cull", "--width", "64", "--height", "64"],
                  {"eye": [-2, -1.5, -3], "fit": True, "cull": True, "width": 64, "height": 64}),
-                ("tri.gltf", triangle_gltf(), "gltf", ["--width", "72", "--height", "72"], {"width": 72, "height": 72}),
+                ("tri.gltf", triangle_gltf()[0], "gltf", ["--width", "72", "--height", "72"], {"width": 72, "height": 72}),
                 ("tetra.ply", TETRA_PLY, "ply", ["--shade", "headlight", "--width", "64", "--height", "48"],
                  {"shade": "headlight", "width": 64, "height": 48}),
                 ("tetra.stl", TETRA_STL, "stl", ["--shade", "headlight", "--width", "64", "--height", "48"],
@@ -427,10 +474,136 @@ def main():
             wait_idle(page, g)
             assert page.is_visible("#error"), "the same broken file fails again"
 
+        @check("several-files-render-together")
+        def _():
+            # Issue 33: only the first dropped file was read, and there was no file picker.
+            folder = red_obj_folder()
+            for name, data in folder.items():
+                with open(os.path.join(work, name), "wb") as f:
+                    f.write(data)
+            b64 = {n: base64.b64encode(d).decode() for n, d in folder.items()}
+            # The JS API with the files beside the model equals the CLI reading the folder.
+            for main, args, options in [
+                ("red.obj", ["--shade", "headlight", "--width", "64", "--height", "56"],
+                 {"format": "obj", "name": "red.obj", "shade": "headlight", "width": 64, "height": 56}),
+                ("tri.gltf", ["--width", "48", "--height", "48"],
+                 {"format": "gltf", "name": "tri.gltf", "width": 48, "height": 48}),
+            ]:
+                w, h, rgb = cli_png(cli, main, args, work)
+                r = page.evaluate(API_RENDER_WITH_FILES, [main, b64, options])
+                assert r["warnings"] == [], r["warnings"]
+                rgba = base64.b64decode(r["rgba"])
+                got = bytes(b for i, b in enumerate(rgba) if i % 4 != 3)
+                assert (r["width"], r["height"]) == (w, h) and got == rgb, f"{main}: differs from the CLI's PNG"
+            # Dropped together, in any order: the OBJ is the model, its MTL makes it red.
+            g = generation(page)
+            page.evaluate(DROP_MANY, [["red.mtl", b64["red.mtl"]], ["red.obj", b64["red.obj"]]])
+            wait_idle(page, g)
+            assert page.is_hidden("#error"), page.inner_text("#error")
+            assert page.is_hidden("#warnings"), page.inner_text("#warnings")
+            assert "red.obj (+ 1 beside it)" in page.inner_text("#file-name")
+            r, gr, b = page.evaluate(CANVAS_MAX, 0)
+            assert r > 100 and gr == 0 and b == 0, (r, gr, b)
+            # Alone, the same OBJ is white, with the loader's warning on the page.
+            g = generation(page)
+            page.evaluate(DROP_MANY, [["red.obj", b64["red.obj"]]])
+            wait_idle(page, g)
+            assert "material library 'red.mtl' not loaded" in page.inner_text("#warnings")
+            assert page.evaluate(CANVAS_MAX, 0)[1] > 100
+            # The file picker takes several files: a .gltf and its .bin.
+            g = generation(page)
+            page.set_input_files("#file-input", [os.path.join(work, "tri.bin"), os.path.join(work, "tri.gltf")])
+            wait_idle(page, g)
+            assert page.is_hidden("#error"), page.inner_text("#error")
+            assert "tri.gltf (+ 1 beside it)" in page.inner_text("#file-name")
+            assert page.evaluate(CANVAS_PIXELS, 0)["lit"] > 1000
+            # Files with no model among them say so.
+            page.evaluate(DROP_MANY, [["red.mtl", b64["red.mtl"]]])
+            page.wait_for_function("!document.getElementById('error').hidden", timeout=10_000)
+            assert page.inner_text("#error").startswith("no scene or mesh among the files given (red.mtl)")
+            if a.screenshots:
+                g = generation(page)
+                page.evaluate(DROP_MANY, [["red.mtl", b64["red.mtl"]], ["red.obj", b64["red.obj"]]])
+                wait_idle(page, g)
+                page.screenshot(path=os.path.join(a.screenshots, "web-several-files.png"))
+            assert not console_errors, console_errors
+
+        @check("error-maps-with-a-colour-scale")
+        def _():
+            # Issue 33: error maps, on one scale with its legend, against analytic.
+            g = generation(page)
+            page.click("#back-to-builtin")
+            wait_idle(page, g)
+            page.fill("#width", "64")
+            page.fill("#height", "64")
+            g = generation(page)
+            page.evaluate("() => { document.getElementById('width').dispatchEvent(new Event('change')); }")
+            wait_idle(page, g)
+            g = generation(page)
+            page.check("#error-maps")
+            wait_idle(page, g)
+            assert page.is_visible("#error-legend") and page.is_visible(".panel .error-map")
+            stats = page.eval_on_selector_all(".panel", "ps => ps.map(p => [p.querySelector('select.method').value, Number(p.dataset.rmse), Number(p.dataset.maxError)])")
+            by = {m: (rmse, mx) for m, rmse, mx in stats}
+            assert set(by) == {"line", "point", "regular"}, stats
+            assert by["regular"][0] > by["line"][0] > 0, stats
+            # The same numbers as the CLI's compare (f32 images in the page: to 1e-6).
+            out = os.path.join(work, "cmp")
+            subprocess.run([cli, "compare", "builtin:starburst", "--methods", "line,regular", "--width", "64",
+                            "--height", "64", "-o", out], check=True, cwd=work, capture_output=True)
+            import json
+            with open(os.path.join(out, "metrics.json")) as f:
+                cli_metrics = {m["method"]: m for m in json.load(f)["methods"]}
+            for m in ["line", "regular"]:
+                assert abs(by[m][0] - cli_metrics[m]["rmse"]) < 1e-6, (m, by[m], cli_metrics[m])
+                assert abs(by[m][1] - cli_metrics[m]["max_abs"]) < 1e-6, (m, by[m], cli_metrics[m])
+            # One scale: its top is the largest error of any panel, and the legend says it.
+            top = float(page.evaluate("document.body.dataset.errorScale"))
+            assert top == max(mx for _, mx in by.values()), (top, by)
+            assert float(page.inner_text("#error-scale-max")) == float(f"{top:.3g}")
+            # A fixed top, as the CLI's --error-scale: the legend and the maps follow at once.
+            page.fill("#error-top", "0.25")
+            page.dispatch_event("#error-top", "change")
+            assert page.evaluate("document.body.dataset.errorScale") == "0.25"
+            assert page.inner_text("#error-scale-max") == "0.250"
+            page.fill("#error-top", "")
+            page.dispatch_event("#error-top", "change")
+            assert float(page.evaluate("document.body.dataset.errorScale")) == top
+            # The exact method against itself is exactly 0, its map the scale's bottom colour.
+            page.select_option(".panel:nth-child(2) select.method", "analytic")
+            page.wait_for_function("document.querySelectorAll('.panel')[1].dataset.rmse === '0'", timeout=60_000)
+            bottom = page.evaluate("""() => {
+              const c = document.querySelectorAll('.panel canvas.error-map')[1];
+              const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+              const s = new Set(); for (let k = 0; k < d.length; k += 4) s.add(`${d[k]},${d[k+1]},${d[k+2]}`);
+              return [...s];
+            }""")
+            assert bottom == ["0,0,4"], bottom
+            if a.screenshots:
+                page.select_option(".panel:nth-child(2) select.method", "point")
+                page.wait_for_function("document.querySelectorAll('.panel')[1].dataset.state === 'done'", timeout=60_000)
+                page.wait_for_timeout(100)
+                page.screenshot(path=os.path.join(a.screenshots, "web-error-maps.png"))
+            page.select_option(".panel:nth-child(2) select.method", "point")
+            g = generation(page)
+            page.uncheck("#error-maps")
+            wait_idle(page, g)
+            assert page.is_hidden("#error-legend") and page.is_hidden(".panel .error-map")
+            page.fill("#width", "")
+            page.fill("#height", "")
+            g = generation(page)
+            page.evaluate("() => { document.getElementById('width').dispatchEvent(new Event('change')); }")
+            wait_idle(page, g)
+            assert not console_errors, console_errors
+
         if a.screenshots:
             @check("screenshots")
             def _():
-                # A mesh at a size that fits three panels across, orbited a little.
+                # A mesh at a size that fits three panels across, orbited a little (the
+                # mesh controls show once a mesh is loaded).
+                g = generation(page)
+                page.evaluate(DROP, ["tetra.obj", TETRA_OBJ])
+                wait_idle(page, g)
                 page.fill("#width", "320")
                 page.fill("#height", "320")
                 page.fill("#azimuth", "35")

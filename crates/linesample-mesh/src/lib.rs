@@ -36,6 +36,7 @@
 //!
 //! Errors are [`LoadError`]s: the file and what is wrong with it, one line.
 
+pub mod companions;
 #[doc(hidden)]
 pub mod fuzz_support;
 pub mod gltf_file;
@@ -51,6 +52,7 @@ pub mod triangulate;
 pub mod view;
 pub mod view_preset;
 
+pub use companions::Companions;
 use glam::{DMat4, DVec3};
 use linesample::camera::CameraDesc;
 use linesample::scene::{TexCoords, Triangle, MAX_TRIANGLES};
@@ -411,8 +413,66 @@ pub fn load(path: &Path) -> Result<Loaded, LoadError> {
 /// is read: an OBJ's material library is a warning (the faces get the default white), as a
 /// missing one is for [`load`]; a glTF file's external buffer, and the `meshes` of a JSON
 /// scene, are errors. Embedded data (`data:` URIs, GLB chunks) is read as usual.
+/// [`load_bytes_with`] takes the other files too.
 pub fn load_bytes(name: &str, kind: FileKind, bytes: &[u8]) -> Result<Loaded, LoadError> {
+    load_bytes_with(name, kind, bytes, Companions::NONE)
+}
+
+/// [`load_bytes`] with the files handed over beside it (several files dropped at once): the
+/// material libraries and textures an OBJ names, the buffers and images of a `.gltf` file,
+/// the meshes of a JSON scene and their own files are read from `companions` (see
+/// [`companions`] for how a reference finds its file), each within [`MAX_FILE_BYTES`]. A
+/// reference to a file that is not among them is what it is for a file missing from a
+/// folder: a warning for an OBJ's material library or texture, else an error naming it.
+pub fn load_bytes_with(
+    name: &str,
+    kind: FileKind,
+    bytes: &[u8],
+    companions: Companions<'_>,
+) -> Result<Loaded, LoadError> {
     let path = Path::new(name);
+    check_bytes_size(path, bytes)?;
+    // A file's references are relative to its own folder (`name` may hold one).
+    let folder_of = |p: &Path| {
+        p.parent()
+            .map_or(String::new(), |f| f.to_string_lossy().into())
+    };
+    let folder = folder_of(path);
+    let beside = companions.in_folder(&folder);
+    if kind != FileKind::Scene {
+        let mesh = mesh_from_bytes(path, kind, bytes, beside)?;
+        return Ok(mesh_loaded(path, kind, something_to_draw(path, mesh)?));
+    }
+    scene_loaded(path, bytes, |desc| {
+        place_meshes_by(desc, path, |i, mesh_path| {
+            let reference = &desc.meshes[i].path;
+            let found = if companions.is_empty() {
+                Err(BYTES_HAVE_NO_FOLDER.to_string())
+            } else {
+                beside.find(reference)
+            };
+            let mesh_bytes = found.map_err(|e| {
+                LoadError::new(
+                    path,
+                    format!("meshes[{i}].path: cannot read '{reference}': {e}"),
+                )
+            })?;
+            check_bytes_size(mesh_path, mesh_bytes)?;
+            let mesh_folder = folder_of(mesh_path);
+            let kind = FileKind::of(mesh_path);
+            let mesh = mesh_from_bytes(
+                mesh_path,
+                kind,
+                mesh_bytes,
+                companions.in_folder(&mesh_folder),
+            )?;
+            something_to_draw(mesh_path, mesh)
+        })
+    })
+}
+
+/// A file handed over as bytes is within [`MAX_FILE_BYTES`], as one read from disk.
+fn check_bytes_size(path: &Path, bytes: &[u8]) -> Result<(), LoadError> {
     if bytes.len() as u64 > MAX_FILE_BYTES {
         return Err(LoadError::new(
             path,
@@ -422,33 +482,55 @@ pub fn load_bytes(name: &str, kind: FileKind, bytes: &[u8]) -> Result<Loaded, Lo
             ),
         ));
     }
-    let no_file = |what: &str| format!("cannot read '{what}': {BYTES_HAVE_NO_FOLDER}");
+    Ok(())
+}
+
+/// A mesh file's bytes parsed (not yet checked for something to draw), the files it names
+/// read from `companions`.
+fn mesh_from_bytes(
+    path: &Path,
+    kind: FileKind,
+    bytes: &[u8],
+    companions: Companions<'_>,
+) -> Result<Mesh, LoadError> {
+    let read = |reference: &str| -> Result<Vec<u8>, String> {
+        if companions.is_empty() {
+            return Err(BYTES_HAVE_NO_FOLDER.to_string());
+        }
+        let found = companions.find(reference)?;
+        if found.len() as u64 > MAX_FILE_BYTES {
+            return Err(format!(
+                "{} bytes exceeds the limit of {MAX_FILE_BYTES} bytes",
+                found.len()
+            ));
+        }
+        Ok(found.to_vec())
+    };
     match kind {
-        FileKind::Obj => {
-            let mesh = obj::parse(bytes, path, &|_| Err(BYTES_HAVE_NO_FOLDER.to_string()))?;
-            Ok(mesh_loaded(path, kind, something_to_draw(path, mesh)?))
-        }
+        FileKind::Obj => obj::parse(bytes, path, &read),
         FileKind::Gltf | FileKind::Glb => {
-            let mesh = gltf_file::parse(bytes, path, &|uri: &str, _| Err(no_file(uri)))?;
-            Ok(mesh_loaded(path, kind, something_to_draw(path, mesh)?))
+            let buffer = |uri: &str, claimed: u64| -> Result<Vec<u8>, String> {
+                let data = read(uri).map_err(|e| format!("cannot read '{uri}': {e}"))?;
+                if (data.len() as u64) < claimed {
+                    return Err(format!(
+                        "'{uri}' has {} bytes but the file claims {claimed}",
+                        data.len()
+                    ));
+                }
+                Ok(data)
+            };
+            let image = |rel: &Path| -> Result<Vec<u8>, String> {
+                let rel = rel.to_string_lossy();
+                read(&rel).map_err(|e| format!("cannot read '{rel}': {e}"))
+            };
+            gltf_file::parse_with_images(bytes, path, &buffer, &image)
         }
-        FileKind::Ply => Ok(mesh_loaded(
+        FileKind::Ply => ply::parse(bytes, path),
+        FileKind::Stl => stl::parse(bytes, path),
+        FileKind::Scene => Err(LoadError::new(
             path,
-            kind,
-            something_to_draw(path, ply::parse(bytes, path)?)?,
+            format!("is not a mesh file (expected {MESH_EXTENSIONS})"),
         )),
-        FileKind::Stl => Ok(mesh_loaded(
-            path,
-            kind,
-            something_to_draw(path, stl::parse(bytes, path)?)?,
-        )),
-        FileKind::Scene => scene_loaded(path, bytes, |desc| match desc.meshes.first() {
-            None => Ok(Placed::default()),
-            Some(m) => Err(LoadError::new(
-                path,
-                format!("meshes[0].path: {}", no_file(&m.path)),
-            )),
-        }),
     }
 }
 
@@ -559,6 +641,17 @@ pub fn resolve_meshes(
 
 /// [`resolve_meshes`], keeping the files' vertex normals.
 fn place_meshes(desc: &SceneDesc, path: &Path) -> Result<Placed, LoadError> {
+    place_meshes_by(desc, path, |_, mesh_path| load_mesh(mesh_path))
+}
+
+/// [`place_meshes`] with each mesh loaded by `load_mesh(i, path)`: `i` its index in
+/// `desc.meshes`, `path` its path beside the scene's (`path`'s folder joined to its own),
+/// which names it in messages.
+fn place_meshes_by(
+    desc: &SceneDesc,
+    path: &Path,
+    mut load_mesh: impl FnMut(usize, &Path) -> Result<Mesh, LoadError>,
+) -> Result<Placed, LoadError> {
     let base = path.parent().unwrap_or(Path::new(""));
     let mut placed = Placed::default();
     for (i, m) in desc.meshes.iter().enumerate() {
@@ -578,7 +671,7 @@ fn place_meshes(desc: &SceneDesc, path: &Path) -> Result<Placed, LoadError> {
                 ),
             ));
         }
-        let mesh = load_mesh(&mesh_path)?;
+        let mesh = load_mesh(i, &mesh_path)?;
         placed.warnings.extend(
             mesh.warnings
                 .iter()

@@ -210,17 +210,18 @@ fn textured_builtin(name: &str, options: &LoadOptions) -> Result<Scene, SourceEr
     )?)
 }
 
-/// [`load_with`] for a file handed over as bytes (see [`crate::load_bytes`] for what it
-/// reads): `name` names it in messages, `kind` says what it is; the same options apply, with
-/// the same rules.
+/// [`load_with`] for a file handed over as bytes, with the files it names among
+/// `companions` (see [`crate::load_bytes_with`] for what it reads): `name` names it in
+/// messages, `kind` says what it is; the same options apply, with the same rules.
 pub fn load_bytes_with(
     name: &str,
     kind: FileKind,
     bytes: &[u8],
+    companions: crate::Companions<'_>,
     options: &LoadOptions,
     on_warning: impl FnMut(&str),
 ) -> Result<Scene, SourceError> {
-    let loaded = crate::load_bytes(name, kind, bytes)?;
+    let loaded = crate::load_bytes_with(name, kind, bytes, companions)?;
     finish(name, loaded, options, on_warning)
 }
 
@@ -543,6 +544,8 @@ mod tests {
         );
     }
 
+    const NONE: crate::Companions<'static> = crate::Companions::NONE;
+
     #[test]
     fn bytes_load_as_the_same_file_does() {
         let dir = tempfile::tempdir().unwrap();
@@ -553,8 +556,15 @@ mod tests {
         };
         let obj = write(dir.path(), "m.obj", CUBE_CORNER_OBJ);
         let from_file = load(&obj, &o).unwrap().scene;
-        let from_bytes =
-            load_bytes_with(&obj, FileKind::Obj, CUBE_CORNER_OBJ.as_bytes(), &o, |_| {}).unwrap();
+        let from_bytes = load_bytes_with(
+            &obj,
+            FileKind::Obj,
+            CUBE_CORNER_OBJ.as_bytes(),
+            NONE,
+            &o,
+            |_| {},
+        )
+        .unwrap();
         assert_eq!(from_bytes, from_file);
         let json = write(dir.path(), "s.json", PIXEL_SCENE);
         let o = LoadOptions {
@@ -562,14 +572,22 @@ mod tests {
             ..Default::default()
         };
         let from_file = load(&json, &o).unwrap().scene;
-        let from_bytes =
-            load_bytes_with(&json, FileKind::Scene, PIXEL_SCENE.as_bytes(), &o, |_| {}).unwrap();
+        let from_bytes = load_bytes_with(
+            &json,
+            FileKind::Scene,
+            PIXEL_SCENE.as_bytes(),
+            NONE,
+            &o,
+            |_| {},
+        )
+        .unwrap();
         assert_eq!(from_bytes, from_file);
         // The same rules: view options on a pixel-space scene are refused, naming it.
         let e = load_bytes_with(
             "s.json",
             FileKind::Scene,
             PIXEL_SCENE.as_bytes(),
+            NONE,
             &LoadOptions {
                 cull: true,
                 ..Default::default()
@@ -589,6 +607,7 @@ mod tests {
             "m.obj",
             FileKind::Obj,
             with_mtl.as_bytes(),
+            NONE,
             &LoadOptions::default(),
             |w| warnings.push(w.to_string()),
         )
@@ -607,6 +626,7 @@ mod tests {
             "t.gltf",
             FileKind::Gltf,
             gltf.as_bytes(),
+            NONE,
             &LoadOptions::default(),
             |_| {},
         )
@@ -620,6 +640,7 @@ mod tests {
             "s.json",
             FileKind::Scene,
             json.as_bytes(),
+            NONE,
             &LoadOptions::default(),
             |_| {},
         )
@@ -634,6 +655,7 @@ mod tests {
             "bad.obj",
             FileKind::Obj,
             b"f 1 2 3\n",
+            NONE,
             &LoadOptions::default(),
             |_| {},
         )

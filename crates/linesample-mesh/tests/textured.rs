@@ -685,3 +685,152 @@ fn an_animated_textured_mesh_keeps_its_texture_in_every_frame() {
         assert!((t1.v[0].x - t0.v[0].x - 0.25).abs() < 1e-12);
     }
 }
+
+/// The files of a folder (`path`, bytes), as a web page receives several dropped files.
+type Folder = Vec<(String, Vec<u8>)>;
+
+/// A folder of textured models: a glTF cube with its external buffer and a PNG in `tex/`
+/// (a percent-encoded name), an OBJ cube in `models/` with its MTL beside it and the
+/// texture in `models/maps/`, and a JSON scene at the top naming both.
+fn textured_folder() -> Folder {
+    let m = cube();
+    let (doc, bin) = gltf_doc(
+        &m,
+        Buf::File("cube.bin"),
+        Img::File("tex/checker%20a.png"),
+        json!({}),
+        json!({}),
+    );
+    let scene = json!({"width": 48, "height": 40, "meshes": [
+        {"path": "cube.gltf"},
+        {"path": "models/m.obj", "transform": {"translate": [3, 0, 0]}}]});
+    let files: [(&str, Vec<u8>); 7] = [
+        ("cube.gltf", doc.to_string().into_bytes()),
+        ("cube.bin", bin),
+        ("tex/checker a.png", checker_png()),
+        ("models/m.obj", obj_text(&m, "m.mtl").into_bytes()),
+        (
+            "models/m.mtl",
+            b"newmtl tex\nKd 0.5 0.5 0.5\nmap_Kd maps/checker.png\n".to_vec(),
+        ),
+        ("models/maps/checker.png", checker_png()),
+        ("scene.json", scene.to_string().into_bytes()),
+    ];
+    files.map(|(n, b)| (n.to_string(), b)).into()
+}
+
+/// [`linesample_mesh::source::load_bytes_with`] of `main` among `files`, `flatten`ed to
+/// file names (as a drop gives them) or by their paths from the folder's top.
+/// Returns the scene and the loader's warnings.
+fn load_among(
+    files: &Folder,
+    main: &str,
+    flatten: bool,
+) -> Result<(linesample::Scene, Vec<String>), String> {
+    use linesample_mesh::source::{load_bytes_with, LoadOptions};
+    let name = |n: &str| {
+        if flatten {
+            n.rsplit('/').next().unwrap().to_string()
+        } else {
+            n.to_string()
+        }
+    };
+    let names: Vec<String> = files.iter().map(|(n, _)| name(n)).collect();
+    let list: Vec<(&str, &[u8])> = names
+        .iter()
+        .zip(files)
+        .filter(|(_, (n, _))| n != main)
+        .map(|(k, (_, b))| (k.as_str(), b.as_slice()))
+        .collect();
+    let bytes = &files.iter().find(|(n, _)| n == main).unwrap().1;
+    let companions = linesample_mesh::Companions::new(&list);
+    let kind = linesample_mesh::FileKind::of(Path::new(main));
+    let mut warnings = vec![];
+    let scene = load_bytes_with(
+        &name(main),
+        kind,
+        bytes,
+        companions,
+        &LoadOptions::default(),
+        |w| warnings.push(w.to_string()),
+    )
+    .map_err(|e| e.to_string())?;
+    Ok((scene, warnings))
+}
+
+/// Several files handed over as bytes (issue 33: a page took only the first dropped file):
+/// each model loads from its bytes and the others as it loads from the folder, textures
+/// included, whether the companions keep their paths or arrive flattened to file names.
+#[test]
+fn companion_files_load_as_the_folder_does() {
+    let dir = tempfile::tempdir().unwrap();
+    let files = textured_folder();
+    for (n, b) in &files {
+        write(dir.path(), n, b);
+    }
+    for main in ["cube.gltf", "models/m.obj", "scene.json"] {
+        let path = dir.path().join(main);
+        let on_disk = linesample_mesh::source::load(
+            path.to_str().unwrap(),
+            &linesample_mesh::source::LoadOptions::default(),
+        )
+        .unwrap();
+        assert!(on_disk.warnings.is_empty(), "{:?}", on_disk.warnings);
+        assert!(!on_disk.scene.textures.is_empty(), "{main} is textured");
+        for flatten in [false, true] {
+            let (given, warnings) = load_among(&files, main, flatten).unwrap();
+            assert!(warnings.is_empty(), "{main}: {warnings:?}");
+            assert_eq!(given, on_disk.scene, "{main}, flattened: {flatten}");
+        }
+    }
+}
+
+/// A reference missing from the files handed over is what a file missing from the folder
+/// is (an error for a glTF buffer or a scene's mesh, a warning for an OBJ's texture), with
+/// the files that were given; two files that a flattened reference could mean are refused,
+/// naming both.
+#[test]
+fn a_companion_missing_or_ambiguous_is_named() {
+    let mut files = textured_folder();
+    files.retain(|(n, _)| n != "cube.bin");
+    let e = load_among(&files, "cube.gltf", true).unwrap_err();
+    assert!(
+        e.starts_with("cube.gltf: buffer 0: cannot read 'cube.bin': not among the files given (checker a.png, m.obj,"),
+        "{e}"
+    );
+    let e = load_among(&files, "scene.json", false).unwrap_err();
+    assert!(
+        e.starts_with("cube.gltf: buffer 0: cannot read 'cube.bin'"),
+        "{e}"
+    );
+    let mut files = textured_folder();
+    files.retain(|(n, _)| n != "models/m.obj");
+    let e = load_among(&files, "scene.json", false).unwrap_err();
+    assert!(
+        e.starts_with("scene.json: meshes[1].path: cannot read 'models/m.obj': not among"),
+        "{e}"
+    );
+    // Two checker.png, flattened: the OBJ's maps/checker.png could be either.
+    let mut files = textured_folder();
+    files.push(("other/checker.png".into(), checker_png()));
+    let (scene, warnings) = load_among(&files, "models/m.obj", true).unwrap();
+    assert!(scene.textures.is_empty());
+    assert_eq!(
+        warnings,
+        [
+            "m.obj: map_Kd 'maps/checker.png' not loaded (more than one file has that name: \
+          'checker.png', 'checker.png' (give the files their folders to tell them apart)); \
+          its faces are drawn untextured"
+        ]
+    );
+    // With their folders, the OBJ's own one is found.
+    let (scene, warnings) = load_among(&files, "models/m.obj", false).unwrap();
+    assert!(
+        warnings.is_empty() && scene.textures.len() == 1,
+        "{warnings:?}"
+    );
+    let list: Vec<(&str, &[u8])> = vec![("a/checker.png", b"1"), ("b/checker.png", b"2")];
+    let c = linesample_mesh::Companions::new(&list);
+    let e = c.in_folder("models").find("maps/checker.png").unwrap_err();
+    assert!(e.contains("'a/checker.png', 'b/checker.png'"), "{e}");
+}

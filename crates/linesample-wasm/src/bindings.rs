@@ -5,6 +5,7 @@
 //! (the crate denies it; see `Cargo.toml`). Nothing here is written with `unsafe`.
 #![allow(unsafe_code)]
 
+use linesample_mesh::Companions;
 use wasm_bindgen::prelude::*;
 
 /// A rendered image held on the wasm side until JS copies its arrays out.
@@ -43,13 +44,21 @@ impl Output {
     }
 }
 
-/// Renders a scene: `kind` is `builtin` (then `scene` is the name), `json`, `obj`, `gltf`
-/// or `glb`; `options` is the JSON text of [`crate::Options`]. Errors are JS `Error`s whose
-/// message is the library's.
+/// Renders a scene: `kind` is `builtin` (then `scene` is the name), `json`, `obj`, `gltf`,
+/// `glb`, `ply` or `stl`; `options` is the JSON text of [`crate::Options`]; `files_index`
+/// and `files` are the files handed over beside the scene ([`crate::unpack_files`]).
+/// Errors are JS `Error`s whose message is the library's.
 #[wasm_bindgen(js_name = render)]
-pub fn render_js(kind: &str, scene: &[u8], options: &str) -> Result<Output, JsError> {
+pub fn render_js(
+    kind: &str,
+    scene: &[u8],
+    options: &str,
+    files_index: &str,
+    files: &[u8],
+) -> Result<Output, JsError> {
     let run = || -> Result<crate::Rendered, String> {
-        let input = crate::Input::from_kind(kind, scene)?;
+        let files = crate::unpack_files(files_index, files)?;
+        let input = crate::Input::from_kind(kind, scene, Companions::new(&files))?;
         let options = crate::Options::from_json(options)?;
         crate::render(input, &options)
     };
@@ -74,10 +83,13 @@ pub fn time_render(
     kind: &str,
     scene: &[u8],
     options: &str,
+    files_index: &str,
+    files: &[u8],
     runs: u32,
 ) -> Result<Vec<f64>, JsError> {
     let run = || -> Result<Vec<f64>, String> {
-        let input = crate::Input::from_kind(kind, scene)?;
+        let files = crate::unpack_files(files_index, files)?;
+        let input = crate::Input::from_kind(kind, scene, Companions::new(&files))?;
         let prepared = crate::prepare(input, &crate::Options::from_json(options)?)?;
         prepared.image()?;
         (0..runs)

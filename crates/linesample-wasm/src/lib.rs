@@ -21,7 +21,7 @@ use linesample::{FilterSpec, RenderOptions, Scene};
 use linesample_mesh::source::{self, BuiltinShape, LoadOptions, Shade};
 use linesample_mesh::view::{CameraRequest, Kind, Sphere};
 use linesample_mesh::view_preset::UpAxis;
-use linesample_mesh::FileKind;
+use linesample_mesh::{Companions, FileKind};
 use serde::Deserialize;
 
 mod bindings;
@@ -42,15 +42,32 @@ pub enum Input<'a> {
         kind: FileKind,
         /// The bytes.
         bytes: &'a [u8],
+        /// The files handed over beside it (several dropped at once), which its references
+        /// (an OBJ's MTL and textures, a glTF's buffers and images, a scene's meshes) are
+        /// looked up among ([`linesample_mesh::companions`]).
+        companions: Companions<'a>,
     },
 }
 
 impl<'a> Input<'a> {
     /// The input named by the JS API's `kind`: `builtin` (the bytes are the name, UTF-8),
-    /// `json`, `obj`, `gltf`, `glb`, `ply` or `stl`.
-    pub fn from_kind(kind: &str, bytes: &'a [u8]) -> Result<Input<'a>, String> {
-        let file = |kind| Ok(Input::File { kind, bytes });
+    /// `json`, `obj`, `gltf`, `glb`, `ply` or `stl`, with the files handed over beside it.
+    pub fn from_kind(
+        kind: &str,
+        bytes: &'a [u8],
+        companions: Companions<'a>,
+    ) -> Result<Input<'a>, String> {
+        let file = |kind| {
+            Ok(Input::File {
+                kind,
+                bytes,
+                companions,
+            })
+        };
         match kind {
+            "builtin" if !companions.is_empty() => {
+                Err("files: a built-in scene reads no other files".to_string())
+            }
             "builtin" => std::str::from_utf8(bytes)
                 .map(Input::Builtin)
                 .map_err(|_| "a built-in scene's name must be UTF-8 text".to_string()),
@@ -65,6 +82,44 @@ impl<'a> Input<'a> {
             )),
         }
     }
+}
+
+/// The companion files of a request, from the JS API's packing (one buffer for all their
+/// bytes, so that a call crosses into wasm with two arguments whatever their number):
+/// `index` is the JSON text of `[[name, length], …]` in the order of their bytes in
+/// `blob`, which holds nothing else. Empty text: none.
+pub fn unpack_files<'a>(
+    index: &'a str,
+    blob: &'a [u8],
+) -> Result<Vec<(&'a str, &'a [u8])>, String> {
+    if index.trim().is_empty() {
+        return Ok(Vec::new());
+    }
+    let entries: Vec<(&str, u64)> =
+        serde_json::from_str(index).map_err(|e| format!("files: {e}"))?;
+    let mut rest = blob;
+    let mut files = Vec::with_capacity(entries.len());
+    for (name, len) in entries {
+        let len = usize::try_from(len)
+            .ok()
+            .filter(|&l| l <= rest.len())
+            .ok_or_else(|| {
+                format!(
+                    "files: '{name}' claims {len} bytes, more than the {} left",
+                    rest.len()
+                )
+            })?;
+        let (bytes, tail) = rest.split_at(len);
+        files.push((name, bytes));
+        rest = tail;
+    }
+    if !rest.is_empty() {
+        return Err(format!(
+            "files: {} bytes beyond the files listed",
+            rest.len()
+        ));
+    }
+    Ok(files)
 }
 
 /// The options of a render: the CLI's `render` options under the same names and with the
@@ -244,7 +299,11 @@ pub fn load(
                 .map(|l| l.scene)
                 .map_err(|e| e.to_string())
         }
-        Input::File { kind, bytes } => {
+        Input::File {
+            kind,
+            bytes,
+            companions,
+        } => {
             // Without a name, messages say what was given, not a file the caller never named
             // (they read "scene.json: …" for JSON text, issue 33).
             let name = options.name.clone().unwrap_or_else(|| {
@@ -259,10 +318,13 @@ pub fn load(
                 .to_string()
             });
             if let Some([azimuth, elevation]) = options.orbit {
-                load.view = orbit(&name, kind, bytes, azimuth, elevation, load.view)?;
+                let file = (kind, bytes, companions);
+                load.view = orbit(&name, file, azimuth, elevation, load.view)?;
             }
-            source::load_bytes_with(&name, kind, bytes, &load, |w| warnings.push(w.into()))
-                .map_err(|e| e.to_string())
+            source::load_bytes_with(&name, kind, bytes, companions, &load, |w| {
+                warnings.push(w.into())
+            })
+            .map_err(|e| e.to_string())
         }
     }
 }
@@ -274,8 +336,7 @@ pub fn load(
 /// was below, and STL was taken as +Y-up; issue 33). Azimuth 0 looks along −Z (Y-up).
 fn orbit(
     name: &str,
-    kind: FileKind,
-    bytes: &[u8],
+    (kind, bytes, companions): (FileKind, &[u8], Companions<'_>),
     azimuth: f64,
     elevation: f64,
     view: CameraRequest,
@@ -283,7 +344,8 @@ fn orbit(
     if !azimuth.is_finite() || !elevation.is_finite() {
         return Err("orbit: azimuth and elevation must be finite".into());
     }
-    let loaded = linesample_mesh::load_bytes(name, kind, bytes).map_err(|e| e.to_string())?;
+    let loaded = linesample_mesh::load_bytes_with(name, kind, bytes, companions)
+        .map_err(|e| e.to_string())?;
     let Some(sphere) = Sphere::around(&loaded.world_points()) else {
         return Err(format!(
             "orbit: {name} has no world-space geometry to orbit (a pixel-space scene, or too few points)"

@@ -108,6 +108,7 @@ fn meshes_render_from_bytes_and_the_orbit_moves_the_camera() {
     let mesh = Input::File {
         kind: FileKind::Obj,
         bytes: TETRA_OBJ.as_bytes(),
+        companions: Companions::NONE,
     };
     let front = render(
         mesh,
@@ -132,7 +133,8 @@ fn meshes_render_from_bytes_and_the_orbit_moves_the_camera() {
 #[test]
 fn the_orbit_looks_down_from_above_along_the_file_s_up_axis() {
     let eye_of = |kind: FileKind, bytes: &[u8], az: f64, el: f64| {
-        let req = orbit("m", kind, bytes, az, el, CameraRequest::default()).unwrap();
+        let file = (kind, bytes, Companions::NONE);
+        let req = orbit("m", file, az, el, CameraRequest::default()).unwrap();
         (req.eye.unwrap(), req.target.unwrap(), req.up.unwrap())
     };
     let (eye, target, up) = eye_of(FileKind::Obj, TETRA_OBJ.as_bytes(), 30.0, 20.0);
@@ -159,6 +161,7 @@ fn a_broken_file_is_the_loaders_error_naming_it() {
     let bad = Input::File {
         kind: FileKind::Obj,
         bytes: b"v 0 0 0\nf 1 2 3\n",
+        companions: Companions::NONE,
     };
     let e = render(bad, &opts(r#"{"name": "broken.obj"}"#)).unwrap_err();
     let lib = linesample_mesh::load_bytes("broken.obj", FileKind::Obj, b"v 0 0 0\nf 1 2 3\n")
@@ -170,12 +173,13 @@ fn a_broken_file_is_the_loaders_error_naming_it() {
         Input::File {
             kind: FileKind::Scene,
             bytes: b"{\"width\": 4,",
+            companions: Companions::NONE,
         },
         &Options::default(),
     )
     .unwrap_err();
     assert!(e.starts_with("the JSON scene: "), "{e}");
-    assert!(Input::from_kind("png", b"").is_err());
+    assert!(Input::from_kind("png", b"", Companions::NONE).is_err());
 }
 
 #[test]
@@ -240,4 +244,74 @@ fn scale_resizes_as_the_cli_does() {
         e.starts_with("--scale: must be a finite number above 0"),
         "{e}"
     );
+}
+
+/// Issue 33: the page read only the first dropped file, so an OBJ's material library (or a
+/// glTF's buffer) could not be shown. Handed over beside it, the MTL colours the faces, and
+/// the orbit frames a glTF whose geometry is in its `.bin`.
+#[test]
+fn files_handed_over_beside_a_mesh_are_read() {
+    let obj = format!("mtllib tetra.mtl\nusemtl red\n{TETRA_OBJ}");
+    let mtl = b"newmtl red\nKd 1 0 0\n";
+    let o = opts(r#"{"width": 32, "height": 32, "name": "tetra.obj"}"#);
+    let alone = Input::from_kind("obj", obj.as_bytes(), Companions::NONE).unwrap();
+    let white = render(alone, &o).unwrap();
+    assert!(
+        white.warnings[0].contains("material library 'tetra.mtl' not loaded"),
+        "{:?}",
+        white.warnings
+    );
+    let packed = [&b"x"[..], mtl].concat();
+    let index = format!(r#"[["notes.txt", 1], ["tetra.mtl", {}]]"#, mtl.len());
+    let files = unpack_files(&index, &packed).unwrap();
+    let with = Input::from_kind("obj", obj.as_bytes(), Companions::new(&files)).unwrap();
+    let red = render(with, &o).unwrap();
+    assert!(red.warnings.is_empty(), "{:?}", red.warnings);
+    let lit = |r: &Rendered, k: usize| r.linear.chunks(3).map(|p| p[k]).fold(0f32, f32::max);
+    assert!(lit(&white, 1) > 0.5 && lit(&red, 0) > 0.5, "both in view");
+    assert_eq!(lit(&red, 1), 0.0, "red faces have no green");
+
+    // A glTF triangle whose positions are in an external buffer, orbited.
+    let data: Vec<u8> = [0f32, 0., 0., 1., 0., 0., 0., 1., 0.5]
+        .iter()
+        .flat_map(|x| x.to_le_bytes())
+        .collect();
+    let gltf = serde_json::json!({
+        "asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+        "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+        "buffers": [{"byteLength": data.len(), "uri": "tri.bin"}],
+        "bufferViews": [{"buffer": 0, "byteLength": data.len()}],
+        "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+                       "min": [0, 0, 0], "max": [1, 1, 0.5]}],
+    })
+    .to_string();
+    let files = [("tri.bin", data.as_slice())];
+    let input = Input::from_kind("gltf", gltf.as_bytes(), Companions::new(&files)).unwrap();
+    let out = render(
+        input,
+        &opts(r#"{"width": 24, "height": 24, "orbit": [10, 30]}"#),
+    )
+    .unwrap();
+    assert!(
+        out.linear.iter().any(|&v| v > 0.5),
+        "the triangle is in view"
+    );
+    let alone = Input::from_kind("gltf", gltf.as_bytes(), Companions::NONE).unwrap();
+    let e = render(alone, &opts(r#"{"orbit": [10, 30]}"#)).unwrap_err();
+    assert!(e.contains("cannot read 'tri.bin'"), "{e}");
+}
+
+#[test]
+fn the_files_packing_is_checked() {
+    assert_eq!(unpack_files("", b"").unwrap(), vec![]);
+    let two = unpack_files(r#"[["a", 1], ["b/c", 2]]"#, b"xyz").unwrap();
+    assert_eq!(two, vec![("a", &b"x"[..]), ("b/c", &b"yz"[..])]);
+    let e = unpack_files(r#"[["a", 4]]"#, b"xyz").unwrap_err();
+    assert_eq!(e, "files: 'a' claims 4 bytes, more than the 3 left");
+    let e = unpack_files(r#"[["a", 1]]"#, b"xyz").unwrap_err();
+    assert_eq!(e, "files: 2 bytes beyond the files listed");
+    assert!(unpack_files("[1]", b"").unwrap_err().starts_with("files: "));
+    let files = [("a.png", &b""[..])];
+    let e = Input::from_kind("builtin", b"edge", Companions::new(&files)).unwrap_err();
+    assert_eq!(e, "files: a built-in scene reads no other files");
 }
