@@ -82,8 +82,21 @@ def _int(name, value, *, minimum=0, maximum=2**64 - 1, error=ArgumentError, none
     if isinstance(value, bool) or not isinstance(value, _numbers.Integral):
         raise error(f"{name}: expected an integer, got {value!r}")
     value = int(value)
-    if not minimum <= value <= maximum:
-        raise error(f"{name}: must be in {minimum}..={maximum}, got {value}")
+    # Only the bound that is broken is stated: the range passed here may be wider than what
+    # the core then accepts (a u32 argument), so "in 0..=4294967295" would be untrue.
+    if value < minimum:
+        raise error(f"{name}: must be at least {minimum}, got {value}")
+    if value > maximum:
+        raise error(f"{name}: must be at most {maximum}, got {value}")
+    return value
+
+
+def _side(name, value, none=False):
+    """An image side: a whole number in 1..=MAX_SIDE, refused as the core refuses one (the
+    same message as the CLI's and the page's)."""
+    value = _int(name, value, minimum=-(2**63), maximum=2**63 - 1, error=SceneError, none=none)
+    if value is not None and not 1 <= value <= _native.MAX_SIDE:
+        raise SceneError(f"{name}: must be between 1 and {_native.MAX_SIDE}, got {value}")
     return value
 
 
@@ -201,8 +214,8 @@ def _from_triangles(vertices, colors, width, height, background=(0, 0, 0), camer
         )
     v = _finite_f64("vertices", v, SceneError, "triangle")
     c = _finite_f64("colors", c, SceneError, "triangle")
-    width = _int("width", width, minimum=1, maximum=2**32 - 1, error=SceneError)
-    height = _int("height", height, minimum=1, maximum=2**32 - 1, error=SceneError)
+    width = _side("width", width)
+    height = _side("height", height)
     bg = _vec3("background", background, none=False)
     if camera is not None and not isinstance(camera, dict):
         raise SceneError(f"camera: expected a dict in the scene format's camera form, got {camera!r}")
@@ -250,8 +263,8 @@ def load(path, width=None, height=None, *, camera=None, eye=None, target=None, u
     spec = _str("path", path, error=SceneError)
     scene, warnings = _native.load(
         spec,
-        _int("width", width, minimum=1, maximum=2**32 - 1, error=SceneError, none=True),
-        _int("height", height, minimum=1, maximum=2**32 - 1, error=SceneError, none=True),
+        _side("width", width, none=True),
+        _side("height", height, none=True),
         _float("angle", angle, error=SceneError, none=True),
         _float("offset", offset, error=SceneError, none=True),
         _int("count", count, minimum=0, maximum=2**32 - 1, error=SceneError, none=True),
@@ -336,7 +349,7 @@ class Frame:
         """Renders the frame with ``method``; see :func:`render` for the arguments."""
         return self._native.render(
             _str("method", method, error=MethodError),
-            _int("spp", spp, minimum=0, maximum=2**32 - 1, error=MethodError, none=True),
+            _int("spp", spp, minimum=1, maximum=_native.MAX_SPP, error=MethodError, none=True),
             _str("sampler", sampler, error=MethodError, none=True),
             _int("seed", seed),
             _str("engine", engine, error=MethodError, none=True),
@@ -348,7 +361,7 @@ class Frame:
         :meth:`render_rows` windows start and end on multiples of it."""
         return self._native.chunk_rows(
             _str("method", method, error=MethodError),
-            _int("spp", spp, minimum=0, maximum=2**32 - 1, error=MethodError, none=True),
+            _int("spp", spp, minimum=1, maximum=_native.MAX_SPP, error=MethodError, none=True),
             _str("sampler", sampler, error=MethodError, none=True),
             _str("engine", engine, error=MethodError, none=True),
         )
@@ -362,7 +375,7 @@ class Frame:
             _int("start", start, maximum=2**32 - 1),
             _int("stop", stop, maximum=2**32 - 1),
             _str("method", method, error=MethodError),
-            _int("spp", spp, minimum=0, maximum=2**32 - 1, error=MethodError, none=True),
+            _int("spp", spp, minimum=1, maximum=_native.MAX_SPP, error=MethodError, none=True),
             _str("sampler", sampler, error=MethodError, none=True),
             _int("seed", seed),
             _str("engine", engine, error=MethodError, none=True),
@@ -458,8 +471,8 @@ def _load_animation(path, frames=None, *, width=None, height=None, angle=None, s
     anim, warnings = _native.load_animation(
         _str("path", path, error=SceneError),
         _int("frames", frames, minimum=1, maximum=2**32 - 1, error=SceneError, none=True),
-        _int("width", width, minimum=1, maximum=2**32 - 1, error=SceneError, none=True),
-        _int("height", height, minimum=1, maximum=2**32 - 1, error=SceneError, none=True),
+        _side("width", width, none=True),
+        _side("height", height, none=True),
         _float("angle", angle, error=SceneError, none=True),
         _float("step", step, error=SceneError, none=True),
         _int("count", count, minimum=0, maximum=2**32 - 1, error=SceneError, none=True),

@@ -1430,5 +1430,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(load_animation, m)?)?;
     m.add_function(wrap_pyfunction!(rust_render_seconds, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    // The largest image side, for the package's own checks (the core's limit).
+    m.add("MAX_SIDE", linesample::scene::MAX_SIDE)?;
+    m.add("MAX_SPP", linesample::method::point::MAX_SPP)?;
     Ok(())
 }

@@ -232,3 +232,46 @@ def test_a_frame_out_of_range_is_an_argument_error():
     anim = ls.Animation.load("builtin:comb-slide", frames=3, width=16, height=12)
     with pytest.raises(ls.ArgumentError, match="frame 3"):
         anim.frame(3)
+
+
+# ---- Messages in every front end's words (issue 33 item 8)
+
+FLAG = __import__("re").compile(r"(?<!-)--[a-z{]")
+
+
+@pytest.mark.parametrize("call, cli_args", [
+    (lambda: ls.builtin("edge", 0, 8), ["--width", 0, "--height", 8]),
+    (lambda: ls.builtin("edge", 100000, 8), ["--width", 100000, "--height", 8]),
+    (lambda: ls.builtin("edge", 8, 2**40), None),
+    (lambda: ls.builtin("edge", 8, 8, scale=0), ["--width", 8, "--height", 8, "--scale", 0]),
+    (lambda: ls.builtin("starburst", 8, 8, count=0), ["--width", 8, "--height", 8, "--count", 0]),
+    (lambda: ls.builtin("edge", 8, 8, angle=math.inf), None),
+    (lambda: ls.render(SCENE, engine="nope"), None),
+    (lambda: ls.render(SCENE, filter="box", sigma=0.3), ["--filter", "box", "--sigma", 0.3]),
+    (lambda: ls.prepare(SCENE).render("point", spp=0), None),
+    (lambda: ls.prepare(SCENE).render("point", spp=2**33), None),
+])
+def test_messages_name_options_not_cli_flags_with_true_ranges(run_cli, tmp_path, call, cli_args):
+    # They named --width/--height, --scale, --count and --sigma, said "1..=4294967295" where
+    # the limit is 32768, and listed the engines without subrows.
+    with pytest.raises(ls.Error) as e:
+        call()
+    message = str(e.value)
+    assert not FLAG.search(message), message
+    assert "4294967295" not in message, message
+    if cli_args is not None:
+        scene = "builtin:starburst" if "--count" in cli_args or "--filter" in cli_args else "builtin:edge"
+        expected = cli_error(run_cli, "render", scene, *cli_args, "-o", tmp_path / "x.png")
+        assert message == expected
+
+
+def test_the_sides_and_engines_are_stated_as_the_core_states_them():
+    with pytest.raises(ls.SceneError) as e:
+        ls.builtin("edge", 0, 8)
+    assert str(e.value) == "width: must be between 1 and 32768, got 0"
+    with pytest.raises(ls.MethodError) as e:
+        ls.render(SCENE, engine="nope")
+    assert "(expected scanline, subrows, bands or pixel)" in str(e.value)
+    with pytest.raises(ls.MethodError) as e:
+        ls.prepare(SCENE).render("point", spp=2**33)
+    assert str(e.value) == f"spp: must be at most {2**20}, got {2**33}"

@@ -474,6 +474,56 @@ def main():
             wait_idle(page, g)
             assert page.is_visible("#error"), "the same broken file fails again"
 
+        @check("the-orbit-looks-down-from-above")
+        def _():
+            # Issue 33 item 1: a positive elevation showed meshes from underneath. A cube with
+            # red top vertices and blue bottom ones shows red from above, blue from below.
+            verts = [(x, y, z) for x in (0, 1) for y in (0, 1) for z in (0, 1)]
+            obj = "".join(f"v {x} {y} {z} {'1 0 0' if y else '0 0 1'}\n" for x, y, z in verts)
+            # Faces, outward (counter-clockwise seen from outside); vertex k = 4x + 2y + z + 1.
+            obj += "f 1 2 4 3\nf 5 7 8 6\nf 1 5 6 2\nf 3 4 8 7\nf 1 3 7 5\nf 2 6 8 4\n"
+            sums = """() => {
+              const c = document.querySelector('.panel canvas.image');
+              const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+              let r = 0, b = 0; for (let k = 0; k < d.length; k += 4) { r += d[k]; b += d[k + 2]; }
+              return [r, b];
+            }"""
+            seen = {}
+            for elevation in ["20", "-20"]:
+                page.fill("#elevation", elevation)
+                page.fill("#azimuth", "30")
+                g = generation(page)
+                page.evaluate(DROP, ["colours.obj", obj])
+                wait_idle(page, g)
+                assert page.is_hidden("#error"), page.inner_text("#error")
+                seen[elevation] = page.evaluate(sums)
+            (r_up, b_up), (r_down, b_down) = seen["20"], seen["-20"]
+            # The sides shade from red to blue alike either way; the top or bottom face tips it
+            # (about 1.3x and 1.2x here; upside down, both would go the other way).
+            assert r_up > 1.1 * b_up and b_down > 1.1 * r_down, seen
+            if a.screenshots:
+                page.fill("#elevation", "20")
+                g = generation(page)
+                page.evaluate(DROP, ["colours.obj", obj])
+                wait_idle(page, g)
+                page.screenshot(path=os.path.join(a.screenshots, "web-orbit-from-above.png"))
+
+        @check("a-new-file-clears-the-old-images-at-once")
+        def _():
+            # Issue 33 item 3: the old scene's images stayed up while a new file rendered.
+            g = generation(page)
+            page.evaluate(DROP, ["tetra.obj", TETRA_OBJ])
+            wait_idle(page, g)
+            assert page.evaluate(CANVAS_PIXELS, 0)["lit"] > 1000
+            g = generation(page)
+            left = page.evaluate("""([text]) => {
+              app.loadFile('other.obj', new TextEncoder().encode(text));
+              return [...document.querySelectorAll('.panel canvas.image')].map((c) =>
+                c.getContext('2d').getImageData(0, 0, c.width, c.height).data.some((v) => v !== 0));
+            }""", [TETRA_OBJ])
+            assert left == [False] * 3, left
+            wait_idle(page, g)
+
         @check("several-files-render-together")
         def _():
             # Issue 33: only the first dropped file was read, and there was no file picker.

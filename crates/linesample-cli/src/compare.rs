@@ -154,8 +154,13 @@ pub fn compare(c: &Comparison, dir: &Path) -> Result<Vec<Row>, String> {
         )?;
     }
     write_image(&reference, &dir.join("reference.exr"), Format::Exr)?;
+    // The reference among the methods has no error map: its error is zero by definition,
+    // and its panel was a blank one labelled `|analytic - analytic|` (issue 33).
     let mut errors = vec![];
     for (img, row) in images.iter().zip(&rows) {
+        if is_reference(row) {
+            continue;
+        }
         let map = abs_error_map(img, &reference).map_err(|e| e.to_string())?;
         let heat = heatmap(
             &map,
@@ -169,14 +174,18 @@ pub fn compare(c: &Comparison, dir: &Path) -> Result<Vec<Row>, String> {
             &dir.join(format!("{}-error.png", file_label(&row.method.to_string()))),
             Format::Png,
         )?;
-        errors.push(heat);
+        errors.push((heat, row));
     }
     let zoom = (256 / c.scene.width.max(c.scene.height)).max(1);
     let mut panels: Vec<Panel> = images
         .iter()
         .zip(&rows)
         .map(|(img, r)| Panel {
-            label: r.method.to_string(),
+            label: if is_reference(r) {
+                format!("{} (reference)", r.method)
+            } else {
+                r.method.to_string()
+            },
             image: img,
         })
         .collect();
@@ -186,19 +195,26 @@ pub fn compare(c: &Comparison, dir: &Path) -> Result<Vec<Row>, String> {
     write_image(&sheet, &dir.join("sheet.png"), Format::Png)?;
     panels = errors
         .iter()
-        .zip(&rows)
         .map(|(img, r)| Panel {
             label: format!("|{} - {}|", r.method, c.reference),
             image: img,
         })
         .collect();
-    let error_sheet = contact_sheet(&panels, columns, zoom);
-    write_image(&error_sheet, &dir.join("errors.png"), Format::Png)?;
+    if !panels.is_empty() {
+        let columns = c.columns.clamp(1, panels.len() as u32);
+        let error_sheet = contact_sheet(&panels, columns, zoom);
+        write_image(&error_sheet, &dir.join("errors.png"), Format::Png)?;
+    }
     write_bytes(&dir.join("metrics.json"), metrics_json(c, &rows).as_bytes())?;
     let md = metrics_markdown(c, &rows);
     write_bytes(&dir.join("metrics.md"), md.as_bytes())?;
     out!("{md}");
     Ok(rows)
+}
+
+/// Whether `row` is the reference itself, run as one of the methods (no metrics, no map).
+fn is_reference(row: &Row) -> bool {
+    row.summary.is_none()
 }
 
 fn metrics_json(c: &Comparison, rows: &[Row]) -> String {

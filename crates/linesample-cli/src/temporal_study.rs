@@ -9,8 +9,8 @@
 //!   black → red → yellow → white, [`linesample::temporal::heat_rgb8`]);
 //! - `pixel-trace.svg`, `pixel-trace.csv`: one pixel's value over time per method and for the
 //!   reference (`--pixel I,J`, default the pixel whose reference value varies most);
-//!   `pixel-trace.png`: the same plot without text, rendered by linesample itself (each
-//!   polyline segment a thin quad of two triangles, line-sampled);
+//!   `pixel-trace.png`: the same plot, rendered by linesample itself (each polyline segment
+//!   a thin quad of two triangles, line-sampled; its text in a bitmap font);
 //! - `side-by-side.png`: an animated PNG, the reference then each method left to right.
 //!
 //! The computation (reference choice, method lists, rendering every frame) is

@@ -236,7 +236,7 @@ fn temporal_study_refuses_unknown_methods_given_explicitly() {
         .failure();
     let e = stderr_of(&a);
     assert!(
-        e.contains("--methods: entry 2 'bogus': unknown method"),
+        e.contains("error: methods: entry 2 'bogus': unknown method"),
         "{e}"
     );
     let a = linesample()

@@ -346,7 +346,7 @@ fn mesh_files_render_directly_with_camera_options() {
     for fov in ["0", "180", "-5"] {
         let err = render_fails(elsewhere.path(), &[&obj, &format!("--fov={fov}")]);
         assert!(
-            err.contains("--fov must be in (0, 180) degrees, got"),
+            err.contains("error: fov must be in (0, 180) degrees, got"),
             "{err}"
         );
     }
@@ -484,7 +484,10 @@ fn bad_meshes_and_misplaced_camera_options_are_one_line_errors() {
         dir.path(),
         &[&pyr, "--camera", "orthographic", "--fov", "30"],
     );
-    assert!(e.contains("--fov applies to a perspective camera"), "{e}");
+    assert!(
+        e.contains("error: fov applies to a perspective camera"),
+        "{e}"
+    );
 }
 
 /// Issue 33: `--threads 5000` on a 256² image ran for minutes. More threads than cores are
@@ -673,6 +676,62 @@ fn compare_writes_images_error_maps_sheet_and_metrics() {
     assert!(rmse(0) < rmse(1), "line {} vs regular {}", rmse(0), rmse(1));
 }
 
+/// Issue 33: with the reference among the methods (`analytic` both), its error panel was a
+/// blank one labelled `|analytic - analytic|`. It has no error map now, and its image panel
+/// says it is the reference; the error sheet holds the other methods alone.
+#[test]
+fn compare_draws_no_error_map_for_the_reference_itself() {
+    let dir = tempfile::tempdir().unwrap();
+    linesample()
+        .args([
+            "compare",
+            "builtin:starburst",
+            "--width",
+            "24",
+            "--height",
+            "24",
+            "--methods",
+            "line,analytic",
+            "--reference",
+            "analytic",
+            "-o",
+        ])
+        .arg(dir.path())
+        .assert()
+        .success();
+    assert!(dir.path().join("line-error.png").exists());
+    assert!(!dir.path().join("analytic-error.png").exists());
+    let width = |f: &str| {
+        let d = png::Decoder::new(std::fs::File::open(dir.path().join(f)).unwrap());
+        d.read_info().unwrap().info().width
+    };
+    // Two panels in the image sheet, one in the error sheet.
+    assert!(
+        width("sheet.png") > width("errors.png") * 3 / 2,
+        "{} {}",
+        width("sheet.png"),
+        width("errors.png")
+    );
+    // Only the reference: no error sheet at all.
+    let only = dir.path().join("only");
+    linesample()
+        .args([
+            "compare",
+            "builtin:starburst",
+            "--width",
+            "24",
+            "--height",
+            "24",
+            "--methods",
+            "analytic",
+            "-o",
+        ])
+        .arg(&only)
+        .assert()
+        .success();
+    assert!(only.join("sheet.png").exists() && !only.join("errors.png").exists());
+}
+
 #[test]
 fn engine_flag_is_validated() {
     let dir = tempfile::tempdir().unwrap();
@@ -779,7 +838,11 @@ fn sizes_are_blamed_where_they_were_set_and_a_scene_is_not_an_animation() {
         "{err}"
     );
     let err = render_fails(dir.path(), &[&scene, "--width", "50000"]);
-    assert!(err.starts_with("error: --width/--height: width: "), "{err}");
+    // The option's size: no file named, and the option by its name (every front end has it).
+    assert!(
+        err.starts_with("error: width: must be between 1 and "),
+        "{err}"
+    );
     linesample()
         .args(["render", &scene, "--width", "30", "-q", "-o"])
         .arg(dir.path().join("ok.exr"))
@@ -1274,7 +1337,7 @@ fn count_zero_is_refused_alike_by_every_builtin_that_reads_it() {
         assert_eq!(
             e.trim_end(),
             format!(
-                "error: built-in scene '{scene}': --count is {meaning} and must be at least {min} (got {below})"
+                "error: built-in scene '{scene}': count is {meaning} and must be at least {min} (got {below})"
             )
         );
     }
@@ -1364,7 +1427,7 @@ fn scale_enlarges_a_pixel_space_scene_where_width_crops_it() {
     let fails = tempfile::tempdir().unwrap();
     let e = render_fails(fails.path(), &[&small, "--scale", "0", "-q"]);
     assert!(
-        e.starts_with("error: --scale: must be a finite number above 0"),
+        e.starts_with("error: scale: must be a finite number above 0"),
         "{e}"
     );
 }

@@ -111,9 +111,7 @@ pub struct Loaded {
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum SourceError {
     /// View options were given for a built-in scene.
-    #[error(
-        "built-in scene '{0}' is in pixel space: camera, --shade and --cull options do not apply"
-    )]
+    #[error("built-in scene '{0}' is in pixel space: camera, shade and cull options do not apply")]
     BuiltinView(String),
     /// The built-in scene could not be generated (unknown name, bad option).
     #[error(transparent)]
@@ -130,7 +128,7 @@ pub enum SourceError {
     #[error("{0}")]
     File(#[from] LoadError),
     /// The image size (after the overrides) is invalid.
-    #[error("--width/--height: {0}")]
+    #[error("{0}")]
     ImageSize(SceneError),
     /// The file's own image size is invalid.
     #[error("{path}: {source}")]
@@ -141,13 +139,13 @@ pub enum SourceError {
         source: SceneError,
     },
     /// View options were given for a pixel-space JSON scene.
-    #[error("{0}: the scene is in pixel space (\"camera\": null): camera, --shade and --cull options need a camera scene or meshes")]
+    #[error("{0}: the scene is in pixel space (\"camera\": null): camera, shade and cull options need a camera scene or meshes")]
     PixelSpaceView(String),
     /// The camera request could not be resolved.
     #[error("{0}")]
     Camera(String),
     /// The scale factor is invalid or makes the image too large.
-    #[error("--{0}")]
+    #[error("{0}")]
     Scale(SceneError),
 }
 
@@ -335,11 +333,11 @@ pub fn animation_desc(
         builtin_animation(name, request)?
     } else {
         let given = [
-            ("--width", request.width.is_some()),
-            ("--height", request.height.is_some()),
-            ("--angle", request.angle.is_some()),
-            ("--step", request.step.is_some()),
-            ("--count", request.count.is_some()),
+            ("width", request.width.is_some()),
+            ("height", request.height.is_some()),
+            ("angle", request.angle.is_some()),
+            ("step", request.step.is_some()),
+            ("count", request.count.is_some()),
         ];
         if let Some((flag, _)) = given.iter().find(|g| g.1) {
             return Err(AnimationSourceError::BuiltinOnly(flag));
@@ -483,7 +481,7 @@ mod tests {
             assert_eq!(e, SourceError::BuiltinView("edge".into()));
             assert_eq!(
                 e.to_string(),
-                "built-in scene 'edge' is in pixel space: camera, --shade and --cull options do not apply"
+                "built-in scene 'edge' is in pixel space: camera, shade and cull options do not apply"
             );
         }
     }
@@ -520,7 +518,7 @@ mod tests {
         };
         let e = load(&path, &o).unwrap_err();
         assert!(matches!(e, SourceError::ImageSize(_)), "{e:?}");
-        assert!(e.to_string().starts_with("--width/--height: "), "{e}");
+        assert!(e.to_string().starts_with("width: "), "{e}");
     }
 
     #[test]
@@ -693,7 +691,7 @@ mod tests {
         let e = load_animation(&spec, &request, |_| {}).unwrap_err();
         assert_eq!(
             e.to_string(),
-            "--width applies to built-in animations only (edit the file's keys instead)"
+            "width applies to built-in animations only (edit the file's keys instead)"
         );
         let from_file = AnimationOptions {
             frames: Some(2),

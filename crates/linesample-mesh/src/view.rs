@@ -155,7 +155,7 @@ pub fn resolve(
     // eye at infinity and be blamed on it ("camera.eye: [NaN, NaN, inf]").
     if let Some(fov) = req.fov_y_deg {
         if !(fov.is_finite() && fov > 0.0 && fov < 180.0) {
-            return Err(format!("--fov must be in (0, 180) degrees, got {fov}"));
+            return Err(format!("fov must be in (0, 180) degrees, got {fov}"));
         }
     }
     let default_target = sphere.map_or(DVec3::ZERO, |s| s.center);
@@ -194,7 +194,7 @@ pub fn resolve(
         },
         Kind::Orthographic => {
             if req.fov_y_deg.is_some() {
-                return Err("--fov applies to a perspective camera".into());
+                return Err("fov applies to a perspective camera".into());
             }
             // Keep the framing at the target: the perspective view's height there.
             let height = match base {

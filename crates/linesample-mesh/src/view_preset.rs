@@ -133,7 +133,7 @@ pub fn apply(
     sphere: Option<&Sphere>,
 ) -> Result<(), String> {
     if req.eye.is_some() {
-        return Err("--view and --eye both say where the eye is: give one".into());
+        return Err("view and eye both say where the eye is: give one".into());
     }
     let (dir, cam_up) = preset.direction(up);
     let target = req

@@ -241,7 +241,7 @@ fn scale_resizes_as_the_cli_does() {
     assert_eq!((scaled.width, scaled.height), (40, 32));
     let e = render(Input::Builtin("checker"), &opts(r#"{"scale": 0}"#)).unwrap_err();
     assert!(
-        e.starts_with("--scale: must be a finite number above 0"),
+        e.starts_with("scale: must be a finite number above 0"),
         "{e}"
     );
 }

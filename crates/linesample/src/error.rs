@@ -57,7 +57,7 @@ pub enum MethodError {
     #[error("unknown sampler '{0}' (expected stratified, random or grid)")]
     UnknownSampler(String),
     /// No engine has this name.
-    #[error("unknown engine '{0}' (expected scanline, pixel or bands)")]
+    #[error("unknown engine '{0}' (expected {expected})", expected = ENGINE_NAMES)]
     UnknownEngine(String),
     /// The method needs a radially symmetric filter and was given another.
     #[error("{method} needs a radially symmetric filter (gaussian); {filter} is separable")]
@@ -113,7 +113,9 @@ pub enum MethodError {
         supported: &'static str,
     },
     /// A piece cap on a moving scene.
-    #[error("the scene moves and a cap on the pieces per sample (--max-pieces) does not apply to motion blur yet")]
+    #[error(
+        "the scene moves and a cap on the pieces per sample does not apply to motion blur yet"
+    )]
     MotionCap,
 }
 
@@ -121,6 +123,10 @@ pub enum MethodError {
 /// is a layer above; a test there checks that they agree).
 pub(crate) const METHOD_NAMES: &str =
     "line, line:corrected, line:hybrid, regular, analytic, point or point:SPP[:SAMPLER]";
+
+/// The engine names as [`MethodError::UnknownEngine`] lists them (`crate::engine::Engine::ALL`
+/// is a layer above; a test there checks that they agree: the list once left out `subrows`).
+pub(crate) const ENGINE_NAMES: &str = "scanline, subrows, bands or pixel";
 
 /// Why a render could not start.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -149,17 +155,17 @@ pub enum BuiltinError {
         /// The names there are, comma-separated.
         expected: String,
     },
-    /// A shaping parameter that must be finite is not; names the options as the CLI spells
-    /// them (`--angle and --offset`, `--step`).
+    /// A shaping parameter that must be finite is not; names the options as every front end
+    /// calls them (`angle and offset`, `step`).
     #[error("{0} must be finite")]
     NotFinite(&'static str),
     /// A size override is out of range (checked before generating).
-    #[error("--width/--height: {0}")]
+    #[error("{0}")]
     Size(String),
     /// A count below the scene's minimum (every built-in that reads `count` refuses one the
     /// same way).
     #[error(
-        "built-in scene '{name}': --count is {meaning} and must be at least {min} (got {count})"
+        "built-in scene '{name}': count is {meaning} and must be at least {min} (got {count})"
     )]
     Count {
         /// The built-in's name.

@@ -32,9 +32,65 @@ pub struct Plot {
 const W: f64 = 800.0;
 const H: f64 = 500.0;
 const LEFT: f64 = 70.0;
+/// The margin right of the frame without a legend; the legend sits beyond it, outside the
+/// frame, so that it never covers a curve (it was drawn over them, inside the frame).
 const RIGHT: f64 = 20.0;
 const TOP: f64 = 40.0;
 const BOTTOM: f64 = 50.0;
+/// Legend: a 20 px stroke, 6 px, then the name in the 8 px bitmap font (the SVG's 12 px
+/// sans-serif is narrower), names cut to [`LEGEND_CHARS`].
+const LEGEND_STROKE: f64 = 20.0;
+const LEGEND_GAP: f64 = 6.0;
+const LEGEND_CHARS: usize = 24;
+/// The title's room: the image's width less 10 px each side.
+const TITLE_ROOM: u32 = W as u32 - 20;
+
+/// `s` cut to `n` characters, the last three of them dots when it is longer.
+fn cut(s: &str, n: usize) -> String {
+    if s.chars().count() <= n {
+        return s.to_string();
+    }
+    s.chars()
+        .take(n.saturating_sub(3))
+        .chain("...".chars())
+        .collect()
+}
+
+/// The title as drawn, and its bitmap font scale: 2 when it fits [`TITLE_ROOM`], else 1, cut
+/// to fit at 1 (a long scene path ran off both edges).
+fn fitted_title(title: &str) -> (String, u32) {
+    if text::width(title, 2) <= TITLE_ROOM {
+        return (title.to_string(), 2);
+    }
+    (cut(title, (TITLE_ROOM / 8) as usize), 1)
+}
+
+/// The legend's names as drawn.
+fn legend_names(plot: &Plot) -> Vec<String> {
+    plot.series
+        .iter()
+        .map(|s| cut(&s.name, LEGEND_CHARS))
+        .collect()
+}
+
+/// Where the legend starts: right of the frame, past [`RIGHT`].
+fn legend_x(plot: &Plot) -> f64 {
+    W - legend_width(plot)
+}
+
+/// The legend's width with its margins (0 without series).
+fn legend_width(plot: &Plot) -> f64 {
+    let longest = legend_names(plot)
+        .iter()
+        .map(|n| text::width(n, 1))
+        .max()
+        .unwrap_or(0);
+    if plot.series.is_empty() {
+        0.0
+    } else {
+        LEGEND_STROKE + LEGEND_GAP + f64::from(longest) + 10.0
+    }
+}
 
 /// A distinguishable palette (linear RGB) for series.
 pub const PALETTE: [[f64; 3]; 6] = [
@@ -51,6 +107,8 @@ struct Frame {
     x1: f64,
     y0: f64,
     y1: f64,
+    /// The frame's right edge in pixels (left of the legend).
+    right: f64,
 }
 
 impl Frame {
@@ -74,10 +132,11 @@ impl Frame {
             x1: x1.max(x0 + 1e-12),
             y0: y0 - pad,
             y1: y1 + pad,
+            right: W - RIGHT - legend_width(plot),
         }
     }
     fn px(&self, x: f64) -> f64 {
-        LEFT + (x - self.x0) / (self.x1 - self.x0) * (W - LEFT - RIGHT)
+        LEFT + (x - self.x0) / (self.x1 - self.x0) * (self.right - LEFT)
     }
     fn py(&self, y: f64) -> f64 {
         H - BOTTOM - (y - self.y0) / (self.y1 - self.y0) * (H - TOP - BOTTOM)
@@ -128,7 +187,7 @@ pub fn to_svg(plot: &Plot) -> String {
         let _ = writeln!(
             s,
             r##"<line x1="{LEFT}" y1="{y:.2}" x2="{}" y2="{y:.2}" stroke="#ddd"/><text x="{}" y="{:.2}" text-anchor="end">{}</text>"##,
-            W - RIGHT,
+            f.right,
             LEFT - 6.0,
             y + 4.0,
             fmt_tick(t)
@@ -137,9 +196,10 @@ pub fn to_svg(plot: &Plot) -> String {
     let _ = writeln!(
         s,
         r#"<rect x="{LEFT}" y="{TOP}" width="{}" height="{}" fill="none" stroke="black"/>"#,
-        W - LEFT - RIGHT,
+        f.right - LEFT,
         H - TOP - BOTTOM
     );
+    let (names, lx) = (legend_names(plot), legend_x(plot));
     for (k, series) in plot.series.iter().enumerate() {
         let pts: Vec<String> = series
             .points
@@ -155,20 +215,21 @@ pub fn to_svg(plot: &Plot) -> String {
         let ly = TOP + 18.0 + 16.0 * k as f64;
         let _ = writeln!(
             s,
-            r#"<line x1="{}" y1="{ly}" x2="{}" y2="{ly}" stroke="{}" stroke-width="2"/><text x="{}" y="{}">{}</text>"#,
-            LEFT + 10.0,
-            LEFT + 30.0,
+            r#"<line x1="{lx}" y1="{ly}" x2="{}" y2="{ly}" stroke="{}" stroke-width="2"/><text x="{}" y="{}">{}</text>"#,
+            lx + LEGEND_STROKE,
             rgb(series.color),
-            LEFT + 36.0,
+            lx + LEGEND_STROKE + LEGEND_GAP,
             ly + 4.0,
-            escape(&series.name)
+            escape(&names[k])
         );
     }
+    let (title, scale) = fitted_title(&plot.title);
     let _ = writeln!(
         s,
-        r#"<text x="{}" y="24" text-anchor="middle" font-size="16">{}</text>"#,
+        r#"<text x="{}" y="24" text-anchor="middle" font-size="{}">{}</text>"#,
         W / 2.0,
-        escape(&plot.title)
+        if scale == 2 { 16 } else { 12 },
+        escape(&title)
     );
     let _ = writeln!(
         s,
@@ -242,15 +303,10 @@ pub fn to_image(plot: &Plot) -> Image {
         ));
     }
     for t in Frame::ticks(f.y0, f.y1) {
-        tris.extend(segment(
-            (LEFT, f.py(t)),
-            (W - RIGHT, f.py(t)),
-            1.0,
-            3.0,
-            grey,
-        ));
+        tris.extend(segment((LEFT, f.py(t)), (f.right, f.py(t)), 1.0, 3.0, grey));
     }
-    let (l, r, t, b) = (LEFT, W - RIGHT, TOP, H - BOTTOM);
+    let (l, r, t, b) = (LEFT, f.right, TOP, H - BOTTOM);
+    let lx = legend_x(plot);
     for (a, c) in [
         ((l, t), (r, t)),
         ((r, t), (r, b)),
@@ -272,8 +328,8 @@ pub fn to_image(plot: &Plot) -> Image {
         }
         let ly = TOP + 18.0 + 16.0 * k as f64;
         tris.extend(segment(
-            (LEFT + 10.0, ly),
-            (LEFT + 30.0, ly),
+            (lx, ly),
+            (lx + LEGEND_STROKE, ly),
             2.0,
             0.0,
             s.color,
@@ -298,8 +354,9 @@ pub fn to_image(plot: &Plot) -> Image {
         }
     };
     let ink = [0.0; 3];
-    let title_x = (W as i64 - text::width(&plot.title, 2) as i64) / 2;
-    text::draw(&mut img, title_x, 10, &plot.title, 2, ink);
+    let (title, scale) = fitted_title(&plot.title);
+    let title_x = (W as i64 - text::width(&title, scale) as i64) / 2;
+    text::draw(&mut img, title_x, 10, &title, scale, ink);
     let xl = (W as i64 - text::width(&plot.x_label, 1) as i64) / 2;
     text::draw(&mut img, xl, H as i64 - 18, &plot.x_label, 1, ink);
     text::draw(&mut img, 4, TOP as i64 - 14, &plot.y_label, 1, ink);
@@ -325,13 +382,13 @@ pub fn to_image(plot: &Plot) -> Image {
             ink,
         );
     }
-    for (k, s) in plot.series.iter().enumerate() {
+    for (k, name) in legend_names(plot).iter().enumerate() {
         let ly = TOP + 18.0 + 16.0 * k as f64;
         text::draw(
             &mut img,
-            (LEFT + 36.0) as i64,
+            (lx + LEGEND_STROKE + LEGEND_GAP) as i64,
             ly as i64 - 4,
-            &s.name,
+            name,
             1,
             ink,
         );
@@ -374,6 +431,52 @@ mod tests {
             .filter(|p| p[2] > 0.6 && p[0] < 0.2)
             .count();
         assert!(blueish > 100, "{blueish}");
+    }
+
+    /// Issue 33: the pixel trace's title ran off the image and its legend covered the curves.
+    /// The title fits the image at its scale, and the legend starts right of the frame (and
+    /// of every curve, which stays inside it), in both the SVG and the PNG layout.
+    #[test]
+    fn the_title_fits_and_the_legend_is_beside_the_curves() {
+        let mut plot = sample();
+        plot.title = format!("{}: pixel (12, 34) over time", "/a/long/path/".repeat(12));
+        plot.series.push(Series {
+            name: "point:256:stochastic-with-a-long-name".into(),
+            color: PALETTE[1],
+            points: vec![(0.0, 1.0), (2.0, 0.5)],
+        });
+        let (title, scale) = fitted_title(&plot.title);
+        assert_eq!(scale, 1);
+        assert!(text::width(&title, scale) <= TITLE_ROOM && title.ends_with("..."));
+        assert_eq!(fitted_title("short"), ("short".to_string(), 2));
+        let f = Frame::of(&plot);
+        assert!(f.px(f.x1) <= f.right + 1e-9 && f.right < legend_x(&plot));
+        let widest = legend_names(&plot).iter().map(|n| text::width(n, 1)).max();
+        assert!(legend_x(&plot) + LEGEND_STROKE + LEGEND_GAP + f64::from(widest.unwrap()) <= W);
+        // In the PNG, the series' colour right of the frame is the legend's stroke alone (red
+        // well above green: the 2 px stroke blends with the white around it; text is black).
+        let img = to_image(&plot);
+        let red = |x: u32, y: u32| {
+            let p = img.pixels[(y * img.width + x) as usize];
+            p[0] - p[1] > 0.3
+        };
+        let beside: Vec<(u32, u32)> = (0..img.height)
+            .flat_map(|y| (f.right.ceil() as u32 + 2..img.width).map(move |x| (x, y)))
+            .filter(|&(x, y)| red(x, y))
+            .collect();
+        let ly = TOP + 18.0 + 16.0;
+        assert!(!beside.is_empty());
+        assert!(
+            beside
+                .iter()
+                .all(|&(x, y)| (f64::from(y) - ly).abs() < 3.0
+                    && f64::from(x) >= legend_x(&plot) - 2.0),
+            "{:?}",
+            &beside[..beside.len().min(5)]
+        );
+        let svg = to_svg(&plot);
+        assert!(svg.contains(&format!(r#"<line x1="{}""#, legend_x(&plot))));
+        assert!(svg.contains("font-size=\"12\">") && svg.contains(&escape(&title)));
     }
 
     #[test]

@@ -10,11 +10,11 @@ use crate::scene::SceneDesc;
 pub const ANIMATIONS: [(&str, &str); 5] = [
     (
         "starburst-rotate",
-        "the Fig. 5 starburst turning 0.1° a frame about its apex (--step degrees)",
+        "the Fig. 5 starburst turning 0.1° a frame about its apex (step degrees)",
     ),
     (
         "comb-slide",
-        "the Fig. 6 comb sliding right 0.05 px a frame (--step pixels)",
+        "the Fig. 6 comb sliding right 0.05 px a frame (step pixels)",
     ),
     (
         "corner-enter",
@@ -26,7 +26,7 @@ pub const ANIMATIONS: [(&str, &str); 5] = [
     ),
     (
         "edge-creep",
-        "one straight edge at --angle (default 45°) moving along its normal 0.01 px a frame",
+        "one straight edge at angle (default 45°) moving along its normal 0.01 px a frame",
     ),
 ];
 
@@ -50,7 +50,7 @@ pub struct AnimationOptions {
 /// Generates the named built-in animation; errors for an unknown name or a non-finite
 /// angle or step.
 pub fn builtin_animation(name: &str, o: &AnimationOptions) -> Result<AnimationDesc, BuiltinError> {
-    for (what, v) in [("--angle", o.angle), ("--step", o.step)] {
+    for (what, v) in [("angle", o.angle), ("step", o.step)] {
         if v.is_some_and(|v| !v.is_finite()) {
             return Err(BuiltinError::NotFinite(what));
         }
@@ -204,7 +204,7 @@ mod tests {
             ..Default::default()
         };
         let e = builtin_animation("edge-creep", &o).unwrap_err();
-        assert_eq!(e.to_string(), "--step must be finite");
+        assert_eq!(e.to_string(), "step must be finite");
     }
 
     #[test]

@@ -45,7 +45,7 @@ pub struct BuiltinOptions {
 pub const BUILTINS: [(&str, &str); 7] = [
     (
         "edge",
-        "one straight edge through the image centre (--angle, --offset)",
+        "one straight edge through the image centre (angle, offset)",
     ),
     (
         "starburst",
@@ -57,19 +57,19 @@ pub const BUILTINS: [(&str, &str); 7] = [
     ),
     (
         "checker",
-        "a geometric checkerboard (--angle, --offset, --count = square size)",
+        "a geometric checkerboard (angle, offset, count = square size)",
     ),
     (
         "tiles",
-        "a watertight one-colour mesh, some edges on pixel centres (--angle, --offset)",
+        "a watertight one-colour mesh, some edges on pixel centres (angle, offset)",
     ),
     (
         "random",
-        "random thin triangles, deterministic (--count triangles, default 1000; --offset)",
+        "random thin triangles, deterministic (count triangles, default 1000; offset)",
     ),
     (
         "deep",
-        "large sloped triangles overlapping ~120 deep, most hidden (--count, default 1000)",
+        "large sloped triangles overlapping ~120 deep, most hidden (count, default 1000)",
     ),
 ];
 
@@ -80,22 +80,22 @@ pub const BUILTINS: [(&str, &str); 7] = [
 pub const MOVING_BUILTINS: [(&str, &str); 3] = [
     (
         "spin",
-        "the starburst turning 8° over the shutter (--angle, --offset, --count spikes)",
+        "the starburst turning 8° over the shutter (angle, offset, count spikes)",
     ),
     (
         "slide",
-        "the comb sliding 9.5 px to the right over the shutter (--offset, --count teeth)",
+        "the comb sliding 9.5 px to the right over the shutter (offset, count teeth)",
     ),
     (
         "swap",
-        "two triangles passing each other and swapping depth order mid-shutter (--offset)",
+        "two triangles passing each other and swapping depth order mid-shutter (offset)",
     ),
 ];
 
 /// Generates the named scene; errors for an unknown name or a non-finite angle or offset.
 pub fn generate(name: &str, o: &BuiltinOptions) -> Result<SceneDesc, BuiltinError> {
     if !o.angle.is_finite() || !o.offset.is_finite() {
-        return Err(BuiltinError::NotFinite("--angle and --offset"));
+        return Err(BuiltinError::NotFinite("angle and offset"));
     }
     // Sizes and counts are checked before anything is generated (the scene's own
     // validation comes after, and would come after the allocation).
@@ -267,7 +267,7 @@ mod tests {
             assert_eq!(
                 e.to_string(),
                 format!(
-                    "built-in scene '{name}': --count is {meaning} and must be at least {min} (got {})",
+                    "built-in scene '{name}': count is {meaning} and must be at least {min} (got {})",
                     min - 1
                 )
             );

@@ -389,7 +389,7 @@ mod tests {
             ..Default::default()
         };
         let e = generate("edge", &nan).unwrap_err();
-        assert_eq!(e.to_string(), "--angle and --offset must be finite");
+        assert_eq!(e.to_string(), "angle and offset must be finite");
     }
 
     #[test]

@@ -12,7 +12,7 @@ use std::sync::Arc;
 /// The textured built-ins: name and one-line description.
 pub const TEXTURED_BUILTINS: [(&str, &str); 1] = [(
     "texture-checker",
-    "two textured quads: a 1-texel checkerboard minified 8× (left) and an 8×8 one magnified 8× with a linear sampler (right), both turned by 7° + --angle",
+    "two textured quads: a 1-texel checkerboard minified 8× (left) and an 8×8 one magnified 8× with a linear sampler (right), both turned by 7° + angle",
 )];
 
 /// Level-0 texels per pixel of the minified quad (the "minified eight times").
@@ -33,7 +33,7 @@ const MINIFIED_SIDE: u32 = 512;
 /// (default 128 × 64), turned by `o.angle`.
 pub fn generate_textured(name: &str, o: &BuiltinOptions) -> Result<Scene, BuiltinError> {
     if !o.angle.is_finite() {
-        return Err(BuiltinError::NotFinite("--angle"));
+        return Err(BuiltinError::NotFinite("angle"));
     }
     let (width, height) = (o.width.unwrap_or(128), o.height.unwrap_or(64));
     check_image_size(width, height).map_err(|e| BuiltinError::Size(e.to_string()))?;

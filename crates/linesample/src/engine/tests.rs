@@ -545,3 +545,20 @@ fn weighted_chunks_are_each_visited_once_largest_first() {
         }
     }
 }
+
+/// The unknown-engine message lists every engine of the registry, in its order (it once
+/// left out `subrows`, which Python users then could not find).
+#[test]
+fn the_unknown_engine_message_lists_every_engine() {
+    let names: Vec<_> = Engine::ALL.iter().map(|e| e.name()).collect();
+    let (init, last) = names.split_at(names.len() - 1);
+    assert_eq!(
+        crate::error::ENGINE_NAMES,
+        format!("{} or {}", init.join(", "), last[0])
+    );
+    let e = "fast".parse::<Engine>().unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "unknown engine 'fast' (expected scanline, subrows, bands or pixel)"
+    );
+}

@@ -280,7 +280,7 @@ pub enum FilterError {
     #[error("gaussian sigma must be between 0.01·radius and 100·radius, got {0}")]
     Sigma(f64),
     /// σ was given for a family that has none.
-    #[error("--sigma applies to the gaussian filter only, not to '{0}'")]
+    #[error("sigma applies to the gaussian filter only, not to '{0}'")]
     SigmaNotApplicable(&'static str),
 }
 

@@ -33,10 +33,10 @@ pub const FALLBACK_GRID: u32 = 32;
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum StudyError {
     /// `grid:K` with a `K` that is not a whole number.
-    #[error("--reference {0}: grid:K needs a whole number K")]
+    #[error("reference {0}: grid:K needs a whole number K")]
     GridNotANumber(String),
     /// `grid:K` with `K` out of range.
-    #[error("--reference {spec}: K must be between 1 and {max}")]
+    #[error("reference {spec}: K must be between 1 and {max}")]
     GridOutOfRange {
         /// The spec as given.
         spec: String,
@@ -44,13 +44,13 @@ pub enum StudyError {
         max: u32,
     },
     /// A reference spec that names no method nor stand-in.
-    #[error("--reference: {0} (or edge-exact, grid:K)")]
+    #[error("reference: {0} (or edge-exact, grid:K)")]
     UnknownReference(String),
     /// An empty entry (1-based) in a method list.
-    #[error("--methods: entry {0} is empty")]
+    #[error("methods: entry {0} is empty")]
     EmptyMethod(usize),
     /// An entry (1-based) that names no method.
-    #[error("--methods: entry {index} '{item}': {message}")]
+    #[error("methods: entry {index} '{item}': {message}")]
     UnknownMethod {
         /// 1-based position in the list.
         index: usize,
@@ -60,7 +60,7 @@ pub enum StudyError {
         message: String,
     },
     /// A method list with no method this build knows.
-    #[error("--methods: no method to run")]
+    #[error("methods: no method to run")]
     NoMethods,
     /// A method could not render.
     #[error("{0}")]
@@ -310,7 +310,7 @@ mod tests {
         assert_eq!(e, StudyError::GridNotANumber("grid:x".into()));
         assert_eq!(
             e.to_string(),
-            "--reference grid:x: grid:K needs a whole number K"
+            "reference grid:x: grid:K needs a whole number K"
         );
         for k in [0, reference::MAX_GRID + 1] {
             let e = parse_reference(&format!("grid:{k}")).unwrap_err();
@@ -318,7 +318,7 @@ mod tests {
             assert_eq!(
                 e.to_string(),
                 format!(
-                    "--reference grid:{k}: K must be between 1 and {}",
+                    "reference grid:{k}: K must be between 1 and {}",
                     reference::MAX_GRID
                 )
             );
@@ -340,7 +340,7 @@ mod tests {
             "{e:?}"
         );
         assert!(
-            e.to_string().starts_with("--methods: entry 2 'nope': "),
+            e.to_string().starts_with("methods: entry 2 'nope': "),
             "{e}"
         );
         assert_eq!(
