@@ -19,8 +19,8 @@
 //! too (nested in the same pool); every frame is a pure function of its scene and options,
 //! so the output does not depend on the thread count.
 
+use crate::args::FilterArgs;
 use crate::output;
-use crate::FilterArgs;
 use clap::Args;
 use linesample::animation::AnimationOptions;
 use linesample::animation::{Animation, AnimationDesc};
@@ -160,7 +160,7 @@ pub struct AnimateArgs {
     /// Memory the frames being rendered at once may use (one per worker thread), estimated
     /// before any is rendered; e.g. 512M, 8G. A larger run is refused with the estimate
     /// (fewer --threads need less).
-    #[arg(long, default_value = "8G", value_parser = crate::parse_bytes)]
+    #[arg(long, default_value = "8G", value_parser = crate::budget::parse_bytes)]
     max_memory: u64,
     /// No progress bar.
     #[arg(short, long)]
@@ -292,9 +292,9 @@ pub fn run(a: AnimateArgs) -> Result<(), String> {
     // Frame 0 rather than the base: with a shutter, it moves (the motion's lists count).
     let one = linesample::render::memory_estimate(&anim.frame(0), &options);
     let at_once = rayon::current_num_threads().min(anim.frames() as usize) as u64;
-    crate::check_budget(
+    crate::budget::check_budget(
         &format!("rendering {at_once} frames at once"),
-        &crate::estimate_parts(&one, at_once),
+        &crate::budget::estimate_parts(&one, at_once),
         a.max_memory,
     )?;
     // Everything that can refuse the run is checked on the first frame, before the folder or

@@ -1,9 +1,9 @@
 //! `linesample compare` and `linesample figure`: several methods on one scene, measured
 //! against a reference, written as images, error maps, a contact sheet and metric tables.
 
+use crate::args::{load_scene, BuiltinArgs, FilterArgs, SizeArgs, ViewArgs};
 use crate::output::{file_label, write_bytes, write_image, Format};
 use crate::report::sheet::{contact_sheet, Panel};
-use crate::{load_scene, BuiltinArgs, FilterArgs, SizeArgs, ViewArgs};
 use clap::Args;
 use linesample::compare::{self, Outcome, Row, Stage};
 use linesample::metrics::{abs_error_map, heatmap, Colormap};

@@ -1,8 +1,8 @@
 //! `linesample edge-study`: the paper's Fig. 4, pixel value against edge distance.
 
+use crate::args::FilterArgs;
 use crate::output::write_bytes;
 use crate::report::plot::{self, Plot, Series, PALETTE};
-use crate::FilterArgs;
 use clap::Args;
 use linesample::study::{distances_through, edge_study, summarize, EdgePoint};
 use linesample::{Method, RenderOptions};

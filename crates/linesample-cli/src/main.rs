@@ -14,7 +14,9 @@ macro_rules! outln {
 mod stdout;
 
 mod animate;
+mod args;
 mod bench;
+mod budget;
 mod compare;
 mod edge_study;
 mod frontier;
@@ -22,14 +24,12 @@ mod output;
 mod report;
 mod temporal_study;
 
+use args::{load_scene, BuiltinArgs, FilterArgs, SizeArgs, ViewArgs};
+use budget::{check_memory, parse_bytes};
 use clap::{Args, Parser, Subcommand};
 use linesample::builtin;
-use linesample::filter::{FilterKind, FilterSpec};
 use linesample::visibility::cap::PieceCap;
-use linesample::{Engine, Method, RenderOptions, Scene};
-use linesample_mesh::source::{self, BuiltinShape, LoadOptions, Shade};
-use linesample_mesh::view::{CameraRequest, Kind};
-use linesample_mesh::view_preset::ViewPreset;
+use linesample::{Engine, Method, RenderOptions};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -86,284 +86,12 @@ enum Command {
     Frontier(frontier::FrontierArgs),
 }
 
-/// Options that shape a built-in scene.
-#[derive(Args, Clone, Default)]
-pub struct BuiltinArgs {
-    /// Rotation or edge direction in degrees, from +x towards +y (clockwise on screen);
-    /// default 0.
-    #[arg(long, allow_negative_numbers = true)]
-    angle: Option<f64>,
-    /// Sub-pixel shift in pixels: of the edge along its normal (edge), along x (comb, slide), along
-    /// (1, 1) (starburst, spin, checker, tiles, random, deep, swap); default 0.
-    #[arg(long, allow_negative_numbers = true)]
-    offset: Option<f64>,
-    /// Spikes (starburst, spin), teeth (comb, slide), square size in pixels (checker), cell size in pixels
-    /// (tiles) or triangles (random, deep); at least 1 (tiles: 2).
-    #[arg(long)]
-    count: Option<u32>,
-}
-
-/// The image size of a scene that is loaded (render, compare).
-#[derive(Args, Clone, Default)]
-pub struct SizeArgs {
-    /// Image width in pixels. A built-in is generated at this size; a JSON scene in pixel
-    /// space keeps its vertices where they are, so a smaller width crops it and a larger
-    /// one shows more of the plane (to enlarge the picture, use --scale); under a camera the
-    /// view keeps its vertical extent.
-    #[arg(long)]
-    width: Option<u32>,
-    /// Image height in pixels (as --width).
-    #[arg(long)]
-    height: Option<u32>,
-    /// Resize the image by this factor, content and all, after --width/--height: pixel-space
-    /// vertices follow the frame (--scale 2 renders a scene at twice its resolution), a
-    /// camera keeps its view. Sides are rounded to whole pixels.
-    #[arg(long)]
-    scale: Option<f64>,
-}
-
-/// Camera and shading options for world-space scenes (JSON with a camera or meshes, and
-/// mesh files).
-#[derive(Args, Clone, Default)]
-pub struct ViewArgs {
-    /// Projection (default: the scene's, else perspective).
-    #[arg(long, value_parser = ["perspective", "orthographic"])]
-    camera: Option<String>,
-    /// A named view, framed: `front` (from +Z, or −Y for STL), `back`, `left`, `right`,
-    /// `top`, `bottom`, or `iso` (above front-right, the three-quarter view that a mesh
-    /// without a camera gets by default). Up is +Y, or +Z for STL; replaces the file's camera.
-    #[arg(long, value_parser = ViewPreset::parse, conflicts_with = "eye")]
-    view: Option<ViewPreset>,
-    /// Eye position, `x,y,z` (default: the scene's; without one, framed with --fit).
-    #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true)]
-    eye: Option<[f64; 3]>,
-    /// Point looked at, `x,y,z` (default: the scene's, else the centre of its bounds).
-    #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true)]
-    target: Option<[f64; 3]>,
-    /// Up direction, `x,y,z` (default: the scene's, else 0,1,0).
-    #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true)]
-    up: Option<[f64; 3]>,
-    /// Vertical field of view in degrees (perspective; default: the scene's, else 45).
-    #[arg(long)]
-    fov: Option<f64>,
-    /// Frame the whole scene (its bounding sphere, with a 10% margin), keeping the view
-    /// direction.
-    #[arg(long)]
-    fit: bool,
-    /// Shading: `headlight` multiplies each vertex colour by a Lambert term for a distant
-    /// light behind the eye, raised and to the left of the view axis by about 27° (so that
-    /// faces at one angle to the eye still differ), smooth, from the file's vertex normals
-    /// or normals computed with a 30° crease angle; flat faces shade evenly. Uncoloured
-    /// meshes show their shape.
-    #[arg(long, value_parser = ["none", "headlight"], default_value = "none")]
-    shade: String,
-    /// Drop back faces (counter-clockwise is front, as in OBJ and glTF).
-    #[arg(long)]
-    cull: bool,
-}
-
 /// `--max-pieces`: a whole number of pieces in `1..=PieceCap::MAX`.
 fn parse_max_pieces(s: &str) -> Result<PieceCap, String> {
     s.parse::<u32>()
         .ok()
         .and_then(PieceCap::new)
         .ok_or_else(|| format!("'{s}' is not a number of pieces in 1..={}", PieceCap::MAX))
-}
-
-/// A byte count: an integer with an optional binary suffix K, M, G or T (`8G` = 8 GiB).
-pub fn parse_bytes(s: &str) -> Result<u64, String> {
-    let t = s.trim();
-    let (digits, shift) = match t.char_indices().last() {
-        Some((i, c)) if c.is_ascii_alphabetic() => {
-            let shift = match c.to_ascii_uppercase() {
-                'K' => 10,
-                'M' => 20,
-                'G' => 30,
-                'T' => 40,
-                _ => return Err(format!("'{s}': the suffix must be K, M, G or T")),
-            };
-            (&t[..i], shift)
-        }
-        _ => (t, 0),
-    };
-    let n: u64 = digits
-        .parse()
-        .map_err(|_| format!("'{s}' is not a size (an integer, optionally with K, M, G or T)"))?;
-    n.checked_mul(1 << shift)
-        .ok_or_else(|| format!("'{s}' is too large"))
-}
-
-/// Refuses a render of `scene` with `options` whose estimated memory exceeds `budget`
-/// bytes, naming the estimate and its parts ([`linesample::render::memory_estimate`]: what
-/// the method's engine builds): the whole image in memory, or with `stream` the bands of
-/// `band_rows` rows held at once ([`linesample::frame::MemoryEstimate::in_bands`]). A
-/// refused in-memory render that would fit streamed says so.
-fn check_memory(
-    scene: &Scene,
-    options: &RenderOptions,
-    budget: u64,
-    stream: bool,
-    band_rows: u32,
-) -> Result<(), String> {
-    let e = linesample::render::memory_estimate(scene, options);
-    let streamed = e.in_bands(scene.width, band_rows);
-    if stream {
-        let mut parts = estimate_parts(&streamed, 1);
-        parts[0].0 = "bands";
-        return check_budget("the streamed render", &parts, budget);
-    }
-    check_budget("the render", &estimate_parts(&e, 1), budget).map_err(|refusal| {
-        if streamed.total() <= budget {
-            let mib = streamed.total() as f64 / (1u64 << 20) as f64;
-            format!("{refusal}; with --stream it would need about {mib:.0} MiB")
-        } else {
-            refusal
-        }
-    })
-}
-
-/// The parts of `copies` renders' memory at once, for [`check_budget`] (the hybrid's mask
-/// only where there is one).
-pub fn estimate_parts(
-    e: &linesample::frame::MemoryEstimate,
-    copies: u64,
-) -> Vec<(&'static str, u64)> {
-    let mut parts = vec![
-        ("image", e.image * copies),
-        ("triangles", e.triangles * copies),
-        ("lists", e.lists * copies),
-    ];
-    if e.mask > 0 {
-        parts.push(("mask", e.mask * copies));
-    }
-    parts
-}
-
-/// Refuses work (`what`: "the render", "the study") whose estimated memory, the sum of
-/// `parts`, exceeds `budget` bytes (`--max-memory`), naming the estimate and its parts.
-pub fn check_budget(what: &str, parts: &[(&str, u64)], budget: u64) -> Result<(), String> {
-    let total: u64 = parts.iter().map(|p| p.1).fold(0, u64::saturating_add);
-    if total <= budget {
-        return Ok(());
-    }
-    let mib = |b: u64| b as f64 / (1u64 << 20) as f64;
-    let parts: Vec<String> = parts
-        .iter()
-        .map(|(name, b)| format!("{name} {:.0}", mib(*b)))
-        .collect();
-    Err(format!(
-        "{what} would need about {:.0} MiB ({}), more than --max-memory {:.0} MiB",
-        mib(total),
-        parts.join(", "),
-        mib(budget)
-    ))
-}
-
-fn parse_vec3(s: &str) -> Result<[f64; 3], String> {
-    let v: Vec<f64> = s
-        .split(',')
-        .map(|x| {
-            x.trim()
-                .parse::<f64>()
-                .map_err(|_| format!("'{x}' is not a number"))
-        })
-        .collect::<Result<_, _>>()?;
-    match v[..] {
-        [x, y, z] if v.iter().all(|c| c.is_finite()) => Ok([x, y, z]),
-        _ => Err(format!("expected three finite numbers x,y,z, got '{s}'")),
-    }
-}
-
-impl ViewArgs {
-    fn request(&self) -> CameraRequest {
-        CameraRequest {
-            kind: self.camera.as_deref().map(|k| match k {
-                "orthographic" => Kind::Orthographic,
-                _ => Kind::Perspective,
-            }),
-            eye: self.eye,
-            target: self.target,
-            up: self.up,
-            fov_y_deg: self.fov,
-            fit: self.fit,
-            preset: self.view,
-        }
-    }
-
-    /// The shading asked for. `shade` is "none" from the command line and empty from
-    /// `Default`; only a real shading request counts.
-    fn shade(&self) -> Shade {
-        if self.shade == "headlight" {
-            Shade::Headlight
-        } else {
-            Shade::None
-        }
-    }
-}
-
-impl BuiltinArgs {
-    fn shape(&self) -> BuiltinShape {
-        BuiltinShape {
-            angle: self.angle.unwrap_or(0.0),
-            offset: self.offset.unwrap_or(0.0),
-            count: self.count,
-        }
-    }
-
-    /// Says once on stderr which of the given options do nothing to `spec`: all of them for
-    /// a file, those the built-in does not read for a built-in.
-    fn note_unused(&self, spec: &str) {
-        let given = [
-            ("--angle", self.angle.is_some()),
-            ("--offset", self.offset.is_some()),
-            ("--count", self.count.is_some()),
-        ];
-        let reads = match spec.strip_prefix("builtin:").map(builtin::shaping) {
-            Some(Some(s)) => [s.angle, s.offset, s.count],
-            Some(None) => return, // an unknown name is an error of its own
-            None => [false; 3],
-        };
-        let unused: Vec<&str> = given
-            .iter()
-            .zip(reads)
-            .filter(|((_, g), r)| *g && !r)
-            .map(|((name, _), _)| *name)
-            .collect();
-        if !unused.is_empty() {
-            let one = unused.len() == 1;
-            let what = if spec.starts_with("builtin:") {
-                format!("{} not shape {spec}", if one { "does" } else { "do" })
-            } else {
-                format!(
-                    "{} built-in scenes only",
-                    if one { "shapes" } else { "shape" }
-                )
-            };
-            eprintln!("note: {} {what}; ignored", unused.join(", "));
-        }
-    }
-}
-
-/// Filter selection, shared by every command that filters.
-#[derive(Args, Clone)]
-pub struct FilterArgs {
-    /// Filter: gaussian (the paper's: sigma 0.5, radius 1), box, tent, mitchell.
-    #[arg(long, default_value = "gaussian", value_parser = ["gaussian", "box", "tent", "mitchell"])]
-    filter: String,
-    /// Gaussian standard deviation in pixels (gaussian only).
-    #[arg(long, allow_negative_numbers = true)]
-    sigma: Option<f64>,
-    /// Filter radius in pixels (default: gaussian 1, box 0.5, tent 1, mitchell 2).
-    #[arg(long, allow_negative_numbers = true)]
-    radius: Option<f64>,
-}
-
-impl FilterArgs {
-    /// The filter these arguments select, with its parameters validated.
-    pub fn spec(&self) -> Result<FilterSpec, String> {
-        let kind: FilterKind = self.filter.parse().map_err(|e| format!("--filter: {e}"))?;
-        FilterSpec::checked(kind, self.sigma, self.radius).map_err(|e| format!("filter: {e}"))
-    }
 }
 
 #[derive(Args)]
@@ -526,27 +254,6 @@ fn print_scene(mut a: SceneArgs) -> Result<(), String> {
         .map_err(|e| format!("built-in scene '{}': {e}", a.name))?;
     outln!("{}", desc.to_json());
     Ok(())
-}
-
-/// Loads `builtin:NAME`, a JSON scene or a mesh file, applying size, camera and shading
-/// options ([`linesample_mesh::source`]). Loader warnings go to stderr.
-pub fn load_scene(
-    spec: &str,
-    size: &SizeArgs,
-    shape: &BuiltinArgs,
-    view: &ViewArgs,
-) -> Result<Scene, String> {
-    shape.note_unused(spec);
-    let options = LoadOptions {
-        width: size.width,
-        height: size.height,
-        scale: size.scale,
-        builtin: shape.shape(),
-        view: view.request(),
-        cull: view.cull,
-        shade: view.shade(),
-    };
-    source::load_with(spec, &options, |w| eprintln!("warning: {w}")).map_err(|e| e.to_string())
 }
 
 /// Says once on stderr which sampling options do nothing to `method`.

@@ -28,9 +28,9 @@
 //! applies and to `grid:32` otherwise, and says so in its output.
 
 use crate::animate::{frame_bar, set_threads, write_apng, AnimationSource};
+use crate::args::FilterArgs;
 use crate::output::{file_label, write_bytes};
 use crate::report::plot::{self, Plot, Series, PALETTE};
-use crate::FilterArgs;
 use clap::Args;
 use linesample::animation::Animation;
 use linesample::filter::FilterSpec;
@@ -70,7 +70,7 @@ pub struct StudyArgs {
     /// Memory the study may use, estimated before it starts: every method's frames and the
     /// reference's are kept (frames × image, for each), plus one render's working memory;
     /// e.g. 512M, 8G. A larger study is refused with the estimate.
-    #[arg(long, default_value = "8G", value_parser = crate::parse_bytes)]
+    #[arg(long, default_value = "8G", value_parser = crate::budget::parse_bytes)]
     max_memory: u64,
     /// No progress bar.
     #[arg(short, long)]
@@ -126,8 +126,8 @@ pub fn run(a: StudyArgs) -> Result<(), String> {
         .expect("one estimate at least");
     let sequences = (methods.len() as u64 + 1) * anim.frames() as u64;
     let mut parts = vec![("frames kept", one.image.saturating_mul(sequences))];
-    parts.extend(crate::estimate_parts(&one, 1));
-    crate::check_budget("the study", &parts, a.max_memory)?;
+    parts.extend(crate::budget::estimate_parts(&one, 1));
+    crate::budget::check_budget("the study", &parts, a.max_memory)?;
     set_threads(a.threads)?;
     std::fs::create_dir_all(&a.output)
         .map_err(|e| format!("cannot create {}: {e}", a.output.display()))?;

@@ -65,7 +65,7 @@ pub struct CameraRequest {
     pub fit: bool,
     /// A named view (`--view`), applied by [`crate::source`] through
     /// [`crate::view_preset::apply`] before [`resolve`].
-    pub preset: Option<crate::view_preset::ViewPreset>,
+    pub preset: Option<ViewPreset>,
 }
 
 impl CameraRequest {
@@ -267,6 +267,49 @@ pub fn shade_headlight(scene: &mut Scene, given: &[Option<[DVec3; 3]>]) {
             let lambert = (side * n.dot(l)).max(0.0);
             *c *= HEADLIGHT_AMBIENT + (1.0 - HEADLIGHT_AMBIENT) * lambert;
         }
+    }
+}
+
+/// A named view direction; [`crate::view_preset`] frames it (directions and up axes).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum ViewPreset {
+    /// From +Z (the model's front), +Y up.
+    Front,
+    /// From −Z.
+    Back,
+    /// From −X.
+    Left,
+    /// From +X.
+    Right,
+    /// From +Y, looking down.
+    Top,
+    /// From −Y, looking up.
+    Bottom,
+    /// From (1, 1, 1): above front-right, the three-quarter view (the default).
+    #[default]
+    Iso,
+}
+
+/// The names [`ViewPreset::parse`] accepts, in order, for messages.
+pub const VIEW_NAMES: &str = "front, back, left, right, top, bottom, iso";
+
+impl ViewPreset {
+    /// The preset called `name`, or an error listing the names.
+    pub fn parse(name: &str) -> Result<ViewPreset, String> {
+        Ok(match name {
+            "front" => ViewPreset::Front,
+            "back" => ViewPreset::Back,
+            "left" => ViewPreset::Left,
+            "right" => ViewPreset::Right,
+            "top" => ViewPreset::Top,
+            "bottom" => ViewPreset::Bottom,
+            "iso" => ViewPreset::Iso,
+            _ => {
+                return Err(format!(
+                    "unknown view '{name}' (expected one of {VIEW_NAMES})"
+                ))
+            }
+        })
     }
 }
 

@@ -16,52 +16,15 @@
 //! most exporters write), PLY +Y (the Stanford scans: bunny, dragon, Armadillo), STL +Z.
 //! `--up` overrides it.
 
+// The named views themselves (`ViewPreset`, `VIEW_NAMES`) are in `view`, which a
+// `CameraRequest` holds one of; this module, which frames them, imports `view`, never the
+// other way round.
 use crate::view::{CameraRequest, Sphere};
+pub use crate::view::{ViewPreset, VIEW_NAMES};
 use crate::FileKind;
 use glam::DVec3;
 
-/// A named view direction.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum ViewPreset {
-    /// From +Z (the model's front), +Y up.
-    Front,
-    /// From −Z.
-    Back,
-    /// From −X.
-    Left,
-    /// From +X.
-    Right,
-    /// From +Y, looking down.
-    Top,
-    /// From −Y, looking up.
-    Bottom,
-    /// From (1, 1, 1): above front-right, the three-quarter view (the default).
-    #[default]
-    Iso,
-}
-
-/// The names [`ViewPreset::parse`] accepts, in order, for messages.
-pub const VIEW_NAMES: &str = "front, back, left, right, top, bottom, iso";
-
 impl ViewPreset {
-    /// The preset called `name`, or an error listing the names.
-    pub fn parse(name: &str) -> Result<ViewPreset, String> {
-        Ok(match name {
-            "front" => ViewPreset::Front,
-            "back" => ViewPreset::Back,
-            "left" => ViewPreset::Left,
-            "right" => ViewPreset::Right,
-            "top" => ViewPreset::Top,
-            "bottom" => ViewPreset::Bottom,
-            "iso" => ViewPreset::Iso,
-            _ => {
-                return Err(format!(
-                    "unknown view '{name}' (expected one of {VIEW_NAMES})"
-                ))
-            }
-        })
-    }
-
     /// The unit direction from the target to the eye and the camera's up vector, in a +Y-up
     /// world (see the module doc).
     fn y_up(self) -> (DVec3, DVec3) {
