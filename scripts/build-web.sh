@@ -3,7 +3,8 @@
 # (crates/linesample-wasm), wrapped by wasm-bindgen, and the page's own files from web/.
 # Installs what it needs on a fresh machine: the wasm32-unknown-unknown target (rustup) and
 # wasm-bindgen-cli at exactly the wasm-bindgen version in Cargo.lock (built from source into
-# target/tools, once). Serve the result with `python3 -m http.server -d web/dist`.
+# target/tools, once). Serve the result with `python3 -m http.server -d web/dist`; it is
+# also the npm package (`npm pack web/dist`: linesample.js, its types, the module).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -48,4 +49,7 @@ mkdir -p "$dist"
   target/wasm32-unknown-unknown/release/linesample_wasm.wasm
 mv "$dist/linesample_glue_bg.wasm" "$dist/linesample.wasm"
 cp web/index.html web/style.css web/app.js web/worker.js web/linesample.js "$dist/"
+# The npm package's own files (`npm pack web/dist` packs the API, its types and the module;
+# package.json's `files` leaves the page out).
+cp web/package.json web/linesample.d.ts web/README.md "$dist/"
 echo "built $dist: $(ls "$dist" | tr '\n' ' ')($(stat -c %s "$dist/linesample.wasm") bytes of wasm)"

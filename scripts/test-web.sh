@@ -37,6 +37,30 @@ if ! "$venv/bin/python" -c 'import playwright, png' 2>/dev/null; then
   "$venv/bin/pip" install -q -r web/test/requirements.txt
 fi
 
+# The npm package: the tarball `npm pack` makes of web/dist (the browser test loads it from
+# a plain page through an import map), and its types checked by TypeScript (`--strict`)
+# against a use of every export (web/test/types-check.ts). TypeScript comes from the npm
+# registry into target/ts (once).
+mkdir -p target/web-test
+rm -f target/web-test/linesample-*.tgz
+echo "== npm pack web/dist"
+root=$PWD
+tarball=$(cd web/dist && npm pack --silent --pack-destination "$root/target/web-test")
+tarball="target/web-test/$tarball"
+echo "   $tarball: $(tar -tzf "$tarball" | tr '\n' ' ')"
+if [ ! -x target/ts/node_modules/.bin/tsc ]; then
+  echo "== installing TypeScript into target/ts"
+  npm install --silent --no-save --no-audit --no-fund --prefix target/ts typescript@5
+fi
+echo "== tsc --strict web/test/types-check.ts against web/dist/linesample.d.ts"
+cat > target/web-test/tsconfig.json <<JSON
+{"compilerOptions": {"strict": true, "noEmit": true, "target": "es2022", "module": "es2022",
+  "moduleResolution": "bundler", "lib": ["es2022", "dom"], "skipLibCheck": false,
+  "paths": {"linesample": ["$PWD/web/dist/linesample.d.ts"]}},
+ "files": ["$PWD/web/test/types-check.ts"]}
+JSON
+target/ts/node_modules/.bin/tsc -p target/web-test/tsconfig.json
+
 echo "== browser test ($("$chromium" --version 2>/dev/null || echo chromium))"
 "$venv/bin/python" web/test/browser_test.py --dist web/dist --cli target/debug/linesample \
-  --out target/web-test --chromium "$chromium" "$@"
+  --out target/web-test --chromium "$chromium" --tarball "$tarball" "$@"

@@ -36,6 +36,9 @@ step "cargo clippy (-D warnings)" cargo clippy --workspace --all-targets --locke
 RUSTDOCFLAGS="-D warnings" step "cargo doc of the libraries" \
   cargo doc --no-deps --locked -p linesample -p linesample-mesh -p linesample-io -p linesample-bench
 step "cargo test" cargo test --workspace --locked
+# Every crate as a registry would take it (metadata, licence and readme files, versioned path
+# dependencies); `--no-verify`: the workspace build above is the build check.
+step "cargo package --workspace" cargo package --workspace --no-verify --allow-dirty --quiet
 # The Python package (python/): its own venv, build and pytest.
 step "python (scripts/test-python.sh)" bash scripts/test-python.sh
 step "web page (scripts/test-web.sh)" bash scripts/test-web.sh

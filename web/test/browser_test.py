@@ -225,6 +225,7 @@ def main():
     ap.add_argument("--out", required=True)
     ap.add_argument("--chromium", default="/usr/bin/chromium")
     ap.add_argument("--screenshots")
+    ap.add_argument("--tarball", help="the npm package (npm pack web/dist), loaded from a plain page")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     cli = os.path.abspath(a.cli)
@@ -645,6 +646,46 @@ def main():
             page.evaluate("() => { document.getElementById('width').dispatchEvent(new Event('change')); }")
             wait_idle(page, g)
             assert not console_errors, console_errors
+
+        if a.tarball:
+            @check("the-npm-package-loads-from-a-plain-page")
+            def _():
+                # Issue 34: the tarball `npm pack` makes, unpacked where npm puts it, imported
+                # by name through an import map (no bundler), renders as the CLI does.
+                import tarfile
+                site = tempfile.mkdtemp(prefix="linesample-npm-")
+                with tarfile.open(a.tarball) as t:
+                    names = t.getnames()
+                    # Our own tarball; the safe "data" filter where this Python has it.
+                    t.extractall(site, **({"filter": "data"} if hasattr(tarfile, "data_filter") else {}))
+                assert {"package/package.json", "package/linesample.js", "package/linesample.d.ts",
+                        "package/linesample_glue.js", "package/linesample.wasm"} <= set(names), names
+                assert not any(n.endswith(("index.html", "app.js", "worker.js")) for n in names), names
+                os.makedirs(os.path.join(site, "node_modules"))
+                os.rename(os.path.join(site, "package"), os.path.join(site, "node_modules", "linesample"))
+                with open(os.path.join(site, "index.html"), "w") as f:
+                    f.write("""<!doctype html><meta charset="utf-8"><title>npm</title>
+<script type="importmap">{"imports": {"linesample": "./node_modules/linesample/linesample.js"}}</script>
+<script type="module">
+  import init, { render } from 'linesample';
+  await init();
+  const r = render('builtin:comb', { method: 'regular' });
+  let s = ''; for (const b of r.rgba) s += String.fromCharCode(b);
+  window.result = { width: r.width, height: r.height, rgba: btoa(s) };
+</script>""")
+                npm_server = serve(site)
+                try:
+                    other = browser.new_page()
+                    other.goto(f"http://127.0.0.1:{npm_server.server_address[1]}/")
+                    other.wait_for_function("window.result !== undefined", timeout=60_000)
+                    r = other.evaluate("window.result")
+                    other.close()
+                finally:
+                    npm_server.shutdown()
+                w, h, rgb = cli_png(cli, "builtin:comb", ["--method", "regular"], work)
+                rgba = base64.b64decode(r["rgba"])
+                got = bytes(b for i, b in enumerate(rgba) if i % 4 != 3)
+                assert (r["width"], r["height"]) == (w, h) and got == rgb, "differs from the CLI's PNG"
 
         if a.screenshots:
             @check("screenshots")
