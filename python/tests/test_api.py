@@ -149,14 +149,16 @@ def test_more_threads_than_cores_render_the_same_image():
 
 
 CANCEL = textwrap.dedent("""
-    import os, signal, threading, time
+    import os, subprocess, time
     import linesample as ls
     scene = ls.builtin("starburst", 4096, 4096)
     frame = ls.prepare(scene)
     t0 = time.perf_counter()
     ls.render(ls.builtin("starburst", 256, 256), "analytic")
     small = time.perf_counter() - t0  # 1/256 of the big render's pixels
-    threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
+    # SIGINT from another process, as a terminal's Ctrl-C comes: a Python timer thread
+    # needs the GIL to send it, and once (CI, 2026-12-25) it sent it only after the render.
+    subprocess.Popen(["sh", "-c", f"sleep 0.3; kill -INT {os.getpid()}"])
     t0 = time.perf_counter()
     try:
         frame.render("analytic")
