@@ -149,15 +149,18 @@ def test_more_threads_than_cores_render_the_same_image():
 
 
 CANCEL = textwrap.dedent("""
-    import os, subprocess, time
+    import os, signal, subprocess, time
     import linesample as ls
+    # Python raises KeyboardInterrupt only if SIGINT was not ignored when it started; a
+    # process started in the background by a non-interactive shell (`cmd &`, as CI runners
+    # may start the tests) inherits SIGINT ignored. The test is of the render, not of that.
+    signal.signal(signal.SIGINT, signal.default_int_handler)
     scene = ls.builtin("starburst", 4096, 4096)
     frame = ls.prepare(scene)
     t0 = time.perf_counter()
     ls.render(ls.builtin("starburst", 256, 256), "analytic")
     small = time.perf_counter() - t0  # 1/256 of the big render's pixels
-    # SIGINT from another process, as a terminal's Ctrl-C comes: a Python timer thread
-    # needs the GIL to send it, and once (CI, 2026-12-25) it sent it only after the render.
+    # SIGINT from another process, as a terminal's Ctrl-C comes.
     subprocess.Popen(["sh", "-c", f"sleep 0.3; kill -INT {os.getpid()}"])
     t0 = time.perf_counter()
     try:
