@@ -509,15 +509,10 @@ fn mesh_from_bytes(
     match kind {
         FileKind::Obj => obj::parse(bytes, path, &read),
         FileKind::Gltf | FileKind::Glb => {
-            let buffer = |uri: &str, claimed: u64| -> Result<Vec<u8>, String> {
-                let data = read(uri).map_err(|e| format!("cannot read '{uri}': {e}"))?;
-                if (data.len() as u64) < claimed {
-                    return Err(format!(
-                        "'{uri}' has {} bytes but the file claims {claimed}",
-                        data.len()
-                    ));
-                }
-                Ok(data)
+            // A buffer shorter than its `byteLength` is refused by the reader itself
+            // (`gltf_file::resolve_buffers`); a file is read whole here, within the limit.
+            let buffer = |uri: &str, _claimed: u64| -> Result<Vec<u8>, String> {
+                read(uri).map_err(|e| format!("cannot read '{uri}': {e}"))
             };
             let image = |rel: &Path| -> Result<Vec<u8>, String> {
                 let rel = rel.to_string_lossy();
